@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.20)
+project(pinpoint VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The flight module builds alone for the cross targets (no simulator, no host libraries).
+option(PINPOINT_FLIGHT_ONLY "Build only flight/ (cross-compilation of the guidance module)" OFF)
+option(PINPOINT_BUILD_TESTS "Build the test suite" ON)
+option(PINPOINT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(PinpointWarnings)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/flight/CMakeLists.txt) # TEMP while flight/ is written
+  add_subdirectory(flight)
+endif()
+
+if(NOT PINPOINT_FLIGHT_ONLY)
+  find_package(Threads REQUIRED)
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(tomlplusplus REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 REQUIRED)
+  if(PINPOINT_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest REQUIRED)
+    include(GoogleTest)
+  endif()
+  if(PINPOINT_BUILD_BENCHMARKS)
+    find_package(benchmark REQUIRED)
+  endif()
+  include(PinpointTesting)
+
+  add_subdirectory(sim)
+  add_subdirectory(ground)
+  add_subdirectory(tools)
+endif()

@@ -1,0 +1,1 @@
+# ground/: the training toolchain (recurrent PPO, checkpoints, weight export).

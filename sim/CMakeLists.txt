@@ -1,0 +1,31 @@
+# sim/: the world. Dynamics, dispersions, reward, sensors, the environment a guidance
+# law or a trainer drives, the ZEM/ZEV baseline and the Monte Carlo runner.
+add_library(pinpoint_sim STATIC
+  rng.cpp
+  format.cpp
+  config.cpp
+  dynamics.cpp
+  scenario.cpp
+  reward.cpp
+  altimeter.cpp
+  environment.cpp
+  zemzev.cpp
+  monte_carlo.cpp
+  results_io.cpp
+)
+target_include_directories(pinpoint_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pinpoint_sim PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+pinpoint_warnings(pinpoint_sim)
+
+pinpoint_add_test(NAME test_rng SOURCES test_rng.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_config SOURCES test_config.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_dynamics SOURCES test_dynamics.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_scenario SOURCES test_scenario.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_reward SOURCES test_reward.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_altimeter SOURCES test_altimeter.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_environment SOURCES test_environment.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_zemzev SOURCES test_zemzev.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_monte_carlo SOURCES test_monte_carlo.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_results_io SOURCES test_results_io.cpp LIBS pinpoint_sim)
+pinpoint_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS pinpoint_sim)

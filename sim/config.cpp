@@ -1,0 +1,273 @@
+#include "sim/config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <toml++/toml.h>
+#include <vector>
+
+#include "sim/error.hpp"
+#include "sim/format.hpp"
+
+namespace pinpoint {
+namespace {
+
+// One row per configurable field: where it lives, its TOML name and its legal range.
+// Parsing, validation and writing all walk this one table.
+struct Range {
+  double lo;
+  double hi;
+};
+
+using Getter = std::function<void*(Config&)>;
+enum class Kind { Real, Integer, Boolean, Vector };
+
+struct Entry {
+  std::string section;
+  std::string key;
+  Kind kind;
+  Getter get;
+  Range range;
+  const char* doc;
+};
+
+constexpr double kInf = 1e300;
+
+std::vector<Entry> make_table() {
+  std::vector<Entry> t;
+  auto real = [&t](const char* s, const char* k, auto getter, Range r, const char* doc) {
+    t.push_back({s, k, Kind::Real, [getter](Config& c) -> void* { return &getter(c); }, r, doc});
+  };
+  auto integer = [&t](const char* s, const char* k, auto getter, Range r, const char* doc) {
+    t.push_back({s, k, Kind::Integer, [getter](Config& c) -> void* { return &getter(c); }, r, doc});
+  };
+  auto boolean = [&t](const char* s, const char* k, auto getter, const char* doc) {
+    t.push_back({s, k, Kind::Boolean, [getter](Config& c) -> void* { return &getter(c); }, {0, 1}, doc});
+  };
+  auto vector = [&t](const char* s, const char* k, auto getter, Range r, const char* doc) {
+    t.push_back({s, k, Kind::Vector, [getter](Config& c) -> void* { return &getter(c); }, r, doc});
+  };
+  // clang-format off
+  real("vehicle", "wet_mass_kg", [](Config& c) -> double& { return c.vehicle.wet_mass_kg; }, {1e-3, kInf}, "nominal initial mass [kg]");
+  real("vehicle", "dry_mass_kg", [](Config& c) -> double& { return c.vehicle.dry_mass_kg; }, {1e-3, kInf}, "mass at propellant exhaustion [kg]");
+  real("vehicle", "isp_s", [](Config& c) -> double& { return c.vehicle.isp_s; }, {1e-3, kInf}, "specific impulse [s]");
+  real("vehicle", "g0_mps2", [](Config& c) -> double& { return c.vehicle.g0_mps2; }, {1e-3, kInf}, "standard gravity of the rocket equation [m/s^2]");
+  real("vehicle", "tmax_n", [](Config& c) -> double& { return c.vehicle.tmax_n; }, {1e-3, kInf}, "thrust norm ceiling [N]");
+  real("vehicle", "tmin_n", [](Config& c) -> double& { return c.vehicle.tmin_n; }, {0, kInf}, "thrust norm floor [N], 0 = none");
+  real("world", "gravity_mps2", [](Config& c) -> double& { return c.world.gravity_mps2; }, {0, kInf}, "nominal gravity magnitude along -z [m/s^2]");
+  real("dispersion", "gravity_frac", [](Config& c) -> double& { return c.dispersion.gravity_frac; }, {0, 0.99}, "gravity uniform within +/- this fraction");
+  real("dispersion", "mass_frac", [](Config& c) -> double& { return c.dispersion.mass_frac; }, {0, 0.99}, "initial mass uniform within +/- this fraction");
+  real("dispersion", "failure_probability", [](Config& c) -> double& { return c.dispersion.failure_probability; }, {0, 1}, "share of episodes with an engine failure");
+  real("dispersion", "failure_factor_min", [](Config& c) -> double& { return c.dispersion.failure_factor_min; }, {0, 1}, "lowest thrust factor of the failed axis");
+  real("dispersion", "failure_factor_max", [](Config& c) -> double& { return c.dispersion.failure_factor_max; }, {0, 1}, "highest thrust factor of the failed axis");
+  vector("initial", "r_min_m", [](Config& c) -> Vec3& { return c.initial.r_min_m; }, {-1e6, 1e6}, "initial position box, lower corner [m]");
+  vector("initial", "r_max_m", [](Config& c) -> Vec3& { return c.initial.r_max_m; }, {-1e6, 1e6}, "initial position box, upper corner [m]");
+  vector("initial", "v_min_mps", [](Config& c) -> Vec3& { return c.initial.v_min_mps; }, {-1e4, 1e4}, "initial velocity box, lower corner [m/s]");
+  vector("initial", "v_max_mps", [](Config& c) -> Vec3& { return c.initial.v_max_mps; }, {-1e4, 1e4}, "initial velocity box, upper corner [m/s]");
+  vector("target", "v_mps", [](Config& c) -> Vec3& { return c.target.v_mps; }, {-1e3, 1e3}, "target velocity at the z = 0 crossing [m/s]");
+  real("target", "height_above_ground_m", [](Config& c) -> double& { return c.target.height_above_ground_m; }, {0, 1e5}, "height of the target point above the surface [m]");
+  real("reward", "v0_mps", [](Config& c) -> double& { return c.reward.v0_mps; }, {0, kInf}, "v0 of the velocity field [m/s]");
+  real("reward", "tau1_s", [](Config& c) -> double& { return c.reward.tau1_s; }, {1e-6, kInf}, "tau above the switch altitude [s]");
+  real("reward", "tau2_s", [](Config& c) -> double& { return c.reward.tau2_s; }, {1e-6, kInf}, "tau below the switch altitude [s]");
+  real("reward", "alpha", [](Config& c) -> double& { return c.reward.alpha; }, {-kInf, kInf}, "weight of ||v - v_targ||");
+  real("reward", "beta", [](Config& c) -> double& { return c.reward.beta; }, {-kInf, kInf}, "weight of ||T|| / Tmax");
+  real("reward", "eta", [](Config& c) -> double& { return c.reward.eta; }, {-kInf, kInf}, "constant reward per step");
+  real("reward", "kappa", [](Config& c) -> double& { return c.reward.kappa; }, {-kInf, kInf}, "terminal bonus of a successful landing");
+  real("reward", "switch_altitude_m", [](Config& c) -> double& { return c.reward.switch_altitude_m; }, {0, kInf}, "z where r_hat, v_hat and tau switch [m]");
+  real("episode", "dt_s", [](Config& c) -> double& { return c.episode.dt_s; }, {1e-4, 10}, "guidance period [s]");
+  integer("episode", "rk4_substeps", [](Config& c) -> int& { return c.episode.rk4_substeps; }, {1, 1000}, "RK4 steps per guidance period");
+  real("episode", "max_time_s", [](Config& c) -> double& { return c.episode.max_time_s; }, {1e-3, 1e5}, "episode time limit [s]");
+  real("episode", "glide_slope_deg", [](Config& c) -> double& { return c.episode.glide_slope_deg; }, {0, 89.9}, "glide-slope cone elevation angle [deg], 0 = off");
+  real("episode", "glide_slope_min_z_m", [](Config& c) -> double& { return c.episode.glide_slope_min_z_m; }, {0, kInf}, "glide slope checked only above this z [m]");
+  boolean("episode", "terminate_on_violation", [](Config& c) -> bool& { return c.episode.terminate_on_violation; }, "end the episode at a constraint violation");
+  real("episode", "r_lim_m", [](Config& c) -> double& { return c.episode.r_lim_m; }, {0, kInf}, "success: terminal ||r|| below this [m]");
+  real("episode", "v_lim_mps", [](Config& c) -> double& { return c.episode.v_lim_mps; }, {0, kInf}, "success: terminal ||v|| below this [m/s]");
+  real("altimeter", "alt_sigma_m", [](Config& c) -> double& { return c.altimeter.alt_sigma_m; }, {0, 1e4}, "altitude noise, 1-sigma [m]");
+  real("altimeter", "alt_sigma_frac", [](Config& c) -> double& { return c.altimeter.alt_sigma_frac; }, {0, 1}, "altitude noise proportional to altitude, 1-sigma");
+  real("altimeter", "vz_sigma_mps", [](Config& c) -> double& { return c.altimeter.vz_sigma_mps; }, {0, 1e3}, "vertical velocity noise, 1-sigma [m/s]");
+  real("altimeter", "max_range_m", [](Config& c) -> double& { return c.altimeter.max_range_m; }, {1, 1e6}, "largest valid altitude [m]");
+  // clang-format on
+  return t;
+}
+
+const std::vector<Entry>& table() {
+  static const std::vector<Entry> t = make_table();
+  return t;
+}
+
+std::string fmt_real(double v) {
+  std::string s = format_double(v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML float, not integer
+  return s;
+}
+
+std::string where(const std::string& source, const toml::source_region& region) {
+  std::ostringstream os;
+  os << source;
+  if (region.begin.line > 0) os << ":" << region.begin.line;
+  return os.str();
+}
+
+double read_number(const toml::node& node, const std::string& source, const std::string& name) {
+  if (auto v = node.value<double>()) {
+    if (node.is_number()) return *v;
+  }
+  std::ostringstream os;
+  os << where(source, node.source()) << ": field '" << name << "' must be a number, got " << node.type();
+  throw InputError(os.str());
+}
+
+void check_range(double v, const Entry& e, const std::string& source, const std::string& at) {
+  if (!std::isfinite(v) || v < e.range.lo || v > e.range.hi) {
+    std::ostringstream os;
+    os << at << ": field '" << e.section << "." << e.key << "' = " << fmt_real(v) << " is out of range [" << fmt_real(e.range.lo) << ", "
+       << (e.range.hi >= kInf ? std::string("inf") : fmt_real(e.range.hi)) << "] (" << e.doc << ")";
+    (void)source;
+    throw InputError(os.str());
+  }
+}
+
+void fail_field(const std::string& source, const std::string& field, const std::string& why) {
+  throw InputError(source + ": field '" + field + "' " + why);
+}
+
+}  // namespace
+
+Config parse_config(const std::string& toml_text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: " << e.description();
+    throw InputError(os.str());
+  }
+  Config c;
+  for (auto&& [sec_key, sec_node] : root) {
+    const std::string sec(sec_key.str());
+    const toml::table* sec_table = sec_node.as_table();
+    bool known_section = false;
+    for (const auto& e : table()) known_section = known_section || e.section == sec;
+    if (!known_section || !sec_table) {
+      throw InputError(where(source, sec_node.source()) + ": unknown configuration section '" + sec + "'");
+    }
+    for (auto&& [key, node] : *sec_table) {
+      const std::string k(key.str());
+      const Entry* entry = nullptr;
+      for (const auto& e : table()) {
+        if (e.section == sec && e.key == k) entry = &e;
+      }
+      const std::string name = sec + "." + k;
+      const std::string at = where(source, node.source());
+      if (!entry) throw InputError(at + ": unknown configuration key '" + name + "'");
+      void* dst = entry->get(c);
+      switch (entry->kind) {
+        case Kind::Real: {
+          const double v = read_number(node, source, name);
+          check_range(v, *entry, source, at);
+          *static_cast<double*>(dst) = v;
+          break;
+        }
+        case Kind::Integer: {
+          auto v = node.value<int64_t>();
+          if (!node.is_integer() || !v) throw InputError(at + ": field '" + name + "' must be an integer");
+          check_range(static_cast<double>(*v), *entry, source, at);
+          *static_cast<int*>(dst) = static_cast<int>(*v);
+          break;
+        }
+        case Kind::Boolean: {
+          if (!node.is_boolean()) throw InputError(at + ": field '" + name + "' must be true or false");
+          *static_cast<bool*>(dst) = *node.value<bool>();
+          break;
+        }
+        case Kind::Vector: {
+          const toml::array* arr = node.as_array();
+          if (!arr || arr->size() != 3) throw InputError(at + ": field '" + name + "' must be an array of 3 numbers [x, y, z]");
+          Vec3 v;
+          for (size_t i = 0; i < 3; ++i) {
+            v[static_cast<Eigen::Index>(i)] = read_number(*arr->get(i), source, name + "[" + std::to_string(i) + "]");
+            check_range(v[static_cast<Eigen::Index>(i)], *entry, source, at);
+          }
+          *static_cast<Vec3*>(dst) = v;
+          break;
+        }
+      }
+    }
+  }
+  validate_config(c, source);
+  return c;
+}
+
+Config load_config(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open configuration file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_config(ss.str(), path);
+}
+
+void validate_config(const Config& c, const std::string& source) {
+  Config copy = c;
+  for (const auto& e : table()) {
+    void* p = e.get(copy);
+    const std::string at = source;
+    switch (e.kind) {
+      case Kind::Real: check_range(*static_cast<double*>(p), e, source, at); break;
+      case Kind::Integer: check_range(*static_cast<int*>(p), e, source, at); break;
+      case Kind::Boolean: break;
+      case Kind::Vector:
+        for (int i = 0; i < 3; ++i) check_range((*static_cast<Vec3*>(p))[i], e, source, at);
+        break;
+    }
+  }
+  // Consistency between fields.
+  if (c.vehicle.dry_mass_kg * 1.0 >= c.vehicle.wet_mass_kg * (1.0 - c.dispersion.mass_frac)) {
+    fail_field(source, "vehicle.dry_mass_kg", "= " + fmt_real(c.vehicle.dry_mass_kg) +
+                                                  " leaves no propellant at the lowest dispersed wet mass " +
+                                                  fmt_real(c.vehicle.wet_mass_kg * (1.0 - c.dispersion.mass_frac)) + " kg");
+  }
+  if (c.vehicle.tmin_n > c.vehicle.tmax_n) {
+    fail_field(source, "vehicle.tmin_n", "= " + fmt_real(c.vehicle.tmin_n) + " exceeds vehicle.tmax_n = " + fmt_real(c.vehicle.tmax_n));
+  }
+  if (c.dispersion.failure_factor_min > c.dispersion.failure_factor_max) {
+    fail_field(source, "dispersion.failure_factor_min",
+               "= " + fmt_real(c.dispersion.failure_factor_min) + " exceeds failure_factor_max = " + fmt_real(c.dispersion.failure_factor_max));
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (c.initial.r_min_m[i] > c.initial.r_max_m[i]) fail_field(source, "initial.r_min_m", "exceeds initial.r_max_m on axis " + std::to_string(i));
+    if (c.initial.v_min_mps[i] > c.initial.v_max_mps[i]) fail_field(source, "initial.v_min_mps", "exceeds initial.v_max_mps on axis " + std::to_string(i));
+  }
+  if (c.initial.r_min_m.z() <= 0.0) {
+    fail_field(source, "initial.r_min_m", "z = " + fmt_real(c.initial.r_min_m.z()) + " must be above the target (z > 0)");
+  }
+}
+
+std::string to_toml(const Config& config) {
+  Config c = config;
+  std::ostringstream os;
+  os << "# pinpoint configuration (complete; every key shown with the value used)\n";
+  std::string current;
+  for (const auto& e : table()) {
+    if (e.section != current) {
+      os << (current.empty() ? "" : "\n") << "[" << e.section << "]\n";
+      current = e.section;
+    }
+    void* p = e.get(c);
+    os << e.key << " = ";
+    switch (e.kind) {
+      case Kind::Real: os << fmt_real(*static_cast<double*>(p)); break;
+      case Kind::Integer: os << *static_cast<int*>(p); break;
+      case Kind::Boolean: os << (*static_cast<bool*>(p) ? "true" : "false"); break;
+      case Kind::Vector: {
+        const Vec3& v = *static_cast<Vec3*>(p);
+        os << "[" << fmt_real(v.x()) << ", " << fmt_real(v.y()) << ", " << fmt_real(v.z()) << "]";
+        break;
+      }
+    }
+    os << "  # " << e.doc << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace pinpoint

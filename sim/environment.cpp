@@ -1,0 +1,155 @@
+#include "sim/environment.hpp"
+
+#include <cmath>
+
+#include "sim/altimeter.hpp"
+
+namespace pinpoint {
+
+std::string violation_names(uint32_t bits) {
+  if (bits == kViolationNone) return "none";
+  std::string s;
+  auto add = [&](uint32_t bit, const char* name) {
+    if (bits & bit) s += (s.empty() ? "" : "+") + std::string(name);
+  };
+  add(kViolationGlideSlope, "glide_slope");
+  add(kViolationFuelExhausted, "fuel_exhausted");
+  add(kViolationTimeout, "timeout");
+  return s;
+}
+
+Environment::Environment(const Config& config, std::shared_ptr<const Surface> surface,
+                         std::vector<std::unique_ptr<Sensor>> sensors)
+    : config_(config), surface_(std::move(surface)), sensors_(std::move(sensors)) {
+  validate_config(config_, "environment configuration");
+}
+
+const Observation& Environment::reset(const Scenario& scenario, uint64_t noise_seed) {
+  validate_scenario(scenario, "scenario " + std::to_string(scenario.id));
+  scenario_ = scenario;
+  const VehicleParams& veh = config_.vehicle;
+  dyn_.gravity_mps2 = Vec3(0.0, 0.0, -config_.world.gravity_mps2 * scenario.g_scale);
+  dyn_.exhaust_velocity_mps = veh.isp_s * veh.g0_mps2;
+  engine_ = {veh.tmax_n, veh.tmin_n, scenario.failure_axis, scenario.failure_factor};
+  state_.r_m = scenario.r0_m;
+  state_.v_mps = scenario.v0_mps;
+  state_.m_kg = veh.wet_mass_kg * scenario.m0_scale;
+  m0_kg_ = state_.m_kg;
+  t_s_ = 0.0;
+  done_ = false;
+  rng_ = Rng(noise_seed);
+  info_ = StepInfo{};
+  record_ = EpisodeRecord{};
+  record_.scenario = scenario;
+  for (auto& s : sensors_) s->reset();
+  observe();
+  return obs_;
+}
+
+void Environment::observe() {
+  obs_.t_s = t_s_;
+  obs_.truth = {state_.r_m, state_.v_mps, state_.m_kg, dyn_.gravity_mps2};
+  const SensorContext ctx{state_, t_s_, *surface_};
+  for (auto& s : sensors_) s->measure(ctx, rng_, obs_);
+}
+
+void Environment::finish(const State& terminal, double t_s, bool crossed, uint32_t violations) {
+  done_ = true;
+  state_ = terminal;
+  t_s_ = t_s;
+  record_.crossed = crossed;
+  record_.r_f_m = terminal.r_m;
+  record_.v_f_mps = terminal.v_mps;
+  record_.pos_err_m = terminal.r_m.norm();
+  record_.vel_err_mps = (terminal.v_mps - config_.target.v_mps).norm();
+  record_.fuel_kg = m0_kg_ - terminal.m_kg;
+  record_.tf_s = t_s;
+  record_.violations = violations;
+  record_.success = violations == kViolationNone && landing_success(terminal.r_m, terminal.v_mps, crossed, config_.episode);
+}
+
+StepResult Environment::step(const Vec3& thrust_command_n) {
+  if (done_) {
+    // Stepping a finished episode is a caller bug; answer with the terminal state, no reward.
+    info_ = StepInfo{};
+    return {obs_, 0.0, true, info_};
+  }
+  const EpisodeParams& ep = config_.episode;
+  info_ = StepInfo{};
+  info_.thrust_n = saturate_thrust(thrust_command_n, engine_, &info_.saturated);
+  const double h = ep.dt_s / ep.rk4_substeps;
+  const double mdot = info_.thrust_n.norm() / dyn_.exhaust_velocity_mps;
+  const double m_dry = config_.vehicle.dry_mass_kg;
+
+  bool crossed = false;
+  uint32_t violations = kViolationNone;
+  State s = state_;
+  double t = t_s_;
+  for (int k = 0; k < ep.rk4_substeps; ++k) {
+    double hk = h;
+    bool runs_dry = false;
+    if (mdot > 0.0 && s.m_kg - mdot * h <= m_dry) {
+      hk = std::max(0.0, (s.m_kg - m_dry) / mdot);  // burn the last propellant, then abort
+      runs_dry = true;
+    }
+    const State next = rk4_step(s, info_.thrust_n, dyn_, hk);
+    if (next.r_m.z() <= 0.0 && s.r_m.z() > 0.0) {
+      const Crossing c = interpolate_crossing(s, next, hk);
+      s = c.state;
+      t += c.t_s;
+      crossed = true;
+      break;
+    }
+    s = next;
+    t += hk;
+    if (runs_dry) {
+      s.m_kg = m_dry;
+      violations |= kViolationFuelExhausted;
+      break;
+    }
+  }
+  if (!crossed && !(violations & kViolationFuelExhausted)) {
+    t = static_cast<double>(record_.steps + 1) * ep.dt_s;  // no drift from summing substeps
+  }
+
+  if (!crossed && ep.glide_slope_deg > 0.0 && s.r_m.z() > ep.glide_slope_min_z_m) {
+    const double horizontal = s.r_m.head<2>().norm();
+    if (s.r_m.z() < std::tan(ep.glide_slope_deg * M_PI / 180.0) * horizontal) violations |= kViolationGlideSlope;
+  }
+  if (!crossed && t >= ep.max_time_s - 1e-9) violations |= kViolationTimeout;
+  info_.violations = violations;
+
+  const bool ends = crossed || (violations & (kViolationFuelExhausted | kViolationTimeout)) ||
+                    (violations != kViolationNone && ep.terminate_on_violation);
+  const bool landed = crossed && violations == kViolationNone && record_.violations == kViolationNone &&
+                      landing_success(s.r_m, s.v_mps, true, ep);
+  info_.reward_terms = step_reward(s.r_m, s.v_mps, info_.thrust_n, config_.vehicle.tmax_n, landed, config_.reward);
+  const double reward = info_.reward_terms.total();
+  record_.total_reward += reward;
+  record_.steps += 1;
+  record_.violations |= violations;
+
+  if (ends) {
+    const uint32_t all = record_.violations;
+    finish(s, t, crossed, all);
+    obs_.t_s = t_s_;
+    obs_.truth = {state_.r_m, state_.v_mps, state_.m_kg, dyn_.gravity_mps2};
+  } else {
+    state_ = s;
+    t_s_ = t;
+    observe();
+  }
+  return {obs_, reward, done_, info_};
+}
+
+std::vector<std::unique_ptr<Sensor>> default_sensors(const Config& config) {
+  std::vector<std::unique_ptr<Sensor>> s;
+  s.push_back(std::make_unique<RadarAltimeter>(config.altimeter));
+  return s;
+}
+
+std::shared_ptr<const Surface> flat_surface(const Config& config) {
+  return std::make_shared<FlatSurface>(-config.target.height_above_ground_m);
+}
+
+}  // namespace pinpoint

@@ -1,0 +1,26 @@
+// A guidance law as the simulator flies it: one observation in, one thrust command [N,
+// target frame] out, at the guidance rate. The learned policy (through the flight
+// module) and the ZEM/ZEV baseline both fit behind this interface; tools/ wires them.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "sim/observation.hpp"
+#include "sim/scenario.hpp"
+#include "sim/vec.hpp"
+
+namespace pinpoint {
+
+class Guidance {
+ public:
+  virtual ~Guidance() = default;
+  // Start of an episode: clear any memory (e.g. a recurrent state).
+  virtual void reset(const Scenario& scenario) = 0;
+  virtual Vec3 command_n(const Observation& obs) = 0;
+};
+
+// Each worker thread makes its own guidance instance.
+using GuidanceFactory = std::function<std::unique_ptr<Guidance>()>;
+
+}  // namespace pinpoint

@@ -1,0 +1,112 @@
+#include "sim/results_io.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "sim/error.hpp"
+#include "sim/format.hpp"
+
+namespace pinpoint {
+
+namespace fs = std::filesystem;
+
+void write_file_atomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw InputError(path + ": cannot write (cannot create " + tmp + ")");
+    out << content;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw InputError(path + ": write failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw InputError(path + ": cannot rename the temporary file into place: " + ec.message());
+  }
+}
+
+void prepare_output_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError(dir + ": cannot create the output folder" + (ec ? ": " + ec.message() : std::string(" (a file is in the way)")));
+  }
+  const std::string probe = (fs::path(dir) / (".write-test." + std::to_string(::getpid()))).string();
+  {
+    std::ofstream out(probe);
+    if (!out) throw InputError(dir + ": the output folder is not writable");
+  }
+  std::remove(probe.c_str());
+}
+
+const char* const kEpisodesHeader =
+    "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations";
+
+std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
+  std::ostringstream os;
+  os << kEpisodesHeader << "\n";
+  for (const auto& r : records) {
+    os << scenario_csv_fields(r.scenario) << ',' << format_double(r.pos_err_m) << ',' << format_double(r.vel_err_mps) << ','
+       << format_double(r.fuel_kg) << ',' << format_double(r.tf_s) << ',' << (r.success ? 1 : 0) << ',' << violation_names(r.violations)
+       << "\n";
+  }
+  return os.str();
+}
+
+std::string summary_json(const Summary& s, const std::string& guidance, uint64_t seed) {
+  auto stats = [](const Stats& st) { return nlohmann::json{{"mean", st.mean}, {"std", st.std}, {"max", st.max}}; };
+  nlohmann::json j;
+  j["guidance"] = guidance;
+  j["seed"] = seed;
+  j["episodes"] = s.episodes;
+  j["pos_err_m"] = stats(s.pos_err_m);
+  j["vel_err_ms"] = stats(s.vel_err_mps);
+  j["fuel_kg"] = stats(s.fuel_kg);
+  j["tf_s"] = stats(s.tf_s);
+  j["success_rate"] = s.success_rate;
+  j["crossed"] = s.crossed;
+  j["with_violations"] = s.with_violations;
+  return j.dump(2) + "\n";
+}
+
+std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
+  std::ostringstream os;
+  os << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,m_kg,tcmd_x_n,tcmd_y_n,tcmd_z_n,t_x_n,t_y_n,t_z_n,reward,alt_meas_m,vz_meas_mps\n";
+  for (const auto& r : rows) {
+    os << format_double(r.t_s);
+    for (int i = 0; i < 3; ++i) os << ',' << format_double(r.r_m[i]);
+    for (int i = 0; i < 3; ++i) os << ',' << format_double(r.v_mps[i]);
+    os << ',' << format_double(r.m_kg);
+    for (int i = 0; i < 3; ++i) os << ',' << format_double(r.thrust_cmd_n[i]);
+    for (int i = 0; i < 3; ++i) os << ',' << format_double(r.thrust_n[i]);
+    os << ',' << format_double(r.reward) << ',' << format_double(r.alt_meas_m) << ',' << format_double(r.vz_meas_mps) << "\n";
+  }
+  return os.str();
+}
+
+std::string summary_table(const Summary& s, const std::string& label) {
+  std::ostringstream os;
+  os << std::fixed;
+  os << "| " << std::left << std::setw(18) << "guidance" << " | pos mean | pos std | pos max | vel mean | vel std | vel max | fuel mean | success | N    |\n";
+  os << "|" << std::string(20, '-') << "|----------|---------|---------|----------|---------|---------|-----------|---------|------|\n";
+  os << "| " << std::setw(18) << label << std::right << " | " << std::setprecision(2) << std::setw(6) << s.pos_err_m.mean << " m | "
+     << std::setw(5) << s.pos_err_m.std << " m | " << std::setw(5) << s.pos_err_m.max << " m | " << std::setw(4) << s.vel_err_mps.mean
+     << " m/s | " << std::setw(3) << s.vel_err_mps.std << " m/s | " << std::setw(3) << s.vel_err_mps.max << " m/s | " << std::setprecision(1)
+     << std::setw(6) << s.fuel_kg.mean << " kg | " << std::setw(6) << 100.0 * s.success_rate << "% | " << std::setw(4) << s.episodes
+     << " |\n";
+  return os.str();
+}
+
+}  // namespace pinpoint

@@ -1,0 +1,146 @@
+#include "sim/scenario.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "sim/error.hpp"
+#include "sim/format.hpp"
+
+namespace pinpoint {
+
+const char* const kScenarioHeader = "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor";
+
+Scenario sample_scenario(const Config& c, Rng& rng, int64_t id) {
+  Scenario s;
+  s.id = id;
+  for (int i = 0; i < 3; ++i) s.r0_m[i] = rng.uniform(c.initial.r_min_m[i], c.initial.r_max_m[i]);
+  for (int i = 0; i < 3; ++i) s.v0_mps[i] = rng.uniform(c.initial.v_min_mps[i], c.initial.v_max_mps[i]);
+  s.g_scale = rng.uniform(1.0 - c.dispersion.gravity_frac, 1.0 + c.dispersion.gravity_frac);
+  s.m0_scale = rng.uniform(1.0 - c.dispersion.mass_frac, 1.0 + c.dispersion.mass_frac);
+  // Draw all four failure numbers every time, so the stream does not depend on the outcome.
+  const double u_fail = rng.uniform();
+  const auto axis = static_cast<int>(rng.uniform_index(3));
+  const double factor = rng.uniform(c.dispersion.failure_factor_min, c.dispersion.failure_factor_max);
+  if (u_fail < c.dispersion.failure_probability) {
+    s.failure_axis = axis;
+    s.failure_factor = factor;
+  }
+  return s;
+}
+
+std::vector<Scenario> sample_scenarios(const Config& config, uint64_t seed, int64_t count) {
+  std::vector<Scenario> out;
+  out.reserve(static_cast<size_t>(count));
+  for (int64_t i = 0; i < count; ++i) {
+    Rng rng(derive_seed(seed, static_cast<uint64_t>(i)));
+    out.push_back(sample_scenario(config, rng, i));
+  }
+  return out;
+}
+
+void validate_scenario(const Scenario& s, const std::string& where) {
+  auto bad = [&](const char* field, double v, const char* why) {
+    throw InputError(where + ": field '" + field + "' = " + format_double(v) + " " + why);
+  };
+  for (int i = 0; i < 3; ++i) {
+    static const char* rn[] = {"x", "y", "z"};
+    static const char* vn[] = {"vx", "vy", "vz"};
+    if (!std::isfinite(s.r0_m[i])) bad(rn[i], s.r0_m[i], "is not finite");
+    if (!std::isfinite(s.v0_mps[i])) bad(vn[i], s.v0_mps[i], "is not finite");
+  }
+  if (!(s.r0_m.z() > 0.0)) bad("z", s.r0_m.z(), "must be above the target (> 0)");
+  if (!(s.g_scale > 0.0 && s.g_scale < 10.0)) bad("g_scale", s.g_scale, "must be in (0, 10)");
+  if (!(s.m0_scale > 0.0 && s.m0_scale < 10.0)) bad("m0_scale", s.m0_scale, "must be in (0, 10)");
+  if (s.failure_axis < -1 || s.failure_axis > 2) bad("failure_axis", s.failure_axis, "must be -1 (none), 0, 1 or 2");
+  if (!(s.failure_factor >= 0.0 && s.failure_factor <= 1.0)) bad("failure_factor", s.failure_factor, "must be in [0, 1]");
+}
+
+std::string scenario_csv_fields(const Scenario& s) {
+  std::ostringstream os;
+  os << s.id;
+  for (int i = 0; i < 3; ++i) os << ',' << format_double(s.r0_m[i]);
+  for (int i = 0; i < 3; ++i) os << ',' << format_double(s.v0_mps[i]);
+  os << ',' << format_double(s.g_scale) << ',' << format_double(s.m0_scale) << ',' << s.failure_axis << ','
+     << format_double(s.failure_factor);
+  return os.str();
+}
+
+namespace {
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char ch : line) {
+    if (ch == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (ch != '\r') {
+      cur += ch;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
+}
+}  // namespace
+
+std::vector<Scenario> read_scenarios_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open scenario file");
+  std::string line;
+  const std::vector<std::string> header = split_csv_line(kScenarioHeader);
+  if (!std::getline(in, line)) throw InputError(path + ":1: empty file, expected the header '" + std::string(kScenarioHeader) + "'");
+  {
+    std::vector<std::string> got = split_csv_line(line);
+    for (auto& g : got) g = trim(g);
+    if (got != header) {
+      throw InputError(path + ":1: header is '" + line + "', expected '" + std::string(kScenarioHeader) + "'");
+    }
+  }
+  std::vector<Scenario> out;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> f = split_csv_line(line);
+    const std::string at = path + ":" + std::to_string(line_no);
+    if (f.size() != header.size()) {
+      throw InputError(at + ": " + std::to_string(f.size()) + " columns, expected " + std::to_string(header.size()) + " (" +
+                       kScenarioHeader + ")");
+    }
+    double v[11];
+    for (size_t i = 0; i < header.size(); ++i) {
+      const std::string txt = trim(f[i]);
+      char* end = nullptr;
+      errno = 0;
+      v[i] = std::strtod(txt.c_str(), &end);
+      if (txt.empty() || end != txt.c_str() + txt.size() || errno == ERANGE) {
+        throw InputError(at + ": column '" + header[i] + "' value '" + txt + "' is not a number");
+      }
+    }
+    Scenario s;
+    if (v[0] != std::floor(v[0])) throw InputError(at + ": column 'id' value '" + trim(f[0]) + "' is not an integer");
+    if (v[9] != std::floor(v[9])) throw InputError(at + ": column 'failure_axis' value '" + trim(f[9]) + "' is not an integer");
+    s.id = static_cast<int64_t>(v[0]);
+    s.r0_m = Vec3(v[1], v[2], v[3]);
+    s.v0_mps = Vec3(v[4], v[5], v[6]);
+    s.g_scale = v[7];
+    s.m0_scale = v[8];
+    s.failure_axis = static_cast<int>(v[9]);
+    s.failure_factor = v[10];
+    validate_scenario(s, at);
+    out.push_back(s);
+  }
+  if (out.empty()) throw InputError(path + ": no scenario rows after the header");
+  return out;
+}
+
+}  // namespace pinpoint

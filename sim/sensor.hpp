@@ -1,0 +1,25 @@
+// Pluggable sensors: each fills its part of the Observation from the true state.
+// The environment owns one instance per sensor; noise comes from the episode's Rng.
+#pragma once
+#include "sim/dynamics.hpp"
+#include "sim/observation.hpp"
+#include "sim/rng.hpp"
+#include "sim/surface.hpp"
+
+namespace pinpoint {
+
+struct SensorContext {
+  const State& state;
+  double t_s;
+  const Surface& surface;
+};
+
+class Sensor {
+ public:
+  virtual ~Sensor() = default;
+  // Start of an episode (clear any internal state).
+  virtual void reset() {}
+  virtual void measure(const SensorContext& ctx, Rng& rng, Observation& obs) = 0;
+};
+
+}  // namespace pinpoint

@@ -1,0 +1,100 @@
+#include "sim/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sim/error.hpp"
+
+using namespace pinpoint;
+
+namespace {
+std::string error_of(const std::string& text) {
+  try {
+    parse_config(text, "cfg.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Config, DefaultsAreTheSpecValues) {
+  const Config c;
+  EXPECT_EQ(c.vehicle.wet_mass_kg, 1500);
+  EXPECT_EQ(c.vehicle.dry_mass_kg, 1000);
+  EXPECT_EQ(c.vehicle.isp_s, 225);
+  EXPECT_EQ(c.vehicle.g0_mps2, 9.80665);
+  EXPECT_EQ(c.vehicle.tmax_n, 6000);
+  EXPECT_EQ(c.world.gravity_mps2, 1.62);
+  EXPECT_EQ(c.episode.dt_s, 0.2);
+  EXPECT_EQ(c.initial.r_min_m, Vec3(1500, -250, 2200));
+  EXPECT_EQ(c.initial.v_max_mps, Vec3(-80, 30, -20));
+  EXPECT_EQ(c.reward.alpha, -0.01);
+  EXPECT_EQ(c.reward.kappa, 10);
+  EXPECT_EQ(c.target.v_mps, Vec3(0, 0, -1));
+  EXPECT_NO_THROW(validate_config(c, "defaults"));
+}
+
+TEST(Config, RoundTripsExactly) {
+  Config c;
+  c.vehicle.isp_s = 311.123456789;
+  c.initial.r_min_m = Vec3(0.1, -1.0 / 3.0, 2000);
+  c.episode.rk4_substeps = 7;
+  c.episode.terminate_on_violation = false;
+  const Config d = parse_config(to_toml(c), "round-trip");
+  EXPECT_EQ(to_toml(d), to_toml(c));
+  EXPECT_EQ(d.vehicle.isp_s, c.vehicle.isp_s);
+  EXPECT_EQ(d.initial.r_min_m, c.initial.r_min_m);
+  EXPECT_EQ(d.episode.rk4_substeps, 7);
+  EXPECT_FALSE(d.episode.terminate_on_violation);
+}
+
+TEST(Config, PartialFileOverridesDefaults) {
+  const Config c = parse_config("[vehicle]\nisp_s = 300\n[world]\ngravity_mps2 = 1.6\n", "cfg.toml");
+  EXPECT_EQ(c.vehicle.isp_s, 300);
+  EXPECT_EQ(c.world.gravity_mps2, 1.6);
+  EXPECT_EQ(c.vehicle.tmax_n, 6000);
+}
+
+TEST(Config, UnknownKeyNamesFileLineAndKey) {
+  const std::string e = error_of("[vehicle]\nisp_s = 300\nisp_sec = 3\n");
+  EXPECT_NE(e.find("cfg.toml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("vehicle.isp_sec"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownSection) {
+  EXPECT_NE(error_of("[vehicel]\nisp_s = 3\n").find("unknown configuration section 'vehicel'"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeNamesFieldAndValue) {
+  const std::string e = error_of("[vehicle]\nisp_s = -5\n");
+  EXPECT_NE(e.find("vehicle.isp_s"), std::string::npos) << e;
+  EXPECT_NE(e.find("-5"), std::string::npos) << e;
+  EXPECT_NE(error_of("[vehicle]\nwet_mass_kg = -1500\n").find("vehicle.wet_mass_kg"), std::string::npos);
+}
+
+TEST(Config, WrongTypes) {
+  EXPECT_NE(error_of("[vehicle]\nisp_s = \"fast\"\n").find("must be a number"), std::string::npos);
+  EXPECT_NE(error_of("[episode]\nrk4_substeps = 2.5\n").find("must be an integer"), std::string::npos);
+  EXPECT_NE(error_of("[initial]\nr_min_m = [1, 2]\n").find("array of 3"), std::string::npos);
+  EXPECT_NE(error_of("[episode]\nterminate_on_violation = 1\n").find("true or false"), std::string::npos);
+}
+
+TEST(Config, SyntaxErrorHasLine) {
+  const std::string e = error_of("[vehicle]\nisp_s = = 3\n");
+  EXPECT_NE(e.find("cfg.toml:2"), std::string::npos) << e;
+}
+
+TEST(Config, InconsistentFields) {
+  EXPECT_NE(error_of("[vehicle]\ndry_mass_kg = 1500\n").find("vehicle.dry_mass_kg"), std::string::npos);
+  EXPECT_NE(error_of("[vehicle]\ntmin_n = 7000\n").find("vehicle.tmin_n"), std::string::npos);
+  EXPECT_NE(error_of("[initial]\nr_min_m = [2500, 0, 2200]\n").find("initial.r_min_m"), std::string::npos);
+}
+
+TEST(Config, MissingFile) {
+  try {
+    load_config("/nonexistent/x.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/x.toml"), std::string::npos);
+  }
+}

@@ -1,0 +1,66 @@
+#include "sim/zemzev.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/environment.hpp"
+#include "sim/monte_carlo.hpp"
+
+using namespace pinpoint;
+
+namespace {
+// Energy cost-to-go of the ZEM/ZEV solution for a fixed t_go (1/2 integral |a|^2).
+double energy_cost(const Vec3& r, const Vec3& v, const Vec3& g, double t, const ZemZevParams& p) {
+  const Vec3 zem = p.r_f_m - (r + v * t + 0.5 * g * t * t);
+  const Vec3 zev = p.v_f_mps - (v + g * t);
+  return 6 * zem.squaredNorm() / (t * t * t) - 6 * zem.dot(zev) / (t * t) + 2 * zev.squaredNorm() / t;
+}
+}  // namespace
+
+TEST(ZemZev, TimeToGoIsAStationaryPointOfTheEnergyCost) {
+  ZemZevParams p;
+  const Vec3 g(0, 0, -1.62);
+  const Vec3 cases[][2] = {{Vec3(1800, 100, 2300), Vec3(-90, 10, -25)},
+                           {Vec3(1500, -250, 2200), Vec3(-100, 30, -30)},
+                           {Vec3(50, 5, 100), Vec3(-5, 0, -8)}};
+  for (const auto& c : cases) {
+    const double t = zemzev_time_to_go(c[0], c[1], g, p);
+    ASSERT_GT(t, 0);
+    const double h = 1e-4 * t;
+    const double dj = (energy_cost(c[0], c[1], g, t + h, p) - energy_cost(c[0], c[1], g, t - h, p)) / (2 * h);
+    const double scale = energy_cost(c[0], c[1], g, t, p) / t;
+    EXPECT_LT(std::abs(dj), 1e-6 * scale) << "t_go " << t;
+    // And it is a minimum: the cost rises on both sides.
+    EXPECT_LT(energy_cost(c[0], c[1], g, t, p), energy_cost(c[0], c[1], g, 0.9 * t, p));
+    EXPECT_LT(energy_cost(c[0], c[1], g, t, p), energy_cost(c[0], c[1], g, 1.1 * t, p));
+  }
+}
+
+TEST(ZemZev, AccelerationCompensatesGravityOnTheTargetPath) {
+  // On the target state with the target velocity, a constant-velocity fall needs -g exactly
+  // when ZEM and ZEV vanish apart from gravity.
+  ZemZevParams p;
+  p.v_f_mps = Vec3(0, 0, -1);
+  const Vec3 g(0, 0, -1.62);
+  const double t = 10;
+  const Vec3 r(0, 0, 10), v(0, 0, -1);
+  const Vec3 a = zemzev_acceleration(r, v, g, t, p);
+  EXPECT_NEAR((a + g).norm(), 0.0, 1e-12);
+}
+
+TEST(ZemZev, LandsOneNominalEpisodeOnTarget) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  ZemZevGuidance guidance(zemzev_params(c));
+  Scenario s;
+  s.r0_m = Vec3(1750, 0, 2350);
+  s.v0_mps = Vec3(-90, 0, -25);
+  const EpisodeRecord r = fly_episode(env, guidance, s, 1);
+  EXPECT_TRUE(r.crossed);
+  EXPECT_EQ(r.violations, kViolationNone);
+  EXPECT_LT(r.pos_err_m, 1.0);
+  EXPECT_LT(r.vel_err_mps, 0.5);
+  EXPECT_GT(r.fuel_kg, 50);
+  EXPECT_LT(r.fuel_kg, 400);
+}

@@ -1,0 +1,81 @@
+// pinpoint eval: a Monte Carlo batch of landings flown by one guidance law.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "commands.hpp"
+#include "progress.hpp"
+#include "run_setup.hpp"
+#include "sim/error.hpp"
+#include "sim/results_io.hpp"
+
+namespace pinpoint {
+namespace {
+
+struct EvalOptions {
+  std::string guidance = "zemzev";
+  std::string scenarios;
+  int64_t episodes = 100;
+  uint64_t seed = 1;
+  std::string config;
+  std::string out;
+  int threads = 0;
+  bool trajectories = false;
+};
+
+void run_eval(const EvalOptions& o) {
+  const Config config = load_run_config(o.config);
+  if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
+  const std::vector<Scenario> scenarios =
+      o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
+  const GuidanceFactory make_guidance = guidance_factory(o.guidance, config);
+  const EnvironmentFactory make_env = environment_factory(config);
+  prepare_output_dir(o.out);
+  // A stale summary from an earlier run must not pass for this one's while it runs.
+  std::filesystem::remove(std::filesystem::path(o.out) / "summary.json");
+  record_run(o.out, config, o.seed, o.guidance);
+
+  ProgressLine progress("eval " + o.guidance, "episodes");
+  BatchOptions bo;
+  bo.threads = o.threads;
+  bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
+  const std::vector<EpisodeRecord> records = run_batch(scenarios, o.seed, make_env, make_guidance, bo);
+  progress.finish();
+
+  if (o.trajectories) {
+    const std::filesystem::path dir = std::filesystem::path(o.out) / "trajectories";
+    std::filesystem::create_directories(dir);
+    auto env = make_env();
+    auto guidance = make_guidance();
+    for (const Scenario& s : scenarios) {
+      std::vector<TrajectoryRow> rows;
+      fly_episode(*env, *guidance, s, episode_noise_seed(o.seed, s.id), &rows);
+      write_file_atomic((dir / ("episode_" + std::to_string(s.id) + ".csv")).string(), trajectory_csv(rows));
+    }
+  }
+  const Summary summary = summarize(records);
+  write_file_atomic((std::filesystem::path(o.out) / "episodes.csv").string(), episodes_csv(records));
+  write_file_atomic((std::filesystem::path(o.out) / "summary.json").string(), summary_json(summary, o.guidance, o.seed));
+  std::printf("%s", summary_table(summary, o.guidance).c_str());
+  std::printf("crossed z=0: %zu/%zu, with constraint violations: %zu; results in %s\n", summary.crossed, summary.episodes,
+              summary.with_violations, o.out.c_str());
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app) {
+  auto o = std::make_shared<EvalOptions>();
+  CLI::App* cmd = app.add_subcommand("eval", "Fly a Monte Carlo batch of landings and summarise the terminal errors");
+  cmd->add_option("--guidance", o->guidance, "Guidance law: zemzev")->capture_default_str();
+  auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
+  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")->capture_default_str();
+  sc->excludes(ep);
+  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")->capture_default_str();
+  cmd->add_option("--config", o->config, "Configuration TOML (defaults: the embedded spec values)");
+  cmd->add_option("--out", o->out, "Output folder")->required();
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")->capture_default_str();
+  cmd->add_flag("--trajectories", o->trajectories, "Also write every episode's trajectory to OUT/trajectories/");
+  cmd->callback([o]() { run_eval(*o); });
+}
+
+}  // namespace pinpoint

@@ -1,0 +1,9 @@
+// Registration of the `pinpoint` subcommands; each lives in its own cmd_*.cpp.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace pinpoint {
+void add_eval_command(CLI::App& app);
+void add_sim_command(CLI::App& app);
+void add_config_command(CLI::App& app);
+}  // namespace pinpoint

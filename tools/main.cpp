@@ -1,0 +1,31 @@
+// pinpoint: one executable, one subcommand per job. Subcommands throw InputError for bad
+// input; it is printed as "pinpoint: error: ..." with exit status 2.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "run_setup.hpp"
+#include "sim/error.hpp"
+
+int main(int argc, char** argv) {
+  pinpoint::set_invocation(argc, argv);
+  CLI::App app{"pinpoint: image-based learned guidance for lunar pinpoint landing"};
+  app.require_subcommand(1);
+  app.set_help_all_flag("--help-all", "Help for every subcommand");
+  pinpoint::add_eval_command(app);
+  pinpoint::add_sim_command(app);
+  pinpoint::add_config_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const pinpoint::InputError& e) {
+    std::fprintf(stderr, "pinpoint: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pinpoint: internal error: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}

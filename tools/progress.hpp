@@ -1,0 +1,28 @@
+// A live progress line on stderr: "eval  37/100  12.3 ep/s  ETA 5s". On a terminal the
+// line is redrawn in place; otherwise (logs, CI) a plain line every ~10 %.
+#pragma once
+#include <chrono>
+#include <cstddef>
+#include <string>
+
+namespace pinpoint {
+
+class ProgressLine {
+ public:
+  ProgressLine(std::string label, std::string unit);
+  void update(size_t done, size_t total, const std::string& extra = "");
+  void finish();
+
+ private:
+  std::string label_;
+  std::string unit_;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_draw_;
+  bool tty_;
+  int last_decile_ = -1;
+  bool drawn_ = false;
+};
+
+std::string format_duration(double seconds);
+
+}  // namespace pinpoint

@@ -1,0 +1,46 @@
+#include "run_setup.hpp"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "sim/error.hpp"
+#include "sim/results_io.hpp"
+#include "sim/zemzev.hpp"
+
+namespace pinpoint {
+
+Config load_run_config(const std::string& path) { return path.empty() ? Config{} : load_config(path); }
+
+EnvironmentFactory environment_factory(const Config& config) {
+  auto surface = flat_surface(config);
+  return [config, surface]() { return std::make_unique<Environment>(config, surface, default_sensors(config)); };
+}
+
+GuidanceFactory guidance_factory(const std::string& name, const Config& config) {
+  if (name == "zemzev") {
+    const ZemZevParams p = zemzev_params(config);
+    return [p]() { return std::make_unique<ZemZevGuidance>(p); };
+  }
+  throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev)");
+}
+
+namespace {
+std::string& invocation() {
+  static std::string s;
+  return s;
+}
+}  // namespace
+
+void set_invocation(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  invocation() = s;
+}
+
+void record_run(const std::string& dir, const Config& config, uint64_t seed, const std::string& guidance) {
+  write_file_atomic((std::filesystem::path(dir) / "config.toml").string(), to_toml(config));
+  nlohmann::json j{{"seed", seed}, {"guidance", guidance}, {"command", invocation()}, {"version", "0.1.0"}};
+  write_file_atomic((std::filesystem::path(dir) / "run.json").string(), j.dump(2) + "\n");
+}
+
+}  // namespace pinpoint
