@@ -11,3 +11,4 @@ target_link_libraries(pinpoint PRIVATE pinpoint_sim CLI11::CLI11 Threads::Thread
 target_include_directories(pinpoint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 pinpoint_warnings(pinpoint)
 set_target_properties(pinpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+include(${PROJECT_SOURCE_DIR}/tests/test_cli.cmake)
