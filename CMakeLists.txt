@@ -17,9 +17,7 @@ option(PINPOINT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(PinpointWarnings)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/flight/CMakeLists.txt) # TEMP while flight/ is written
-  add_subdirectory(flight)
-endif()
+add_subdirectory(flight)
 
 if(NOT PINPOINT_FLIGHT_ONLY)
   find_package(Threads REQUIRED)

@@ -1,14 +1,48 @@
+# The wiring between sim/ and flight/ that the subcommands and their tests share: run
+# set-up, the in-process flight policy, the rig link and its guidance, the progress line.
+add_library(pinpoint_tools STATIC
+  progress.cpp
+  run_setup.cpp
+  flight_bridge.cpp
+  hil/flight_link.cpp
+  hil/hil_guidance.cpp
+)
+target_include_directories(pinpoint_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pinpoint_tools PUBLIC pinpoint_sim pinpoint_flight pinpoint_flight_link
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+pinpoint_warnings(pinpoint_tools)
+
 # The one `pinpoint` executable: thin subcommands over the libraries.
 add_executable(pinpoint
   main.cpp
-  progress.cpp
   cmd_eval.cpp
   cmd_sim.cpp
   cmd_config.cpp
-  run_setup.cpp
+  cmd_hil.cpp
+  cmd_weights.cpp
 )
-target_link_libraries(pinpoint PRIVATE pinpoint_sim CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
-target_include_directories(pinpoint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_export CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 pinpoint_warnings(pinpoint)
 set_target_properties(pinpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 include(${PROJECT_SOURCE_DIR}/tests/test_cli.cmake)
+
+pinpoint_add_test(NAME test_flight_bridge SOURCES test_flight_bridge.cpp LIBS pinpoint_tools)
+pinpoint_add_test(NAME test_hil SOURCES test_hil.cpp LIBS pinpoint_tools)
+if(TARGET test_hil)
+  target_compile_definitions(test_hil PRIVATE PINPOINT_FLIGHT_COMPUTER="$<TARGET_FILE:flight_computer>")
+  add_dependencies(test_hil flight_computer)
+endif()
+
+# The rig with the aarch64 flight computer under qemu matches the host rig bit for bit.
+if(PINPOINT_BUILD_TESTS)
+  if(PINPOINT_AARCH64_FLIGHT_COMPUTER)
+    add_test(NAME hil_aarch64_matches_host COMMAND ${CMAKE_COMMAND}
+      -DPINPOINT=$<TARGET_FILE:pinpoint> -DHOST_FC=$<TARGET_FILE:flight_computer>
+      -DCROSS_FC=${PINPOINT_AARCH64_FLIGHT_COMPUTER} -DQEMU=${PINPOINT_QEMU_AARCH64}
+      -DOUT=${PROJECT_BINARY_DIR}/hil_compare -P ${PROJECT_SOURCE_DIR}/tests/hil_compare.cmake)
+    set_tests_properties(hil_aarch64_matches_host PROPERTIES TIMEOUT 600)
+  else()
+    add_test(NAME hil_aarch64_matches_host COMMAND ${CMAKE_COMMAND} -E echo "no aarch64 flight computer (cross toolchain missing)")
+    set_tests_properties(hil_aarch64_matches_host PROPERTIES WILL_FAIL ON)
+  endif()
+endif()

@@ -14,6 +14,7 @@ namespace {
 
 struct EvalOptions {
   std::string guidance = "zemzev";
+  std::string arith = "float";
   std::string scenarios;
   int64_t episodes = 100;
   uint64_t seed = 1;
@@ -28,7 +29,7 @@ void run_eval(const EvalOptions& o) {
   if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
   const std::vector<Scenario> scenarios =
       o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
-  const GuidanceFactory make_guidance = guidance_factory(o.guidance, config);
+  const GuidanceFactory make_guidance = guidance_factory(o.guidance, config, o.arith);
   const EnvironmentFactory make_env = environment_factory(config);
   prepare_output_dir(o.out);
   // A stale summary from an earlier run must not pass for this one's while it runs.
@@ -66,7 +67,9 @@ void run_eval(const EvalOptions& o) {
 void add_eval_command(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "Fly a Monte Carlo batch of landings and summarise the terminal errors");
-  cmd->add_option("--guidance", o->guidance, "Guidance law: zemzev")->capture_default_str();
+  cmd->add_option("--guidance", o->guidance, "Guidance law: zemzev (baseline, true state) or policy (shipped weights, flight module)")
+      ->capture_default_str();
+  cmd->add_option("--arith", o->arith, "Flight arithmetic of the policy: float or fixed")->capture_default_str();
   auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
   auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")->capture_default_str();
   sc->excludes(ep);

@@ -6,4 +6,6 @@ namespace pinpoint {
 void add_eval_command(CLI::App& app);
 void add_sim_command(CLI::App& app);
 void add_config_command(CLI::App& app);
+void add_hil_command(CLI::App& app);
+void add_weights_command(CLI::App& app);
 }  // namespace pinpoint

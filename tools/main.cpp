@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   pinpoint::add_eval_command(app);
   pinpoint::add_sim_command(app);
   pinpoint::add_config_command(app);
+  pinpoint::add_hil_command(app);
+  pinpoint::add_weights_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

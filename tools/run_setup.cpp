@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "flight_bridge.hpp"
 #include "sim/error.hpp"
 #include "sim/results_io.hpp"
 #include "sim/zemzev.hpp"
@@ -16,12 +17,16 @@ EnvironmentFactory environment_factory(const Config& config) {
   return [config, surface]() { return std::make_unique<Environment>(config, surface, default_sensors(config)); };
 }
 
-GuidanceFactory guidance_factory(const std::string& name, const Config& config) {
+GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith) {
+  const FlightArith a = parse_flight_arith(arith);
   if (name == "zemzev") {
     const ZemZevParams p = zemzev_params(config);
     return [p]() { return std::make_unique<ZemZevGuidance>(p); };
   }
-  throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev)");
+  if (name == "policy") {
+    return [a]() { return std::make_unique<FlightPolicyGuidance>(a); };
+  }
+  throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, policy)");
 }
 
 namespace {

@@ -14,8 +14,9 @@ namespace pinpoint {
 // Defaults when `path` is empty.
 Config load_run_config(const std::string& path);
 EnvironmentFactory environment_factory(const Config& config);
-// "zemzev" (more to come: the learned policy); InputError for an unknown name.
-GuidanceFactory guidance_factory(const std::string& name, const Config& config);
+// "zemzev" (the baseline on the true state) or "policy" (the shipped weights through the
+// flight module, arithmetic "float" or "fixed"); InputError for an unknown name.
+GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith = "float");
 // The command line of this process, kept by main() for the run records.
 void set_invocation(int argc, char** argv);
 // Writes DIR/config.toml and DIR/run.json (command line, seed, guidance).

@@ -1,0 +1,164 @@
+# flight/: the embedded guidance module (CNN-GRU policy inference, float32 and fixed point).
+# Includes nothing from the rest of the repository; builds for the host, aarch64 Linux and
+# bare-metal Cortex-M7 (cmake/toolchains/). Interface: docs/icd.md.
+
+# Header-only part (kernels, arithmetics, weight blob, quantiser, activations): also used
+# by ground/export and the trainer. -ffp-contract=off travels with it so that every user
+# of the float code computes the same bits (no FMA fusion).
+add_library(pinpoint_flight_headers INTERFACE)
+target_include_directories(pinpoint_flight_headers INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/generated)
+target_compile_features(pinpoint_flight_headers INTERFACE cxx_std_17)
+target_compile_options(pinpoint_flight_headers INTERFACE -ffp-contract=off)
+
+# The executive (init/reset/step) compiled as flight code.
+set(PINPOINT_FLIGHT_CODE_FLAGS -fno-exceptions -fno-rtti -fno-threadsafe-statics)
+add_library(pinpoint_flight STATIC src/executive.cpp)
+target_link_libraries(pinpoint_flight PUBLIC pinpoint_flight_headers)
+target_compile_options(pinpoint_flight PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS})
+pinpoint_warnings(pinpoint_flight)
+
+# The plain test program: a fixed 600-step sequence -> one hash per arithmetic.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_executable(flight_hash test_program/flight_hash.cpp platform/cortex_m7/startup.cpp)
+  target_link_options(flight_hash PRIVATE
+    -T${CMAKE_CURRENT_SOURCE_DIR}/platform/cortex_m7/mps2_an500.ld
+    -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/flight_hash.map)
+  set_target_properties(flight_hash PROPERTIES SUFFIX .elf
+    LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/platform/cortex_m7/mps2_an500.ld)
+else()
+  add_executable(flight_hash test_program/flight_hash.cpp test_program/platform_hosted.cpp)
+endif()
+target_include_directories(flight_hash PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test_program)
+target_link_libraries(flight_hash PRIVATE pinpoint_flight)
+target_compile_options(flight_hash PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS})
+pinpoint_warnings(flight_hash)
+
+# The rig link protocol (framing, CRC-32, stream decoder) and the flight-computer
+# program of the hardware-in-the-loop harness (hosted targets only: it talks POSIX I/O).
+add_library(pinpoint_flight_link STATIC src/link.cpp)
+target_link_libraries(pinpoint_flight_link PUBLIC pinpoint_flight_headers)
+target_compile_options(pinpoint_flight_link PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS})
+pinpoint_warnings(pinpoint_flight_link)
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_executable(flight_computer fc/flight_computer.cpp)
+  target_link_libraries(flight_computer PRIVATE pinpoint_flight pinpoint_flight_link)
+  target_compile_options(flight_computer PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS})
+  pinpoint_warnings(flight_computer)
+  set_target_properties(flight_computer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
+
+# ---- host tests, benchmarks and the cross checks ----------------------------------------
+option(PINPOINT_FLIGHT_HOST_TESTS
+  "With PINPOINT_FLIGHT_ONLY on the host: still build the flight tests (needs GTest)" OFF)
+if(CMAKE_CROSSCOMPILING OR NOT PINPOINT_BUILD_TESTS)
+  return()
+endif()
+if(PINPOINT_FLIGHT_ONLY AND NOT PINPOINT_FLIGHT_HOST_TESTS)
+  return()
+endif()
+
+# The top level finds these after add_subdirectory(flight); finding them here first is
+# harmless (same packages, same functions).
+enable_testing()
+find_package(GTest REQUIRED)
+include(GoogleTest)
+include(PinpointTesting)
+
+pinpoint_add_test(NAME test_flight_fixed_point SOURCES test_flight_fixed_point.cpp
+  LIBS pinpoint_flight)
+pinpoint_add_test(NAME test_flight_kernels SOURCES test_flight_kernels.cpp
+  LIBS pinpoint_flight)
+pinpoint_add_test(NAME test_flight_gru SOURCES test_flight_gru.cpp LIBS pinpoint_flight)
+pinpoint_add_test(NAME test_flight_policy SOURCES test_flight_policy.cpp
+  LIBS pinpoint_flight)
+pinpoint_add_test(NAME test_flight_weights SOURCES test_flight_weights.cpp
+  LIBS pinpoint_flight)
+pinpoint_add_test(NAME test_flight_executive SOURCES test_flight_executive.cpp
+  LIBS pinpoint_flight)
+pinpoint_add_test(NAME test_flight_link SOURCES test_flight_link.cpp LIBS pinpoint_flight_link)
+pinpoint_add_test(NAME test_flight_noalloc SOURCES test_flight_noalloc.cpp
+  LIBS pinpoint_flight)
+if(TARGET test_flight_noalloc)
+  target_link_options(test_flight_noalloc PRIVATE
+    -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free)
+endif()
+
+find_package(benchmark QUIET)
+if(PINPOINT_BUILD_BENCHMARKS AND benchmark_FOUND)
+  include(PinpointTesting)
+  pinpoint_add_benchmark(NAME bench_flight SOURCES bench_flight.cpp LIBS pinpoint_flight)
+endif()
+
+set(_compare ${CMAKE_CURRENT_SOURCE_DIR}/cmake/compare_output.cmake)
+
+# The host run of the test program (its line is the reference of the cross runs).
+add_test(NAME flight_hash_host COMMAND flight_hash)
+set_tests_properties(flight_hash_host PROPERTIES
+  PASS_REGULAR_EXPRESSION "^flight_hash f32 [0-9a-f]+ q15 [0-9a-f]+ steps 600")
+
+# No heap symbol may be referenced by the flight library (static check of the objects).
+find_program(PINPOINT_NM NAMES nm)
+add_test(NAME flight_no_heap_symbols COMMAND ${CMAKE_COMMAND}
+  -DNM=${PINPOINT_NM} -DFILES=$<TARGET_FILE:pinpoint_flight>
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_no_heap.cmake)
+
+# Cross builds of the same sources (this repository, flight only) and their hash checks.
+# A missing cross compiler or emulator does not skip the check: the test is registered
+# as failing, with the reason.
+include(ExternalProject)
+set(_toolchains ${PROJECT_SOURCE_DIR}/cmake/toolchains)
+
+find_program(PINPOINT_AARCH64_CXX aarch64-linux-gnu-g++)
+find_program(PINPOINT_QEMU_AARCH64 qemu-aarch64)
+if(PINPOINT_AARCH64_CXX AND PINPOINT_QEMU_AARCH64)
+  set(_dir ${CMAKE_BINARY_DIR}/flight-aarch64)
+  ExternalProject_Add(flight_aarch64
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${_dir}
+    CMAKE_ARGS -DPINPOINT_FLIGHT_ONLY=ON -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+               -DCMAKE_TOOLCHAIN_FILE=${_toolchains}/aarch64-linux-gnu.cmake
+    BUILD_COMMAND ${CMAKE_COMMAND} --build ${_dir} --target flight_hash flight_computer
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    BUILD_BYPRODUCTS ${_dir}/flight/flight_hash ${_dir}/bin/flight_computer)
+  set(PINPOINT_AARCH64_FLIGHT_COMPUTER ${_dir}/bin/flight_computer CACHE INTERNAL "")
+  add_test(NAME flight_hash_aarch64 COMMAND ${CMAKE_COMMAND}
+    -DREFERENCE=$<TARGET_FILE:flight_hash>
+    "-DCANDIDATE=${PINPOINT_QEMU_AARCH64};${_dir}/flight/flight_hash"
+    -P ${_compare})
+else()
+  message(WARNING "flight: aarch64-linux-gnu-g++ or qemu-aarch64 not found: "
+    "flight_hash_aarch64 is registered as a FAILING test (install g++-aarch64-linux-gnu qemu-user)")
+  add_test(NAME flight_hash_aarch64 COMMAND ${CMAKE_COMMAND} -E echo
+    "aarch64 cross compiler or qemu-aarch64 missing")
+  set_tests_properties(flight_hash_aarch64 PROPERTIES WILL_FAIL ON)
+endif()
+
+find_program(PINPOINT_ARM_EABI_CXX arm-none-eabi-g++)
+find_program(PINPOINT_QEMU_SYSTEM_ARM qemu-system-arm)
+if(PINPOINT_ARM_EABI_CXX AND PINPOINT_QEMU_SYSTEM_ARM)
+  set(_dir ${CMAKE_BINARY_DIR}/flight-cortex-m7)
+  ExternalProject_Add(flight_cortex_m7
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${_dir}
+    CMAKE_ARGS -DPINPOINT_FLIGHT_ONLY=ON -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+               -DCMAKE_TOOLCHAIN_FILE=${_toolchains}/cortex-m7.cmake
+    BUILD_COMMAND ${CMAKE_COMMAND} --build ${_dir} --target flight_hash
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    BUILD_BYPRODUCTS ${_dir}/flight/flight_hash.elf)
+  add_test(NAME flight_hash_cortex_m7 COMMAND ${CMAKE_COMMAND}
+    -DREFERENCE=$<TARGET_FILE:flight_hash>
+    "-DCANDIDATE=${PINPOINT_QEMU_SYSTEM_ARM};-machine;mps2-an500;-cpu;cortex-m7;-nographic;-monitor;none;-serial;none;-semihosting-config;enable=on,target=native;-kernel;${_dir}/flight/flight_hash.elf"
+    -P ${_compare})
+  set_tests_properties(flight_hash_cortex_m7 PROPERTIES TIMEOUT 300)
+else()
+  message(WARNING "flight: arm-none-eabi-g++ or qemu-system-arm not found: "
+    "flight_hash_cortex_m7 is registered as a FAILING test (install gcc-arm-none-eabi "
+    "libnewlib-arm-none-eabi qemu-system-arm)")
+  add_test(NAME flight_hash_cortex_m7 COMMAND ${CMAKE_COMMAND} -E echo
+    "arm-none-eabi toolchain or qemu-system-arm missing")
+  set_tests_properties(flight_hash_cortex_m7 PROPERTIES WILL_FAIL ON)
+endif()

@@ -1,0 +1,261 @@
+// The flight computer of the hardware-in-the-loop rig: the fixed-rate executive behind the
+// framed link protocol (link.hpp), on standard input/output by default. Linked only
+// against flight/ (no simulator code); hosted POSIX (Linux x86-64, aarch64).
+//
+//   flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]
+//
+// Loop: read bytes (poll with the deadline), decode frames, and answer every sensor frame
+// with one command frame. Link faults (CRC, length, sequence) are counted and reported in
+// the next command's link status; a sensor frame that does not arrive within the deadline
+// makes the computer step without inputs (the executive's safe response) and send an
+// unsolicited command flagged kLinkTimeout, so it keeps commanding whatever the link does.
+// No heap: every buffer below is static and sized at compile time.
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "pinpoint/flight/executive.hpp"
+#include "pinpoint/flight/link.hpp"
+#include "shipped_weights.hpp"
+
+namespace fl = pinpoint::flight;
+namespace lk = pinpoint::flight::link;
+
+namespace {
+
+fl::GuidanceF32 g_f32;
+fl::GuidanceQ15 g_q15;
+lk::Decoder g_decoder;
+lk::SensorMsg g_sensor;
+fl::CameraFrame g_frame;
+std::uint8_t g_payload[lk::kCommandPayloadBytes];
+std::uint8_t g_out[lk::kHeaderBytes + lk::kCommandPayloadBytes + lk::kCrcBytes];
+std::uint8_t g_in[4096];
+
+struct Session {
+  bool fixed = false;
+  int in_fd = 0;
+  int out_fd = 1;
+  int deadline_ms = 2000;
+  bool have_seq = false;
+  std::uint32_t last_seq = 0;
+  std::uint32_t tx_seq = 0;
+  std::uint32_t link_status = 0;  // accumulated since the last command sent
+  std::uint32_t seq_faults = 0;
+  fl::TimeUs last_t_us = 0;
+  fl::StepOutput last_output{{0.0f, 0.0f, 0.0f}, 0};
+};
+
+bool write_all(int fd, const std::uint8_t* p, std::size_t n) {
+  for (std::size_t guard = 0; n > 0 && guard < 1000000; ++guard) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) {
+      continue;
+    }
+    if (w <= 0) {
+      return false;
+    }
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return n == 0;
+}
+
+fl::StepOutput run_step(Session& s, const fl::CameraFrame* frame, const fl::AltimeterSample& alt,
+                        fl::TimeUs t_us) {
+  return s.fixed ? fl::step(g_q15, frame, alt, t_us) : fl::step(g_f32, frame, alt, t_us);
+}
+
+const fl::Telemetry& telemetry(const Session& s) {
+  return s.fixed ? g_q15.telemetry : g_f32.telemetry;
+}
+
+bool send_command(Session& s, const fl::StepOutput& o, std::uint32_t ack_seq, fl::TimeUs t_us) {
+  const fl::Telemetry& t = telemetry(s);
+  lk::CommandMsg m{};
+  for (int i = 0; i < 3; ++i) {
+    m.thrust_n[i] = o.thrust_n[i];
+  }
+  m.status = o.status;
+  m.link_status = s.link_status;
+  m.ack_seq = ack_seq;
+  m.steps = t.steps;
+  m.inferences = t.inferences;
+  m.holds = t.holds;
+  m.fallbacks = t.fallbacks;
+  m.crc_errors = g_decoder.crc_errors;
+  m.seq_faults = s.seq_faults;
+  lk::encode_command(m, g_payload);
+  const lk::Header h{lk::MsgType::kCommand, 0, static_cast<std::uint16_t>(lk::kCommandPayloadBytes),
+                       s.tx_seq++, t_us};
+  const std::size_t n = lk::encode_frame(h, g_payload, g_out, sizeof g_out);
+  s.link_status = 0;
+  return n > 0 && write_all(s.out_fd, g_out, n);
+}
+
+// Returns false when the computer should exit (shutdown, or the link's far end closed).
+bool handle_frame(Session& s) {
+  const lk::Header& h = g_decoder.header;
+  switch (h.type) {
+    case lk::MsgType::kReset:
+      if (s.fixed) {
+        fl::reset(g_q15);
+      } else {
+        fl::reset(g_f32);
+      }
+      s.have_seq = true;
+      s.last_seq = h.seq;
+      s.last_t_us = h.t_us;
+      s.last_output = fl::StepOutput{{0.0f, 0.0f, 0.0f}, 0};
+      // Acknowledge with a zero command so the far end knows the reset took.
+      return send_command(s, s.last_output, h.seq, h.t_us);
+    case lk::MsgType::kShutdown:
+      return false;
+    case lk::MsgType::kSensor: {
+      if (s.have_seq && h.seq == s.last_seq) {
+        // A repeated frame: answer it again with the command already computed, no new step.
+        s.link_status |= lk::kLinkSeqDuplicate;
+        ++s.seq_faults;
+        return send_command(s, s.last_output, h.seq, h.t_us);
+      }
+      if (s.have_seq && static_cast<std::int32_t>(h.seq - s.last_seq) < 0) {
+        s.link_status |= lk::kLinkSeqOutOfOrder;  // stale: discard, keep the newer state
+        ++s.seq_faults;
+        return true;
+      }
+      if (s.have_seq && h.seq != s.last_seq + 1) {
+        s.link_status |= lk::kLinkSeqGap;
+        ++s.seq_faults;
+      }
+      s.have_seq = true;
+      s.last_seq = h.seq;
+      if (!lk::decode_sensor(g_decoder.payload, h.length, &g_sensor)) {
+        s.link_status |= lk::kLinkBadPayload;
+        const fl::AltimeterSample none{0.0f, 0.0f, false};
+        s.last_output = run_step(s, nullptr, none, h.t_us);
+      } else {
+        const fl::AltimeterSample alt{g_sensor.altitude_m, g_sensor.vertical_velocity_mps,
+                                      g_sensor.altimeter_valid};
+        g_frame.t_us = g_sensor.frame_t_us;
+        std::memcpy(g_frame.pixels, g_sensor.pixels, sizeof g_frame.pixels);
+        s.last_output = run_step(s, g_sensor.frame_present ? &g_frame : nullptr, alt, h.t_us);
+      }
+      s.last_t_us = h.t_us;
+      return send_command(s, s.last_output, h.seq, h.t_us);
+    }
+    case lk::MsgType::kCommand:
+    default:
+      s.link_status |= lk::kLinkBadPayload;  // not a message the computer takes
+      return true;
+  }
+}
+
+bool process(Session& s, lk::DecodeResult r) {
+  // Bounded: each iteration either reports a frame or drops at least one buffered byte.
+  for (std::size_t guard = 0; guard <= lk::kMaxFrameBytes; ++guard) {
+    switch (r) {
+      case lk::DecodeResult::kNeedMore:
+        return true;
+      case lk::DecodeResult::kFrame:
+        if (!handle_frame(s)) {
+          return false;
+        }
+        break;
+      case lk::DecodeResult::kCrcError:
+        s.link_status |= lk::kLinkCrcError;
+        break;
+      case lk::DecodeResult::kBadLength:
+        s.link_status |= lk::kLinkBadLength;
+        break;
+    }
+    r = lk::decoder_drain(g_decoder);
+  }
+  return true;
+}
+
+int usage() {
+  std::fprintf(stderr, "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Session s;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--arith") == 0 && i + 1 < argc) {
+      const char* a = argv[++i];
+      if (std::strcmp(a, "fixed") == 0) {
+        s.fixed = true;
+      } else if (std::strcmp(a, "float") != 0) {
+        return usage();
+      }
+    } else if (std::strcmp(argv[i], "--deadline-ms") == 0 && i + 1 < argc) {
+      s.deadline_ms = std::atoi(argv[++i]);
+      if (s.deadline_ms <= 0) {
+        return usage();
+      }
+    } else if (std::strcmp(argv[i], "--device") == 0 && i + 1 < argc) {
+      const int fd = ::open(argv[++i], O_RDWR | O_NOCTTY);
+      if (fd < 0) {
+        std::fprintf(stderr, "flight_computer: cannot open %s: %s\n", argv[i], std::strerror(errno));
+        return 2;
+      }
+      // A serial line or pseudo-terminal carries raw bytes: no echo, no line editing.
+      termios t{};
+      if (::isatty(fd) && ::tcgetattr(fd, &t) == 0) {
+        ::cfmakeraw(&t);
+        ::tcsetattr(fd, TCSANOW, &t);
+      }
+      s.in_fd = fd;
+      s.out_fd = fd;
+    } else {
+      return usage();
+    }
+  }
+  fl::Config config;
+  const fl::InitStatus st = s.fixed ? fl::init(g_q15, config, pinpoint::flight::shipped::kWeightsQ15)
+                                    : fl::init(g_f32, config, pinpoint::flight::shipped::kWeightsF32);
+  if (st != fl::InitStatus::kOk) {
+    std::fprintf(stderr, "flight_computer: weight table rejected (init status %u)\n", static_cast<unsigned>(st));
+    return 3;
+  }
+  lk::decoder_reset(g_decoder);
+  for (;;) {
+    pollfd p{s.in_fd, POLLIN, 0};
+    const int ready = ::poll(&p, 1, s.deadline_ms);
+    if (ready < 0 && errno == EINTR) {
+      continue;
+    }
+    if (ready == 0) {
+      // Deadline: no sensor frame. Step without inputs (safe response) and say so.
+      s.link_status |= lk::kLinkTimeout;
+      const fl::AltimeterSample none{0.0f, 0.0f, false};
+      s.last_t_us += config.period_us;
+      s.last_output = run_step(s, nullptr, none, s.last_t_us);
+      if (!send_command(s, s.last_output, s.last_seq, s.last_t_us)) {
+        return 0;  // far end gone
+      }
+      continue;
+    }
+    const ssize_t n = ::read(s.in_fd, g_in, sizeof g_in);
+    if (n < 0 && errno == EINTR) {
+      continue;
+    }
+    if (n <= 0) {
+      return 0;  // end of stream: the simulator closed the link
+    }
+    for (ssize_t i = 0; i < n; ++i) {
+      if (!process(s, lk::decoder_push(g_decoder, g_in[i]))) {
+        return 0;
+      }
+    }
+  }
+}

@@ -1,0 +1,163 @@
+// pinpoint/flight/executive.hpp - the fixed-rate guidance executive (the flight API).
+//
+//   Guidance<A> g;                          // caller-owned, one compile-time-sized struct
+//   InitStatus s = init(g, config, blob);   // validates config + weight blob (table load)
+//   reset(g);                               // episode start: zero hidden state, history
+//   StepOutput o = step(g, &frame, alt, t_us);  // once per guidance period
+//
+// step() checks its inputs, runs the network only on clean inputs, maps the action to a
+// thrust command and reports a status word; it never validates the weights again, never
+// allocates, and every loop in it is bounded by compile-time sizes. Faults and the safe
+// response are specified in docs/icd.md ("Faults"): on any input fault the network is
+// not stepped (the hidden state keeps the last clean step), the last valid command is
+// held for up to Config::hold_steps consecutive faulted steps, then the fallback command
+// (0, 0, fallback_thrust_up_n) is output until a clean step.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "pinpoint/flight/arith.hpp"
+#include "pinpoint/flight/policy.hpp"
+#include "pinpoint/flight/shapes.hpp"
+#include "pinpoint/flight/thrust.hpp"
+#include "pinpoint/flight/weights.hpp"
+
+namespace pinpoint::flight {
+
+// Time stamps are int64 microseconds on the caller's monotonic clock.
+using TimeUs = std::int64_t;
+
+struct Config {
+  float tmax_n = 6000.0f;              // thrust norm ceiling
+  TimeUs period_us = 200000;           // guidance period (5 Hz)
+  TimeUs period_tolerance_us = 10000;  // |t - t_prev - period| above this: off rate
+  TimeUs max_frame_age_us = 100000;    // frame must satisfy t - age <= t_frame <= t
+  float altitude_min_m = -10.0f;       // accepted altimeter range (above ground)
+  float altitude_max_m = 10000.0f;
+  float vz_min_mps = -300.0f;          // accepted vertical velocity range
+  float vz_max_mps = 300.0f;
+  float blank_min_contrast = 1.0f / 256.0f;  // max - min pixel below this: blank frame
+  float saturated_level = 0.999f;            // a pixel >= this is saturated
+  float saturated_max_fraction = 0.5f;       // more saturated pixels than this: fault
+  std::uint32_t hold_steps = 5;              // faulted steps that hold the last command
+  float fallback_thrust_up_n = 2430.0f;      // then (0, 0, this): about hover at 1500 kg
+};
+
+struct CameraFrame {
+  TimeUs t_us;                 // exposure time stamp
+  float pixels[kImagePixels];  // [0, 1], row-major, row 0 = image top (+y of the target
+                               // frame up, +x right)
+};
+
+struct AltimeterSample {
+  float altitude_m;             // above ground
+  float vertical_velocity_mps;  // positive up
+  bool valid;                   // the sensor's own validity flag
+};
+
+// Status word bits (StepOutput::status). Bits 0..13 are faults of this step.
+enum StatusBit : std::uint32_t {
+  kFaultNotInitialised = 1u << 0,  // init() did not succeed: fallback command, no inference
+  kFaultAltInvalid = 1u << 1,      // AltimeterSample::valid false
+  kFaultAltNonFinite = 1u << 2,    // altitude or vertical velocity NaN/Inf
+  kFaultAltRange = 1u << 3,        // outside [altitude_min_m, max] or [vz_min, vz_max]
+  kFaultFrameMissing = 1u << 4,    // no frame (nullptr)
+  kFaultFrameRepeated = 1u << 5,   // frame time stamp equal to the last accepted frame's
+  kFaultFrameStale = 1u << 6,      // older than max_frame_age_us, in the future, or older
+                                   // than the last accepted frame
+  kFaultFramePixel = 1u << 7,      // a pixel NaN/Inf or outside [0, 1]
+  kFaultFrameBlank = 1u << 8,      // contrast below blank_min_contrast
+  kFaultFrameSaturated = 1u << 9,  // more than saturated_max_fraction pixels saturated
+  kFaultTimeRepeated = 1u << 10,   // t_us equal to the previous call's
+  kFaultTimeBackwards = 1u << 11,  // t_us before the previous call's
+  kFaultOffRate = 1u << 12,        // spacing to the previous call off the period
+  kFaultNumeric = 1u << 13,        // the network produced a non-finite action
+  kStatusInferred = 1u << 16,      // the network ran and its command is output
+  kStatusHold = 1u << 17,          // output = last valid command (held)
+  kStatusFallback = 1u << 18,      // output = fallback command
+  kStatusSaturated = 1u << 19,     // the command was clamped / norm-limited
+};
+inline constexpr int kFaultBitCount = 14;
+inline constexpr std::uint32_t kFaultMask = (1u << kFaultBitCount) - 1u;
+
+enum class InitStatus : std::uint32_t {
+  kOk = 0,
+  kBlobVersion = 1,
+  kBlobArithmetic = 2,
+  kBlobShape = 3,
+  kBlobNormalisation = 4,
+  kBlobExponent = 5,
+  kBlobNonFinite = 6,
+  kBlobHash = 7,
+  kConfig = 8,
+};
+
+struct Telemetry {
+  std::uint32_t steps;        // step() calls since reset
+  std::uint32_t inferences;   // network steps
+  std::uint32_t saturations;  // commands clamped or norm-limited
+  std::uint32_t holds;        // steps that held the last command
+  std::uint32_t fallbacks;    // steps that output the fallback command
+  std::uint32_t consecutive_faulted;   // current run of faulted steps
+  std::uint32_t fault_counts[kFaultBitCount];  // per fault bit, steps that raised it
+};
+
+struct StepOutput {
+  float thrust_n[3];     // target frame, N, ||T|| <= Tmax
+  std::uint32_t status;  // StatusBit
+};
+
+struct ExecutiveState {
+  bool has_call;          // a previous call exists (since reset)
+  TimeUs last_call_us;
+  bool has_frame;         // a frame was accepted (since reset)
+  TimeUs last_frame_us;
+  bool has_valid_command;
+  float last_command_n[3];
+};
+
+template <class A>
+struct Guidance {
+  Config config;
+  const typename A::Blob* weights;  // validated by init(); in flash
+  bool initialised;
+  PolicyState<A> policy;
+  PolicyScratch<A> scratch;
+  ExecutiveState exec;
+  Telemetry telemetry;
+};
+
+using GuidanceF32 = Guidance<ArithF32>;
+using GuidanceQ15 = Guidance<ArithQ15>;
+
+// RAM budget (issue 4): state + scratch <= 32 KiB per instance, checked here.
+inline constexpr std::size_t kRamBudgetBytes = 32 * 1024;
+static_assert(sizeof(GuidanceF32) <= kRamBudgetBytes, "float guidance state over budget");
+static_assert(sizeof(GuidanceQ15) <= kRamBudgetBytes, "fixed guidance state over budget");
+
+bool config_valid(const Config& c);
+
+template <class A>
+[[nodiscard]] InitStatus init(Guidance<A>& g, const Config& config,
+                              const typename A::Blob& weights);
+template <class A>
+void reset(Guidance<A>& g);
+template <class A>
+[[nodiscard]] StepOutput step(Guidance<A>& g, const CameraFrame* frame,
+                              const AltimeterSample& altimeter, TimeUs t_us);
+
+// Input checks, exposed for tests and ground tools (pure functions of their inputs).
+std::uint32_t check_altimeter(const Config& c, const AltimeterSample& a);
+std::uint32_t check_frame_pixels(const Config& c, const float* pixels);
+
+extern template InitStatus init<ArithF32>(GuidanceF32&, const Config&, const WeightBlobF32&);
+extern template InitStatus init<ArithQ15>(GuidanceQ15&, const Config&, const WeightBlobQ15&);
+extern template void reset<ArithF32>(GuidanceF32&);
+extern template void reset<ArithQ15>(GuidanceQ15&);
+extern template StepOutput step<ArithF32>(GuidanceF32&, const CameraFrame*,
+                                          const AltimeterSample&, TimeUs);
+extern template StepOutput step<ArithQ15>(GuidanceQ15&, const CameraFrame*,
+                                          const AltimeterSample&, TimeUs);
+
+}  // namespace pinpoint::flight

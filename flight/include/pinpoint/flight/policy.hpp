@@ -1,0 +1,100 @@
+// pinpoint/flight/policy.hpp - the CNN-GRU policy (spec section 5) as one template over
+// the arithmetic: preprocessing, the image branch, the vector branch, the GRU and the
+// head, from a camera frame and an altimeter sample to the network action a (3 floats).
+//
+// Preprocessing (u = (raw - offset) * scale, offsets/scales from the blob):
+//   pixel u = (p - image_offset) * image_scale  (fixed: then Q3.12)
+//   altitude u = (alt_m - altitude_offset) * altitude_scale; vz likewise (Q3.12)
+// Image branch conv1..conv4 (tanh), flattened c * 16 + y * 4 + x -> x[0..127];
+// vector branch vec: 2 -> 16, tanh -> x[128..143]; GRU 144 -> 73; fc1 30 tanh, fc2 30
+// tanh, fc3 3 linear. State (h) and scratch are caller-owned; sizes are compile-time.
+#pragma once
+
+#include <cstddef>
+
+#include "pinpoint/flight/arith.hpp"
+#include "pinpoint/flight/kernels.hpp"
+#include "pinpoint/flight/shapes.hpp"
+
+namespace pinpoint::flight {
+
+template <class A>
+struct PolicyState {
+  typename A::act_t h[kGruHidden];  // GRU hidden state: persists across steps
+};
+
+template <class A>
+struct PolicyScratch {
+  using act_t = typename A::act_t;
+  act_t image[Conv1::kPaddedInSize];  // padded, zero border
+  act_t c1[Conv1::kPaddedOutSize];    // padded, zero border
+  act_t c2[Conv2::kPaddedOutSize];
+  act_t c3[Conv3::kPaddedOutSize];
+  act_t gru_in[kGruInputs];           // [conv4 flat; vector features]
+  act_t f1[kFc1];
+  act_t f2[kFc2];
+  typename A::pre_t gates[gru_scratch_size<Gru>()];
+  typename A::pre_t out[kActions];
+  typename A::act_t vec_in[kVectorInputs];
+  typename A::acc_t acc[conv3x3_scratch_size<Conv1>()];
+};
+static_assert(conv3x3_scratch_size<Conv1>() >= conv3x3_scratch_size<Conv2>() &&
+                  conv3x3_scratch_size<Conv1>() >= conv3x3_scratch_size<Conv3>() &&
+                  conv3x3_scratch_size<Conv1>() >= conv3x3_scratch_size<Conv4>(),
+              "conv1 has the largest output plane");
+
+template <class A>
+void policy_reset(PolicyState<A>& s) {
+  for (int i = 0; i < kGruHidden; ++i) {
+    s.h[i] = typename A::act_t{0};
+  }
+}
+
+// Zeroes the whole scratch (the padded borders stay zero forever after: no kernel
+// writes them). Called by init().
+template <class A>
+void policy_clear_scratch(PolicyScratch<A>& s) {
+  using act_t = typename A::act_t;
+  for (act_t& v : s.image) v = act_t{0};
+  for (act_t& v : s.c1) v = act_t{0};
+  for (act_t& v : s.c2) v = act_t{0};
+  for (act_t& v : s.c3) v = act_t{0};
+  for (act_t& v : s.gru_in) v = act_t{0};
+  for (act_t& v : s.f1) v = act_t{0};
+  for (act_t& v : s.f2) v = act_t{0};
+  for (act_t& v : s.vec_in) v = act_t{0};
+  for (auto& v : s.gates) v = typename A::pre_t{0};
+  for (auto& v : s.out) v = typename A::pre_t{0};
+  for (auto& v : s.acc) v = typename A::acc_t{0};
+}
+
+// One network step. pixels: kImagePixels floats, row-major, row 0 = image top.
+// The inputs must be finite (the executive checks them); action: 3 floats out.
+template <class A>
+void policy_step(const typename A::Blob& w, const float* pixels, float altitude_m,
+                 float vz_mps, PolicyState<A>& state, PolicyScratch<A>& s, float action[3]) {
+  const Normalisation& n = w.norm;
+  for (int y = 0; y < kImageSize; ++y) {
+    for (int x = 0; x < kImageSize; ++x) {
+      const float u = (pixels[y * kImageSize + x] - n.image_offset) * n.image_scale;
+      s.image[(y + 1) * Conv1::kPaddedInW + (x + 1)] = A::input(u);
+    }
+  }
+  s.vec_in[0] = A::input((altitude_m - n.altitude_offset) * n.altitude_scale);
+  s.vec_in[1] = A::input((vz_mps - n.vz_offset) * n.vz_scale);
+
+  conv3x3_tanh<Conv1, A, true>(w.conv1, in_frac::kConv1, s.image, s.c1, s.acc);
+  conv3x3_tanh<Conv2, A, true>(w.conv2, in_frac::kHidden, s.c1, s.c2, s.acc);
+  conv3x3_tanh<Conv3, A, true>(w.conv3, in_frac::kHidden, s.c2, s.c3, s.acc);
+  conv3x3_tanh<Conv4, A, false>(w.conv4, in_frac::kHidden, s.c3, s.gru_in, s.acc);
+  fc_tanh<VecFc, A>(w.vec, in_frac::kVec, s.vec_in, s.gru_in + kImageFeatures);
+  gru_step<Gru, A>(w.gru_ih, w.gru_hh, s.gru_in, state.h, s.gates);
+  fc_tanh<Fc1, A>(w.fc1, in_frac::kHidden, state.h, s.f1);
+  fc_tanh<Fc2, A>(w.fc2, in_frac::kHidden, s.f1, s.f2);
+  fc_pre<Fc3, A>(w.fc3, in_frac::kHidden, s.f2, s.out);
+  for (int i = 0; i < kActions; ++i) {
+    action[i] = A::pre_to_float(s.out[i]);
+  }
+}
+
+}  // namespace pinpoint::flight

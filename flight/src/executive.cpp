@@ -1,0 +1,233 @@
+// The guidance executive (executive.hpp): input checks, the safe response, telemetry.
+#include "pinpoint/flight/executive.hpp"
+
+#include <cstdint>
+
+namespace pinpoint::flight {
+namespace {
+
+bool finite(float v) { return finite_f32(v); }
+
+InitStatus from_blob_error(BlobError e) {
+  switch (e) {
+    case BlobError::kNone: return InitStatus::kOk;
+    case BlobError::kVersion: return InitStatus::kBlobVersion;
+    case BlobError::kArithmetic: return InitStatus::kBlobArithmetic;
+    case BlobError::kShape: return InitStatus::kBlobShape;
+    case BlobError::kNormalisation: return InitStatus::kBlobNormalisation;
+    case BlobError::kExponent: return InitStatus::kBlobExponent;
+    case BlobError::kNonFinite: return InitStatus::kBlobNonFinite;
+    case BlobError::kHash: return InitStatus::kBlobHash;
+  }
+  return InitStatus::kBlobVersion;
+}
+
+std::uint32_t check_time(const ExecutiveState& e, const Config& c, TimeUs t_us) {
+  if (!e.has_call) {
+    return 0u;
+  }
+  if (t_us == e.last_call_us) {
+    return kFaultTimeRepeated;
+  }
+  if (t_us < e.last_call_us) {
+    return kFaultTimeBackwards;
+  }
+  const TimeUs dt = t_us - e.last_call_us;
+  const TimeUs error = dt > c.period_us ? dt - c.period_us : c.period_us - dt;
+  return error > c.period_tolerance_us ? std::uint32_t{kFaultOffRate} : std::uint32_t{0};
+}
+
+std::uint32_t check_frame_time(const ExecutiveState& e, const Config& c,
+                               const CameraFrame& f, TimeUs t_us) {
+  if (e.has_frame && f.t_us == e.last_frame_us) {
+    return kFaultFrameRepeated;
+  }
+  if (f.t_us > t_us || t_us - f.t_us > c.max_frame_age_us ||
+      (e.has_frame && f.t_us < e.last_frame_us)) {
+    return kFaultFrameStale;
+  }
+  return 0u;
+}
+
+template <class A>
+void count_faults(Guidance<A>& g, std::uint32_t faults) {
+  for (int b = 0; b < kFaultBitCount; ++b) {
+    if ((faults & (1u << b)) != 0u) {
+      ++g.telemetry.fault_counts[b];
+    }
+  }
+}
+
+template <class A>
+StepOutput safe_response(Guidance<A>& g, std::uint32_t faults) {
+  StepOutput out{{0.0f, 0.0f, 0.0f}, faults};
+  ++g.telemetry.consecutive_faulted;
+  const bool hold = g.exec.has_valid_command &&
+                    g.telemetry.consecutive_faulted <= g.config.hold_steps;
+  if (hold) {
+    for (int i = 0; i < 3; ++i) {
+      out.thrust_n[i] = g.exec.last_command_n[i];
+    }
+    out.status |= kStatusHold;
+    ++g.telemetry.holds;
+  } else {
+    out.thrust_n[2] = g.config.fallback_thrust_up_n;
+    out.status |= kStatusFallback;
+    ++g.telemetry.fallbacks;
+  }
+  return out;
+}
+
+}  // namespace
+
+bool config_valid(const Config& c) {
+  const bool finite_all = finite(c.tmax_n) && finite(c.altitude_min_m) &&
+                          finite(c.altitude_max_m) && finite(c.vz_min_mps) &&
+                          finite(c.vz_max_mps) && finite(c.blank_min_contrast) &&
+                          finite(c.saturated_level) && finite(c.saturated_max_fraction) &&
+                          finite(c.fallback_thrust_up_n);
+  return finite_all && c.tmax_n > 0.0f && c.period_us > 0 && c.period_tolerance_us >= 0 &&
+         c.period_tolerance_us < c.period_us && c.max_frame_age_us >= 0 &&
+         c.altitude_min_m < c.altitude_max_m && c.vz_min_mps < c.vz_max_mps &&
+         c.blank_min_contrast >= 0.0f && c.saturated_level > 0.0f &&
+         c.saturated_level <= 1.0f && c.saturated_max_fraction >= 0.0f &&
+         c.saturated_max_fraction <= 1.0f && c.hold_steps <= 1000u &&
+         c.fallback_thrust_up_n >= 0.0f && c.fallback_thrust_up_n <= c.tmax_n;
+}
+
+std::uint32_t check_altimeter(const Config& c, const AltimeterSample& a) {
+  if (!a.valid) {
+    return kFaultAltInvalid;
+  }
+  if (!finite(a.altitude_m) || !finite(a.vertical_velocity_mps)) {
+    return kFaultAltNonFinite;
+  }
+  if (a.altitude_m < c.altitude_min_m || a.altitude_m > c.altitude_max_m ||
+      a.vertical_velocity_mps < c.vz_min_mps || a.vertical_velocity_mps > c.vz_max_mps) {
+    return kFaultAltRange;
+  }
+  return 0u;
+}
+
+std::uint32_t check_frame_pixels(const Config& c, const float* pixels) {
+  bool bad = false;
+  float lo = 1.0f;
+  float hi = 0.0f;
+  int saturated = 0;
+  for (int i = 0; i < kImagePixels; ++i) {
+    const float p = pixels[i];
+    // NaN fails both comparisons; Inf fails the range.
+    if (!(p >= 0.0f && p <= 1.0f)) {
+      bad = true;
+      continue;
+    }
+    lo = p < lo ? p : lo;
+    hi = p > hi ? p : hi;
+    saturated += p >= c.saturated_level ? 1 : 0;
+  }
+  if (bad) {
+    return kFaultFramePixel;
+  }
+  std::uint32_t faults = 0u;
+  if (hi - lo < c.blank_min_contrast) {
+    faults |= kFaultFrameBlank;
+  }
+  if (static_cast<float>(saturated) > c.saturated_max_fraction * static_cast<float>(kImagePixels)) {
+    faults |= kFaultFrameSaturated;
+  }
+  return faults;
+}
+
+template <class A>
+void reset(Guidance<A>& g) {
+  policy_reset(g.policy);
+  g.exec = ExecutiveState{false, 0, false, 0, false, {0.0f, 0.0f, 0.0f}};
+  g.telemetry = Telemetry{};
+}
+
+template <class A>
+InitStatus init(Guidance<A>& g, const Config& config, const typename A::Blob& weights) {
+  g.initialised = false;
+  g.weights = nullptr;
+  policy_clear_scratch(g.scratch);
+  reset(g);
+  if (!config_valid(config)) {
+    return InitStatus::kConfig;
+  }
+  const InitStatus s = from_blob_error(validate_blob(weights));
+  if (s != InitStatus::kOk) {
+    return s;
+  }
+  g.config = config;
+  g.weights = &weights;
+  g.initialised = true;
+  return InitStatus::kOk;
+}
+
+template <class A>
+StepOutput step(Guidance<A>& g, const CameraFrame* frame, const AltimeterSample& altimeter,
+                TimeUs t_us) {
+  ++g.telemetry.steps;
+  if (!g.initialised) {
+    // No trusted configuration: zero thrust, no inference (docs/icd.md).
+    ++g.telemetry.fallbacks;
+    count_faults(g, kFaultNotInitialised);
+    return StepOutput{{0.0f, 0.0f, 0.0f}, kFaultNotInitialised | kStatusFallback};
+  }
+  const Config& c = g.config;
+  std::uint32_t faults = check_time(g.exec, c, t_us);
+  if (faults != kFaultTimeRepeated && faults != kFaultTimeBackwards) {
+    g.exec.has_call = true;
+    g.exec.last_call_us = t_us;
+  }
+  faults |= check_altimeter(c, altimeter);
+  if (frame == nullptr) {
+    faults |= kFaultFrameMissing;
+  } else {
+    const std::uint32_t frame_faults =
+        check_frame_time(g.exec, c, *frame, t_us) | check_frame_pixels(c, frame->pixels);
+    if (frame_faults == 0u) {
+      g.exec.has_frame = true;
+      g.exec.last_frame_us = frame->t_us;
+    }
+    faults |= frame_faults;
+  }
+  if (faults != 0u) {
+    count_faults(g, faults);
+    return safe_response(g, faults);
+  }
+
+  float action[3] = {0.0f, 0.0f, 0.0f};
+  policy_step<A>(*g.weights, frame->pixels, altimeter.altitude_m,
+                 altimeter.vertical_velocity_mps, g.policy, g.scratch, action);
+  ++g.telemetry.inferences;
+  const ThrustCommand cmd = action_to_thrust(action, c.tmax_n);
+  if (cmd.nonfinite) {
+    // The hidden state is no longer trustworthy: zero it (as at an episode start).
+    policy_reset(g.policy);
+    count_faults(g, kFaultNumeric);
+    return safe_response(g, kFaultNumeric);
+  }
+  StepOutput out{{cmd.thrust_n[0], cmd.thrust_n[1], cmd.thrust_n[2]}, kStatusInferred};
+  if (cmd.saturated) {
+    out.status |= kStatusSaturated;
+    ++g.telemetry.saturations;
+  }
+  g.telemetry.consecutive_faulted = 0;
+  g.exec.has_valid_command = true;
+  for (int i = 0; i < 3; ++i) {
+    g.exec.last_command_n[i] = cmd.thrust_n[i];
+  }
+  return out;
+}
+
+template InitStatus init<ArithF32>(GuidanceF32&, const Config&, const WeightBlobF32&);
+template InitStatus init<ArithQ15>(GuidanceQ15&, const Config&, const WeightBlobQ15&);
+template void reset<ArithF32>(GuidanceF32&);
+template void reset<ArithQ15>(GuidanceQ15&);
+template StepOutput step<ArithF32>(GuidanceF32&, const CameraFrame*, const AltimeterSample&,
+                                   TimeUs);
+template StepOutput step<ArithQ15>(GuidanceQ15&, const CameraFrame*, const AltimeterSample&,
+                                   TimeUs);
+
+}  // namespace pinpoint::flight

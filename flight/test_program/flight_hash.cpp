@@ -1,0 +1,217 @@
+// flight_hash: the plain (no gtest, no heap, no stdio in the logic) test program that
+// runs the guidance executive over a fixed 600-step input sequence, in float and in
+// fixed point, and prints one FNV-1a 64 hash of all outputs (thrust bits, status words,
+// telemetry) per arithmetic. Built for the host, aarch64 (run under qemu-aarch64) and the
+// Cortex-M7 image (run on qemu-system-arm -machine mps2-an500 with semihosting); ctest
+// compares the lines bit for bit.
+//
+// Usage: flight_hash                 -> "flight_hash f32 <hash> q15 <hash> steps 600"
+//        flight_hash count f32|q15 N -> runs N steps of one arithmetic only (for counting
+//                                       instructions per step: count(N) - count(0)).
+//        flight_hash sizes           -> RAM (state + scratch) and weight bytes.
+//
+// The sequence: a descent from 3300 m (altimeter), images of an integer hash texture
+// drifting with the step, an episode reset at step 300 and injected faults (NaN and
+// out-of-range altimeter, a missing, repeated, blank and saturated frame, an off-rate
+// call, a repeated time stamp), so that the fault paths are in the hash too.
+#include <cstdint>
+#include <cstring>
+
+#include "pinpoint/flight/executive.hpp"
+#include "platform.hpp"
+#include "random_seed1.hpp"
+
+namespace {
+
+namespace fl = pinpoint::flight;
+namespace gen = pinpoint::flight::generated::random_seed1;
+
+static_assert(gen::kFormatVersion == fl::kWeightFormatVersion, "weight header version");
+static_assert(fl::same_shape(gen::kShape, fl::kShape), "weight header shape");
+
+constexpr int kSteps = 600;
+
+std::uint32_t mix32(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+
+class Hash {
+ public:
+  void add_u32(std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) {
+      h_ ^= (v >> (8 * i)) & 0xFFu;
+      h_ *= 0x100000001b3ULL;
+    }
+  }
+  void add_f32(float v) {
+    std::uint32_t u = 0;
+    std::memcpy(&u, &v, sizeof u);
+    add_u32(u);
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 0xcbf29ce484222325ULL;
+};
+
+struct Inputs {
+  fl::CameraFrame frame;
+  fl::AltimeterSample alt;
+  fl::TimeUs t_us;
+  bool frame_present;
+  bool reset_before;
+};
+
+// The input of step k (deterministic, integer-derived; floats from exact operations).
+void make_inputs(int k, Inputs& in) {
+  in.t_us = static_cast<fl::TimeUs>(k) * 200000;
+  in.frame.t_us = in.t_us - 15000;
+  in.frame_present = true;
+  in.reset_before = (k == 300);
+  const int shift = k / 3;
+  for (int y = 0; y < fl::kImageSize; ++y) {
+    for (int x = 0; x < fl::kImageSize; ++x) {
+      const std::uint32_t cell = mix32(static_cast<std::uint32_t>(((y + shift) / 2) * 977 +
+                                                                  ((x + shift) / 2) * 131));
+      const std::uint32_t fine = mix32(static_cast<std::uint32_t>(k * 65537 + y * 16 + x));
+      const std::uint32_t v = (cell >> 9) + (fine >> 12);  // < 2^23 + 2^20
+      in.frame.pixels[y * fl::kImageSize + x] =
+          static_cast<float>(v) * (1.0f / 9437184.0f);  // [0, 1)
+    }
+  }
+  in.alt.altitude_m = 3300.0f - 5.5f * static_cast<float>(k);
+  in.alt.vertical_velocity_mps = -27.5f + 0.03125f * static_cast<float>(k);
+  in.alt.valid = true;
+  switch (k) {
+    case 50: {
+      std::uint32_t nan_bits = 0x7FC00000u;
+      std::memcpy(&in.alt.altitude_m, &nan_bits, sizeof nan_bits);
+      break;
+    }
+    case 51: in.alt.vertical_velocity_mps = 900.0f; break;
+    case 52: in.alt.valid = false; break;
+    case 100: in.frame_present = false; break;
+    case 150: in.frame.t_us = in.t_us - 200000 - 15000; break;  // the previous frame's
+    case 200:
+      for (float& p : in.frame.pixels) p = 0.25f;  // blank
+      break;
+    case 201:
+      for (float& p : in.frame.pixels) p = 1.0f;  // saturated
+      break;
+    case 250: in.t_us += 60000; in.frame.t_us += 60000; break;  // off rate
+    default: break;
+  }
+  if (k >= 400 && k < 410) {
+    in.frame_present = false;  // a long outage: hold, then fallback
+  }
+}
+
+template <class A>
+std::uint64_t run(const typename A::Blob& weights, int steps) {
+  static fl::Guidance<A> g;
+  static Inputs in;
+  Hash h;
+  fl::Config cfg;
+  if (fl::init(g, cfg, weights) != fl::InitStatus::kOk) {
+    pinpoint::flight::platform::write("flight_hash: init failed\n");
+    pinpoint::flight::platform::exit(2);
+  }
+  for (int k = 0; k < steps; ++k) {
+    make_inputs(k, in);
+    if (in.reset_before) {
+      fl::reset(g);
+    }
+    const fl::StepOutput out = fl::step(g, in.frame_present ? &in.frame : nullptr, in.alt, in.t_us);
+    for (float t : out.thrust_n) {
+      h.add_f32(t);
+    }
+    h.add_u32(out.status);
+  }
+  const fl::Telemetry& tm = g.telemetry;
+  h.add_u32(tm.steps);
+  h.add_u32(tm.inferences);
+  h.add_u32(tm.saturations);
+  h.add_u32(tm.holds);
+  h.add_u32(tm.fallbacks);
+  for (std::uint32_t c : tm.fault_counts) {
+    h.add_u32(c);
+  }
+  return h.value();
+}
+
+void hex64(std::uint64_t v, char* out) {
+  const char* digits = "0123456789abcdef";
+  for (int i = 0; i < 16; ++i) {
+    out[i] = digits[(v >> (60 - 4 * i)) & 0xFu];
+  }
+  out[16] = '\0';
+}
+
+void write_number(const char* label, unsigned long v) {
+  char buf[24];
+  int n = 0;
+  char rev[24];
+  do {
+    rev[n++] = static_cast<char>('0' + v % 10);
+    v /= 10;
+  } while (v != 0 && n < 20);
+  for (int i = 0; i < n; ++i) {
+    buf[i] = rev[n - 1 - i];
+  }
+  buf[n] = '\0';
+  pinpoint::flight::platform::write(label);
+  pinpoint::flight::platform::write(buf);
+  pinpoint::flight::platform::write("\n");
+}
+
+int parse_int(const char* s) {
+  int v = 0;
+  for (int i = 0; s[i] != '\0' && i < 9; ++i) {
+    if (s[i] < '0' || s[i] > '9') {
+      return -1;
+    }
+    v = v * 10 + (s[i] - '0');
+  }
+  return v;
+}
+
+}  // namespace
+
+int flight_hash_main(int argc, char** argv) {
+  char a[17];
+  char b[17];
+  if (argc == 2 && std::strcmp(argv[1], "sizes") == 0) {
+    write_number("ram_bytes_f32 ", sizeof(fl::GuidanceF32));
+    write_number("ram_bytes_q15 ", sizeof(fl::GuidanceQ15));
+    write_number("int16_weight_bytes ", fl::kWeightCount * sizeof(std::int16_t));
+    write_number("int32_bias_bytes ", fl::kBiasCount * sizeof(std::int32_t));
+    write_number("q15_blob_bytes ", sizeof(fl::WeightBlobQ15));
+    write_number("f32_blob_bytes ", sizeof(fl::WeightBlobF32));
+    return 0;
+  }
+  if (argc == 4 && std::strcmp(argv[1], "count") == 0) {
+    const int n = parse_int(argv[3]);
+    const bool fixed = std::strcmp(argv[2], "q15") == 0;
+    const std::uint64_t v = fixed ? run<fl::ArithQ15>(gen::kWeightsQ15, n)
+                                  : run<fl::ArithF32>(gen::kWeightsF32, n);
+    hex64(v, a);
+    pinpoint::flight::platform::write(a);
+    pinpoint::flight::platform::write("\n");
+    return 0;
+  }
+  hex64(run<fl::ArithF32>(gen::kWeightsF32, kSteps), a);
+  hex64(run<fl::ArithQ15>(gen::kWeightsQ15, kSteps), b);
+  pinpoint::flight::platform::write("flight_hash f32 ");
+  pinpoint::flight::platform::write(a);
+  pinpoint::flight::platform::write(" q15 ");
+  pinpoint::flight::platform::write(b);
+  pinpoint::flight::platform::write(" steps 600\n");
+  return 0;
+}
+
+int main(int argc, char** argv) { return flight_hash_main(argc, argv); }

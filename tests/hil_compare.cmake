@@ -1,0 +1,31 @@
+# The rig with the aarch64 flight computer under qemu-aarch64 against the host one:
+# the same scenarios must give the same episodes.csv, bit for bit, in both arithmetics.
+#   cmake -DPINPOINT=... -DHOST_FC=... -DCROSS_FC=... -DQEMU=... -DOUT=... -P hil_compare.cmake
+foreach(arith float fixed)
+  foreach(side host cross)
+    if(side STREQUAL host)
+      set(fc ${HOST_FC})
+      set(runner "")
+    else()
+      set(fc ${CROSS_FC})
+      set(runner ${QEMU})
+    endif()
+    execute_process(COMMAND ${PINPOINT} hil --flight-exe ${fc} --runner "${runner}" --arith ${arith}
+                            --episodes 2 --seed 7 --deadline-ms 2000 --out ${OUT}/${side}-${arith}
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "pinpoint hil (${side}, ${arith}) failed with ${rc}:\n${out}\n${err}")
+    endif()
+    message(STATUS "${side} ${arith}: ${out}")
+  endforeach()
+  file(READ ${OUT}/host-${arith}/episodes.csv a)
+  file(READ ${OUT}/cross-${arith}/episodes.csv b)
+  if(NOT a STREQUAL b)
+    message(FATAL_ERROR "aarch64 and host flight computers differ (${arith}):\n--- host ---\n${a}\n--- aarch64 ---\n${b}")
+  endif()
+  file(READ ${OUT}/cross-${arith}/link.json link)
+  string(JSON lost GET "${link}" frames_lost)
+  if(NOT lost EQUAL 0)
+    message(FATAL_ERROR "aarch64 rig lost ${lost} frames (${arith})")
+  endif()
+endforeach()

@@ -1,0 +1,298 @@
+// The executive: every input fault, the safe response (hold, then fallback), recovery,
+// reset, telemetry; typed over both arithmetics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <type_traits>
+
+#include "flight_reference.hpp"
+#include "pinpoint/flight/executive.hpp"
+#include "random_seed1.hpp"
+
+namespace {
+
+namespace fl = pinpoint::flight;
+namespace gen = pinpoint::flight::generated::random_seed1;
+using flight_test::Rng;
+
+template <class A>
+const typename A::Blob& committed();
+template <>
+const fl::WeightBlobF32& committed<fl::ArithF32>() { return gen::kWeightsF32; }
+template <>
+const fl::WeightBlobQ15& committed<fl::ArithQ15>() { return gen::kWeightsQ15; }
+
+constexpr fl::TimeUs kPeriod = 200000;
+
+template <class A>
+class FlightExecutive : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    blob_ = std::make_unique<typename A::Blob>(committed<A>());
+    g_ = std::make_unique<fl::Guidance<A>>();
+    ASSERT_EQ(fl::init(*g_, cfg_, *blob_), fl::InitStatus::kOk);
+    fl::reset(*g_);
+  }
+  // A clean input for step k: textured frame taken 15 ms before the call.
+  void clean(int k) {
+    Rng rng(static_cast<std::uint64_t>(k) + 1000);
+    flight_test::random_image(rng, frame_.pixels);
+    t_ = static_cast<fl::TimeUs>(k) * kPeriod;
+    frame_.t_us = t_ - 15000;
+    alt_ = fl::AltimeterSample{2000.0f - 10.0f * static_cast<float>(k), -20.0f, true};
+  }
+  fl::StepOutput run(int k) {
+    clean(k);
+    return fl::step(*g_, &frame_, alt_, t_);
+  }
+  fl::StepOutput again() { return fl::step(*g_, &frame_, alt_, t_); }
+  std::uint32_t faults(const fl::StepOutput& o) { return o.status & fl::kFaultMask; }
+  void expect_hold(const fl::StepOutput& o, const fl::StepOutput& last_valid) {
+    EXPECT_NE(o.status & fl::kStatusHold, 0u);
+    EXPECT_EQ(o.status & fl::kStatusInferred, 0u);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(o.thrust_n[i], last_valid.thrust_n[i]) << i;
+  }
+  void expect_fallback(const fl::StepOutput& o) {
+    EXPECT_NE(o.status & fl::kStatusFallback, 0u);
+    EXPECT_EQ(o.thrust_n[0], 0.0f);
+    EXPECT_EQ(o.thrust_n[1], 0.0f);
+    EXPECT_EQ(o.thrust_n[2], cfg_.fallback_thrust_up_n);
+  }
+  // Step k with a fault injected by f(); checks the bit, the hold and the frozen state.
+  template <class F>
+  void expect_fault(std::uint32_t bit, F&& inject) {
+    const fl::StepOutput valid = run(0);
+    ASSERT_EQ(valid.status & fl::kStatusInferred, fl::kStatusInferred);
+    typename A::act_t h_before[fl::kGruHidden];
+    std::memcpy(h_before, g_->policy.h, sizeof h_before);
+    clean(1);
+    inject();
+    const fl::StepOutput o = again();
+    EXPECT_NE(o.status & bit, 0u) << std::hex << o.status;
+    expect_hold(o, valid);
+    EXPECT_EQ(std::memcmp(h_before, g_->policy.h, sizeof h_before), 0)
+        << "a faulted step must not advance the hidden state";
+    int b = 0;
+    while ((1u << b) != bit) ++b;
+    EXPECT_EQ(g_->telemetry.fault_counts[b], 1u);
+    EXPECT_EQ(g_->telemetry.holds, 1u);
+  }
+
+  fl::Config cfg_;
+  std::unique_ptr<typename A::Blob> blob_;
+  std::unique_ptr<fl::Guidance<A>> g_;
+  fl::CameraFrame frame_{};
+  fl::AltimeterSample alt_{};
+  fl::TimeUs t_ = 0;
+};
+
+using Arithmetics = ::testing::Types<fl::ArithF32, fl::ArithQ15>;
+TYPED_TEST_SUITE(FlightExecutive, Arithmetics);
+
+TYPED_TEST(FlightExecutive, NominalStepsInferWithinTheThrustCeiling) {
+  for (int k = 0; k < 30; ++k) {
+    const fl::StepOutput o = this->run(k);
+    ASSERT_EQ(this->faults(o), 0u) << k;
+    ASSERT_NE(o.status & fl::kStatusInferred, 0u);
+    const double n = std::sqrt(double{o.thrust_n[0]} * o.thrust_n[0] +
+                               double{o.thrust_n[1]} * o.thrust_n[1] +
+                               double{o.thrust_n[2]} * o.thrust_n[2]);
+    ASSERT_LE(n, this->cfg_.tmax_n);
+  }
+  EXPECT_EQ(this->g_->telemetry.steps, 30u);
+  EXPECT_EQ(this->g_->telemetry.inferences, 30u);
+}
+
+TYPED_TEST(FlightExecutive, NanAltitude) {
+  this->expect_fault(fl::kFaultAltNonFinite, [this] { this->alt_.altitude_m = std::nanf(""); });
+}
+TYPED_TEST(FlightExecutive, InfiniteVerticalVelocity) {
+  this->expect_fault(fl::kFaultAltNonFinite,
+                     [this] { this->alt_.vertical_velocity_mps = -INFINITY; });
+}
+TYPED_TEST(FlightExecutive, AltitudeOutOfRange) {
+  this->expect_fault(fl::kFaultAltRange, [this] { this->alt_.altitude_m = 20000.0f; });
+}
+TYPED_TEST(FlightExecutive, VerticalVelocityOutOfRange) {
+  this->expect_fault(fl::kFaultAltRange, [this] { this->alt_.vertical_velocity_mps = 500.0f; });
+}
+TYPED_TEST(FlightExecutive, AltimeterFlaggedInvalid) {
+  this->expect_fault(fl::kFaultAltInvalid, [this] { this->alt_.valid = false; });
+}
+TYPED_TEST(FlightExecutive, MissingFrame) {
+  const fl::StepOutput valid = this->run(0);
+  this->clean(1);
+  const fl::StepOutput o = fl::step(*this->g_, nullptr, this->alt_, this->t_);
+  EXPECT_NE(o.status & fl::kFaultFrameMissing, 0u);
+  this->expect_hold(o, valid);
+}
+TYPED_TEST(FlightExecutive, RepeatedFrameTimeStamp) {
+  this->expect_fault(fl::kFaultFrameRepeated, [this] { this->frame_.t_us -= kPeriod; });
+}
+TYPED_TEST(FlightExecutive, StaleFrame) {
+  this->expect_fault(fl::kFaultFrameStale, [this] { this->frame_.t_us = this->t_ - 150000; });
+}
+TYPED_TEST(FlightExecutive, FrameFromTheFuture) {
+  this->expect_fault(fl::kFaultFrameStale, [this] { this->frame_.t_us = this->t_ + 1; });
+}
+TYPED_TEST(FlightExecutive, FrameOlderThanTheLastAccepted) {
+  this->cfg_.max_frame_age_us = 10 * kPeriod;
+  ASSERT_EQ(fl::init(*this->g_, this->cfg_, *this->blob_), fl::InitStatus::kOk);
+  this->expect_fault(fl::kFaultFrameStale, [this] { this->frame_.t_us = -kPeriod; });
+}
+TYPED_TEST(FlightExecutive, BlankFrame) {
+  this->expect_fault(fl::kFaultFrameBlank, [this] {
+    for (float& p : this->frame_.pixels) p = 0.0f;
+  });
+}
+TYPED_TEST(FlightExecutive, LowContrastFrameIsBlank) {
+  this->expect_fault(fl::kFaultFrameBlank, [this] {
+    for (int i = 0; i < fl::kImagePixels; ++i) this->frame_.pixels[i] = 0.5f + (i % 2) * 0.001f;
+  });
+}
+TYPED_TEST(FlightExecutive, SaturatedFrame) {
+  this->expect_fault(fl::kFaultFrameSaturated, [this] {
+    for (int i = 0; i < fl::kImagePixels; ++i) this->frame_.pixels[i] = (i % 5 == 0) ? 0.3f : 1.0f;
+  });
+}
+TYPED_TEST(FlightExecutive, NanPixel) {
+  this->expect_fault(fl::kFaultFramePixel, [this] { this->frame_.pixels[17] = std::nanf(""); });
+}
+TYPED_TEST(FlightExecutive, PixelOutOfRange) {
+  this->expect_fault(fl::kFaultFramePixel, [this] { this->frame_.pixels[3] = 1.5f; });
+}
+TYPED_TEST(FlightExecutive, RepeatedCallTimeStamp) {
+  this->expect_fault(fl::kFaultTimeRepeated, [this] { this->t_ = 0; this->frame_.t_us = -15000 + 1; });
+}
+TYPED_TEST(FlightExecutive, CallTimeGoesBackwards) {
+  this->expect_fault(fl::kFaultTimeBackwards, [this] { this->t_ = -5; this->frame_.t_us = -10; });
+}
+TYPED_TEST(FlightExecutive, CallEarlyIsOffRate) {
+  this->expect_fault(fl::kFaultOffRate, [this] { this->t_ -= 50000; this->frame_.t_us -= 50000; });
+}
+TYPED_TEST(FlightExecutive, CallLateIsOffRate) {
+  this->expect_fault(fl::kFaultOffRate, [this] { this->t_ += 20000; this->frame_.t_us += 20000; });
+}
+TYPED_TEST(FlightExecutive, CallWithinToleranceIsOnRate) {
+  this->run(0);
+  this->clean(1);
+  this->t_ += this->cfg_.period_tolerance_us;
+  this->frame_.t_us += this->cfg_.period_tolerance_us;
+  const fl::StepOutput o = this->again();
+  EXPECT_EQ(this->faults(o), 0u);
+}
+
+TYPED_TEST(FlightExecutive, HoldsForHoldStepsThenFallsBackThenRecovers) {
+  const fl::StepOutput valid = this->run(0);
+  const std::uint32_t k = this->cfg_.hold_steps;
+  for (std::uint32_t i = 1; i <= k + 3; ++i) {
+    this->clean(static_cast<int>(i));
+    const fl::StepOutput o = fl::step(*this->g_, nullptr, this->alt_, this->t_);
+    if (i <= k) {
+      this->expect_hold(o, valid);
+    } else {
+      this->expect_fallback(o);
+    }
+  }
+  EXPECT_EQ(this->g_->telemetry.holds, k);
+  EXPECT_EQ(this->g_->telemetry.fallbacks, 3u);
+  EXPECT_EQ(this->g_->telemetry.consecutive_faulted, k + 3);
+  const fl::StepOutput o = this->run(static_cast<int>(k) + 4);
+  EXPECT_EQ(this->faults(o), 0u);
+  EXPECT_NE(o.status & fl::kStatusInferred, 0u);
+  EXPECT_EQ(this->g_->telemetry.consecutive_faulted, 0u);
+}
+
+TYPED_TEST(FlightExecutive, FaultBeforeAnyValidCommandFallsBack) {
+  this->clean(0);
+  this->alt_.valid = false;
+  this->expect_fallback(this->again());
+}
+
+TYPED_TEST(FlightExecutive, ResetZeroesTheHiddenStateAndRepeatsTheEpisode) {
+  fl::StepOutput first[10];
+  for (int k = 0; k < 10; ++k) first[k] = this->run(k);
+  bool nonzero = false;
+  for (int i = 0; i < fl::kGruHidden; ++i) nonzero = nonzero || this->g_->policy.h[i] != 0;
+  EXPECT_TRUE(nonzero);
+  fl::reset(*this->g_);
+  for (int i = 0; i < fl::kGruHidden; ++i) ASSERT_EQ(this->g_->policy.h[i], 0) << i;
+  EXPECT_EQ(this->g_->telemetry.steps, 0u);
+  for (int k = 0; k < 10; ++k) {
+    const fl::StepOutput o = this->run(k);
+    ASSERT_EQ(std::memcmp(&o, &first[k], sizeof o), 0) << "step " << k;
+  }
+}
+
+TYPED_TEST(FlightExecutive, SaturationIsReportedAndCounted) {
+  // A large fc3 bias drives every axis past the clamp (float set modified, re-quantised).
+  auto f = std::make_unique<fl::WeightBlobF32>(gen::kWeightsF32);
+  for (int i = 0; i < 3; ++i) f->fc3.bias[i] = i == 1 ? -10.0f : 10.0f;
+  fl::finalise_blob(*f);
+  if constexpr (std::is_same_v<TypeParam, fl::ArithQ15>) {
+    fl::quantise_blob(*f, *this->blob_);
+  } else {
+    *this->blob_ = *f;
+  }
+  ASSERT_EQ(fl::init(*this->g_, this->cfg_, *this->blob_), fl::InitStatus::kOk);
+  const fl::StepOutput o = this->run(0);
+  EXPECT_NE(o.status & fl::kStatusSaturated, 0u);
+  EXPECT_EQ(this->g_->telemetry.saturations, 1u);
+  const double n = std::sqrt(double{o.thrust_n[0]} * o.thrust_n[0] +
+                             double{o.thrust_n[1]} * o.thrust_n[1] +
+                             double{o.thrust_n[2]} * o.thrust_n[2]);
+  EXPECT_LE(n, this->cfg_.tmax_n);
+  EXPECT_GT(n, 0.999 * this->cfg_.tmax_n);
+}
+
+TYPED_TEST(FlightExecutive, NotInitialisedGivesZeroThrustAndAFault) {
+  auto g = std::make_unique<fl::Guidance<TypeParam>>();  // value-initialised: not init()ed
+  this->clean(0);
+  const fl::StepOutput o = fl::step(*g, &this->frame_, this->alt_, this->t_);
+  EXPECT_NE(o.status & fl::kFaultNotInitialised, 0u);
+  EXPECT_EQ(o.thrust_n[2], 0.0f);
+  auto bad = std::make_unique<typename TypeParam::Blob>(committed<TypeParam>());
+  bad->format_version = 99;
+  ASSERT_NE(fl::init(*g, this->cfg_, *bad), fl::InitStatus::kOk);
+  EXPECT_NE(fl::step(*g, &this->frame_, this->alt_, this->t_).status & fl::kFaultNotInitialised,
+            0u);
+}
+
+TEST(FlightExecutiveF32, NonFiniteActionIsANumericFaultAndResetsTheState) {
+  auto blob = std::make_unique<fl::WeightBlobF32>(gen::kWeightsF32);
+  auto g = std::make_unique<fl::GuidanceF32>();
+  ASSERT_EQ(fl::init(*g, fl::Config{}, *blob), fl::InitStatus::kOk);
+  fl::CameraFrame frame{};
+  Rng rng(4);
+  flight_test::random_image(rng, frame.pixels);
+  frame.t_us = -1000;
+  const fl::AltimeterSample alt{1500.0f, -10.0f, true};
+  const fl::StepOutput valid = fl::step(*g, &frame, alt, 0);
+  ASSERT_NE(valid.status & fl::kStatusInferred, 0u);
+  blob->fc3.bias[1] = std::nanf("");  // corrupt the (already validated) weights in RAM
+  frame.t_us = kPeriod - 1000;
+  const fl::StepOutput o = fl::step(*g, &frame, alt, kPeriod);
+  EXPECT_NE(o.status & fl::kFaultNumeric, 0u);
+  EXPECT_NE(o.status & fl::kStatusHold, 0u);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(o.thrust_n[i], valid.thrust_n[i]);
+  for (int i = 0; i < fl::kGruHidden; ++i) ASSERT_EQ(g->policy.h[i], 0.0f) << i;
+}
+
+TEST(FlightExecutiveChecks, AltimeterAndPixelChecksArePure) {
+  const fl::Config c;
+  EXPECT_EQ(fl::check_altimeter(c, {100.0f, -5.0f, true}), 0u);
+  EXPECT_EQ(fl::check_altimeter(c, {c.altitude_min_m - 1.0f, -5.0f, true}), fl::kFaultAltRange);
+  EXPECT_EQ(fl::check_altimeter(c, {100.0f, c.vz_min_mps - 1.0f, true}), fl::kFaultAltRange);
+  float px[fl::kImagePixels];
+  for (int i = 0; i < fl::kImagePixels; ++i) px[i] = static_cast<float>(i % 7) / 7.0f;
+  EXPECT_EQ(fl::check_frame_pixels(c, px), 0u);
+  px[0] = -0.01f;
+  EXPECT_EQ(fl::check_frame_pixels(c, px), fl::kFaultFramePixel);
+  px[0] = INFINITY;
+  EXPECT_EQ(fl::check_frame_pixels(c, px), fl::kFaultFramePixel);
+}
+
+}  // namespace

@@ -1,0 +1,188 @@
+// The whole policy: float against the double reference, fixed point bit for bit against
+// the integer reference, fixed against float over 10 000 random steps (the budget), and
+// the action -> thrust mapping.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "flight_reference.hpp"
+#include "pinpoint/flight/policy.hpp"
+#include "pinpoint/flight/thrust.hpp"
+#include "random_seed1.hpp"
+
+namespace {
+
+namespace fl = pinpoint::flight;
+namespace fx = pinpoint::flight::fx;
+namespace gen = pinpoint::flight::generated::random_seed1;
+using flight_test::Rng;
+
+template <class A>
+struct Net {
+  fl::PolicyState<A> state;
+  fl::PolicyScratch<A> scratch;
+  Net() {
+    fl::policy_reset(state);
+    fl::policy_clear_scratch(scratch);
+  }
+};
+
+struct Obs {
+  float pixels[fl::kImagePixels];
+  float alt;
+  float vz;
+};
+
+void random_obs(Rng& rng, Obs& o) {
+  flight_test::random_image(rng, o.pixels);
+  o.alt = static_cast<float>(rng.uniform(0.0, 4000.0));
+  o.vz = static_cast<float>(rng.uniform(-80.0, 20.0));
+}
+
+// Float policy vs double: |a - a_ref| <= 1e-5 * max(|a_ref|, 1) per action component
+// (1e-5 of the full scale +-1 of the action; relative above it).
+TEST(FlightPolicy, FloatMatchesDoubleReference) {
+  double max_err = 0.0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    auto w = flight_test::random_blob(seed, seed == 3u ? 2.5 : 1.0);
+    auto net = std::make_unique<Net<fl::ArithF32>>();
+    std::vector<double> h(fl::kGruHidden, 0.0);
+    Rng rng(seed * 17);
+    Obs o;
+    for (int step = 0; step < 200; ++step) {
+      random_obs(rng, o);
+      float a[3];
+      fl::policy_step<fl::ArithF32>(*w, o.pixels, o.alt, o.vz, net->state, net->scratch, a);
+      const std::array<double, 3> r = flight_test::ref::policy(*w, o.pixels, o.alt, o.vz, h);
+      for (int i = 0; i < 3; ++i) {
+        const double e = std::fabs(a[i] - r[static_cast<std::size_t>(i)]) /
+                         std::fmax(std::fabs(r[static_cast<std::size_t>(i)]), 1.0);
+        max_err = std::fmax(max_err, e);
+        ASSERT_LE(e, 1.0e-5) << "seed " << seed << " step " << step << " axis " << i;
+      }
+      for (int i = 0; i < fl::kGruHidden; ++i) {
+        ASSERT_NEAR(net->state.h[i], h[static_cast<std::size_t>(i)], 1.0e-5) << "unit " << i;
+      }
+    }
+  }
+  std::printf("policy float32 vs double: max action error %.3g (of full scale)\n", max_err);
+}
+
+TEST(FlightPolicy, FixedIsBitExactAgainstIntegerReference) {
+  auto f = flight_test::random_blob(77, 2.0);
+  auto q = flight_test::quantised(*f);
+  auto net = std::make_unique<Net<fl::ArithQ15>>();
+  std::vector<std::int16_t> h(fl::kGruHidden, 0);
+  Rng rng(78);
+  Obs o;
+  for (int step = 0; step < 100; ++step) {
+    random_obs(rng, o);
+    float a[3];
+    fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, net->state, net->scratch, a);
+    const std::array<std::int32_t, 3> r = flight_test::refq::policy(*q, o.pixels, o.alt, o.vz, h);
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_EQ(a[i], fl::ArithQ15::pre_to_float(r[static_cast<std::size_t>(i)]))
+          << "step " << step << " action " << i;
+      ASSERT_EQ(net->scratch.out[i], r[static_cast<std::size_t>(i)]) << "step " << step;
+    }
+    const long bad = flight_test::first_mismatch(net->state.h, h.data(), fl::kGruHidden);
+    ASSERT_EQ(bad, -1) << "step " << step << ": first mismatching hidden unit " << bad;
+  }
+}
+
+double clamp1(double v) { return v > 1.0 ? 1.0 : (v < -1.0 ? -1.0 : v); }
+
+// The fixed-point budget: max |a_fixed - a_float| <= 1 % of full scale (the clamp range
+// +-1 of the action) over 10 000 random steps (20 episodes of 500 steps, state carried),
+// on the committed weight header and on a second random set.
+TEST(FlightPolicy, FixedWithinOnePercentOfFloatOver10000Steps) {
+  auto other = flight_test::random_blob(2024);
+  auto other_q = flight_test::quantised(*other);
+  const fl::WeightBlobF32* fw[2] = {&gen::kWeightsF32, other.get()};
+  const fl::WeightBlobQ15* qw[2] = {&gen::kWeightsQ15, other_q.get()};
+  for (int set = 0; set < 2; ++set) {
+    auto nf = std::make_unique<Net<fl::ArithF32>>();
+    auto nq = std::make_unique<Net<fl::ArithQ15>>();
+    Rng rng(500 + static_cast<std::uint64_t>(set));
+    Obs o;
+    double max_err = 0.0;
+    double max_err_raw = 0.0;
+    double sum_err = 0.0;
+    int n = 0;
+    for (int episode = 0; episode < 20; ++episode) {
+      fl::policy_reset(nf->state);
+      fl::policy_reset(nq->state);
+      for (int step = 0; step < 500; ++step) {
+        random_obs(rng, o);
+        float af[3];
+        float aq[3];
+        fl::policy_step<fl::ArithF32>(*fw[set], o.pixels, o.alt, o.vz, nf->state, nf->scratch, af);
+        fl::policy_step<fl::ArithQ15>(*qw[set], o.pixels, o.alt, o.vz, nq->state, nq->scratch, aq);
+        for (int i = 0; i < 3; ++i) {
+          const double e = std::fabs(clamp1(aq[i]) - clamp1(af[i]));
+          max_err = std::fmax(max_err, e);
+          max_err_raw = std::fmax(max_err_raw, std::fabs(double{aq[i]} - af[i]));
+          sum_err += e;
+          ++n;
+        }
+      }
+    }
+    std::printf("weights %s: fixed vs float over 10000 steps: max action error %.4f %% of full "
+                "scale (unclamped %.4f %%), mean %.5f %%\n",
+                set == 0 ? "random_seed1.hpp" : "random 2024", 100.0 * max_err,
+                100.0 * max_err_raw, 100.0 * sum_err / n);
+    EXPECT_LE(max_err, 0.01);
+  }
+}
+
+TEST(FlightThrust, ClampsPerAxisThenLimitsTheNorm) {
+  const float tmax = 6000.0f;
+  {
+    const float a[3] = {0.1f, -0.2f, 0.3f};
+    const fl::ThrustCommand c = fl::action_to_thrust(a, tmax);
+    EXPECT_FALSE(c.saturated);
+    EXPECT_FLOAT_EQ(c.thrust_n[0], 600.0f);
+    EXPECT_FLOAT_EQ(c.thrust_n[1], -1200.0f);
+    EXPECT_FLOAT_EQ(c.thrust_n[2], 1800.0f);
+  }
+  {
+    const float a[3] = {5.0f, 0.0f, 0.0f};  // clamp only
+    const fl::ThrustCommand c = fl::action_to_thrust(a, tmax);
+    EXPECT_TRUE(c.saturated);
+    EXPECT_EQ(c.thrust_n[0], tmax);
+  }
+  Rng rng(3);
+  for (int k = 0; k < 100000; ++k) {
+    const float a[3] = {static_cast<float>(rng.uniform(-3, 3)), static_cast<float>(rng.uniform(-3, 3)),
+                        static_cast<float>(rng.uniform(-3, 3))};
+    const fl::ThrustCommand c = fl::action_to_thrust(a, tmax);
+    const double n = std::sqrt(double{c.thrust_n[0]} * c.thrust_n[0] +
+                               double{c.thrust_n[1]} * c.thrust_n[1] +
+                               double{c.thrust_n[2]} * c.thrust_n[2]);
+    ASSERT_LE(n, double{tmax}) << k;
+    double d[3];
+    double dn = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      d[i] = tmax * clamp1(a[i]);
+      dn += d[i] * d[i];
+    }
+    dn = std::sqrt(dn);
+    const double s = dn > tmax ? tmax / dn : 1.0;
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_NEAR(c.thrust_n[i], d[i] * s, 1e-5 * tmax) << "direction kept, axis " << i;
+    }
+  }
+  const float bad[3] = {std::nanf(""), 0.5f, INFINITY};
+  const fl::ThrustCommand c = fl::action_to_thrust(bad, tmax);
+  EXPECT_TRUE(c.nonfinite);
+  EXPECT_EQ(c.thrust_n[0], 0.0f);
+  EXPECT_EQ(c.thrust_n[2], 0.0f);
+  for (double r = 1.0; r <= 3.0; r += 0.001) {
+    ASSERT_NEAR(fl::sqrt_1_to_3(r), std::sqrt(r), 1e-15);
+  }
+}
+
+}  // namespace

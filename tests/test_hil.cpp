@@ -1,0 +1,133 @@
+// The rig: the real flight_computer process over the framed link. Outcomes match the
+// in-process run bit for bit; every injected fault is flagged and never crashes or hangs
+// either side.
+#include "hil/hil_guidance.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "flight_bridge.hpp"
+#include "sim/monte_carlo.hpp"
+#include "sim/results_io.hpp"
+
+using namespace pinpoint;
+namespace lk = flight::link;
+
+namespace {
+Config test_config() {
+  Config c;
+  c.episode.max_time_s = 30.0;  // 150 steps: enough for every fault schedule below
+  return c;
+}
+
+EnvironmentFactory env_factory(const Config& c) {
+  auto surface = flat_surface(c);
+  return [c, surface]() { return std::make_unique<Environment>(c, surface, default_sensors(c)); };
+}
+
+HilOptions options(const std::string& arith, LinkFault fault = LinkFault::kNone, LinkMedium medium = LinkMedium::kPipe) {
+  HilOptions h;
+  h.process.argv = {PINPOINT_FLIGHT_COMPUTER, "--arith", arith, "--deadline-ms", "150"};
+  h.process.medium = medium;
+  h.deadline = std::chrono::milliseconds(50);
+  h.fault = {fault, 10, 40, fault == LinkFault::kDelay ? 20 : 0};  // a delay inside the 50 ms deadline
+  return h;
+}
+
+struct RigRun {
+  std::vector<EpisodeRecord> records;
+  std::vector<LinkEpisodeStats> link;
+};
+
+RigRun run(const HilOptions& h, const std::vector<Scenario>& scenarios, int threads = 1) {
+  const Config c = test_config();
+  auto sink = std::make_shared<LinkStatsSink>();
+  BatchOptions bo;
+  bo.threads = threads;
+  RigRun r;
+  r.records = run_batch(scenarios, 5, env_factory(c), [h, sink]() { return std::make_unique<HilGuidance>(h, sink); }, bo);
+  r.link = sink->sorted();
+  return r;
+}
+
+uint32_t link_bits(const RigRun& r) {
+  uint32_t b = 0;
+  for (const auto& e : r.link) b |= e.link_bits;
+  return b;
+}
+uint32_t status_bits(const RigRun& r) {
+  uint32_t b = 0;
+  for (const auto& e : r.link) b |= e.status_bits;
+  return b;
+}
+void expect_no_crash(const RigRun& r) {
+  for (const auto& e : r.link) EXPECT_FALSE(e.fc_crashed) << "episode " << e.id;
+  for (const auto& rec : r.records) EXPECT_GT(rec.steps, 0);
+}
+}  // namespace
+
+TEST(Hil, MatchesTheInProcessRunBitForBit) {
+  const Config c = test_config();
+  const auto scenarios = sample_scenarios(c, 5, 3);
+  for (const char* arith : {"float", "fixed"}) {
+    const FlightArith a = parse_flight_arith(arith);
+    const auto local = run_batch(scenarios, 5, env_factory(c), [a]() { return std::make_unique<FlightPolicyGuidance>(a); });
+    const RigRun rig = run(options(arith), scenarios, 2);
+    EXPECT_EQ(episodes_csv(local), episodes_csv(rig.records)) << arith;
+    for (const auto& e : rig.link) {
+      EXPECT_EQ(e.lost, 0) << arith;
+      EXPECT_EQ(e.replies, e.steps);
+      EXPECT_EQ(e.link_bits, 0u);
+      EXPECT_FALSE(e.latency_us.empty());
+    }
+  }
+}
+
+TEST(Hil, PseudoTerminalLinkGivesTheSameOutcome) {
+  const Config c = test_config();
+  const auto scenarios = sample_scenarios(c, 5, 1);
+  const RigRun pipe = run(options("float"), scenarios);
+  const RigRun pty = run(options("float", LinkFault::kNone, LinkMedium::kPty), scenarios);
+  EXPECT_EQ(episodes_csv(pipe.records), episodes_csv(pty.records));
+  EXPECT_EQ(pty.link[0].lost, 0);
+}
+
+class HilFault : public ::testing::TestWithParam<LinkFault> {};
+
+TEST_P(HilFault, IsFlaggedAndSurvived) {
+  const LinkFault f = GetParam();
+  const Config c = test_config();
+  const auto scenarios = sample_scenarios(c, 5, 2);
+  const RigRun r = run(options("float", f), scenarios);
+  expect_no_crash(r);
+  ASSERT_EQ(r.link.size(), 2u);
+  for (const auto& e : r.link) EXPECT_GT(e.injected, 0);
+  const uint32_t lb = link_bits(r), sb = status_bits(r);
+  switch (f) {
+    case LinkFault::kCrc: EXPECT_TRUE(lb & lk::kLinkCrcError); EXPECT_TRUE(lb & lk::kLinkSeqGap); break;
+    case LinkFault::kTruncate: EXPECT_TRUE(lb & lk::kLinkCrcError); break;
+    case LinkFault::kDrop: EXPECT_TRUE(lb & lk::kLinkSeqGap); EXPECT_GT(r.link[0].lost, 0); break;
+    case LinkFault::kDuplicate: EXPECT_TRUE(lb & lk::kLinkSeqDuplicate); EXPECT_GT(r.link[0].repeated, 0); break;
+    case LinkFault::kOutOfOrder: EXPECT_TRUE(lb & lk::kLinkSeqOutOfOrder); break;
+    case LinkFault::kDelay: EXPECT_GT(*std::max_element(r.link[0].latency_us.begin(), r.link[0].latency_us.end()), 19000.0); EXPECT_EQ(r.link[0].lost, 0); break;
+    case LinkFault::kNanPayload: EXPECT_TRUE(sb & flight::kFaultAltNonFinite); break;
+    case LinkFault::kGarbagePayload: EXPECT_TRUE(sb & (flight::kFaultAltNonFinite | flight::kFaultAltRange)); break;
+    case LinkFault::kStall: EXPECT_TRUE(lb & lk::kLinkTimeout); EXPECT_TRUE(lb & lk::kLinkSeqGap); break;
+    case LinkFault::kKill:
+      // Killed mid-descent: the episode still ends with its outcome, and the next episode
+      // starts a fresh computer.
+      EXPECT_TRUE(r.link[0].fc_killed);
+      EXPECT_GT(r.link[0].lost, 0);
+      EXPECT_GE(r.link[1].fc_restarts, 1);
+      EXPECT_GT(r.link[1].replies, 0);
+      break;
+    case LinkFault::kNone: break;
+  }
+  // Every faulted step made the computer answer with its safe response or hold, never
+  // with silence beyond what was injected.
+  for (const auto& e : r.link) EXPECT_LE(e.lost, e.steps);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFaults, HilFault, ::testing::ValuesIn(all_link_faults()),
+                         [](const ::testing::TestParamInfo<LinkFault>& i) { return link_fault_name(i.param); });

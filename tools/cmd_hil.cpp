@@ -1,0 +1,220 @@
+// pinpoint hil: the rig. The simulator flies the episodes in lockstep with a separate
+// flight-computer process (host build, or aarch64 under qemu-aarch64) over the framed
+// link, optionally injecting link faults, and writes the same episodes.csv/summary.json
+// as `pinpoint eval` plus the link measurements (link.json, link_episodes.csv).
+#include <signal.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "commands.hpp"
+#include "flight_bridge.hpp"
+#include "hil/hil_guidance.hpp"
+#include "progress.hpp"
+#include "run_setup.hpp"
+#include "sim/error.hpp"
+#include "sim/format.hpp"
+#include "sim/results_io.hpp"
+
+namespace pinpoint {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct HilCliOptions {
+  std::string flight_exe;
+  std::string runner;
+  std::string arith = "float";
+  std::string medium = "pipe";
+  std::string scenarios;
+  int64_t episodes = 4;
+  uint64_t seed = 1;
+  std::string config;
+  std::string out;
+  int threads = 1;
+  int deadline_ms = 200;
+  std::string inject = "none";
+  int inject_start = 20;
+  int inject_every = 50;
+  int inject_param = 0;
+  std::string campaign;
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+nlohmann::json link_summary(const std::vector<LinkEpisodeStats>& eps, const HilOptions& h) {
+  std::vector<double> lat;
+  int64_t steps = 0, lost = 0, misses = 0, repeated = 0, rejected = 0, injected = 0, crashed = 0, killed = 0;
+  uint32_t status = 0, link = 0;
+  for (const auto& e : eps) {
+    lat.insert(lat.end(), e.latency_us.begin(), e.latency_us.end());
+    steps += e.steps;
+    lost += e.lost;
+    misses += e.deadline_misses;
+    repeated += e.repeated;
+    rejected += e.rejected;
+    injected += e.injected;
+    crashed += e.fc_crashed ? 1 : 0;
+    killed += e.fc_killed ? 1 : 0;
+    status |= e.status_bits;
+    link |= e.link_bits;
+  }
+  nlohmann::json j;
+  j["fault"] = link_fault_name(h.fault.kind);
+  j["deadline_ms"] = h.deadline.count();
+  j["steps"] = steps;
+  j["injected"] = injected;
+  j["latency_us"] = {{"median", percentile(lat, 0.5)}, {"p99", percentile(lat, 0.99)},
+                     {"max", lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end())}};
+  j["deadline_misses"] = misses;
+  j["frames_lost"] = lost;
+  j["frames_rejected"] = rejected;
+  j["frames_repeated"] = repeated;
+  j["fc_crashed_episodes"] = crashed;
+  j["fc_killed_episodes"] = killed;
+  j["status_bits_seen"] = status;
+  j["link_bits_seen"] = link;
+  return j;
+}
+
+std::string link_episodes_csv(const std::vector<LinkEpisodeStats>& eps) {
+  std::ostringstream os;
+  os << "id,steps,injected,replies,lost,deadline_misses,repeated,rejected,status_bits,link_bits,fc_killed,fc_crashed,latency_median_us\n";
+  for (const auto& e : eps) {
+    os << e.id << ',' << e.steps << ',' << e.injected << ',' << e.replies << ',' << e.lost << ',' << e.deadline_misses << ','
+       << e.repeated << ',' << e.rejected << ",0x" << std::hex << e.status_bits << ",0x" << e.link_bits << std::dec << ','
+       << (e.fc_killed ? 1 : 0) << ',' << (e.fc_crashed ? 1 : 0) << ',' << format_double(percentile(e.latency_us, 0.5)) << "\n";
+  }
+  return os.str();
+}
+
+struct RunResult {
+  Summary summary;
+  nlohmann::json link;
+};
+
+RunResult run_one(const HilCliOptions& o, const Config& config, const std::vector<Scenario>& scenarios, const HilOptions& h,
+                  const std::string& out, const std::string& label) {
+  prepare_output_dir(out);
+  fs::remove(fs::path(out) / "summary.json");
+  record_run(out, config, o.seed, "hil:" + label);
+  auto sink = std::make_shared<LinkStatsSink>();
+  const GuidanceFactory make_guidance = [h, sink]() { return std::make_unique<HilGuidance>(h, sink); };
+  ProgressLine progress("hil " + label, "episodes");
+  BatchOptions bo;
+  bo.threads = o.threads;
+  bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
+  const std::vector<EpisodeRecord> records = run_batch(scenarios, o.seed, environment_factory(config), make_guidance, bo);
+  progress.finish();
+  const std::vector<LinkEpisodeStats> eps = sink->sorted();
+  RunResult r{summarize(records), link_summary(eps, h)};
+  write_file_atomic((fs::path(out) / "episodes.csv").string(), episodes_csv(records));
+  write_file_atomic((fs::path(out) / "link_episodes.csv").string(), link_episodes_csv(eps));
+  write_file_atomic((fs::path(out) / "link.json").string(), r.link.dump(2) + "\n");
+  write_file_atomic((fs::path(out) / "summary.json").string(), summary_json(r.summary, "hil:" + label, o.seed));
+  return r;
+}
+
+void run_hil(const HilCliOptions& o) {
+  ::signal(SIGPIPE, SIG_IGN);  // a dead flight computer is an outcome, not a crash of ours
+  const Config config = load_run_config(o.config);
+  if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
+  if (o.deadline_ms <= 0) throw InputError("--deadline-ms: must be positive, got " + std::to_string(o.deadline_ms));
+  if (!fs::exists(o.flight_exe)) throw InputError("--flight-exe: " + o.flight_exe + ": no such file");
+  const std::vector<Scenario> scenarios =
+      o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
+  HilOptions h;
+  h.process.argv = split_words(o.runner);
+  h.process.argv.push_back(o.flight_exe);
+  h.process.argv.push_back("--arith");
+  parse_flight_arith(o.arith);  // refuses anything but float / fixed
+  h.process.argv.push_back(o.arith);
+  // The computer's own deadline: three periods without a sensor frame and it steps alone.
+  h.process.argv.push_back("--deadline-ms");
+  h.process.argv.push_back(std::to_string(3 * o.deadline_ms));
+  if (o.medium == "pipe") h.process.medium = LinkMedium::kPipe;
+  else if (o.medium == "pty") h.process.medium = LinkMedium::kPty;
+  else throw InputError("--link: unknown medium '" + o.medium + "' (known: pipe, pty)");
+  h.deadline = std::chrono::milliseconds(o.deadline_ms);
+  h.fault = {parse_link_fault(o.inject), o.inject_start, o.inject_every, o.inject_param};
+
+  if (o.campaign.empty()) {
+    const RunResult r = run_one(o, config, scenarios, h, o.out, link_fault_name(h.fault.kind));
+    std::printf("%s", summary_table(r.summary, "hil " + o.arith).c_str());
+    std::printf("link: latency median %.0f us, p99 %.0f us, max %.0f us; deadline misses %lld, lost %lld, rejected %lld, repeated %lld -> %s\n",
+                r.link["latency_us"]["median"].get<double>(), r.link["latency_us"]["p99"].get<double>(),
+                r.link["latency_us"]["max"].get<double>(), static_cast<long long>(r.link["deadline_misses"].get<int64_t>()),
+                static_cast<long long>(r.link["frames_lost"].get<int64_t>()), static_cast<long long>(r.link["frames_rejected"].get<int64_t>()),
+                static_cast<long long>(r.link["frames_repeated"].get<int64_t>()), o.out.c_str());
+    return;
+  }
+  if (o.campaign != "all") throw InputError("--campaign: only 'all' (every fault kind in turn) is known, got '" + o.campaign + "'");
+  // The campaign: a clean run, then every fault kind in turn on the same scenarios.
+  std::vector<LinkFault> kinds = {LinkFault::kNone};
+  for (LinkFault f : all_link_faults()) kinds.push_back(f);
+  std::ostringstream csv;
+  csv << "fault,episodes,crossed,success_rate,pos_err_mean_m,vel_err_mean_ms,injected,frames_lost,frames_rejected,frames_repeated,"
+         "deadline_misses,fc_crashed_episodes,fc_killed_episodes,status_bits_seen,link_bits_seen,latency_median_us\n";
+  std::printf("| fault | episodes | crossed | success | pos mean | vel mean | injected | lost | rejected | repeated | FC crashed | status bits | link bits |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  prepare_output_dir(o.out);
+  for (LinkFault f : kinds) {
+    HilOptions hf = h;
+    hf.fault.kind = f;
+    const std::string name = link_fault_name(f);
+    const RunResult r = run_one(o, config, scenarios, hf, (fs::path(o.out) / name).string(), name);
+    const auto& L = r.link;
+    csv << name << ',' << r.summary.episodes << ',' << r.summary.crossed << ',' << format_double(r.summary.success_rate) << ','
+        << format_double(r.summary.pos_err_m.mean) << ',' << format_double(r.summary.vel_err_mps.mean) << ',' << L["injected"] << ','
+        << L["frames_lost"] << ',' << L["frames_rejected"] << ',' << L["frames_repeated"] << ',' << L["deadline_misses"] << ','
+        << L["fc_crashed_episodes"] << ',' << L["fc_killed_episodes"] << ',' << L["status_bits_seen"] << ',' << L["link_bits_seen"]
+        << ',' << format_double(L["latency_us"]["median"].get<double>()) << "\n";
+    std::printf("| %s | %zu | %zu | %.0f%% | %.2f m | %.2f m/s | %lld | %lld | %lld | %lld | %lld | 0x%x | 0x%x |\n", name.c_str(),
+                r.summary.episodes, r.summary.crossed, 100.0 * r.summary.success_rate, r.summary.pos_err_m.mean,
+                r.summary.vel_err_mps.mean, static_cast<long long>(L["injected"].get<int64_t>()),
+                static_cast<long long>(L["frames_lost"].get<int64_t>()), static_cast<long long>(L["frames_rejected"].get<int64_t>()),
+                static_cast<long long>(L["frames_repeated"].get<int64_t>()), static_cast<long long>(L["fc_crashed_episodes"].get<int64_t>()),
+                L["status_bits_seen"].get<uint32_t>(), L["link_bits_seen"].get<uint32_t>());
+    std::fflush(stdout);
+  }
+  write_file_atomic((fs::path(o.out) / "campaign.csv").string(), csv.str());
+}
+
+}  // namespace
+
+void add_hil_command(CLI::App& app) {
+  auto o = std::make_shared<HilCliOptions>();
+  CLI::App* cmd = app.add_subcommand("hil", "Fly episodes against a separate flight-computer process over the framed link (the rig)");
+  cmd->add_option("--flight-exe", o->flight_exe, "Flight-computer program (build/release/bin/flight_computer, or the aarch64 one)")->required();
+  cmd->add_option("--runner", o->runner, "Emulator command in front of it, e.g. \"qemu-aarch64 -L /usr/aarch64-linux-gnu\"");
+  cmd->add_option("--arith", o->arith, "Flight arithmetic: float or fixed")->capture_default_str();
+  cmd->add_option("--link", o->medium, "Link medium: pipe (stdin/stdout) or pty (pseudo-terminal)")->capture_default_str();
+  auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV");
+  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")->capture_default_str();
+  sc->excludes(ep);
+  cmd->add_option("--seed", o->seed, "Master seed")->capture_default_str();
+  cmd->add_option("--config", o->config, "Configuration TOML");
+  cmd->add_option("--out", o->out, "Output folder")->required();
+  cmd->add_option("--threads", o->threads, "Worker threads, one flight computer each")->capture_default_str();
+  cmd->add_option("--deadline-ms", o->deadline_ms, "Reply deadline per guidance step [ms]")->capture_default_str();
+  cmd->add_option("--inject", o->inject,
+                  "Fault: none, crc, drop, duplicate, out_of_order, delay, truncate, nan_payload, garbage_payload, stall, kill")
+      ->capture_default_str();
+  cmd->add_option("--inject-start", o->inject_start, "First step of each episode with the fault")->capture_default_str();
+  cmd->add_option("--inject-every", o->inject_every, "Then every N steps (0: once)")->capture_default_str();
+  cmd->add_option("--inject-param", o->inject_param, "Delay [ms] or stall length [steps] (0: default 50 ms / 5 steps)")->capture_default_str();
+  cmd->add_option("--campaign", o->campaign, "'all': a clean run, then every fault kind in turn; OUT/campaign.csv");
+  cmd->callback([o]() { run_hil(*o); });
+}
+
+}  // namespace pinpoint

@@ -1,0 +1,68 @@
+// The simulator's end of the rig link: starts the flight-computer process (optionally
+// under an emulator such as qemu-aarch64), talks the framed protocol of
+// pinpoint/flight/link.hpp over pipes or a pseudo-terminal, and never blocks longer than
+// the timeout it is given.
+#pragma once
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pinpoint/flight/link.hpp"
+
+namespace pinpoint {
+
+enum class LinkMedium { kPipe, kPty };
+
+struct FlightProcessSpec {
+  std::vector<std::string> argv;  // runner words (e.g. qemu-aarch64 -L ...) + exe + args
+  LinkMedium medium = LinkMedium::kPipe;
+};
+
+class FlightLink {
+ public:
+  explicit FlightLink(FlightProcessSpec spec);
+  ~FlightLink();
+  FlightLink(const FlightLink&) = delete;
+  FlightLink& operator=(const FlightLink&) = delete;
+
+  // (Re)starts the process; throws InputError when it cannot be started.
+  void start();
+  bool alive();
+  // Kills the process (fault injection, or shutdown of a stuck one) and reaps it.
+  void kill_process();
+  // Sends a graceful shutdown, waits up to `timeout` for the exit, then kills.
+  void stop(std::chrono::milliseconds timeout);
+
+  // Writes raw bytes; false when the far end is gone.
+  bool send_bytes(const uint8_t* data, size_t n);
+  // Encodes and sends one frame (the bytes are also returned in `bytes` when given).
+  bool send_frame(const flight::link::Header& h, const uint8_t* payload, std::vector<uint8_t>* bytes = nullptr);
+
+  // Waits until a command frame arrives or the deadline passes. Frames of other types and
+  // undecodable bytes are counted and skipped.
+  std::optional<flight::link::CommandMsg> receive_command(std::chrono::steady_clock::time_point deadline);
+
+  int restarts() const { return restarts_; }
+  uint32_t rx_crc_errors() const { return decoder_.crc_errors; }
+
+ private:
+  FlightProcessSpec spec_;
+  pid_t pid_ = -1;
+  int to_fc_ = -1;
+  int from_fc_ = -1;
+  int pty_slave_ = -1;
+  int restarts_ = -1;
+  flight::link::Decoder decoder_{};
+  std::vector<uint8_t> rx_;
+  size_t rx_pos_ = 0;
+  size_t rx_fill_ = 0;
+};
+
+// Splits a runner command line on spaces ("qemu-aarch64 -L /usr/aarch64-linux-gnu").
+std::vector<std::string> split_words(const std::string& s);
+
+}  // namespace pinpoint
