@@ -99,9 +99,9 @@ std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
 std::string summary_table(const Summary& s, const std::string& label) {
   std::ostringstream os;
   os << std::fixed;
-  os << "| " << std::left << std::setw(18) << "guidance" << " | pos mean | pos std | pos max | vel mean | vel std | vel max | fuel mean | success | N    |\n";
-  os << "|" << std::string(20, '-') << "|----------|---------|---------|----------|---------|---------|-----------|---------|------|\n";
-  os << "| " << std::setw(18) << label << std::right << " | " << std::setprecision(2) << std::setw(6) << s.pos_err_m.mean << " m | "
+  os << "| " << std::left << std::setw(28) << "guidance" << " | pos mean | pos std | pos max | vel mean | vel std | vel max | fuel mean | success | N    |\n";
+  os << "|" << std::string(30, '-') << "|----------|---------|---------|----------|---------|---------|-----------|---------|------|\n";
+  os << "| " << std::setw(28) << label << std::right << " | " << std::setprecision(2) << std::setw(6) << s.pos_err_m.mean << " m | "
      << std::setw(5) << s.pos_err_m.std << " m | " << std::setw(5) << s.pos_err_m.max << " m | " << std::setw(4) << s.vel_err_mps.mean
      << " m/s | " << std::setw(3) << s.vel_err_mps.std << " m/s | " << std::setw(3) << s.vel_err_mps.max << " m/s | " << std::setprecision(1)
      << std::setw(6) << s.fuel_kg.mean << " kg | " << std::setw(6) << 100.0 * s.success_rate << "% | " << std::setw(4) << s.episodes

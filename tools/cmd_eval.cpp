@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "flight_bridge.hpp"
 #include "progress.hpp"
 #include "run_setup.hpp"
 #include "sim/error.hpp"
@@ -31,12 +32,14 @@ void run_eval(const EvalOptions& o) {
       o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
   const GuidanceFactory make_guidance = guidance_factory(o.guidance, config, o.arith);
   const EnvironmentFactory make_env = environment_factory(config);
+  // What the records call this guidance: the policy names its weights and arithmetic.
+  const std::string label = o.guidance == "policy" ? "policy " + shipped_policy_name() + " " + o.arith : o.guidance;
   prepare_output_dir(o.out);
   // A stale summary from an earlier run must not pass for this one's while it runs.
   std::filesystem::remove(std::filesystem::path(o.out) / "summary.json");
-  record_run(o.out, config, o.seed, o.guidance);
+  record_run(o.out, config, o.seed, label);
 
-  ProgressLine progress("eval " + o.guidance, "episodes");
+  ProgressLine progress("eval " + label, "episodes");
   BatchOptions bo;
   bo.threads = o.threads;
   bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
@@ -56,8 +59,8 @@ void run_eval(const EvalOptions& o) {
   }
   const Summary summary = summarize(records);
   write_file_atomic((std::filesystem::path(o.out) / "episodes.csv").string(), episodes_csv(records));
-  write_file_atomic((std::filesystem::path(o.out) / "summary.json").string(), summary_json(summary, o.guidance, o.seed));
-  std::printf("%s", summary_table(summary, o.guidance).c_str());
+  write_file_atomic((std::filesystem::path(o.out) / "summary.json").string(), summary_json(summary, label, o.seed));
+  std::printf("%s", summary_table(summary, label).c_str());
   std::printf("crossed z=0: %zu/%zu, with constraint violations: %zu; results in %s\n", summary.crossed, summary.episodes,
               summary.with_violations, o.out.c_str());
 }

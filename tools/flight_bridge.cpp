@@ -30,6 +30,8 @@ void observation_to_sensor(const Observation& obs, flight::link::SensorMsg& out,
   }
 }
 
+std::string shipped_policy_name() { return flight::shipped::kName; }
+
 struct FlightPolicyGuidance::Impl {
   FlightArith arith;
   flight::GuidanceF32 f32;

@@ -22,6 +22,9 @@ FlightArith parse_flight_arith(const std::string& name);
 // of the flight module's size.
 void observation_to_sensor(const Observation& obs, flight::link::SensorMsg& out, int64_t* t_us);
 
+// Name of the shipped weight header (flight/generated/shipped_weights.hpp).
+std::string shipped_policy_name();
+
 // The shipped policy (flight/generated/shipped_weights.hpp) run through the flight
 // executive in this process, one instance per thread.
 class FlightPolicyGuidance final : public Guidance {

@@ -1,9 +1,22 @@
 #!/usr/bin/env bash
-# The main job on the embedded defaults: installs what is missing, builds, and flies a
-# Monte Carlo batch of 100 landings with all dispersions; results in out/main/.
+# The main job on the embedded defaults: installs what is missing, builds, flies the same
+# Monte Carlo batch of 100 landings (all dispersions) with the ZEM/ZEV baseline and with
+# the shipped policy through the flight module in float and in fixed point, then writes
+# the landing report (Markdown + PNG figures) and prints its path. Results in out/main/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/deps.sh build
 if [ ! -f build/release/CMakeCache.txt ]; then cmake --preset release >/dev/null; fi
 cmake --build --preset release --target pinpoint
-build/release/bin/pinpoint eval --guidance zemzev --episodes 100 --seed 1 --out out/main "$@"
+pp=build/release/bin/pinpoint
+out=out/main
+common=(--episodes 100 --seed 1 "$@")
+$pp eval --guidance zemzev "${common[@]}" --trajectories --out $out/zemzev
+$pp eval --guidance policy --arith float "${common[@]}" --trajectories --out $out/policy-float
+$pp eval --guidance policy --arith fixed "${common[@]}" --out $out/policy-fixed
+weights=$(sed -n 's/.*"guidance": "policy \([^ ]*\) float".*/\1/p' $out/policy-float/summary.json)
+/usr/bin/python3 tools/report/report.py --out $out --title "pinpoint landing report (embedded defaults, seed 1)" \
+  --run "ZEM/ZEV (true state)=$out/zemzev" \
+  --run "policy $weights, float=$out/policy-float" \
+  --run "policy $weights, fixed=$out/policy-fixed" \
+  --note "Policy weights: flight/generated/$weights.hpp (see docs/results.md for how they were made)."

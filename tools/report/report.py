@@ -1,0 +1,263 @@
+#!/usr/bin/python3
+"""The landing report: figures (PNG) drawn from the CSV outputs of `pinpoint eval`,
+`pinpoint hil` and `pinpoint train`, and one Markdown page with the spec §8 table.
+
+    report.py --out DIR --run LABEL=RUN_DIR [--run ...] [--train TRAIN_CSV] [--frames DIR]
+
+Every run folder holds episodes.csv and summary.json (and trajectories/ when flown with
+--trajectories). Figures are written next to the report; each figure's data is the CSV
+it was drawn from, named in the report. Uses Debian's python3-matplotlib only.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import tempfile
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PAPER = {"label": "paper, GRU policy (spec §8)", "pos": (4.5, 1.2, 6.4), "vel": (9.19, 0.7, 10.1), "fuel": 141.1}
+
+
+def fail(msg):
+    print(f"report.py: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def read_csv(path):
+    try:
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"{path}: {e.strerror}")
+
+
+def read_run(label, folder):
+    summary_path = os.path.join(folder, "summary.json")
+    try:
+        with open(summary_path) as f:
+            summary = json.load(f)
+    except OSError:
+        fail(f"{summary_path}: missing (the run did not complete)")
+    except json.JSONDecodeError as e:
+        fail(f"{summary_path}: not JSON ({e})")
+    episodes = read_csv(os.path.join(folder, "episodes.csv"))
+    for i, row in enumerate(episodes, start=2):
+        for key in ("pos_err_m", "vel_err_ms", "fuel_kg", "success", "failure_axis"):
+            if key not in row:
+                fail(f"{folder}/episodes.csv:{i}: column '{key}' missing")
+    trajectories = {}
+    tdir = os.path.join(folder, "trajectories")
+    if os.path.isdir(tdir):
+        for name in sorted(os.listdir(tdir)):
+            if name.endswith(".csv"):
+                trajectories[name[:-4]] = read_csv(os.path.join(tdir, name))
+    return {"label": label, "folder": folder, "summary": summary, "episodes": episodes, "trajectories": trajectories}
+
+
+def save(fig, path):
+    # Atomic: a reader never sees half a PNG.
+    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", suffix=".png.tmp")
+    os.close(fd)
+    fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
+    os.replace(tmp, path)
+
+
+def fig_trajectories(run, path, limit=12):
+    names = list(run["trajectories"])[:limit]
+    if not names:
+        return None
+    fig = plt.figure(figsize=(13, 9))
+    ax3 = fig.add_subplot(2, 2, 1, projection="3d")
+    axes = [fig.add_subplot(2, 2, k) for k in (2, 3, 4)]
+    planes = [("x_m", "z_m", "downrange x [m]", "elevation z [m]"),
+              ("y_m", "z_m", "crossrange y [m]", "elevation z [m]"),
+              ("x_m", "y_m", "downrange x [m]", "crossrange y [m]")]
+    for name in names:
+        rows = run["trajectories"][name]
+        x = [float(r["x_m"]) for r in rows]
+        y = [float(r["y_m"]) for r in rows]
+        z = [float(r["z_m"]) for r in rows]
+        ax3.plot(x, y, z, lw=1)
+        cols = {"x_m": x, "y_m": y, "z_m": z}
+        for ax, (a, b, _, _) in zip(axes, planes):
+            ax.plot(cols[a], cols[b], lw=1)
+    ax3.set_xlabel("x [m]")
+    ax3.set_ylabel("y [m]")
+    ax3.set_zlabel("z [m]")
+    ax3.set_title(f"{run['label']}: {len(names)} test trajectories")
+    for ax, (_, _, la, lb) in zip(axes, planes):
+        ax.set_xlabel(la)
+        ax.set_ylabel(lb)
+        ax.grid(True, alpha=0.3)
+        ax.plot([0], [0], "k*", ms=10)
+    fig.tight_layout()
+    save(fig, path)
+    return path
+
+
+def fig_terminal(runs, path):
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.5))
+    for run in runs:
+        pos = [float(r["pos_err_m"]) for r in run["episodes"]]
+        vel = [float(r["vel_err_ms"]) for r in run["episodes"]]
+        fail_mask = [int(r["failure_axis"]) >= 0 for r in run["episodes"]]
+        axes[0].scatter([p for p, f in zip(pos, fail_mask) if not f], [v for v, f in zip(vel, fail_mask) if not f],
+                        s=12, label=f"{run['label']} (no failure)")
+        axes[0].scatter([p for p, f in zip(pos, fail_mask) if f], [v for v, f in zip(vel, fail_mask) if f],
+                        s=12, marker="x", label=f"{run['label']} (engine failure)")
+        axes[1].hist(pos, bins=30, alpha=0.5, label=run["label"])
+        axes[2].hist(vel, bins=30, alpha=0.5, label=run["label"])
+    axes[0].set_xscale("symlog", linthresh=0.01)
+    axes[0].set_yscale("symlog", linthresh=0.01)
+    axes[0].axvline(PAPER["pos"][0], color="k", ls=":", lw=1)
+    axes[0].axhline(PAPER["vel"][0], color="k", ls=":", lw=1)
+    axes[0].set_xlabel("terminal position error [m]")
+    axes[0].set_ylabel("terminal velocity error [m/s]")
+    axes[0].set_title("Monte Carlo terminal errors (dotted: paper means)")
+    axes[0].legend(fontsize=7)
+    axes[1].set_xlabel("terminal position error [m]")
+    axes[1].set_ylabel("episodes")
+    axes[2].set_xlabel("terminal velocity error [m/s]")
+    for ax in axes[1:]:
+        ax.set_yscale("log")
+        ax.legend(fontsize=7)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    save(fig, path)
+    return path
+
+
+def fig_learning(train_csv, path):
+    rows = read_csv(train_csv)
+    if not rows:
+        return None
+    needed = ["episodes", "pos_err_mean_m", "vel_err_mean_ms", "mean_return"]
+    for k in needed:
+        if k not in rows[0]:
+            fail(f"{train_csv}: column '{k}' missing")
+    ep = [float(r["episodes"]) for r in rows]
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4))
+    for ax, key, label in zip(axes, needed[1:], ["terminal position error mean [m]", "terminal velocity error mean [m/s]",
+                                                "mean episode return"]):
+        ax.plot(ep, [float(r[key]) for r in rows])
+        ax.set_xlabel("training episodes")
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[0].set_yscale("log")
+    axes[1].set_yscale("log")
+    fig.tight_layout()
+    save(fig, path)
+    return path
+
+
+def fig_frames(frames_dir, path, limit=10):
+    names = sorted(n for n in os.listdir(frames_dir) if n.endswith(".png"))
+    if not names:
+        return None
+    step = max(1, len(names) // limit)
+    chosen = names[::step][:limit]
+    fig, axes = plt.subplots(1, len(chosen), figsize=(2 * len(chosen), 2.4))
+    if len(chosen) == 1:
+        axes = [axes]
+    for ax, n in zip(axes, chosen):
+        ax.imshow(plt.imread(os.path.join(frames_dir, n)), cmap="gray", vmin=0, vmax=1, interpolation="nearest")
+        ax.set_title(n[:-4], fontsize=7)
+        ax.axis("off")
+    fig.tight_layout()
+    save(fig, path)
+    return path
+
+
+def table(runs):
+    lines = ["| guidance | pos mean | pos std | pos max | vel mean | vel std | vel max | fuel mean | success | N |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for run in runs:
+        s = run["summary"]
+        p, v = s["pos_err_m"], s["vel_err_ms"]
+        lines.append(f"| {run['label']} | {p['mean']:.2f} m | {p['std']:.2f} m | {p['max']:.2f} m | {v['mean']:.2f} m/s | "
+                     f"{v['std']:.2f} m/s | {v['max']:.2f} m/s | {s['fuel_kg']['mean']:.1f} kg | "
+                     f"{100 * s['success_rate']:.0f} % | {s['episodes']} |")
+    pp, pv = PAPER["pos"], PAPER["vel"]
+    lines.append(f"| {PAPER['label']} | {pp[0]} m | {pp[1]} m | {pp[2]} m | {pv[0]} m/s | {pv[1]} m/s | {pv[2]} m/s | "
+                 f"{PAPER['fuel']} kg | | |")
+    return "\n".join(lines)
+
+
+def split_table(runs):
+    """Terminal errors with and without engine failure, per run."""
+    lines = ["| guidance | episodes | pos mean | vel mean | success |", "|---|---|---|---|---|"]
+    for run in runs:
+        for name, keep in (("no failure", lambda r: int(r["failure_axis"]) < 0), ("engine failure", lambda r: int(r["failure_axis"]) >= 0)):
+            rows = [r for r in run["episodes"] if keep(r)]
+            if not rows:
+                continue
+            pos = sum(float(r["pos_err_m"]) for r in rows) / len(rows)
+            vel = sum(float(r["vel_err_ms"]) for r in rows) / len(rows)
+            ok = sum(int(r["success"]) for r in rows) / len(rows)
+            lines.append(f"| {run['label']}, {name} | {len(rows)} | {pos:.2f} m | {vel:.2f} m/s | {100 * ok:.0f} % |")
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", required=True, help="report folder (report.md and the PNGs)")
+    ap.add_argument("--run", action="append", default=[], help="LABEL=RUN_DIR of a pinpoint eval/hil run")
+    ap.add_argument("--train", help="train.csv of a training run (learning curves)")
+    ap.add_argument("--frames", help="folder of camera frames (PNG) for the image strip")
+    ap.add_argument("--title", default="pinpoint landing report")
+    ap.add_argument("--note", action="append", default=[], help="a paragraph for the report")
+    args = ap.parse_args()
+    if not args.run:
+        fail("--run: at least one LABEL=RUN_DIR is needed")
+    runs = []
+    for spec in args.run:
+        if "=" not in spec:
+            fail(f"--run: '{spec}' is not LABEL=RUN_DIR")
+        label, folder = spec.split("=", 1)
+        runs.append(read_run(label, folder))
+    os.makedirs(args.out, exist_ok=True)
+    out = args.out
+    figures = []
+    for i, run in enumerate(runs):
+        if run["trajectories"]:
+            p = fig_trajectories(run, os.path.join(out, f"fig_trajectories_{i}.png"))
+            figures.append((f"Trajectories, {run['label']} (from {run['folder']}/trajectories/)", p))
+    figures.append(("Terminal errors (from the runs' episodes.csv)", fig_terminal(runs, os.path.join(out, "fig_terminal_errors.png"))))
+    if args.train:
+        p = fig_learning(args.train, os.path.join(out, "fig_learning_curves.png"))
+        if p:
+            figures.append((f"Learning curves (from {args.train})", p))
+    if args.frames and os.path.isdir(args.frames):
+        p = fig_frames(args.frames, os.path.join(out, "fig_image_strip.png"))
+        if p:
+            figures.append((f"Camera frames (from {args.frames})", p))
+
+    md = [f"# {args.title}", "", "Terminal errors at the z = 0 crossing over the same scenarios (spec §8 layout).", "",
+          table(runs), "", "## With and without engine failure", "", split_table(runs), ""]
+    for n in args.note:
+        md += [n, ""]
+    md += ["## Figures", ""]
+    for caption, p in figures:
+        md += [f"### {caption}", "", f"![{caption}]({os.path.basename(p)})", ""]
+    md += ["## Runs", ""]
+    for run in runs:
+        md.append(f"- {run['label']}: `{run['folder']}` (seed {run['summary'].get('seed')}, "
+                  f"guidance {run['summary'].get('guidance')}; configuration in config.toml, command in run.json)")
+    path = os.path.join(out, "report.md")
+    fd, tmp = tempfile.mkstemp(dir=out, suffix=".md.tmp")
+    with os.fdopen(fd, "w") as f:
+        f.write("\n".join(md) + "\n")
+    os.replace(tmp, path)
+    print(path)
+
+
+if __name__ == "__main__":
+    main()
