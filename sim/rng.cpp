@@ -16,10 +16,12 @@ uint64_t derive_seed(uint64_t seed, uint64_t stream) {
 }
 
 Rng::Rng(uint64_t seed) {
+  // The reference seeding: the state words are the first four outputs of a splitmix64
+  // generator started at `seed` (splitmix64(x) advances by the golden gamma first).
   uint64_t x = seed;
   for (auto& s : s_) {
-    x = splitmix64(x);
-    s = x;
+    s = splitmix64(x);
+    x += 0x9E3779B97F4A7C15ULL;
   }
 }
 

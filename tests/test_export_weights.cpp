@@ -38,18 +38,6 @@ TEST(ExportWeights, RandomSetIsSeededAndValid) {
   }
 }
 
-TEST(ExportWeights, UniformStreamIsInUnitIntervalWithTheRightMean) {
-  we::Xoshiro256 rng(123);
-  double sum = 0.0;
-  for (int i = 0; i < 100000; ++i) {
-    const double u = rng.uniform01();
-    ASSERT_GE(u, 0.0);
-    ASSERT_LT(u, 1.0);
-    sum += u;
-  }
-  EXPECT_NEAR(sum / 100000.0, 0.5, 0.005);
-}
-
 TEST(ExportWeights, CommittedHeaderIsWhatTheWriterProduces) {
   const std::filesystem::path committed =
       std::filesystem::path(PINPOINT_SOURCE_DIR) / "flight/generated/random_seed1.hpp";

@@ -21,12 +21,17 @@ TEST(Rng, SameSeedSameBits) {
 TEST(Rng, KnownFirstOutputsPinTheAlgorithm) {
   // xoshiro256** seeded through splitmix64 from 0: recomputed here from the published
   // definitions, so a change of algorithm (and of every stored result) shows up.
+  // Seeding: the first four outputs of splitmix64 started at the seed (Vigna's
+  // reference code: z = (x += 0x9E3779B97F4A7C15), then the finaliser).
   uint64_t x = 0;
   uint64_t s[4];
-  for (auto& v : s) {
-    x = splitmix64(x);
-    v = x;
-  }
+  auto splitmix_next = [&x]() {
+    uint64_t z = (x += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  };
+  for (auto& v : s) v = splitmix_next();
   auto rotl = [](uint64_t v, int k) { return (v << k) | (v >> (64 - k)); };
   Rng r(0);
   for (int i = 0; i < 10; ++i) {

@@ -1,5 +1,7 @@
 #include "weights_header.hpp"
 
+#include "sim/rng.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -10,24 +12,14 @@
 namespace pinpoint::ground::weights_export {
 namespace {
 
-std::uint64_t splitmix64(std::uint64_t& x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  std::uint64_t z = x;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
 template <class Layer>
-void fill_uniform(Xoshiro256& rng, Layer& layer, int fan_in) {
+void fill_uniform(Rng& rng, Layer& layer, int fan_in) {
   const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
   for (int i = 0; i < layer.kWeights; ++i) {
-    layer.weight[i] = static_cast<float>((2.0 * rng.uniform01() - 1.0) * bound);
+    layer.weight[i] = static_cast<float>((2.0 * rng.uniform() - 1.0) * bound);
   }
   for (int i = 0; i < layer.kBiases; ++i) {
-    layer.bias[i] = static_cast<float>((2.0 * rng.uniform01() - 1.0) * bound);
+    layer.bias[i] = static_cast<float>((2.0 * rng.uniform() - 1.0) * bound);
   }
 }
 
@@ -80,30 +72,9 @@ void write_blob(std::ostringstream& os, const Blob& b, const char* type, const c
 
 }  // namespace
 
-Xoshiro256::Xoshiro256(std::uint64_t seed) {
-  std::uint64_t x = seed;
-  for (std::uint64_t& s : s_) {
-    s = splitmix64(x);
-  }
-}
-
-std::uint64_t Xoshiro256::next() {
-  const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
-  const std::uint64_t t = s_[1] << 17;
-  s_[2] ^= s_[0];
-  s_[3] ^= s_[1];
-  s_[1] ^= s_[2];
-  s_[0] ^= s_[3];
-  s_[2] ^= t;
-  s_[3] = rotl(s_[3], 45);
-  return result;
-}
-
-double Xoshiro256::uniform01() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
 std::unique_ptr<flight::WeightBlobF32> random_weights(std::uint64_t seed) {
   auto b = std::make_unique<flight::WeightBlobF32>();
-  Xoshiro256 rng(seed);
+  Rng rng(seed);
   b->norm = flight::Normalisation{0.5f, 4.0f, 2000.0f, 0.001f, -25.0f, 0.05f};
   fill_uniform(rng, b->conv1, flight::Conv1::kFanIn);
   fill_uniform(rng, b->conv2, flight::Conv2::kFanIn);

@@ -17,20 +17,8 @@
 
 namespace pinpoint::ground::weights_export {
 
-// splitmix64 (seeding) and xoshiro256** (the stream): portable, specified bit for bit,
-// unlike the std:: distributions.
-class Xoshiro256 {
- public:
-  explicit Xoshiro256(std::uint64_t seed);
-  std::uint64_t next();
-  // Uniform in [0, 1): the top 53 bits, exact in double.
-  double uniform01();
-
- private:
-  std::uint64_t s_[4];
-};
-
-// A float weight set drawn from the seed: every weight and bias uniform in
+// A float weight set drawn from the seed with the project generator (sim/rng.hpp):
+// every weight and bias uniform in
 // [-1/sqrt(fan_in), 1/sqrt(fan_in)] (PyTorch's default; fan_in of the GRU = hidden),
 // drawn layer by layer in blob order, weights before biases; default normalisation
 // (image (p - 0.5) * 4, altitude (h - 2000 m) / 1000 m, vz (v + 25 m/s) / 20 m/s).
