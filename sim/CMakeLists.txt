@@ -29,3 +29,12 @@ pinpoint_add_test(NAME test_zemzev SOURCES test_zemzev.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_monte_carlo SOURCES test_monte_carlo.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_results_io SOURCES test_results_io.cpp LIBS pinpoint_sim)
 pinpoint_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS pinpoint_sim)
+
+add_subdirectory(terrain)
+add_subdirectory(camera)
+
+# The assembled world (terrain + renderer + sensors) over the parts above.
+add_library(pinpoint_world STATIC world.cpp)
+target_link_libraries(pinpoint_world PUBLIC pinpoint_camera pinpoint_terrain pinpoint_sim)
+pinpoint_warnings(pinpoint_world)
+pinpoint_add_test(NAME test_world SOURCES test_world.cpp LIBS pinpoint_world)

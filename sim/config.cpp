@@ -21,7 +21,7 @@ struct Range {
 };
 
 using Getter = std::function<void*(Config&)>;
-enum class Kind { Real, Integer, Boolean, Vector };
+enum class Kind { Real, Integer, Boolean, Vector, Text };
 
 struct Entry {
   std::string section;
@@ -44,6 +44,9 @@ std::vector<Entry> make_table() {
   };
   auto boolean = [&t](const char* s, const char* k, auto getter, const char* doc) {
     t.push_back({s, k, Kind::Boolean, [getter](Config& c) -> void* { return &getter(c); }, {0, 1}, doc});
+  };
+  auto text = [&t](const char* s, const char* k, auto getter, const char* doc) {
+    t.push_back({s, k, Kind::Text, [getter](Config& c) -> void* { return &getter(c); }, {0, 0}, doc});
   };
   auto vector = [&t](const char* s, const char* k, auto getter, Range r, const char* doc) {
     t.push_back({s, k, Kind::Vector, [getter](Config& c) -> void* { return &getter(c); }, r, doc});
@@ -87,6 +90,28 @@ std::vector<Entry> make_table() {
   real("altimeter", "alt_sigma_frac", [](Config& c) -> double& { return c.altimeter.alt_sigma_frac; }, {0, 1}, "altitude noise proportional to altitude, 1-sigma");
   real("altimeter", "vz_sigma_mps", [](Config& c) -> double& { return c.altimeter.vz_sigma_mps; }, {0, 1e3}, "vertical velocity noise, 1-sigma [m/s]");
   real("altimeter", "max_range_m", [](Config& c) -> double& { return c.altimeter.max_range_m; }, {1, 1e6}, "largest valid altitude [m]");
+  text("terrain", "source", [](Config& c) -> std::string& { return c.terrain.source; }, "\"procedural\" or \"dtm\"");
+  text("terrain", "dtm_path", [](Config& c) -> std::string& { return c.terrain.dtm_path; }, "GDAL-readable DTM (source = \"dtm\")");
+  integer("terrain", "seed", [](Config& c) -> int& { return c.terrain.seed; }, {0, 2147483647}, "procedural terrain seed");
+  real("terrain", "post_m", [](Config& c) -> double& { return c.terrain.post_m; }, {0.25, 100}, "procedural post spacing [m]");
+  real("terrain", "margin_m", [](Config& c) -> double& { return c.terrain.margin_m; }, {0, 1e5}, "terrain beyond the widest camera footprint [m]");
+  real("terrain", "crater_density", [](Config& c) -> double& { return c.terrain.crater_density; }, {0, 1}, "K of the crater SFD N(>D) = K D^-2 per m^2");
+  real("terrain", "crater_max_diameter_m", [](Config& c) -> double& { return c.terrain.crater_max_diameter_m; }, {1, 1e5}, "largest crater diameter [m]");
+  real("terrain", "roughness_m", [](Config& c) -> double& { return c.terrain.roughness_m; }, {0, 1e3}, "fractal relief RMS at 1 km wavelength [m]");
+  boolean("terrain", "boulders", [](Config& c) -> bool& { return c.terrain.boulders; }, "ejecta blocks around fresh craters");
+  boolean("terrain", "albedo_variation", [](Config& c) -> bool& { return c.terrain.albedo_variation; }, "brighter ejecta of fresh craters");
+  real("terrain", "dtm_offset_x_m", [](Config& c) -> double& { return c.terrain.dtm_offset_x_m; }, {-1e6, 1e6}, "target x relative to the DTM centre [m]");
+  real("terrain", "dtm_offset_y_m", [](Config& c) -> double& { return c.terrain.dtm_offset_y_m; }, {-1e6, 1e6}, "target y relative to the DTM centre [m]");
+  boolean("camera", "enabled", [](Config& c) -> bool& { return c.camera.enabled; }, "render camera frames into the observation");
+  integer("camera", "size", [](Config& c) -> int& { return c.camera.size; }, {1, 512}, "image size N (N x N pixels)");
+  real("camera", "focal_mm", [](Config& c) -> double& { return c.camera.focal_mm; }, {1, 1e4}, "focal length [mm]");
+  real("camera", "sensor_mm", [](Config& c) -> double& { return c.camera.sensor_mm; }, {0.1, 1e3}, "square sensor width [mm]");
+  real("camera", "sun_elevation_deg", [](Config& c) -> double& { return c.camera.sun_elevation_deg; }, {0.5, 90}, "sun elevation above the horizon [deg]");
+  real("camera", "sun_azimuth_deg", [](Config& c) -> double& { return c.camera.sun_azimuth_deg; }, {-360, 360}, "sun azimuth from +x towards +y [deg]");
+  real("camera", "exposure", [](Config& c) -> double& { return c.camera.exposure; }, {1e-3, 1}, "pixel value of flat mean-albedo ground at nadir");
+  real("camera", "noise_sigma", [](Config& c) -> double& { return c.camera.noise_sigma; }, {0, 1}, "pixel noise, 1-sigma");
+  text("camera", "renderer", [](Config& c) -> std::string& { return c.camera.renderer; }, "\"fast\" or \"reference\"");
+  integer("camera", "reference_samples", [](Config& c) -> int& { return c.camera.reference_samples; }, {1, 64}, "reference path: n x n samples per pixel");
   // clang-format on
   return t;
 }
@@ -181,6 +206,11 @@ Config parse_config(const std::string& toml_text, const std::string& source) {
           *static_cast<bool*>(dst) = *node.value<bool>();
           break;
         }
+        case Kind::Text: {
+          if (!node.is_string()) throw InputError(at + ": field '" + name + "' must be a string");
+          *static_cast<std::string*>(dst) = *node.value<std::string>();
+          break;
+        }
         case Kind::Vector: {
           const toml::array* arr = node.as_array();
           if (!arr || arr->size() != 3) throw InputError(at + ": field '" + name + "' must be an array of 3 numbers [x, y, z]");
@@ -216,6 +246,7 @@ void validate_config(const Config& c, const std::string& source) {
       case Kind::Real: check_range(*static_cast<double*>(p), e, source, at); break;
       case Kind::Integer: check_range(*static_cast<int*>(p), e, source, at); break;
       case Kind::Boolean: break;
+      case Kind::Text: break;
       case Kind::Vector:
         for (int i = 0; i < 3; ++i) check_range((*static_cast<Vec3*>(p))[i], e, source, at);
         break;
@@ -238,6 +269,13 @@ void validate_config(const Config& c, const std::string& source) {
     if (c.initial.r_min_m[i] > c.initial.r_max_m[i]) fail_field(source, "initial.r_min_m", "exceeds initial.r_max_m on axis " + std::to_string(i));
     if (c.initial.v_min_mps[i] > c.initial.v_max_mps[i]) fail_field(source, "initial.v_min_mps", "exceeds initial.v_max_mps on axis " + std::to_string(i));
   }
+  if (c.terrain.source != "procedural" && c.terrain.source != "dtm") {
+    fail_field(source, "terrain.source", "= \"" + c.terrain.source + "\" is not one of \"procedural\", \"dtm\"");
+  }
+  if (c.terrain.source == "dtm" && c.terrain.dtm_path.empty()) fail_field(source, "terrain.dtm_path", "is empty but terrain.source = \"dtm\"");
+  if (c.camera.renderer != "fast" && c.camera.renderer != "reference") {
+    fail_field(source, "camera.renderer", "= \"" + c.camera.renderer + "\" is not one of \"fast\", \"reference\"");
+  }
   if (c.initial.r_min_m.z() <= 0.0) {
     fail_field(source, "initial.r_min_m", "z = " + fmt_real(c.initial.r_min_m.z()) + " must be above the target (z > 0)");
   }
@@ -259,6 +297,7 @@ std::string to_toml(const Config& config) {
       case Kind::Real: os << fmt_real(*static_cast<double*>(p)); break;
       case Kind::Integer: os << *static_cast<int*>(p); break;
       case Kind::Boolean: os << (*static_cast<bool*>(p) ? "true" : "false"); break;
+      case Kind::Text: os << toml::value<std::string>(*static_cast<std::string*>(p)); break;
       case Kind::Vector: {
         const Vec3& v = *static_cast<Vec3*>(p);
         os << "[" << fmt_real(v.x()) << ", " << fmt_real(v.y()) << ", " << fmt_real(v.z()) << "]";

@@ -76,6 +76,41 @@ struct AltimeterParams {
   double max_range_m = 10000.0;    // beyond this the sample is flagged invalid
 };
 
+// The ground under the descent (sim/terrain/). "procedural": the seeded lunar terrain,
+// sized from the camera's field of view over the initial-condition box plus margin_m.
+// "dtm": a real elevation model read with GDAL from dtm_path; its centre (plus the
+// offsets) lies under the target and its mean height at -target.height_above_ground_m.
+struct TerrainParams {
+  std::string source = "procedural";  // "procedural" or "dtm"
+  std::string dtm_path;                // GDAL-readable raster (source = "dtm")
+  int seed = 1;                        // procedural terrain seed (deterministic)
+  double post_m = 2.0;                 // post spacing [m] (procedural; DTMs keep theirs)
+  double margin_m = 300.0;             // extra terrain beyond the widest footprint [m]
+  double crater_density = 0.05;        // K of the crater SFD N(>D) = K D^-2 per m^2 (D in m)
+  double crater_max_diameter_m = 1200.0;
+  double roughness_m = 8.0;            // RMS of the fractal relief at 1 km wavelength [m]
+  bool boulders = true;                // ejecta blocks around fresh craters
+  bool albedo_variation = true;        // brighter ejecta of fresh craters
+  double dtm_offset_x_m = 0.0;         // target position relative to the DTM centre [m]
+  double dtm_offset_y_m = 0.0;
+};
+
+// The down-looking camera of spec §4 (sim/camera/). Sun azimuth is measured in the
+// target frame from +x (downrange) towards +y; elevation above the horizon.
+struct CameraParams {
+  bool enabled = true;
+  int size = 16;                       // N x N pixels
+  double focal_mm = 50.0;
+  double sensor_mm = 36.0;             // square sensor width
+  double sun_elevation_deg = 30.0;
+  double sun_azimuth_deg = 150.0;
+  double exposure = 0.5;               // flat ground of mean albedo at nadir maps to this value
+                                       // (so the normal albedo itself cancels out)
+  double noise_sigma = 0.0;            // white Gaussian pixel noise (1-sigma, in [0, 1] units)
+  std::string renderer = "fast";       // "fast" (radiance map + SAT) or "reference" (Embree)
+  int reference_samples = 8;           // reference path: n x n stratified samples per pixel
+};
+
 struct Config {
   VehicleParams vehicle;
   WorldParams world;
@@ -85,6 +120,8 @@ struct Config {
   RewardParams reward;
   EpisodeParams episode;
   AltimeterParams altimeter;
+  TerrainParams terrain;
+  CameraParams camera;
 };
 
 // Parses TOML text (`source` names it in errors) over the defaults. Unknown sections

@@ -10,20 +10,29 @@
 #include "flight_bridge.hpp"
 #include "sim/monte_carlo.hpp"
 #include "sim/results_io.hpp"
+#include "sim/world.hpp"
 
 using namespace pinpoint;
 namespace lk = flight::link;
 
 namespace {
+// A small world with terrain and camera, so that the policy really runs on frames (a
+// missing frame would only ever exercise the safe response).
 Config test_config() {
   Config c;
   c.episode.max_time_s = 30.0;  // 150 steps: enough for every fault schedule below
+  c.initial.r_min_m = Vec3(150, -20, 200);
+  c.initial.r_max_m = Vec3(200, 20, 250);
+  c.initial.v_min_mps = Vec3(-10, -3, -5);
+  c.initial.v_max_mps = Vec3(-8, 3, -3);
+  c.target.height_above_ground_m = 100;
+  c.terrain.post_m = 4.0;
   return c;
 }
 
 EnvironmentFactory env_factory(const Config& c) {
-  auto surface = flat_surface(c);
-  return [c, surface]() { return std::make_unique<Environment>(c, surface, default_sensors(c)); };
+  static const std::shared_ptr<const World> world = make_world(c);
+  return environment_factory(world);
 }
 
 HilOptions options(const std::string& arith, LinkFault fault = LinkFault::kNone, LinkMedium medium = LinkMedium::kPipe) {
@@ -76,6 +85,7 @@ TEST(Hil, MatchesTheInProcessRunBitForBit) {
     const RigRun rig = run(options(arith), scenarios, 2);
     EXPECT_EQ(episodes_csv(local), episodes_csv(rig.records)) << arith;
     for (const auto& e : rig.link) {
+      EXPECT_TRUE(e.status_bits & flight::kStatusInferred) << "the network never ran";
       EXPECT_EQ(e.lost, 0) << arith;
       EXPECT_EQ(e.replies, e.steps);
       EXPECT_EQ(e.link_bits, 0u);

@@ -8,7 +8,7 @@ add_library(pinpoint_tools STATIC
   hil/hil_guidance.cpp
 )
 target_include_directories(pinpoint_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pinpoint_tools PUBLIC pinpoint_sim pinpoint_flight pinpoint_flight_link
+target_link_libraries(pinpoint_tools PUBLIC pinpoint_world pinpoint_flight pinpoint_flight_link
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 pinpoint_warnings(pinpoint_tools)
 
@@ -17,6 +17,7 @@ add_executable(pinpoint
   main.cpp
   cmd_eval.cpp
   cmd_sim.cpp
+  cmd_render.cpp
   cmd_config.cpp
   cmd_hil.cpp
   cmd_weights.cpp

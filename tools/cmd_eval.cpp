@@ -7,6 +7,8 @@
 #include "flight_bridge.hpp"
 #include "progress.hpp"
 #include "run_setup.hpp"
+#include "sim/camera/frame_recorder.hpp"
+#include "sim/camera/image_io.hpp"
 #include "sim/error.hpp"
 #include "sim/results_io.hpp"
 
@@ -23,6 +25,7 @@ struct EvalOptions {
   std::string out;
   int threads = 0;
   bool trajectories = false;
+  std::vector<int64_t> save_frames;
 };
 
 void run_eval(const EvalOptions& o) {
@@ -57,6 +60,23 @@ void run_eval(const EvalOptions& o) {
       write_file_atomic((dir / ("episode_" + std::to_string(s.id) + ".csv")).string(), trajectory_csv(rows));
     }
   }
+  if (!o.save_frames.empty()) {
+    // Re-fly the chosen episodes (same bits as in the batch) and keep the frames shown.
+    auto env = make_env();
+    FrameRecorder recorder(make_guidance());
+    for (const int64_t id : o.save_frames) {
+      const Scenario* s = nullptr;
+      for (const Scenario& c : scenarios) s = c.id == id ? &c : s;
+      if (!s) throw InputError("--save-frames: no episode with id " + std::to_string(id));
+      fly_episode(*env, recorder, *s, episode_noise_seed(o.seed, s->id), nullptr);
+      const std::filesystem::path dir = std::filesystem::path(o.out) / "frames" / ("episode_" + std::to_string(id));
+      std::filesystem::create_directories(dir);
+      for (size_t k = 0; k < recorder.frames().size(); ++k) {
+        const CameraFrame& f = recorder.frames()[k];
+        write_png((dir / ("frame_" + std::to_string(k) + ".png")).string(), f.pixels, f.size);
+      }
+    }
+  }
   const Summary summary = summarize(records);
   write_file_atomic((std::filesystem::path(o.out) / "episodes.csv").string(), episodes_csv(records));
   write_file_atomic((std::filesystem::path(o.out) / "summary.json").string(), summary_json(summary, label, o.seed));
@@ -81,6 +101,8 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--out", o->out, "Output folder")->required();
   cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")->capture_default_str();
   cmd->add_flag("--trajectories", o->trajectories, "Also write every episode's trajectory to OUT/trajectories/");
+  cmd->add_option("--save-frames", o->save_frames, "Episode ids whose camera frames go to OUT/frames/episode_<id>/frame_<k>.png (e.g. 0,3,5)")
+      ->delimiter(',');
   cmd->callback([o]() { run_eval(*o); });
 }
 

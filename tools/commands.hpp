@@ -8,4 +8,5 @@ void add_sim_command(CLI::App& app);
 void add_config_command(CLI::App& app);
 void add_hil_command(CLI::App& app);
 void add_weights_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 }  // namespace pinpoint

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Help for every subcommand");
   pinpoint::add_eval_command(app);
   pinpoint::add_sim_command(app);
+  pinpoint::add_render_command(app);
   pinpoint::add_config_command(app);
   pinpoint::add_hil_command(app);
   pinpoint::add_weights_command(app);

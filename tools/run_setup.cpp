@@ -1,11 +1,13 @@
 #include "run_setup.hpp"
 
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "flight_bridge.hpp"
 #include "sim/error.hpp"
 #include "sim/results_io.hpp"
+#include "sim/world.hpp"
 #include "sim/zemzev.hpp"
 
 namespace pinpoint {
@@ -13,8 +15,10 @@ namespace pinpoint {
 Config load_run_config(const std::string& path) { return path.empty() ? Config{} : load_config(path); }
 
 EnvironmentFactory environment_factory(const Config& config) {
-  auto surface = flat_surface(config);
-  return [config, surface]() { return std::make_unique<Environment>(config, surface, default_sensors(config)); };
+  // The terrain (and the camera's radiance map) is built once and shared by all threads.
+  const std::shared_ptr<const World> world = make_world(config);
+  std::fprintf(stderr, "%s\n", world->describe().c_str());
+  return environment_factory(world);
 }
 
 GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith) {

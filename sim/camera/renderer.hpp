@@ -1,0 +1,77 @@
+// One camera interface, two render paths. Both deliver the pixel value of spec §4's
+// camera: the Lommel-Seeliger radiance (photometry.hpp) integrated over each pixel's
+// footprint, exposed and clamped to [0, 1], row-major, row 0 = image top (+y).
+//
+//  - ReferenceRenderer: Embree ray casting, n x n stratified (jittered) samples per pixel
+//    with a shadow ray per sample; the truth the fast path is checked against. Jitter
+//    comes from a fixed per-pixel seed, so repeated renders give identical bits.
+//  - FastRenderer: per sun direction, the RadianceMap (shaded + shadowed once); a frame
+//    evaluates the SAT at the (N+1)^2 pixel corners projected onto the terrain and takes
+//    four-corner differences. Parallax from relief is handled by projecting each corner
+//    onto the terrain smoothed at the pixel's scale (two fixed-point iterations on the
+//    height pyramid), so footprints tile the ground without gaps; the residual
+//    (occlusion behind relief, within-pixel foreshortening) is bounded by the
+//    fast-vs-reference tests. Cost: O(N^2), independent of the altitude.
+//
+// Renderers are immutable and thread-safe; callers own the RenderScratch (no allocation
+// per frame once it has grown to the frame size). A footprint that leaves the terrain
+// raises OutOfTerrainError naming the camera position and the terrain extent.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/camera/pinhole.hpp"
+#include "sim/camera/radiance_map.hpp"
+#include "sim/terrain/terrain.hpp"
+
+namespace pinpoint {
+
+struct RenderScratch {
+  std::vector<double> buffer;
+};
+
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  // pixels: cam.size * cam.size floats.
+  virtual void render(const Vec3& r_cam_m, const PinholeCamera& cam, RenderScratch& scratch, float* pixels) const = 0;
+  virtual const char* name() const = 0;
+  void render(const Vec3& r_cam_m, const PinholeCamera& cam, std::vector<float>& pixels) const;
+};
+
+class FastRenderer final : public Renderer {
+ public:
+  explicit FastRenderer(std::shared_ptr<const RadianceMap> map) : map_(std::move(map)) {}
+  using Renderer::render;
+  void render(const Vec3& r_cam_m, const PinholeCamera& cam, RenderScratch& scratch, float* pixels) const override;
+  const char* name() const override { return "fast"; }
+  const RadianceMap& map() const { return *map_; }
+
+ private:
+  std::shared_ptr<const RadianceMap> map_;
+};
+
+class ReferenceRenderer final : public Renderer {
+ public:
+  ReferenceRenderer(std::shared_ptr<const Terrain> terrain, const Photometry& photometry, int samples_per_axis)
+      : terrain_(std::move(terrain)), photometry_(photometry), samples_(samples_per_axis) {}
+  using Renderer::render;
+  void render(const Vec3& r_cam_m, const PinholeCamera& cam, RenderScratch& scratch, float* pixels) const override;
+  const char* name() const override { return "reference"; }
+
+ private:
+  std::shared_ptr<const Terrain> terrain_;
+  Photometry photometry_;
+  int samples_;
+};
+
+struct RenderSetup {
+  double radiance_map_s = 0.0;
+};
+
+// "fast" or "reference" (CameraParams::renderer); InputError for another name.
+std::shared_ptr<const Renderer> make_renderer(const std::string& kind, std::shared_ptr<const Terrain> terrain, const CameraParams& params,
+                                              RenderSetup* setup = nullptr, int threads = 0);
+
+}  // namespace pinpoint

@@ -1,0 +1,32 @@
+// The configured world, built once per run and shared read-only by every thread: the
+// terrain (procedural or a DTM, with its Embree scene) and the camera's renderer. Each
+// environment made from it gets its own sensors (radar altimeter against the terrain,
+// and the camera when enabled). The one place where sim/ assembles its parts; tools/
+// and ground/ both build their environments here.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "sim/camera/renderer.hpp"
+#include "sim/config.hpp"
+#include "sim/monte_carlo.hpp"
+#include "sim/terrain/terrain.hpp"
+
+namespace pinpoint {
+
+struct World {
+  Config config;
+  std::shared_ptr<const Terrain> terrain;
+  std::shared_ptr<const Renderer> renderer;  // null when the camera is disabled
+  TerrainSetup terrain_setup;
+  RenderSetup render_setup;
+  // "terrain: ...; 0.9 s + BVH 0.8 s; camera fast 16x16, radiance map 3.9 s"
+  std::string describe() const;
+};
+
+std::shared_ptr<const World> make_world(const Config& config);
+
+// Environments over the world: altimeter (+ camera) sensors, the terrain as the surface.
+EnvironmentFactory environment_factory(std::shared_ptr<const World> world);
+
+}  // namespace pinpoint

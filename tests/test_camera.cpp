@@ -1,0 +1,196 @@
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "sim/altimeter.hpp"
+#include "sim/camera/camera_sensor.hpp"
+#include "sim/camera/image_io.hpp"
+#include "sim/camera/renderer.hpp"
+#include "sim/environment.hpp"
+#include "sim/monte_carlo.hpp"
+#include "sim/terrain/procedural.hpp"
+#include "sim/zemzev.hpp"
+
+using namespace pinpoint;
+
+namespace {
+
+// The default configuration's terrain, built once for the whole test program.
+struct World {
+  Config config;
+  std::shared_ptr<const Terrain> terrain;
+  std::shared_ptr<const Renderer> fast, reference, reference_fine;
+};
+const World& world() {
+  static const World w = [] {
+    World x;
+    const auto t0 = std::chrono::steady_clock::now();
+    x.terrain = make_terrain(x.config);
+    x.fast = make_renderer("fast", x.terrain, x.config.camera);
+    CameraParams rp = x.config.camera;
+    rp.reference_samples = 6;
+    x.reference = make_renderer("reference", x.terrain, rp);
+    rp.reference_samples = 16;  // a 16x16 pixel spans ~75 x 75 cells: 256 samples keep its noise < 1 %
+    x.reference_fine = make_renderer("reference", x.terrain, rp);
+    std::printf("default terrain + radiance map: %.2f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return x;
+  }();
+  return w;
+}
+
+std::vector<Vec3> descent_positions(const Config& c, int every) {
+  Environment env(c, flat_surface(c), default_sensors(c));
+  ZemZevGuidance g(zemzev_params(c));
+  const Scenario s = sample_scenarios(c, 7, 1)[0];
+  std::vector<TrajectoryRow> rows;
+  fly_episode(env, g, s, 1, &rows);
+  std::vector<Vec3> out;
+  for (size_t k = 0; k < rows.size(); k += static_cast<size_t>(every)) out.push_back(rows[k].r_m);
+  out.push_back(rows.back().r_m);
+  return out;
+}
+
+struct Agreement {
+  double rms_raw = 0.0;   // RMS of fast - reference, [0, 1] frames
+  double rms_norm = 0.0;  // RMS of the standardised frames, over the reference's range
+  double worst_frame_raw = 0.0;
+};
+
+Agreement compare_along_descent(int size, int every, const Renderer& reference) {
+  const World& w = world();
+  const PinholeCamera cam{size, w.config.camera.focal_mm, w.config.camera.sensor_mm};
+  Agreement a;
+  std::vector<float> f, r, fs(static_cast<size_t>(size) * size), rs(fs.size());
+  double sum_raw = 0.0, sum_norm = 0.0;
+  size_t n = 0;
+  for (const Vec3& p : descent_positions(w.config, every)) {
+    w.fast->render(p, cam, f);
+    reference.render(p, cam, r);
+    standardise_frame(f.data(), size * size, fs.data());
+    standardise_frame(r.data(), size * size, rs.data());
+    const auto [lo, hi] = std::minmax_element(rs.begin(), rs.end());
+    const double range = std::max(1e-6, static_cast<double>(*hi - *lo));
+    double frame_raw = 0.0;
+    for (size_t k = 0; k < f.size(); ++k) {
+      frame_raw += (f[k] - r[k]) * (f[k] - r[k]);
+      sum_norm += (fs[k] - rs[k]) * (fs[k] - rs[k]) / (range * range);
+    }
+    sum_raw += frame_raw;
+    a.worst_frame_raw = std::max(a.worst_frame_raw, std::sqrt(frame_raw / f.size()));
+    n += f.size();
+  }
+  a.rms_raw = std::sqrt(sum_raw / n);
+  a.rms_norm = std::sqrt(sum_norm / n);
+  return a;
+}
+
+}  // namespace
+
+TEST(Pinhole, FieldOfViewAndFootprint) {
+  const PinholeCamera cam{16, 50.0, 36.0};
+  EXPECT_NEAR(cam.fov_rad() * 180.0 / M_PI, 39.598, 1e-3);
+  EXPECT_DOUBLE_EQ(cam.tx_edge(0), -0.36);
+  EXPECT_DOUBLE_EQ(cam.tx_edge(16), 0.36);
+  EXPECT_DOUBLE_EQ(cam.ty_edge(0), 0.36);  // row 0 = top = +y
+  // 2500 m above the ground one pixel covers 2500 * 0.72 / 16 = 112.5 m.
+  EXPECT_DOUBLE_EQ((cam.tx_edge(1) - cam.tx_edge(0)) * 2500.0, 112.5);
+}
+
+TEST(Camera, ImageOrientationFollowsTheFrameConvention) {
+  // Flat ground, bright albedo in the +x, +y quadrant: the image's top right.
+  HeightField f;
+  f.cols = f.rows = 301;
+  f.post_m = 2.0;
+  f.x0_m = f.y0_m = -300.0;
+  f.z_m.assign(static_cast<size_t>(301 * 301), -1000.0f);
+  f.albedo.assign(f.z_m.size(), 1.0f);
+  for (int i = 151; i < 301; ++i)
+    for (int j = 151; j < 301; ++j) f.albedo[f.index(i, j)] = 1.5f;
+  const auto t = std::make_shared<const Terrain>(std::move(f));
+  const CameraParams p;
+  for (const char* kind : {"fast", "reference"}) {
+    std::vector<float> img;
+    make_renderer(kind, t, p, nullptr, 1)->render(Vec3(0, 0, -500), PinholeCamera{8, 50, 36}, img);
+    EXPECT_GT(img[0 * 8 + 7], 1.3f * img[0 * 8 + 0]) << kind;  // top right vs top left
+    EXPECT_GT(img[0 * 8 + 7], 1.3f * img[7 * 8 + 7]) << kind;  // top right vs bottom right
+  }
+}
+
+TEST(Camera, RepeatedRendersGiveIdenticalBits) {
+  const World& w = world();
+  const Vec3 r(1800.0, 120.0, 2300.0);
+  for (const auto& ren : {w.fast, w.reference}) {
+    std::vector<float> a, b;
+    ren->render(r, PinholeCamera{16, 50, 36}, a);
+    ren->render(r, PinholeCamera{16, 50, 36}, b);
+    EXPECT_EQ(a, b) << ren->name();
+    float lo = 1, hi = 0;
+    for (float v : a) lo = std::min(lo, v), hi = std::max(hi, v);
+    EXPECT_GE(lo, 0.0f);
+    EXPECT_LE(hi, 1.0f);
+    EXPECT_GT(hi - lo, 0.05f) << ren->name() << ": a featureless frame";
+  }
+}
+
+TEST(Camera, FootprintOffTheTerrainIsAClearError) {
+  const World& w = world();
+  std::vector<float> img;
+  for (const auto& ren : {w.fast, w.reference}) {
+    try {
+      ren->render(Vec3(9000.0, 0.0, 2300.0), PinholeCamera{16, 50, 36}, img);
+      ADD_FAILURE() << ren->name() << ": no error";
+    } catch (const OutOfTerrainError& e) {
+      EXPECT_NE(std::string(e.what()).find("outside the terrain"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Camera, FastMatchesReferenceAlongADescent16) {
+  const Agreement a = compare_along_descent(16, 8, *world().reference_fine);
+  std::printf("16x16: RMS fast-reference %.4f (raw [0,1]), %.4f (standardised / range), worst frame %.4f\n", a.rms_raw, a.rms_norm,
+              a.worst_frame_raw);
+  EXPECT_LE(a.rms_raw, 0.02);
+  EXPECT_LE(a.rms_norm, 0.02);
+}
+
+TEST(Camera, FastMatchesReferenceAlongADescent64) {
+  const Agreement a = compare_along_descent(64, 24, *world().reference);
+  std::printf("64x64: RMS fast-reference %.4f (raw [0,1]), %.4f (standardised / range), worst frame %.4f\n", a.rms_raw, a.rms_norm,
+              a.worst_frame_raw);
+  EXPECT_LE(a.rms_raw, 0.02);
+  EXPECT_LE(a.rms_norm, 0.02);
+}
+
+TEST(CameraSensor, EpisodesCarryDeterministicFramesWithoutReallocation) {
+  const World& w = world();
+  Config c = w.config;
+  c.camera.noise_sigma = 0.01;
+  auto make = [&] {
+    std::vector<std::unique_ptr<Sensor>> s;
+    s.push_back(std::make_unique<RadarAltimeter>(c.altimeter));
+    s.push_back(std::make_unique<CameraSensor>(w.fast, c.camera));
+    return std::make_unique<Environment>(c, w.terrain, std::move(s));
+  };
+  auto e1 = make(), e2 = make();
+  const Scenario s = sample_scenarios(c, 3, 1)[0];
+  e1->reset(s, 11);
+  e2->reset(s, 11);
+  const float* data = e1->observation().camera.pixels.data();
+  ZemZevGuidance g1(zemzev_params(c)), g2(zemzev_params(c));
+  int steps = 0;
+  while (!e1->done() && steps < 60) {
+    const Observation& o1 = e1->observation();
+    const Observation& o2 = e2->observation();
+    ASSERT_EQ(o1.camera.size, 16);
+    ASSERT_EQ(o1.camera.pixels, o2.camera.pixels) << "step " << steps;
+    ASSERT_EQ(o1.camera.pixels.data(), data);
+    EXPECT_DOUBLE_EQ(o1.camera.t_s, o1.t_s);
+    EXPECT_NEAR(o1.altimeter.altitude_m, o1.truth.r_m.z() - w.terrain->ground_z_m(o1.truth.r_m.x(), o1.truth.r_m.y()), 1e-9);
+    e1->step(g1.command_n(o1));
+    e2->step(g2.command_n(o2));
+    ++steps;
+  }
+  EXPECT_EQ(steps, 60);
+}
