@@ -159,6 +159,8 @@ void fail_field(const std::string& source, const std::string& field, const std::
 
 }  // namespace
 
+bool is_foreign_config_section(const std::string& section) { return section == "train"; }
+
 Config parse_config(const std::string& toml_text, const std::string& source) {
   toml::table root;
   try {
@@ -172,6 +174,7 @@ Config parse_config(const std::string& toml_text, const std::string& source) {
   for (auto&& [sec_key, sec_node] : root) {
     const std::string sec(sec_key.str());
     const toml::table* sec_table = sec_node.as_table();
+    if (is_foreign_config_section(sec)) continue;  // another module reads it from the same file
     bool known_section = false;
     for (const auto& e : table()) known_section = known_section || e.section == sec;
     if (!known_section || !sec_table) {

@@ -128,6 +128,9 @@ struct Config {
 // or keys, wrong types and out-of-range values raise InputError naming source, key
 // and value.
 Config parse_config(const std::string& toml_text, const std::string& source);
+// Sections of the same file that other modules own and check ([train]: ground/train);
+// parse_config() passes over them.
+bool is_foreign_config_section(const std::string& section);
 Config load_config(const std::string& path);
 // Checks ranges and consistency; throws InputError naming `source` and the field.
 void validate_config(const Config& config, const std::string& source);

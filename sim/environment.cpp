@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sim/altimeter.hpp"
+#include "sim/error.hpp"
 
 namespace pinpoint {
 
@@ -15,6 +16,7 @@ std::string violation_names(uint32_t bits) {
   add(kViolationGlideSlope, "glide_slope");
   add(kViolationFuelExhausted, "fuel_exhausted");
   add(kViolationTimeout, "timeout");
+  add(kViolationOffTerrain, "off_terrain");
   return s;
 }
 
@@ -137,7 +139,14 @@ StepResult Environment::step(const Vec3& thrust_command_n) {
   } else {
     state_ = s;
     t_s_ = t;
-    observe();
+    try {
+      observe();
+    } catch (const OutOfTerrainError&) {
+      // The lander flew where the terrain model ends: end the episode, recorded as such.
+      info_.violations |= kViolationOffTerrain;
+      record_.violations |= kViolationOffTerrain;
+      finish(s, t, false, record_.violations);
+    }
   }
   return {obs_, reward, done_, info_};
 }

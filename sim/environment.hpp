@@ -28,6 +28,7 @@ enum Violation : uint32_t {
   kViolationGlideSlope = 1u << 0,
   kViolationFuelExhausted = 1u << 1,
   kViolationTimeout = 1u << 2,
+  kViolationOffTerrain = 1u << 3,  // a sensor looked past the terrain model (simulation limit)
 };
 // "none", or the names joined with '+', e.g. "glide_slope+fuel_exhausted".
 std::string violation_names(uint32_t bits);

@@ -61,6 +61,14 @@ TEST(Config, UnknownKeyNamesFileLineAndKey) {
   EXPECT_NE(e.find("vehicle.isp_sec"), std::string::npos) << e;
 }
 
+TEST(Config, TrainSectionBelongsToTheTrainer) {
+  // The trainer's [train] table may share the file; the simulator passes over it.
+  const Config c = parse_config("[vehicle]\nisp_s = 300\n[train]\nanything = 1\n", "cfg.toml");
+  EXPECT_EQ(c.vehicle.isp_s, 300);
+  EXPECT_TRUE(is_foreign_config_section("train"));
+  EXPECT_FALSE(is_foreign_config_section("vehicle"));
+}
+
 TEST(Config, UnknownSection) {
   EXPECT_NE(error_of("[vehicel]\nisp_s = 3\n").find("unknown configuration section 'vehicel'"), std::string::npos);
 }

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "sim/error.hpp"
+
 using namespace pinpoint;
 
 namespace {
@@ -133,4 +135,33 @@ TEST(Environment, FailedAxisLimitsDeliveredThrust) {
   const StepResult r = env.step(Vec3(5000, 0, 0));
   EXPECT_TRUE(r.info.saturated);
   EXPECT_DOUBLE_EQ(r.info.thrust_n.x(), 3000);
+}
+
+namespace {
+// Ground that exists only for |x| <= 100 m, like a terrain model with edges.
+class BoundedGround final : public Surface {
+ public:
+  double ground_z_m(double x, double) const override {
+    if (std::abs(x) > 100.0) throw OutOfTerrainError("ground at x = " + std::to_string(x) + " m is outside the terrain");
+    return -1000.0;
+  }
+};
+}  // namespace
+
+TEST(Environment, FlyingPastTheTerrainEndsTheEpisodeAsOffTerrain) {
+  const Config c;
+  Environment env(c, std::make_shared<BoundedGround>(), default_sensors(c));
+  env.reset(scenario(Vec3(90, 0, 2000), Vec3(30, 0, 0)), 1);
+  int steps = 0;
+  while (!env.done() && steps < 100) {
+    env.step(Vec3(0, 0, 1500 * 1.62));
+    ++steps;
+  }
+  ASSERT_TRUE(env.done());
+  EXPECT_TRUE(env.record().violations & kViolationOffTerrain);
+  EXPECT_EQ(violation_names(env.record().violations), "off_terrain");
+  EXPECT_FALSE(env.record().success);
+  EXPECT_LE(steps, 3);
+  // Starting off the terrain is a configuration error, not an outcome.
+  EXPECT_THROW(env.reset(scenario(Vec3(500, 0, 2000), Vec3::Zero()), 1), OutOfTerrainError);
 }

@@ -15,11 +15,6 @@
 namespace pinpoint {
 
 // A sensor looked past the terrain's edge.
-class OutOfTerrainError : public InputError {
- public:
-  using InputError::InputError;
-};
-
 class Terrain final : public Surface {
  public:
   explicit Terrain(HeightField field, int max_tile = 32767);
