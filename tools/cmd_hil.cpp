@@ -103,8 +103,8 @@ struct RunResult {
   nlohmann::json link;
 };
 
-RunResult run_one(const HilCliOptions& o, const Config& config, const std::vector<Scenario>& scenarios, const HilOptions& h,
-                  const std::string& out, const std::string& label) {
+RunResult run_one(const HilCliOptions& o, const Config& config, const EnvironmentFactory& make_env,
+                  const std::vector<Scenario>& scenarios, const HilOptions& h, const std::string& out, const std::string& label) {
   prepare_output_dir(out);
   fs::remove(fs::path(out) / "summary.json");
   record_run(out, config, o.seed, "hil:" + label);
@@ -114,7 +114,7 @@ RunResult run_one(const HilCliOptions& o, const Config& config, const std::vecto
   BatchOptions bo;
   bo.threads = o.threads;
   bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
-  const std::vector<EpisodeRecord> records = run_batch(scenarios, o.seed, environment_factory(config), make_guidance, bo);
+  const std::vector<EpisodeRecord> records = run_batch(scenarios, o.seed, make_env, make_guidance, bo);
   progress.finish();
   const std::vector<LinkEpisodeStats> eps = sink->sorted();
   RunResult r{summarize(records), link_summary(eps, h)};
@@ -147,9 +147,10 @@ void run_hil(const HilCliOptions& o) {
   else throw InputError("--link: unknown medium '" + o.medium + "' (known: pipe, pty)");
   h.deadline = std::chrono::milliseconds(o.deadline_ms);
   h.fault = {parse_link_fault(o.inject), o.inject_start, o.inject_every, o.inject_param};
+  const EnvironmentFactory make_env = environment_factory(config);  // the world, built once
 
   if (o.campaign.empty()) {
-    const RunResult r = run_one(o, config, scenarios, h, o.out, link_fault_name(h.fault.kind));
+    const RunResult r = run_one(o, config, make_env, scenarios, h, o.out, link_fault_name(h.fault.kind));
     std::printf("%s", summary_table(r.summary, "hil " + o.arith).c_str());
     std::printf("link: latency median %.0f us, p99 %.0f us, max %.0f us; deadline misses %lld, lost %lld, rejected %lld, repeated %lld -> %s\n",
                 r.link["latency_us"]["median"].get<double>(), r.link["latency_us"]["p99"].get<double>(),
@@ -172,7 +173,7 @@ void run_hil(const HilCliOptions& o) {
     HilOptions hf = h;
     hf.fault.kind = f;
     const std::string name = link_fault_name(f);
-    const RunResult r = run_one(o, config, scenarios, hf, (fs::path(o.out) / name).string(), name);
+    const RunResult r = run_one(o, config, make_env, scenarios, hf, (fs::path(o.out) / name).string(), name);
     const auto& L = r.link;
     csv << name << ',' << r.summary.episodes << ',' << r.summary.crossed << ',' << format_double(r.summary.success_rate) << ','
         << format_double(r.summary.pos_err_m.mean) << ',' << format_double(r.summary.vel_err_mps.mean) << ',' << L["injected"] << ','
