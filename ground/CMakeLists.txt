@@ -1,2 +1,4 @@
 # ground/: the training toolchain (recurrent PPO, checkpoints, weight export).
+add_subdirectory(nn)
+add_subdirectory(ppo)
 add_subdirectory(export)

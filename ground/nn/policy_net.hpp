@@ -1,0 +1,105 @@
+// ground/nn/policy_net.hpp - the CNN-GRU policy of spec section 5, batched over windows
+// of T steps x B sequences, with its backward pass. It computes the function of the
+// flight module's policy_step (flight/policy.hpp) on normalised inputs:
+//   image u (kImagePixels x TB, row-major pixels, u = (p - offset) * scale),
+//   vector u (2 x TB: altitude, vertical velocity, normalised),
+//   conv1..conv4 (tanh) -> x[0..127] (CHW flat), vec fc 2 -> 16 tanh -> x[128..143],
+//   GRU 144 -> 73, fc1 30 tanh, fc2 30 tanh, fc3 3 linear = the action mean.
+// Layer dimensions come from the flight module's shapes.hpp.
+#pragma once
+
+#include "ground/nn/conv.hpp"
+#include "ground/nn/dense.hpp"
+#include "ground/nn/gru.hpp"
+#include "ground/nn/tensor.hpp"
+#include "pinpoint/flight/shapes.hpp"
+
+namespace pinpoint::nn {
+
+namespace fs = pinpoint::flight;
+
+template <class S>
+struct PolicyNet {
+  static constexpr int kPixels = fs::kImagePixels;
+  static constexpr int kGruIn = fs::kGruInputs;
+  static constexpr int kHidden = fs::kGruHidden;
+  static constexpr int kActions = fs::kActions;
+
+  Conv3x3<S> conv1{1, fs::Conv1::kInH, fs::Conv1::kInW, fs::Conv1::kOutC, 1, "conv1"};
+  Conv3x3<S> conv2{fs::Conv2::kInC, fs::Conv2::kInH, fs::Conv2::kInW, fs::Conv2::kOutC, 2,
+                   "conv2"};
+  Conv3x3<S> conv3{fs::Conv3::kInC, fs::Conv3::kInH, fs::Conv3::kInW, fs::Conv3::kOutC, 1,
+                   "conv3"};
+  Conv3x3<S> conv4{fs::Conv4::kInC, fs::Conv4::kInH, fs::Conv4::kInW, fs::Conv4::kOutC, 2,
+                   "conv4"};
+  Dense<S> vec{fs::kVectorInputs, fs::kVectorFeatures, Activation::kTanh, "vec"};
+  Gru<S> gru{kGruIn, kHidden, "gru"};
+  Dense<S> fc1{kHidden, fs::kFc1, Activation::kTanh, "fc1"};
+  Dense<S> fc2{fs::kFc1, fs::kFc2, Activation::kTanh, "fc2"};
+  Dense<S> fc3{fs::kFc2, kActions, Activation::kLinear, "fc3"};
+
+  // Forward record and work buffers.
+  Mat<S> a1_, a2_, a3_;  // conv1..3 outputs
+  Mat<S> x_;             // GRU input: [conv4 out; vec features] (144 x TB)
+  Mat<S> h_;             // GRU outputs (73 x TB)
+  Mat<S> f1_, f2_, mean_;
+  Mat<S> df2_, df1_, dh_, dx_, da3_, da2_, da1_;
+
+  static_assert(fs::kImageFeatures == fs::Conv4::kOutSize, "conv4 flattening");
+
+  void collect(ParamList<S>& ps) {
+    conv1.collect(ps);
+    conv2.collect(ps);
+    conv3.collect(ps);
+    conv4.collect(ps);
+    vec.collect(ps);
+    gru.collect(ps);
+    fc1.collect(ps);
+    fc2.collect(ps);
+    fc3.collect(ps);
+  }
+
+  // image: kPixels x TB, vecin: 2 x TB, h0: 73 x B, keep: T x B (see gru.hpp).
+  // Returns the action mean (3 x TB); hidden() the GRU outputs (73 x TB).
+  const Mat<S>& forward(const CRef<S>& image, const CRef<S>& vecin, const CRef<S>& h0,
+                        const CRef<S>& keep, int T, int B) {
+    const Eigen::Index TB = image.cols();
+    a1_.resize(conv1.out_size(), TB);
+    a2_.resize(conv2.out_size(), TB);
+    a3_.resize(conv3.out_size(), TB);
+    x_.resize(kGruIn, TB);
+    h_.resize(kHidden, TB);
+    f1_.resize(fc1.out(), TB);
+    f2_.resize(fc2.out(), TB);
+    mean_.resize(kActions, TB);
+    conv1.forward(image, a1_);
+    conv2.forward(a1_, a2_);
+    conv3.forward(a2_, a3_);
+    conv4.forward(a3_, x_.topRows(fs::kImageFeatures));
+    vec.forward(vecin, x_.bottomRows(fs::kVectorFeatures));
+    gru.forward(x_, h0, keep, T, B, h_);
+    fc1.forward(h_, f1_);
+    fc2.forward(f1_, f2_);
+    fc3.forward(f2_, mean_);
+    return mean_;
+  }
+
+  const Mat<S>& hidden() const { return h_; }
+
+  // dmean: 3 x TB.
+  // Call after forward() on the same inputs. Accumulates every parameter gradient; dh0 (73 x B) written if non-null.
+  void backward(const CRef<S>& vecin, const CRef<S>& dmean, Mat<S>* dh0) {
+    fc3.backward(f2_, mean_, dmean, &df2_);
+    fc2.backward(f1_, f2_, df2_, &df1_);
+    fc1.backward(h_, f1_, df1_, &dh_);
+    gru.backward(x_, dh_, &dx_, dh0);
+    vec.backward(vecin, x_.bottomRows(fs::kVectorFeatures),
+                 dx_.bottomRows(fs::kVectorFeatures), nullptr);
+    conv4.backward(x_.topRows(fs::kImageFeatures), dx_.topRows(fs::kImageFeatures), &da3_);
+    conv3.backward(a3_, da3_, &da2_);
+    conv2.backward(a2_, da2_, &da1_);
+    conv1.backward(a1_, da1_, nullptr);
+  }
+};
+
+}  // namespace pinpoint::nn

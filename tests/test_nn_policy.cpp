@@ -1,0 +1,222 @@
+// The CNN-GRU policy: whole-network gradient in double against finite differences, the
+// flight blob conversion, and agreement with the flight module's float policy_step()
+// (flight/policy.hpp) on random weights over a sequence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "ground/nn/flight_blob.hpp"
+#include "ground/nn/init.hpp"
+#include "ground/nn/policy_net.hpp"
+#include "nn_gradcheck.hpp"
+#include "pinpoint/flight/arith.hpp"
+#include "pinpoint/flight/executive.hpp"
+#include "pinpoint/flight/thrust.hpp"
+#include "pinpoint/flight/policy.hpp"
+
+using namespace pinpoint;
+using namespace pinpoint::nn;
+using namespace pinpoint::nn::test;
+namespace fl = pinpoint::flight;
+
+TEST(NnPolicy, GradientMatchesFiniteDifferences) {
+  Rng rng(31);
+  PolicyNet<double> net;
+  init_policy(net, rng, InitGains{1.4142135623730951, 1.0, 1.0, 1.0});
+  ParamList<double> ps;
+  net.collect(ps);
+  for (const auto& p : ps) {  // non-zero biases so that their gradients are exercised
+    for (Eigen::Index i = 0; i < p.size; ++i) {
+      p.value[i] += 0.05 * rng.normal();
+    }
+  }
+  const int T = 5, B = 2;
+  Mat<double> img(PolicyNet<double>::kPixels, T * B), vec(2, T * B), h0(73, B), keep, G(3, T * B), dh0;
+  fill_normal(img, rng, 1.0);
+  fill_normal(vec, rng, 1.0);
+  fill_normal(h0, rng, 0.3);
+  fill_normal(G, rng, 1.0);
+  keep = Mat<double>::Ones(T, B);
+  keep(3, 1) = 0.0;
+  auto loss = [&] { return (net.forward(img, vec, h0, keep, T, B).array() * G.array()).sum(); };
+  zero_grads(ps);
+  loss();
+  net.backward(vec, G, &dh0);
+  double worst = 0.0;
+  for (const auto& p : ps) {
+    const auto r = check_tensor(p.value, p.grad, p.size, loss, 48);
+    report(std::string("policy ") + p.name, r);
+    EXPECT_LE(r.max_rel, 1e-6) << p.name;
+    EXPECT_GT(r.checked - r.zeros, 0) << p.name;
+    worst = std::max(worst, r.max_rel);
+  }
+  const auto rh = check_tensor(h0.data(), dh0.data(), h0.size(), loss, 48);
+  report("policy h0", rh);
+  EXPECT_LE(rh.max_rel, 1e-6);
+  std::printf("[gradcheck] policy worst tensor max rel %.3e\n", worst);
+}
+
+namespace {
+
+void random_policy(PolicyNet<float>& net, uint64_t seed) {
+  // Orthogonal weights (gain 1: a live network, neither saturated nor linear) plus
+  // random biases, so every parameter position matters.
+  Rng rng(seed);
+  init_policy(net, rng, InitGains{1.0, 1.0, 1.0, 1.0});
+  ParamList<float> ps;
+  net.collect(ps);
+  for (const auto& p : ps) {
+    for (Eigen::Index i = 0; i < p.size; ++i) {
+      p.value[i] += static_cast<float>(0.1 * rng.normal());
+    }
+  }
+}
+
+}  // namespace
+
+TEST(NnPolicy, FlightBlobRoundTripAndValidates) {
+  PolicyNet<float> net;
+  random_policy(net, 7);
+  static fl::WeightBlobF32 blob;
+  const fl::Normalisation norm{0.4f, 4.0f, 2500.0f, 1.0f / 800.0f, -20.0f, 0.1f};
+  to_flight_blob(net, norm, blob);
+  EXPECT_EQ(fl::validate_blob(blob), fl::BlobError::kNone);
+  EXPECT_EQ(blob.conv2.weight[((3 * 4 + 2) * 3 + 1) * 3 + 0], net.conv2.W(3, (2 * 3 + 1) * 3 + 0));
+  EXPECT_EQ(blob.gru_ih.weight[100 * 144 + 130], net.gru.W_ih(100, 130));
+  EXPECT_EQ(blob.fc1.weight[29 * 73 + 72], net.fc1.W(29, 72));
+  PolicyNet<float> back;
+  from_flight_blob(blob, back);
+  ParamList<float> a, b;
+  net.collect(a);
+  back.collect(b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    for (Eigen::Index i = 0; i < a[k].size; ++i) {
+      ASSERT_EQ(a[k].value[i], b[k].value[i]) << a[k].name << " " << i;
+    }
+  }
+}
+
+TEST(NnPolicy, DeterministicForwardAgreesWithFlightPolicyStep) {
+  PolicyNet<float> net;
+  random_policy(net, 8);
+  static fl::WeightBlobF32 blob;
+  const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f};
+  to_flight_blob(net, norm, blob);
+  ASSERT_EQ(fl::validate_blob(blob), fl::BlobError::kNone);
+
+  constexpr int T = 40;
+  constexpr int P = fl::kImagePixels;
+  Rng rng(9);
+  std::vector<std::vector<float>> pixels(T, std::vector<float>(P));
+  std::vector<float> alt(T), vz(T);
+  Mat<float> img(P, T), vec(2, T);
+  for (int t = 0; t < T; ++t) {
+    for (int i = 0; i < P; ++i) {  // a smooth pattern plus noise, in [0, 1]
+      const double v = 0.5 + 0.3 * std::sin(0.3 * i + 0.2 * t) + 0.1 * rng.normal();
+      pixels[t][i] = static_cast<float>(std::min(1.0, std::max(0.0, v)));
+    }
+    alt[t] = static_cast<float>(3300.0 - 20.0 * t + 5.0 * rng.normal());
+    vz[t] = static_cast<float>(-25.0 + 2.0 * rng.normal());
+    normalise_policy_inputs(norm, pixels[t].data(), alt[t], vz[t], img.col(t).data(),
+                            vec.col(t).data());
+  }
+  const Mat<float> h0 = Mat<float>::Zero(73, 1);
+  const Mat<float> keep = Mat<float>::Ones(T, 1);
+  const Mat<float> mean = net.forward(img, vec, h0, keep, T, 1);
+
+  static fl::PolicyState<fl::ArithF32> state;
+  static fl::PolicyScratch<fl::ArithF32> scratch;
+  fl::policy_reset(state);
+  fl::policy_clear_scratch(scratch);
+  double max_err = 0.0, max_h_err = 0.0, max_abs_action = 0.0;
+  for (int t = 0; t < T; ++t) {
+    float action[3];
+    fl::policy_step<fl::ArithF32>(blob, pixels[t].data(), alt[t], vz[t], state, scratch, action);
+    for (int i = 0; i < 3; ++i) {
+      max_err = std::max(max_err, std::fabs(double{action[i]} - double{mean(i, t)}));
+      max_abs_action = std::max(max_abs_action, std::fabs(double{action[i]}));
+    }
+    for (int i = 0; i < 73; ++i) {
+      max_h_err = std::max(max_h_err, std::fabs(double{state.h[i]} - double{net.hidden()(i, t)}));
+    }
+  }
+  std::printf("[flight-vs-trainer] %d steps: max |action diff| %.3e (max |action| %.3f), "
+              "max |h diff| %.3e\n", T, max_err, max_abs_action, max_h_err);
+  EXPECT_LE(max_err, 1e-5);
+  EXPECT_LE(max_h_err, 1e-5);
+  EXPECT_GT(max_abs_action, 0.05);  // a live network, not a trivially zero output
+}
+
+TEST(NnPolicy, FlightAgreementTestDetectsALayoutError) {
+  // Transposing one conv tap (kx <-> ky) in the blob must break the agreement.
+  PolicyNet<float> net;
+  random_policy(net, 10);
+  static fl::WeightBlobF32 blob;
+  const fl::Normalisation norm{0.5f, 3.0f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f};
+  to_flight_blob(net, norm, blob);
+  std::swap(blob.conv1.weight[1], blob.conv1.weight[3]);
+  std::vector<float> px(fl::kImagePixels);
+  Rng rng(2);
+  for (float& v : px) v = static_cast<float>(rng.uniform());
+  Mat<float> img(fl::kImagePixels, 1), vec(2, 1);
+  normalise_policy_inputs(norm, px.data(), 3000.0f, -20.0f, img.data(), vec.data());
+  const Mat<float> mean =
+      net.forward(img, vec, Mat<float>::Zero(73, 1), Mat<float>::Ones(1, 1), 1, 1);
+  static fl::PolicyState<fl::ArithF32> state;
+  static fl::PolicyScratch<fl::ArithF32> scratch;
+  fl::policy_reset(state);
+  fl::policy_clear_scratch(scratch);
+  float action[3];
+  fl::policy_step<fl::ArithF32>(blob, px.data(), 3000.0f, -20.0f, state, scratch, action);
+  double err = 0.0;
+  for (int i = 0; i < 3; ++i) err = std::max(err, std::fabs(double{action[i]} - mean(i, 0)));
+  EXPECT_GT(err, 1e-4);
+}
+
+TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
+  // The whole flight path: init() validates the blob, step() checks the inputs, runs the
+  // network and maps the action to thrust (thrust.hpp); the trainer's mean through the
+  // same action_to_thrust must give the same command.
+  PolicyNet<float> net;
+  random_policy(net, 12);
+  static fl::WeightBlobF32 blob;
+  const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f};
+  to_flight_blob(net, norm, blob);
+  static fl::GuidanceF32 g;
+  const fl::Config config{};
+  ASSERT_EQ(fl::init(g, config, blob), fl::InitStatus::kOk);
+  fl::reset(g);
+
+  constexpr int T = 30;
+  constexpr int P = fl::kImagePixels;
+  Rng rng(13);
+  static fl::CameraFrame frames[T];
+  fl::AltimeterSample alt[T];
+  Mat<float> img(P, T), vec(2, T);
+  for (int t = 0; t < T; ++t) {
+    frames[t].t_us = static_cast<fl::TimeUs>(t) * config.period_us;
+    for (int i = 0; i < P; ++i) {
+      const double v = 0.5 + 0.3 * std::sin(0.25 * i + 0.3 * t) + 0.05 * rng.normal();
+      frames[t].pixels[i] = static_cast<float>(std::min(0.99, std::max(0.0, v)));
+    }
+    alt[t] = fl::AltimeterSample{static_cast<float>(3200.0 - 15.0 * t), -22.0f, true};
+    normalise_policy_inputs(norm, frames[t].pixels, alt[t].altitude_m,
+                            alt[t].vertical_velocity_mps, img.col(t).data(), vec.col(t).data());
+  }
+  const Mat<float> mean =
+      net.forward(img, vec, Mat<float>::Zero(73, 1), Mat<float>::Ones(T, 1), T, 1);
+  double max_err = 0.0;
+  for (int t = 0; t < T; ++t) {
+    const fl::StepOutput o = fl::step(g, &frames[t], alt[t], frames[t].t_us);
+    ASSERT_NE(o.status & fl::kStatusInferred, 0u) << "step " << t << " status " << o.status;
+    const float a[3] = {mean(0, t), mean(1, t), mean(2, t)};
+    const fl::ThrustCommand ref = fl::action_to_thrust(a, config.tmax_n);
+    for (int i = 0; i < 3; ++i) {
+      max_err = std::max(max_err, std::fabs(double{o.thrust_n[i]} - ref.thrust_n[i]) / config.tmax_n);
+    }
+  }
+  std::printf("[flight-executive-vs-trainer] %d steps: max |thrust diff| / Tmax %.3e\n", T, max_err);
+  EXPECT_LE(max_err, 1e-5);
+}

@@ -1,0 +1,143 @@
+// The whole PPO loss (clipped surrogate + value + entropy) through the Gaussian head,
+// the critic and a 60-step GRU unroll of the CNN-GRU policy, in double, against
+// finite differences; plus the loss's bookkeeping (clip fraction, KL, padding).
+#include <gtest/gtest.h>
+
+#include "ground/nn/init.hpp"
+#include "ground/ppo/ppo_loss.hpp"
+#include "nn_gradcheck.hpp"
+
+using namespace pinpoint;
+using namespace pinpoint::nn;
+using namespace pinpoint::ppo;
+using namespace pinpoint::nn::test;
+
+namespace {
+
+struct Fixture {
+  PolicyNet<double> policy;
+  DiagGaussian<double> head{3, -0.5};
+  Mlp<double> critic{{5, 60, 17, 5, 1}, "critic"};
+  WindowBatch<double> b;
+  PpoLossWork<double> w;
+  LossCoefficients c{0.2, 0.5, 0.01};
+  ParamList<double> ps;
+
+  Fixture(int T, int B, uint64_t seed) {
+    Rng rng(seed);
+    init_policy(policy, rng, InitGains{1.4142135623730951, 1.0, 1.0, 1.0});
+    init_mlp(critic, rng, 1.4142135623730951, 1.0);
+    policy.collect(ps);
+    head.collect(ps);
+    critic.collect(ps);
+    for (const auto& p : ps) {  // non-zero biases and log-std spread
+      for (Eigen::Index i = 0; i < p.size; ++i) p.value[i] += 0.05 * rng.normal();
+    }
+    b.resize(T, B, 5);
+    fill_normal(b.image, rng, 1.0);
+    fill_normal(b.vec, rng, 1.0);
+    fill_normal(b.critic, rng, 1.0);
+    fill_normal(b.h0, rng, 0.3);
+    fill_normal(b.adv, rng, 1.0);
+    fill_normal(b.ret, rng, 1.0);
+    b.keep.setOnes();
+    b.valid.setOnes();
+    // Actions and old log-probs near the current policy: ratios spread around 1, a good
+    // share of them clipped.
+    const Mat<double> mu = policy.forward(b.image, b.vec, b.h0, b.keep, T, B);
+    head.sample(mu, rng, b.action);
+    Mat<double> lp;
+    head.log_prob(mu, b.action, lp);
+    for (Eigen::Index j = 0; j < lp.cols(); ++j) b.logp_old(0, j) = lp(0, j) + 0.25 * rng.normal();
+  }
+  double loss() { return ppo_loss(policy, head, critic, b, c, false, w).total; }
+  LossStats grads() {
+    zero_grads(ps);
+    return ppo_loss(policy, head, critic, b, c, true, w);
+  }
+};
+
+}  // namespace
+
+TEST(PpoLoss, GradientThrough60StepUnrollMatchesFiniteDifferences) {
+  Fixture f(60, 2, 41);
+  // Window 1 is the last piece of an episode: 25 valid steps, then padding.
+  for (int t = 25; t < 60; ++t) f.b.valid(0, t * 2 + 1) = 0.0;
+  const LossStats st = f.grads();
+  std::printf("[ppo-loss] total %.4f policy %.4f value %.4f entropy %.4f kl %.4f clip %.3f\n",
+              st.total, st.policy, st.value, st.entropy, st.kl, st.clip_fraction);
+  EXPECT_GT(st.clip_fraction, 0.1);  // both branches of the min are exercised
+  EXPECT_LT(st.clip_fraction, 0.9);
+  auto loss = [&] { return f.loss(); };
+  double worst = 0.0;
+  for (const auto& p : f.ps) {
+    const auto r = check_tensor(p.value, p.grad, p.size, loss, 6);
+    report(std::string("ppo ") + p.name, r);
+    EXPECT_LE(r.max_rel, 1e-6) << p.name;
+    worst = std::max(worst, r.max_rel);
+  }
+  std::printf("[gradcheck] full PPO loss worst tensor max rel %.3e\n", worst);
+}
+
+TEST(PpoLoss, PaddingAndClippedStepsCarryNoGradient) {
+  Fixture f(6, 2, 42);
+  f.b.valid.setZero();
+  f.b.valid(0, 0) = 1.0;  // one valid step: t = 0, window 0
+  f.grads();
+  const Mat<double> g_one = f.policy.fc3.dW;
+  // Changing everything about a padded step changes neither loss nor gradient.
+  const double l0 = f.loss();
+  f.b.adv(0, 5) += 3.0;
+  f.b.ret(0, 7) -= 2.0;
+  f.b.action(1, 9) += 1.0;
+  EXPECT_DOUBLE_EQ(f.loss(), l0);
+  f.grads();
+  EXPECT_LE((f.policy.fc3.dW - g_one).norm(), 1e-15);
+  // A clipped step (ratio far above 1 + eps with A > 0) has no policy gradient.
+  f.b.adv(0, 0) = 1.0;
+  f.b.logp_old(0, 0) -= 5.0;
+  f.c.value = 0.0;
+  f.c.entropy = 0.0;
+  const LossStats st = f.grads();
+  EXPECT_DOUBLE_EQ(st.clip_fraction, 1.0);
+  EXPECT_EQ(f.policy.fc3.dW.norm(), 0.0);
+  EXPECT_EQ(f.head.dlog_std.norm(), 0.0);
+}
+
+TEST(PpoLoss, KlIsZeroForTheSamePolicyAndPositiveOtherwise) {
+  Fixture f(5, 3, 43);
+  Mat<double> lp;
+  const Mat<double> mu = f.policy.forward(f.b.image, f.b.vec, f.b.h0, f.b.keep, 5, 3);
+  f.head.log_prob(mu, f.b.action, lp);
+  f.b.logp_old = lp;
+  LossStats st = ppo_loss(f.policy, f.head, f.critic, f.b, f.c, false, f.w);
+  EXPECT_NEAR(st.kl, 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(st.clip_fraction, 0.0);
+  f.head.log_std.array() += 0.1;
+  st = ppo_loss(f.policy, f.head, f.critic, f.b, f.c, false, f.w);
+  EXPECT_GT(st.kl, 1e-4);
+}
+
+TEST(PpoGaussian, LogProbAndEntropyMatchClosedForms) {
+  DiagGaussian<double> g(3, 0.0);
+  g.log_std << 0.1, -0.3, 0.7;
+  Mat<double> mu(3, 1), a(3, 1), lp;
+  mu << 0.5, -1.0, 2.0;
+  a << 0.2, -0.5, 1.0;
+  g.log_prob(mu, a, lp);
+  double ref = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double s = std::exp(g.log_std[i]);
+    ref += -0.5 * std::pow((a(i, 0) - mu(i, 0)) / s, 2) - std::log(s) - 0.5 * std::log(2 * M_PI);
+  }
+  EXPECT_NEAR(lp(0, 0), ref, 1e-14);
+  EXPECT_NEAR(g.entropy(), 0.5 * 3 * (1 + std::log(2 * M_PI)) + 0.5, 1e-14);
+  // Sampling: empirical std matches exp(log_std).
+  Rng rng(1);
+  Mat<double> m0 = Mat<double>::Zero(3, 20000), s;
+  g.sample(m0, rng, s);
+  for (int i = 0; i < 3; ++i) {
+    const double sd = std::sqrt(s.row(i).array().square().mean());
+    EXPECT_NEAR(sd, std::exp(g.log_std[i]), 0.03 * std::exp(g.log_std[i]));
+  }
+}

@@ -1,0 +1,125 @@
+// The PPO updater: it learns a toy task, its adaptive clip and KL early stop act as
+// configured, its diagnostics are the loss's, and bad configurations are refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ppo_toy.hpp"
+
+using namespace pinpoint;
+using namespace pinpoint::ppo;
+using namespace pinpoint::ppo::test;
+
+TEST(PpoUpdate, AdaptiveClipRule) {
+  PpoConfig c;  // target 0.008, above 2, factor 1.5, clip in [0.02, 0.3]
+  EXPECT_DOUBLE_EQ(adapt_clip(c, 0.2, 0.008), 0.2);
+  EXPECT_DOUBLE_EQ(adapt_clip(c, 0.2, 0.02), 0.2 / 1.5);
+  EXPECT_NEAR(adapt_clip(c, 0.1, 0.001), 0.15, 1e-15);
+  EXPECT_DOUBLE_EQ(adapt_clip(c, 0.25, 0.001), 0.3);
+  EXPECT_DOUBLE_EQ(adapt_clip(c, 0.021, 1.0), 0.02);
+  c.adaptive_clip = false;
+  EXPECT_DOUBLE_EQ(adapt_clip(c, 0.2, 1.0), 0.2);
+}
+
+TEST(PpoUpdate, LearnsTheToyTask) {
+  Toy toy(1);
+  PpoConfig c;
+  c.lr = 1e-2;
+  c.epochs = 4;
+  c.minibatches = 2;
+  c.returns.gamma = 0.5;
+  PpoUpdater up(toy.policy, toy.head, toy.critic, c, 7);
+  Rng rng(2);
+  double first = 0.0, last = 0.0;
+  for (int u = 0; u < 16; ++u) {
+    RolloutStorage r(nn::PolicyNet<float>::kPixels, 5, nn::PolicyNet<float>::kHidden);
+    const double dist = toy.rollout(r, 4, 30, rng);
+    if (u == 0) first = dist;
+    last = dist;
+    const UpdateDiagnostics d = up.update(r);
+    EXPECT_TRUE(std::isfinite(d.policy_loss) && std::isfinite(d.value_loss) && std::isfinite(d.kl));
+    EXPECT_GE(d.kl, 0.0);
+    EXPECT_NEAR(d.entropy, static_cast<double>(toy.head.entropy()), 0.05);
+    EXPECT_GE(d.clip_fraction, 0.0);
+    EXPECT_LE(d.clip_fraction, 1.0);
+    EXPECT_GE(d.next_clip, c.clip_min);
+    EXPECT_LE(d.next_clip, c.clip_max);
+  }
+  std::printf("[ppo-toy] mean |mu - a*|: first rollout %.3f, last %.3f\n", first, last);
+  EXPECT_LT(last, 0.6 * first);
+}
+
+TEST(PpoUpdate, KlEarlyStopEndsTheEpochLoop) {
+  for (double stop : {0.0, 1.0}) {
+    Toy toy(3);
+    PpoConfig c;
+    c.lr = 3e-2;  // big steps: the KL runs far past the target
+    c.epochs = 6;
+    c.minibatches = 2;
+    c.kl_stop_factor = stop;
+    PpoUpdater up(toy.policy, toy.head, toy.critic, c, 7);
+    Rng rng(4);
+    RolloutStorage r(nn::PolicyNet<float>::kPixels, 5, nn::PolicyNet<float>::kHidden);
+    toy.rollout(r, 4, 30, rng);
+    const UpdateDiagnostics d = up.update(r);
+    std::printf("[ppo-early-stop] factor %.1f: epochs %d, steps %d, kl %.4f, stopped %d, "
+                "next clip %.3f\n", stop, d.epochs_run, d.minibatch_steps, d.kl,
+                d.early_stopped ? 1 : 0, d.next_clip);
+    if (stop > 0.0) {
+      EXPECT_TRUE(d.early_stopped);
+      EXPECT_LT(d.minibatch_steps, 12);
+      EXPECT_GT(d.kl, c.kl_target);
+    } else {
+      EXPECT_FALSE(d.early_stopped);
+      EXPECT_EQ(d.minibatch_steps, 12);
+      EXPECT_EQ(d.epochs_run, 6);
+      EXPECT_LT(d.next_clip, c.clip_init);  // the KL was far above target: clip shrank
+    }
+  }
+}
+
+TEST(PpoUpdate, RefusesInvalidConfigurations) {
+  Toy toy(5);
+  PpoConfig c;
+  c.clip_min = 0.5;  // > clip_max
+  EXPECT_THROW(PpoUpdater(toy.policy, toy.head, toy.critic, c, 1), std::invalid_argument);
+  c = PpoConfig{};
+  c.returns.gae = true;
+  c.returns.gamma_terminal = 0.999;
+  EXPECT_THROW(PpoUpdater(toy.policy, toy.head, toy.critic, c, 1), std::invalid_argument);
+}
+
+TEST(PpoUpdate, SameSeedSameUpdate) {
+  float w[2];
+  for (int k = 0; k < 2; ++k) {
+    Toy toy(6);
+    PpoConfig c;
+    PpoUpdater up(toy.policy, toy.head, toy.critic, c, 11);
+    Rng rng(12);
+    RolloutStorage r(nn::PolicyNet<float>::kPixels, 5, nn::PolicyNet<float>::kHidden);
+    toy.rollout(r, 3, 20, rng);
+    up.update(r);
+    w[k] = toy.policy.gru.W_hh(10, 20) + toy.critic.layers[0].W(3, 2);
+  }
+  EXPECT_EQ(w[0], w[1]);
+}
+
+TEST(PpoUpdate, GradientNormClippingIsApplied) {
+  // One minibatch step: Adam's first moment is (1 - beta1) * the gradient it was given.
+  for (double max_norm : {0.0, 1e-3}) {
+    Toy toy(8);
+    PpoConfig c;
+    c.epochs = 1;
+    c.minibatches = 1;
+    c.max_grad_norm = max_norm;
+    PpoUpdater up(toy.policy, toy.head, toy.critic, c, 3);
+    Rng rng(5);
+    RolloutStorage r(nn::PolicyNet<float>::kPixels, 5, nn::PolicyNet<float>::kHidden);
+    toy.rollout(r, 2, 20, rng);
+    const UpdateDiagnostics d = up.update(r);
+    ASSERT_EQ(d.minibatch_steps, 1);
+    ASSERT_GT(d.grad_norm, 1e-2);
+    const double applied = up.optimiser().m().norm() / (1.0 - c.adam.beta1);
+    EXPECT_NEAR(applied, max_norm > 0.0 ? max_norm : d.grad_norm, 1e-3 * applied) << max_norm;
+  }
+}
