@@ -2,3 +2,4 @@
 add_subdirectory(nn)
 add_subdirectory(ppo)
 add_subdirectory(export)
+add_subdirectory(train)

@@ -28,11 +28,14 @@ std::shared_ptr<const World> make_world(const Config& config) {
   return w;
 }
 
-EnvironmentFactory environment_factory(std::shared_ptr<const World> world) {
-  return [world]() {
+EnvironmentFactory environment_factory(std::shared_ptr<const World> world, SensorWrapper wrap) {
+  return [world, wrap]() {
+    auto add = [&wrap](std::vector<std::unique_ptr<Sensor>>& v, std::unique_ptr<Sensor> s) {
+      v.push_back(wrap ? wrap(std::move(s)) : std::move(s));
+    };
     std::vector<std::unique_ptr<Sensor>> sensors;
-    sensors.push_back(std::make_unique<RadarAltimeter>(world->config.altimeter));
-    if (world->renderer) sensors.push_back(std::make_unique<CameraSensor>(world->renderer, world->config.camera));
+    add(sensors, std::make_unique<RadarAltimeter>(world->config.altimeter));
+    if (world->renderer) add(sensors, std::make_unique<CameraSensor>(world->renderer, world->config.camera));
     return std::make_unique<Environment>(world->config, world->terrain, std::move(sensors));
   };
 }

@@ -4,6 +4,7 @@
 // and the camera when enabled). The one place where sim/ assembles its parts; tools/
 // and ground/ both build their environments here.
 #pragma once
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -26,7 +27,10 @@ struct World {
 
 std::shared_ptr<const World> make_world(const Config& config);
 
+// Wraps each sensor an environment gets (e.g. to time it); identity when empty.
+using SensorWrapper = std::function<std::unique_ptr<Sensor>(std::unique_ptr<Sensor>)>;
+
 // Environments over the world: altimeter (+ camera) sensors, the terrain as the surface.
-EnvironmentFactory environment_factory(std::shared_ptr<const World> world);
+EnvironmentFactory environment_factory(std::shared_ptr<const World> world, SensorWrapper wrap = {});
 
 }  // namespace pinpoint

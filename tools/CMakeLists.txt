@@ -21,8 +21,10 @@ add_executable(pinpoint
   cmd_config.cpp
   cmd_hil.cpp
   cmd_weights.cpp
+  cmd_train.cpp
+  cmd_export.cpp
 )
-target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_export CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_export pinpoint_train CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 pinpoint_warnings(pinpoint)
 set_target_properties(pinpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 include(${PROJECT_SOURCE_DIR}/tests/test_cli.cmake)

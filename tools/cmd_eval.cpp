@@ -34,10 +34,10 @@ void run_eval(const EvalOptions& o) {
   const std::vector<Scenario> scenarios =
       o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
   const GuidanceFactory make_guidance = guidance_factory(o.guidance, config, o.arith);
-  const EnvironmentFactory make_env = environment_factory(config);
   // What the records call this guidance: the policy names its weights and arithmetic.
   const std::string label = o.guidance == "policy" ? "policy " + shipped_policy_name() + " " + o.arith : o.guidance;
-  prepare_output_dir(o.out);
+  prepare_output_dir(o.out);  // before the world is built: a bad folder fails in milliseconds
+  const EnvironmentFactory make_env = environment_factory(config);
   // A stale summary from an earlier run must not pass for this one's while it runs.
   std::filesystem::remove(std::filesystem::path(o.out) / "summary.json");
   record_run(o.out, config, o.seed, label);

@@ -36,12 +36,12 @@ void run_sim(const SimOptions& o) {
     }
     if (!found) throw InputError(o.scenarios + ": no scenario with id " + std::to_string(o.id));
   }
-  auto env = environment_factory(config)();
-  auto guidance = guidance_factory(o.guidance, config)();
-  std::vector<TrajectoryRow> rows;
-  const EpisodeRecord r = fly_episode(*env, *guidance, scenario, episode_noise_seed(o.seed, scenario.id), &rows);
   const auto parent = std::filesystem::path(o.out).parent_path();
   if (!parent.empty()) prepare_output_dir(parent.string());
+  auto guidance = guidance_factory(o.guidance, config)();
+  auto env = environment_factory(config)();
+  std::vector<TrajectoryRow> rows;
+  const EpisodeRecord r = fly_episode(*env, *guidance, scenario, episode_noise_seed(o.seed, scenario.id), &rows);
   write_file_atomic(o.out, trajectory_csv(rows));
   std::printf("episode %lld: pos_err %.3f m, vel_err %.3f m/s, fuel %.2f kg, tf %.2f s, success %d, violations %s -> %s\n",
               static_cast<long long>(scenario.id), r.pos_err_m, r.vel_err_mps, r.fuel_kg, r.tf_s, r.success ? 1 : 0,

@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   pinpoint::add_config_command(app);
   pinpoint::add_hil_command(app);
   pinpoint::add_weights_command(app);
+  pinpoint::add_train_command(app);
+  pinpoint::add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,90 @@
+#include "ground/train/agent.hpp"
+
+#include "ground/nn/init.hpp"
+
+namespace pinpoint::train {
+
+Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
+    : state_policy(tc.state_encoder_width),
+      head(pinpoint::flight::kActions, tc.init_log_std),
+      critic({kCriticInputs, 60, 17, 5, 1}, "critic"),
+      mode_(tc.mode),
+      seed_(seed),
+      ppo_config_(tc.ppo) {
+  Rng rng(derive_seed(seed, kInitStream));
+  if (mode_ == Mode::kImage) {
+    nn::init_policy(image_policy, rng);
+  } else {
+    init_state_policy(state_policy, rng);
+  }
+  nn::init_mlp(critic, rng, tc.critic_hidden_gain, 1.0);
+  const std::uint64_t shuffle_seed = derive_seed(seed, kShuffleStream);
+  if (mode_ == Mode::kImage) {
+    image_updater_ = std::make_unique<ppo::PpoUpdater>(image_policy, head, critic, ppo_config_, shuffle_seed);
+  } else {
+    state_updater_ = std::make_unique<PpoUpdaterOf<StatePolicyNet<float>>>(state_policy, head, critic, ppo_config_,
+                                                                          shuffle_seed);
+  }
+}
+
+ppo::UpdateDiagnostics Agent::update(ppo::RolloutStorage& rollout, std::int64_t update_index) {
+  const Rng shuffle(derive_seed(derive_seed(seed_, kShuffleStream), static_cast<std::uint64_t>(update_index)));
+  if (image_updater_) {
+    image_updater_->rng() = shuffle;
+    return image_updater_->update(rollout);
+  }
+  state_updater_->rng() = shuffle;
+  return state_updater_->update(rollout);
+}
+
+const nn::ParamList<float>& Agent::params() const {
+  return image_updater_ ? image_updater_->params() : state_updater_->params();
+}
+ppo::Adam& Agent::optimiser() { return image_updater_ ? image_updater_->optimiser() : state_updater_->optimiser(); }
+double Agent::clip() const { return image_updater_ ? image_updater_->clip() : state_updater_->clip(); }
+void Agent::set_clip(double c) {
+  if (image_updater_) {
+    image_updater_->set_clip(c);
+  } else {
+    state_updater_->set_clip(c);
+  }
+}
+
+void Agent::restore_adam_steps(std::int64_t steps) {
+  ppo::Adam& a = optimiser();
+  a = ppo::Adam(params(), ppo_config_.adam);
+  nn::zero_grads(params());
+  for (std::int64_t i = 0; i < steps; ++i) a.step(ppo_config_.lr);
+}
+
+FrozenNormalisation Agent::frozen() const {
+  FrozenNormalisation f;
+  f.image.image_offset = static_cast<float>(image_stats.mean(0));
+  f.image.image_scale = static_cast<float>(image_stats.scale(0));
+  f.image.altitude_offset = static_cast<float>(vec_stats.mean(0));
+  f.image.altitude_scale = static_cast<float>(vec_stats.scale(0));
+  f.image.vz_offset = static_cast<float>(vec_stats.mean(1));
+  f.image.vz_scale = static_cast<float>(vec_stats.scale(1));
+  for (int i = 0; i < kStateInputs; ++i) {
+    f.state_offset[i] = static_cast<float>(state_stats.mean(i));
+    f.state_scale[i] = static_cast<float>(state_stats.scale(i));
+  }
+  for (int i = 0; i < kCriticInputs; ++i) {
+    f.critic_offset[i] = static_cast<float>(critic_stats.mean(i));
+    f.critic_scale[i] = static_cast<float>(critic_stats.scale(i));
+  }
+  return f;
+}
+
+void Agent::update_statistics(const std::vector<float>& raw_pixels, const std::vector<float>& raw_vec,
+                              const std::vector<float>& raw_state, const std::vector<float>& raw_critic) {
+  if (mode_ == Mode::kImage) {
+    image_stats.update_pooled(raw_pixels.data(), static_cast<long>(raw_pixels.size()));
+    vec_stats.update(raw_vec.data(), static_cast<long>(raw_vec.size() / 2));
+  } else {
+    state_stats.update(raw_state.data(), static_cast<long>(raw_state.size() / kStateInputs));
+  }
+  critic_stats.update(raw_critic.data(), static_cast<long>(raw_critic.size() / kCriticInputs));
+}
+
+}  // namespace pinpoint::train

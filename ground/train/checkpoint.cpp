@@ -1,0 +1,134 @@
+#include "ground/train/checkpoint.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "ground/train/serial.hpp"
+#include "sim/error.hpp"
+#include "sim/results_io.hpp"
+
+namespace pinpoint::train {
+
+namespace {
+const char* const kMagic = "PINPOINT-TRAIN-CHECKPOINT";
+
+// count, then mean and M2 per dimension.
+std::vector<double> stats_state(const ppo::RunningMeanVar& s) {
+  std::vector<double> v{s.count()};
+  for (int i = 0; i < s.dims(); ++i) v.push_back(s.mean(i));
+  for (int i = 0; i < s.dims(); ++i) v.push_back(s.m2(i));
+  return v;
+}
+
+void restore_stats(const std::vector<double>& v, ppo::RunningMeanVar& s, const std::string& source) {
+  const std::size_t D = static_cast<std::size_t>(s.dims());
+  if (v.size() != 1 + 2 * D) throw InputError(source + ": checkpoint statistics have the wrong size");
+  s.restore(v[0], std::vector<double>(v.begin() + 1, v.begin() + 1 + static_cast<long>(D)),
+            std::vector<double>(v.begin() + 1 + static_cast<long>(D), v.end()));
+}
+}  // namespace
+
+void capture(Agent& agent, Checkpoint& ck) {
+  nn::Vec<float> v;
+  nn::get_values(agent.params(), v);
+  ck.params.assign(v.data(), v.data() + v.size());
+  ppo::Adam& a = agent.optimiser();
+  ck.adam_m.assign(a.m().data(), a.m().data() + a.m().size());
+  ck.adam_v.assign(a.v().data(), a.v().data() + a.v().size());
+  ck.adam_steps = a.steps();
+  ck.clip = agent.clip();
+  ck.image_stats = stats_state(agent.image_stats);
+  ck.vec_stats = stats_state(agent.vec_stats);
+  ck.state_stats = stats_state(agent.state_stats);
+  ck.critic_stats = stats_state(agent.critic_stats);
+}
+
+void restore(const Checkpoint& ck, Agent& agent, const std::string& source) {
+  const auto n = static_cast<std::size_t>(nn::param_count(agent.params()));
+  if (ck.params.size() != n || ck.adam_m.size() != n || ck.adam_v.size() != n) {
+    throw InputError(source + ": checkpoint holds " + std::to_string(ck.params.size()) +
+                     " parameters, the configured networks have " + std::to_string(n));
+  }
+  nn::Vec<float> v = Eigen::Map<const nn::Vec<float>>(ck.params.data(), static_cast<Eigen::Index>(n));
+  nn::set_values(agent.params(), v);
+  agent.restore_adam_steps(ck.adam_steps);
+  ppo::Adam& a = agent.optimiser();
+  for (std::size_t i = 0; i < n; ++i) {
+    a.m()[static_cast<Eigen::Index>(i)] = ck.adam_m[i];
+    a.v()[static_cast<Eigen::Index>(i)] = ck.adam_v[i];
+  }
+  agent.set_clip(ck.clip);
+  restore_stats(ck.image_stats, agent.image_stats, source);
+  restore_stats(ck.vec_stats, agent.vec_stats, source);
+  restore_stats(ck.state_stats, agent.state_stats, source);
+  restore_stats(ck.critic_stats, agent.critic_stats, source);
+}
+
+std::string serialise_checkpoint(const Checkpoint& ck) {
+  ByteWriter w;
+  w.str(kMagic);
+  w.u64(kCheckpointVersion);
+  w.str(ck.mode);
+  w.str(ck.config_toml);
+  w.str(ck.train_toml);
+  w.u64(ck.seed);
+  w.i64(ck.updates);
+  w.i64(ck.episodes);
+  w.i64(ck.env_steps);
+  w.f64(ck.wall_s);
+  w.u64(ck.warmed_up ? 1 : 0);
+  w.f32s(ck.params.data(), ck.params.size());
+  w.f64s(ck.adam_m.data(), ck.adam_m.size());
+  w.f64s(ck.adam_v.data(), ck.adam_v.size());
+  w.i64(ck.adam_steps);
+  w.f64(ck.clip);
+  for (const auto* s : {&ck.image_stats, &ck.vec_stats, &ck.state_stats, &ck.critic_stats}) {
+    w.f64s(s->data(), s->size());
+  }
+  return w.bytes();
+}
+
+Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source) {
+  ByteReader r(bytes, source);
+  if (bytes.size() < 8 || r.str() != kMagic) throw InputError(source + ": not a pinpoint training checkpoint");
+  const std::uint64_t version = r.u64();
+  if (version != kCheckpointVersion) {
+    throw InputError(source + ": checkpoint format version " + std::to_string(version) + ", expected " +
+                     std::to_string(kCheckpointVersion));
+  }
+  Checkpoint ck;
+  ck.mode = r.str();
+  ck.config_toml = r.str();
+  ck.train_toml = r.str();
+  ck.seed = r.u64();
+  ck.updates = r.i64();
+  ck.episodes = r.i64();
+  ck.env_steps = r.i64();
+  ck.wall_s = r.f64();
+  ck.warmed_up = r.u64() != 0;
+  ck.params = r.f32s();
+  ck.adam_m = r.f64s();
+  ck.adam_v = r.f64s();
+  ck.adam_steps = r.i64();
+  ck.clip = r.f64();
+  ck.image_stats = r.f64s();
+  ck.vec_stats = r.f64s();
+  ck.state_stats = r.f64s();
+  ck.critic_stats = r.f64s();
+  if (!r.at_end()) throw InputError(source + ": trailing bytes after the checkpoint");
+  return ck;
+}
+
+Checkpoint read_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open checkpoint");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_checkpoint(ss.str(), path);
+}
+
+void write_checkpoint(const std::string& path, const Checkpoint& ck) {
+  write_file_atomic(path, serialise_checkpoint(ck));
+}
+
+}  // namespace pinpoint::train

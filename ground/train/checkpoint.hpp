@@ -1,0 +1,51 @@
+// ground/train/checkpoint.hpp - everything a run needs to continue bit-identically:
+// configuration (TOML text of the world and of [train]), seed, mode, counters, every
+// parameter (policy, log-std, critic; the updater's list order), Adam moments and step
+// count, the clip parameter, the running statistics (count, mean, M2 of each
+// ppo::RunningMeanVar) and the warm-up flag. The random
+// streams need no stored state: rollouts derive theirs from (seed, episode index) and
+// the updater's shuffle from (seed, update index) (agent.hpp, collector.hpp).
+//
+// File: binary (serial.hpp), magic "PINPOINT-TRAIN-CHECKPOINT" + format version, written
+// atomically (temp file + rename, sim/results_io.hpp write_file_atomic).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ground/train/agent.hpp"
+
+namespace pinpoint::train {
+
+inline constexpr std::uint64_t kCheckpointVersion = 1;
+
+struct Checkpoint {
+  std::string mode;  // "image" / "state"
+  std::string config_toml;
+  std::string train_toml;
+  std::uint64_t seed = 0;
+  std::int64_t updates = 0;    // completed PPO updates
+  std::int64_t episodes = 0;   // training episodes collected (warm-up excluded)
+  std::int64_t env_steps = 0;  // their environment steps
+  double wall_s = 0.0;         // training wall time so far (all sessions)
+  bool warmed_up = false;
+  std::vector<float> params;
+  std::vector<double> adam_m, adam_v;
+  std::int64_t adam_steps = 0;
+  double clip = 0.0;
+  std::vector<double> image_stats, vec_stats, state_stats, critic_stats;
+};
+
+// The learnable state of `agent` (counters and text fields are left to the caller).
+void capture(Agent& agent, Checkpoint& ck);
+// Writes it back into an agent built from the same configuration; throws InputError
+// (naming `source`) on a size mismatch.
+void restore(const Checkpoint& ck, Agent& agent, const std::string& source);
+
+std::string serialise_checkpoint(const Checkpoint& ck);
+Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source);
+Checkpoint read_checkpoint(const std::string& path);
+void write_checkpoint(const std::string& path, const Checkpoint& ck);
+
+}  // namespace pinpoint::train

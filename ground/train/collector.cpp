@@ -1,0 +1,222 @@
+#include "ground/train/collector.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <thread>
+
+#include "ground/nn/flight_blob.hpp"
+#include "ground/train/env_factory.hpp"
+#include "pinpoint/flight/thrust.hpp"
+
+namespace pinpoint::train {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+}  // namespace
+
+struct Collector::Worker {
+  std::unique_ptr<Environment> env;
+  nn::PolicyNet<float> image_policy;
+  StatePolicyNet<float> state_policy;
+  ppo::DiagGaussian<float> head;
+  nn::Mlp<float> critic;
+  nn::Mat<float> in_u, vec_u, h, h_next, keep, crit_u, a, logp;
+  // Output of the current collection.
+  std::unique_ptr<Collection> out;
+  std::vector<RecordedEpisode> recorded;
+  double inference_s = 0.0;
+  double render_s = 0.0;
+};
+
+Collector::Collector(const Config& config, const EnvironmentFactory& make_env, Mode mode, int threads)
+    : config_(config), mode_(mode) {
+  const int n = std::max(1, threads);
+  for (int i = 0; i < n; ++i) {
+    auto w = std::make_unique<Worker>();
+    w->env = make_env();
+    workers_.push_back(std::move(w));
+  }
+}
+
+Collector::~Collector() = default;
+
+int Collector::pixels() const { return mode_ == Mode::kImage ? kImagePixels : kStateInputs; }
+
+namespace {
+
+template <class Policy>
+void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode mode, const FrozenNormalisation& fz,
+                 std::uint64_t base, std::int64_t g, bool deterministic, Collection& out, RecordedEpisode* rec) {
+  const std::uint64_t gi = static_cast<std::uint64_t>(g);
+  Rng srng(derive_seed(derive_seed(base, kScenarioStream), gi));
+  const Scenario sc = sample_scenario(cfg, srng, g);
+  Environment& env = *w.env;
+  const Observation* obs = &env.reset(sc, derive_seed(derive_seed(base, kNoiseStream), gi));
+  Rng arng(derive_seed(derive_seed(base, kActionStream), gi));
+  const int P = mode == Mode::kImage ? kImagePixels : kStateInputs;
+  w.in_u.resize(P, 1);
+  w.vec_u.setZero(2, 1);
+  w.crit_u.resize(kCriticInputs, 1);
+  w.h.setZero(pinpoint::flight::kGruHidden, 1);
+  w.keep.setOnes(1, 1);
+  w.logp.setZero(1, 1);
+  const float tmax = static_cast<float>(cfg.vehicle.tmax_n);
+  out.storage.begin_episode();
+  FlightInputs fi{};
+  float st[kStateInputs];
+  float cr[kCriticInputs];
+  while (!env.done()) {
+    critic_inputs(*obs, cfg.reward, cr);
+    if (mode == Mode::kImage) {
+      flight_inputs(*obs, fi);
+    } else {
+      state_inputs(*obs, st);
+    }
+    const auto t0 = Clock::now();
+    if (mode == Mode::kImage) {
+      nn::normalise_policy_inputs(fz.image, fi.pixels, fi.altitude_m, fi.vz_mps, w.in_u.data(), w.vec_u.data());
+    } else {
+      for (int i = 0; i < kStateInputs; ++i) w.in_u(i, 0) = (st[i] - fz.state_offset[i]) * fz.state_scale[i];
+    }
+    for (int i = 0; i < kCriticInputs; ++i) w.crit_u(i, 0) = (cr[i] - fz.critic_offset[i]) * fz.critic_scale[i];
+    const nn::Mat<float>& mean = policy.forward(w.in_u, w.vec_u, w.h, w.keep, 1, 1);
+    if (deterministic) {
+      w.a = mean;
+    } else {
+      w.head.sample(mean, arng, w.a);
+      w.head.log_prob(mean, w.a, w.logp);
+    }
+    const float value = w.critic.forward(w.crit_u)(0, 0);
+    w.h_next = policy.hidden();
+    w.inference_s += seconds(t0, Clock::now());
+    if (rec != nullptr) {
+      RecordedStep rs;
+      rs.inputs = fi;
+      if (mode != Mode::kImage) flight_inputs(*obs, rs.inputs);
+      rs.t_us = std::llround(obs->t_s * 1e6);
+      rs.frame_t_us = std::llround(obs->camera.t_s * 1e6);
+      for (int i = 0; i < 3; ++i) rs.mean[i] = mean(i, 0);
+      rec->push_back(rs);
+    }
+    if (mode == Mode::kImage) {
+      out.raw_pixels.insert(out.raw_pixels.end(), fi.pixels, fi.pixels + kImagePixels);
+      out.raw_vec.push_back(fi.altitude_m);
+      out.raw_vec.push_back(fi.vz_mps);
+    } else {
+      out.raw_state.insert(out.raw_state.end(), st, st + kStateInputs);
+    }
+    out.raw_critic.insert(out.raw_critic.end(), cr, cr + kCriticInputs);
+
+    const float act[3] = {w.a(0, 0), w.a(1, 0), w.a(2, 0)};
+    const pinpoint::flight::ThrustCommand tc = pinpoint::flight::action_to_thrust(act, tmax);
+    // An episode that flies past the terrain edge is ended by the environment itself
+    // (violation off_terrain), like any other termination.
+    const StepResult res = env.step(Vec3(tc.thrust_n[0], tc.thrust_n[1], tc.thrust_n[2]));
+    const double r_total = res.reward;
+    const double r_term = res.info.reward_terms.terminal;
+    obs = &env.observation();
+    ppo::StepRecord s{w.in_u.data(), w.vec_u.data(), w.crit_u.data(), w.h.data(), w.a.data(), w.logp(0, 0), value,
+                      static_cast<float>(r_total - r_term), static_cast<float>(r_term)};
+    out.storage.add_step(s);
+    w.h = w.h_next;
+  }
+  out.storage.end_episode(true, 0.0f);
+  EpisodeOutcome o;
+  o.record = env.record();
+  o.out_of_terrain = (o.record.violations & kViolationOffTerrain) != 0;
+  out.episodes.push_back(o);
+}
+
+}  // namespace
+
+Collection Collector::collect(const Agent& agent, std::uint64_t seed, std::uint64_t family, std::int64_t first,
+                              int count, bool deterministic) {
+  const auto t0 = Clock::now();
+  const FrozenNormalisation fz = agent.frozen();
+  const std::uint64_t base = derive_seed(seed, family);
+  const int W = static_cast<int>(workers_.size());
+  std::vector<std::exception_ptr> errors(W);
+  auto job = [&](int wi, bool record_steps) {
+    Worker& w = *workers_[wi];
+    try {
+      w.out = std::make_unique<Collection>(pixels());
+      w.recorded.clear();
+      w.inference_s = 0.0;
+      if (mode_ == Mode::kImage) {
+        w.image_policy = agent.image_policy;
+      } else {
+        w.state_policy = agent.state_policy;
+      }
+      w.head = agent.head;
+      w.critic = agent.critic;
+      const double sensor0 = sensor_seconds_this_thread();
+      const int lo = static_cast<int>(static_cast<long>(count) * wi / W);
+      const int hi = static_cast<int>(static_cast<long>(count) * (wi + 1) / W);
+      for (int e = lo; e < hi; ++e) {
+        RecordedEpisode* rec = nullptr;
+        if (record_steps) {
+          w.recorded.emplace_back();
+          rec = &w.recorded.back();
+        }
+        if (mode_ == Mode::kImage) {
+          run_episode(w, w.image_policy, config_, mode_, fz, base, first + e, deterministic, *w.out, rec);
+        } else {
+          run_episode(w, w.state_policy, config_, mode_, fz, base, first + e, deterministic, *w.out, rec);
+        }
+      }
+      w.render_s = sensor_seconds_this_thread() - sensor0;
+    } catch (...) {
+      errors[wi] = std::current_exception();
+    }
+  };
+  const bool record_steps = recording_;
+  if (W == 1) {
+    job(0, record_steps);
+  } else {
+    std::vector<std::thread> threads;
+    for (int wi = 0; wi < W; ++wi) threads.emplace_back(job, wi, record_steps);
+    for (auto& t : threads) t.join();
+  }
+  for (auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  Collection c(pixels());
+  for (auto& wp : workers_) {
+    Worker& w = *wp;
+    c.storage.append(w.out->storage);
+    c.episodes.insert(c.episodes.end(), w.out->episodes.begin(), w.out->episodes.end());
+    auto cat = [](std::vector<float>& a, const std::vector<float>& b) { a.insert(a.end(), b.begin(), b.end()); };
+    cat(c.raw_pixels, w.out->raw_pixels);
+    cat(c.raw_vec, w.out->raw_vec);
+    cat(c.raw_state, w.out->raw_state);
+    cat(c.raw_critic, w.out->raw_critic);
+    c.timing.inference_s += w.inference_s;
+    c.timing.render_s += w.render_s;
+    w.out.reset();
+  }
+  c.timing.wall_s = seconds(t0, Clock::now());
+  return c;
+}
+
+std::vector<RecordedEpisode> Collector::record(const Agent& agent, std::uint64_t seed, std::uint64_t family,
+                                               std::int64_t first, int count) {
+  recording_ = true;
+  try {
+    (void)collect(agent, seed, family, first, count, true);
+  } catch (...) {
+    recording_ = false;
+    throw;
+  }
+  recording_ = false;
+  std::vector<RecordedEpisode> out;
+  for (auto& w : workers_) {
+    for (auto& e : w->recorded) out.push_back(std::move(e));
+    w->recorded.clear();
+  }
+  return out;
+}
+
+}  // namespace pinpoint::train

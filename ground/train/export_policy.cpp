@@ -1,0 +1,145 @@
+#include "ground/train/export_policy.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "ground/nn/flight_blob.hpp"
+#include "pinpoint/flight/executive.hpp"
+#include "pinpoint/flight/policy.hpp"
+#include "sim/error.hpp"
+
+namespace pinpoint::train {
+
+namespace fl = pinpoint::flight;
+
+std::unique_ptr<fl::WeightBlobF32> agent_blob(const Agent& agent) {
+  auto blob = std::make_unique<fl::WeightBlobF32>();
+  nn::to_flight_blob(agent.image_policy, agent.frozen().image, *blob);
+  return blob;
+}
+
+namespace {
+double action_error(float flight, float trainer) {
+  return std::fabs(static_cast<double>(flight) - trainer) / std::max(1.0, std::fabs(static_cast<double>(trainer)));
+}
+
+template <class A>
+ActionErrors policy_errors(const typename A::Blob& blob, const std::vector<RecordedEpisode>& rec) {
+  auto state = std::make_unique<fl::PolicyState<A>>();
+  auto scratch = std::make_unique<fl::PolicyScratch<A>>();
+  fl::policy_clear_scratch(*scratch);
+  ActionErrors e;
+  for (const auto& ep : rec) {
+    fl::policy_reset(*state);
+    for (const auto& s : ep) {
+      float a[3];
+      fl::policy_step<A>(blob, s.inputs.pixels, s.inputs.altitude_m, s.inputs.vz_mps, *state, *scratch, a);
+      for (int i = 0; i < 3; ++i) e.max_error = std::max(e.max_error, action_error(a[i], s.mean[i]));
+      ++e.steps;
+    }
+  }
+  return e;
+}
+}  // namespace
+
+ActionErrors float_action_errors(const fl::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec) {
+  return policy_errors<fl::ArithF32>(blob, rec);
+}
+ActionErrors fixed_action_errors(const fl::WeightBlobQ15& blob, const std::vector<RecordedEpisode>& rec) {
+  return policy_errors<fl::ArithQ15>(blob, rec);
+}
+
+ExecutiveErrors executive_errors(const fl::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec, float tmax_n) {
+  ExecutiveErrors e;
+  auto g = std::make_unique<fl::GuidanceF32>();
+  fl::Config cfg;
+  cfg.tmax_n = tmax_n;
+  const fl::InitStatus st = fl::init(*g, cfg, blob);
+  e.init_status = static_cast<int>(st);
+  if (st != fl::InitStatus::kOk) return e;
+  auto frame = std::make_unique<fl::CameraFrame>();
+  for (const auto& ep : rec) {
+    fl::reset(*g);
+    for (const auto& s : ep) {
+      frame->t_us = s.frame_t_us;
+      std::copy(s.inputs.pixels, s.inputs.pixels + fl::kImagePixels, frame->pixels);
+      const fl::AltimeterSample alt{s.inputs.altitude_m, s.inputs.vz_mps, true};
+      const fl::StepOutput o = fl::step(*g, s.inputs.frame_present ? frame.get() : nullptr, alt, s.t_us);
+      if ((o.status & fl::kStatusInferred) == 0) {
+        ++e.skipped;
+        continue;
+      }
+      const fl::ThrustCommand ref = fl::action_to_thrust(s.mean, tmax_n);
+      for (int i = 0; i < 3; ++i) {
+        e.max_error = std::max(e.max_error, std::fabs(static_cast<double>(o.thrust_n[i]) - ref.thrust_n[i]) / tmax_n);
+      }
+      ++e.steps;
+    }
+  }
+  return e;
+}
+
+std::string source_commit(const std::string& dir) {
+  const std::string cmd = "git -C '" + dir + "' rev-parse HEAD 2>/dev/null";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return "unknown";
+  std::array<char, 128> buf{};
+  std::string out;
+  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p) != nullptr) out += buf.data();
+  const int rc = ::pclose(p);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return rc == 0 && out.size() == 40 ? out : "unknown";
+}
+
+namespace {
+std::string commented(const std::string& text) {
+  std::string out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    out += "\n//   " + line;
+  }
+  return out;
+}
+}  // namespace
+
+ExportResult export_checkpoint(const Checkpoint& ck, const std::string& source,
+                               const std::function<EnvironmentFactory(const Config&)>& make_factory, int episodes,
+                               const std::string& command) {
+  if (ck.mode != "image") {
+    throw InputError(source + ": a '" + ck.mode +
+                     "' mode checkpoint cannot be exported (only image-mode policies are the flight network)");
+  }
+  const Config config = parse_config(ck.config_toml, source + " (config)");
+  TrainConfig tc = parse_train_config(ck.train_toml, source + " (train)");
+  Agent agent(tc, ck.seed);
+  restore(ck, agent, source);
+  ExportResult r;
+  r.f32 = agent_blob(agent);
+  r.q15 = std::make_unique<fl::WeightBlobQ15>();
+  fl::quantise_blob(*r.f32, *r.q15);
+  std::vector<RecordedEpisode> rec;
+  if (episodes > 0) {
+    Collector col(config, make_factory(config), Mode::kImage, 1);
+    rec = col.record(agent, ck.seed, kExportFamily, 0, episodes);
+  }
+  r.float_errors = float_action_errors(*r.f32, rec);
+  r.fixed_errors = fixed_action_errors(*r.q15, rec);
+  std::ostringstream p;
+  p << command << "\n// checkpoint: " << source << " (mode image, seed " << ck.seed << ", " << ck.updates
+    << " updates, " << ck.episodes << " episodes, " << ck.env_steps << " environment steps, "
+    << ck.wall_s << " s training wall time)"
+    << "\n// source commit: " << source_commit(PINPOINT_TRAIN_SOURCE_DIR)
+    << "\n// measured on " << r.float_errors.steps << " recorded steps of " << rec.size()
+    << " deterministic episodes: max action error float " << r.float_errors.max_error << ", float->fixed "
+    << r.fixed_errors.max_error << "\n// training configuration:" << commented(ck.train_toml)
+    << "\n// world configuration:" << commented(ck.config_toml);
+  r.provenance = p.str();
+  return r;
+}
+
+}  // namespace pinpoint::train

@@ -1,0 +1,40 @@
+#include "ground/train/obs_adapter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "sim/reward.hpp"
+
+namespace pinpoint::train {
+
+void flight_inputs(const Observation& obs, FlightInputs& out) {
+  // Same rule and casts as tools/flight_bridge.cpp observation_to_sensor.
+  out.frame_present = obs.camera.size == pinpoint::flight::kImageSize &&
+                      obs.camera.pixels.size() == static_cast<std::size_t>(kImagePixels);
+  out.altitude_m = static_cast<float>(obs.altimeter.altitude_m);
+  out.vz_mps = static_cast<float>(obs.altimeter.vz_mps);
+  if (out.frame_present) {
+    std::memcpy(out.pixels, obs.camera.pixels.data(), sizeof out.pixels);
+  } else {
+    std::memset(out.pixels, 0, sizeof out.pixels);
+  }
+}
+
+void state_inputs(const Observation& obs, float out[kStateInputs]) {
+  for (int i = 0; i < 3; ++i) {
+    out[i] = static_cast<float>(obs.truth.r_m[i]);
+    out[3 + i] = static_cast<float>(obs.truth.v_mps[i]);
+  }
+  out[6] = static_cast<float>(obs.truth.m_kg);
+}
+
+void critic_inputs(const Observation& obs, const RewardParams& reward, float out[kCriticInputs]) {
+  const VelocityTarget vt = velocity_target(obs.truth.r_m, obs.truth.v_mps, reward);
+  for (int i = 0; i < 3; ++i) out[i] = static_cast<float>(obs.truth.v_mps[i] - vt.v_targ_mps[i]);
+  const double tgo = std::isfinite(vt.tgo_s) ? std::min(vt.tgo_s, kTgoCapS) : kTgoCapS;
+  out[3] = static_cast<float>(tgo);
+  out[4] = static_cast<float>(obs.truth.r_m.z());
+}
+
+}  // namespace pinpoint::train

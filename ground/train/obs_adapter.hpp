@@ -1,0 +1,42 @@
+// ground/train/obs_adapter.hpp - from the simulator's Observation to the networks' raw
+// inputs (before the running normalisation).
+//
+// Policy, image mode: exactly what the flight module sees through tools/flight_bridge.cpp
+// `observation_to_sensor`: altitude and vertical velocity cast to float, the pixels as
+// they are. The flight module then normalises u = (raw - offset) * scale with the blob's
+// Normalisation (flight/policy.hpp); the trainer does the same with
+// nn::normalise_policy_inputs. Without a frame of the flight module's size (no camera),
+// the image is all zeros and frame_present is false: an explicit choice (the trainer
+// warns at start-up); the flight executive would flag such a frame as missing.
+//
+// Policy, state mode (upper bound / debugging): the true state r (3, m), v (3, m/s) and
+// the mass m (kg), as float.
+//
+// Critic (spec section 5): v - v_targ (3, m/s), tgo (s), altitude z (m) from the truth,
+// with v_targ, tgo of sim/reward.hpp velocity_target. tgo is capped at kTgoCapS (it is
+// infinite when v_hat = 0).
+#pragma once
+
+#include "pinpoint/flight/shapes.hpp"
+#include "sim/config.hpp"
+#include "sim/observation.hpp"
+
+namespace pinpoint::train {
+
+inline constexpr int kImagePixels = pinpoint::flight::kImagePixels;
+inline constexpr int kStateInputs = 7;
+inline constexpr int kCriticInputs = 5;
+inline constexpr double kTgoCapS = 1000.0;
+
+struct FlightInputs {
+  float pixels[kImagePixels];
+  float altitude_m;
+  float vz_mps;
+  bool frame_present;
+};
+
+void flight_inputs(const Observation& obs, FlightInputs& out);
+void state_inputs(const Observation& obs, float out[kStateInputs]);
+void critic_inputs(const Observation& obs, const RewardParams& reward, float out[kCriticInputs]);
+
+}  // namespace pinpoint::train

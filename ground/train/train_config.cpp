@@ -1,0 +1,186 @@
+#include "ground/train/train_config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <toml++/toml.h>
+#include <vector>
+
+#include "sim/error.hpp"
+#include "sim/format.hpp"
+
+namespace pinpoint::train {
+
+const char* mode_name(Mode m) { return m == Mode::kImage ? "image" : "state"; }
+
+Mode parse_mode(const std::string& name, const std::string& where) {
+  if (name == "image") return Mode::kImage;
+  if (name == "state") return Mode::kState;
+  throw InputError(where + ": mode '" + name + "' is not one of image, state");
+}
+
+namespace {
+
+enum class Kind { Real, Integer, Boolean, Text };
+struct Entry {
+  const char* key;
+  Kind kind;
+  std::function<void*(TrainConfig&)> get;
+  double lo, hi;
+  const char* doc;
+};
+
+constexpr double kInf = 1e300;
+
+const std::vector<Entry>& table() {
+  static const std::vector<Entry> t = [] {
+    std::vector<Entry> e;
+    auto real = [&e](const char* k, auto g, double lo, double hi, const char* doc) {
+      e.push_back({k, Kind::Real, [g](TrainConfig& c) -> void* { return &g(c); }, lo, hi, doc});
+    };
+    auto integer = [&e](const char* k, auto g, double lo, double hi, const char* doc) {
+      e.push_back({k, Kind::Integer, [g](TrainConfig& c) -> void* { return &g(c); }, lo, hi, doc});
+    };
+    auto boolean = [&e](const char* k, auto g, const char* doc) {
+      e.push_back({k, Kind::Boolean, [g](TrainConfig& c) -> void* { return &g(c); }, 0, 1, doc});
+    };
+    e.push_back({"mode", Kind::Text, [](TrainConfig& c) -> void* { return &c.mode; }, 0, 0, "image or state"});
+    // clang-format off
+    integer("episodes_per_update", [](TrainConfig& c) -> int& { return c.episodes_per_update; }, 1, 100000, "episodes collected per PPO update");
+    integer("threads", [](TrainConfig& c) -> int& { return c.threads; }, 1, 256, "rollout worker threads");
+    integer("normaliser_warmup_episodes", [](TrainConfig& c) -> int& { return c.normaliser_warmup_episodes; }, 0, 100000, "episodes that only seed the observation statistics");
+    integer("state_encoder_width", [](TrainConfig& c) -> int& { return c.state_encoder_width; }, 1, 4096, "state mode: encoder width before the GRU");
+    real("init_log_std", [](TrainConfig& c) -> double& { return c.init_log_std; }, -10, 2, "initial log-std of the Gaussian head");
+    real("critic_hidden_gain", [](TrainConfig& c) -> double& { return c.critic_hidden_gain; }, 1e-6, 10, "orthogonal-init gain of the critic's hidden layers");
+    integer("epochs", [](TrainConfig& c) -> int& { return c.ppo.epochs; }, 1, 1000, "PPO epochs per update");
+    integer("minibatches", [](TrainConfig& c) -> int& { return c.ppo.minibatches; }, 1, 100000, "minibatches per epoch");
+    integer("window", [](TrainConfig& c) -> int& { return c.ppo.window; }, 1, 100000, "GRU unroll (steps per training window)");
+    real("lr", [](TrainConfig& c) -> double& { return c.ppo.lr; }, 1e-12, 1, "Adam learning rate");
+    real("adam_beta1", [](TrainConfig& c) -> double& { return c.ppo.adam.beta1; }, 0, 0.999999, "Adam beta1");
+    real("adam_beta2", [](TrainConfig& c) -> double& { return c.ppo.adam.beta2; }, 0, 0.999999999, "Adam beta2");
+    real("adam_eps", [](TrainConfig& c) -> double& { return c.ppo.adam.eps; }, 1e-20, 1, "Adam epsilon");
+    real("max_grad_norm", [](TrainConfig& c) -> double& { return c.ppo.max_grad_norm; }, 0, kInf, "gradient-norm clip (0: none)");
+    real("clip_init", [](TrainConfig& c) -> double& { return c.ppo.clip_init; }, 1e-6, 0.999, "initial PPO clip parameter");
+    boolean("adaptive_clip", [](TrainConfig& c) -> bool& { return c.ppo.adaptive_clip; }, "adapt the clip towards kl_target");
+    real("kl_target", [](TrainConfig& c) -> double& { return c.ppo.kl_target; }, 0, kInf, "KL target of the adaptive clip");
+    real("clip_min", [](TrainConfig& c) -> double& { return c.ppo.clip_min; }, 1e-6, 0.999, "lowest adapted clip");
+    real("clip_max", [](TrainConfig& c) -> double& { return c.ppo.clip_max; }, 1e-6, 0.999, "highest adapted clip");
+    real("clip_adapt_above", [](TrainConfig& c) -> double& { return c.ppo.clip_adapt_above; }, 1, kInf, "KL band factor of the clip adaptation");
+    real("clip_adapt_factor", [](TrainConfig& c) -> double& { return c.ppo.clip_adapt_factor; }, 1, kInf, "clip multiplier per adaptation");
+    real("kl_stop_factor", [](TrainConfig& c) -> double& { return c.ppo.kl_stop_factor; }, 0, kInf, "early stop at this multiple of kl_target (0: never)");
+    real("value_coef", [](TrainConfig& c) -> double& { return c.ppo.value_coef; }, 0, kInf, "weight of the value loss");
+    real("entropy_coef", [](TrainConfig& c) -> double& { return c.ppo.entropy_coef; }, 0, kInf, "weight of the entropy bonus");
+    boolean("normalise_advantages", [](TrainConfig& c) -> bool& { return c.ppo.normalise_advantages; }, "advantage normalisation");
+    real("gamma", [](TrainConfig& c) -> double& { return c.ppo.returns.gamma; }, 0, 1, "discount of the shaping reward");
+    real("gamma_terminal", [](TrainConfig& c) -> double& { return c.ppo.returns.gamma_terminal; }, -1, 1, "discount of the terminal bonus (< 0: gamma)");
+    boolean("gae", [](TrainConfig& c) -> bool& { return c.ppo.returns.gae; }, "GAE(lambda) advantages");
+    real("lambda", [](TrainConfig& c) -> double& { return c.ppo.returns.lambda; }, 0, 1, "GAE lambda");
+    // clang-format on
+    return e;
+  }();
+  return t;
+}
+
+std::string where(const std::string& source, const toml::source_region& r) {
+  return r.begin.line > 0 ? source + ":" + std::to_string(r.begin.line) : source;
+}
+
+std::string fmt(double v) { return v >= kInf ? std::string("inf") : format_double(v); }
+
+void check(double v, const Entry& e, const std::string& at) {
+  if (!std::isfinite(v) || v < e.lo || v > e.hi) {
+    throw InputError(at + ": field 'train." + e.key + "' = " + format_double(v) + " is out of range [" + fmt(e.lo) +
+                     ", " + fmt(e.hi) + "] (" + e.doc + ")");
+  }
+}
+
+}  // namespace
+
+TrainConfig parse_train_config(const std::string& toml_text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column
+       << ": TOML syntax error: " << e.description();
+    throw InputError(os.str());
+  }
+  TrainConfig c;
+  const toml::node* sec = root.get("train");
+  if (sec == nullptr) return c;
+  const toml::table* t = sec->as_table();
+  if (t == nullptr) throw InputError(where(source, sec->source()) + ": 'train' must be a table");
+  for (auto&& [key, node] : *t) {
+    const std::string k(key.str());
+    const std::string at = where(source, node.source());
+    const Entry* entry = nullptr;
+    for (const auto& e : table()) {
+      if (k == e.key) entry = &e;
+    }
+    if (entry == nullptr) throw InputError(at + ": unknown configuration key 'train." + k + "'");
+    void* dst = entry->get(c);
+    const std::string name = "train." + k;
+    switch (entry->kind) {
+      case Kind::Real: {
+        auto v = node.value<double>();
+        if (!node.is_number() || !v) throw InputError(at + ": field '" + name + "' must be a number");
+        check(*v, *entry, at);
+        *static_cast<double*>(dst) = *v;
+        break;
+      }
+      case Kind::Integer: {
+        auto v = node.value<std::int64_t>();
+        if (!node.is_integer() || !v) throw InputError(at + ": field '" + name + "' must be an integer");
+        check(static_cast<double>(*v), *entry, at);
+        *static_cast<int*>(dst) = static_cast<int>(*v);
+        break;
+      }
+      case Kind::Boolean:
+        if (!node.is_boolean()) throw InputError(at + ": field '" + name + "' must be true or false");
+        *static_cast<bool*>(dst) = *node.value<bool>();
+        break;
+      case Kind::Text:
+        if (!node.is_string()) throw InputError(at + ": field '" + name + "' must be a string");
+        *static_cast<Mode*>(dst) = parse_mode(*node.value<std::string>(), at + ": field '" + name + "'");
+        break;
+    }
+  }
+  const std::string err = c.ppo.validate();
+  if (!err.empty()) throw InputError(source + ": [train] " + err);
+  return c;
+}
+
+TrainConfig load_train_config(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open training configuration file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_train_config(ss.str(), path);
+}
+
+std::string train_config_toml(const TrainConfig& config) {
+  TrainConfig c = config;
+  std::ostringstream os;
+  os << "[train]\n";
+  for (const auto& e : table()) {
+    void* p = e.get(c);
+    os << e.key << " = ";
+    switch (e.kind) {
+      case Kind::Real: {
+        std::string s = format_double(*static_cast<double*>(p));
+        if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+        os << s;
+        break;
+      }
+      case Kind::Integer: os << *static_cast<int*>(p); break;
+      case Kind::Boolean: os << (*static_cast<bool*>(p) ? "true" : "false"); break;
+      case Kind::Text: os << '"' << mode_name(*static_cast<Mode*>(p)) << '"'; break;
+    }
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace pinpoint::train

@@ -1,0 +1,41 @@
+// ground/train/train_config.hpp - the trainer's configuration: the `[train]` table of a
+// TOML file (observation mode, rollout size, network widths the flight module does not
+// fix, PPO and return hyper-parameters). Member initialisers are the defaults:
+//   - KL target 0.008 and the 60-step GRU unroll (spec section 6);
+//   - 10 episodes per update (the paper's); raise it for smoother gradients;
+//   - one shared discount 0.99 for shaping and terminal reward unless gamma_terminal >= 0.
+// The table lives in the same TOML file as the world's configuration: sim's parse_config
+// passes over [train] (is_foreign_config_section), this parser reads only [train].
+#pragma once
+
+#include <string>
+
+#include "ground/ppo/ppo.hpp"
+
+namespace pinpoint::train {
+
+enum class Mode { kImage, kState };
+const char* mode_name(Mode m);
+// "image" / "state"; InputError otherwise (`where` names the source).
+Mode parse_mode(const std::string& name, const std::string& where);
+
+struct TrainConfig {
+  Mode mode = Mode::kImage;
+  int episodes_per_update = 10;    // paper: 10 episodes per iteration
+  int threads = 1;                 // rollout workers (results depend on nothing but the seed)
+  int normaliser_warmup_episodes = 10;  // rollout before update 0 that only seeds the statistics
+  int state_encoder_width = 64;    // state mode: fc state -> width (tanh) before the GRU
+  double init_log_std = -0.5;      // Gaussian head, every axis (actions in [-1, 1])
+  double critic_hidden_gain = 1.4142135623730951;
+  ppo::PpoConfig ppo{};
+};
+
+// Parses the [train] table of `toml_text` over the defaults (other tables are ignored).
+// Unknown keys, wrong types and out-of-range values raise InputError naming source, line,
+// key and value.
+TrainConfig parse_train_config(const std::string& toml_text, const std::string& source);
+TrainConfig load_train_config(const std::string& path);
+// The complete [train] table; parse_train_config(train_config_toml(c)) reproduces c.
+std::string train_config_toml(const TrainConfig& c);
+
+}  // namespace pinpoint::train

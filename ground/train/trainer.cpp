@@ -1,0 +1,191 @@
+#include "ground/train/trainer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/error.hpp"
+#include "sim/format.hpp"
+#include "sim/results_io.hpp"
+
+namespace pinpoint::train {
+
+const char* const kTrainCsvHeader =
+    "update,episodes,env_steps,mean_return,pos_err_mean_m,pos_err_max_m,vel_err_mean_mps,vel_err_max_mps,"
+    "fuel_mean_kg,success_rate,out_of_terrain,kl,clip_fraction,entropy,value_loss,policy_loss,explained_variance,"
+    "clip,lr,log_std_mean,epochs_run,early_stopped,steps_per_s,wall_s,rollout_s,render_s,inference_s,update_s";
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+std::string f(double v) { return format_double(v); }
+std::string path_in(const std::string& dir, const char* name) { return (std::filesystem::path(dir) / name).string(); }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+std::string UpdateRow::csv() const {
+  std::ostringstream os;
+  os << update << ',' << episodes << ',' << env_steps << ',' << f(mean_return) << ',' << f(pos_mean) << ','
+     << f(pos_max) << ',' << f(vel_mean) << ',' << f(vel_max) << ',' << f(fuel_mean) << ',' << f(success) << ','
+     << out_of_terrain << ',' << f(diag.kl) << ',' << f(diag.clip_fraction) << ',' << f(diag.entropy) << ','
+     << f(diag.value_loss) << ',' << f(diag.policy_loss) << ',' << f(diag.explained_variance) << ',' << f(diag.clip)
+     << ',' << f(lr) << ',' << f(diag.log_std_mean) << ',' << diag.epochs_run << ',' << (diag.early_stopped ? 1 : 0)
+     << ',' << f(steps_per_s) << ',' << f(wall_s) << ',' << f(rollout_s) << ',' << f(render_s) << ','
+     << f(inference_s) << ',' << f(update_s);
+  return os.str();
+}
+
+Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
+                 const EnvironmentFactory& make_env)
+    : Trainer(config, tc, seed, std::move(out_dir), make_env, true) {}
+
+Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
+                 const EnvironmentFactory& make_env, bool fresh)
+    : config_(config), tc_(tc), seed_(seed), dir_(std::move(out_dir)) {
+  prepare_output_dir(dir_);
+  agent_ = std::make_unique<Agent>(tc_, seed_);
+  collector_ = std::make_unique<Collector>(config_, make_env, tc_.mode, tc_.threads);
+  if (tc_.mode == Mode::kImage && !config_.camera.enabled) {
+    std::fprintf(stderr,
+                 "train: WARNING: image mode without a camera (camera.enabled = false): the policy sees an all-zero "
+                 "image\n");
+  }
+  if (fresh) {
+    write_file_atomic(path_in(dir_, "config.toml"), to_toml(config_));
+    write_file_atomic(path_in(dir_, "train.toml"), train_config_toml(tc_));
+    csv_ = std::string(kTrainCsvHeader) + "\n";
+    write_file_atomic(csv_path(), csv_);
+  }
+}
+
+std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const FactoryMaker& make_factory, int threads) {
+  const std::string path = path_in(out_dir, "checkpoint.bin");
+  const Checkpoint ck = read_checkpoint(path);
+  const Config config = parse_config(ck.config_toml, path + " (config)");
+  TrainConfig tc = parse_train_config(ck.train_toml, path + " (train)");
+  if (threads > 0) tc.threads = threads;
+  std::unique_ptr<Trainer> t(new Trainer(config, tc, ck.seed, out_dir, make_factory(config), false));
+  restore(ck, *t->agent_, path);
+  t->updates_ = ck.updates;
+  t->episodes_ = ck.episodes;
+  t->env_steps_ = ck.env_steps;
+  t->wall_s_ = ck.wall_s;
+  t->warmed_up_ = ck.warmed_up;
+  // Keep the header and the rows of updates 1 .. ck.updates (a later row belongs to an
+  // update whose checkpoint was never written).
+  std::istringstream in(read_text(t->csv_path()));
+  std::string line;
+  t->csv_ = std::string(kTrainCsvHeader) + "\n";
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header) {
+      header = false;
+      continue;
+    }
+    if (line.empty()) continue;
+    const long u = std::stol(line.substr(0, line.find(',')));
+    if (u <= ck.updates) t->csv_ += line + "\n";
+  }
+  write_file_atomic(t->csv_path(), t->csv_);
+  return t;
+}
+
+std::string Trainer::checkpoint_path() const { return path_in(dir_, "checkpoint.bin"); }
+std::string Trainer::csv_path() const { return path_in(dir_, "train.csv"); }
+
+Checkpoint Trainer::checkpoint() {
+  Checkpoint ck;
+  ck.mode = mode_name(tc_.mode);
+  ck.config_toml = to_toml(config_);
+  ck.train_toml = train_config_toml(tc_);
+  ck.seed = seed_;
+  ck.updates = updates_;
+  ck.episodes = episodes_;
+  ck.env_steps = env_steps_;
+  ck.wall_s = wall_s_;
+  ck.warmed_up = warmed_up_;
+  capture(*agent_, ck);
+  return ck;
+}
+
+void Trainer::warm_up() {
+  if (warmed_up_) return;
+  if (tc_.normaliser_warmup_episodes > 0) {
+    const Collection c = collector_->collect(*agent_, seed_, kWarmupFamily, 0, tc_.normaliser_warmup_episodes);
+    agent_->update_statistics(c.raw_pixels, c.raw_vec, c.raw_state, c.raw_critic);
+  }
+  warmed_up_ = true;
+}
+
+void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update) {
+  const auto session0 = Clock::now();
+  double last_update_s = 0.0;
+  const auto t_warm = Clock::now();
+  warm_up();
+  wall_s_ += since(t_warm);
+  const int E = tc_.episodes_per_update;
+  for (;;) {
+    if (budget.updates >= 0 && updates_ >= budget.updates) break;
+    if (budget.minutes >= 0.0 && since(session0) + last_update_s > 60.0 * budget.minutes) break;
+    const auto t0 = Clock::now();
+    Collection col = collector_->collect(*agent_, seed_, kTrainFamily, updates_ * E, E);
+    agent_->update_statistics(col.raw_pixels, col.raw_vec, col.raw_state, col.raw_critic);
+    const auto tu = Clock::now();
+    const ppo::UpdateDiagnostics d = agent_->update(col.storage, updates_);
+    const double update_s = since(tu);
+    ++updates_;
+    episodes_ += E;
+    env_steps_ += col.steps();
+    last_update_s = since(t0);
+    wall_s_ += last_update_s;
+
+    UpdateRow row;
+    row.update = updates_;
+    row.episodes = episodes_;
+    row.env_steps = env_steps_;
+    double ret = 0, pos = 0, pmax = 0, vel = 0, vmax = 0, fuel = 0, succ = 0;
+    for (const auto& e : col.episodes) {
+      ret += e.record.total_reward;
+      pos += e.record.pos_err_m;
+      pmax = std::max(pmax, e.record.pos_err_m);
+      vel += e.record.vel_err_mps;
+      vmax = std::max(vmax, e.record.vel_err_mps);
+      fuel += e.record.fuel_kg;
+      succ += e.record.success ? 1.0 : 0.0;
+      row.out_of_terrain += e.out_of_terrain ? 1 : 0;
+    }
+    const double n = static_cast<double>(std::max<std::size_t>(1, col.episodes.size()));
+    row.mean_return = ret / n;
+    row.pos_mean = pos / n;
+    row.pos_max = pmax;
+    row.vel_mean = vel / n;
+    row.vel_max = vmax;
+    row.fuel_mean = fuel / n;
+    row.success = succ / n;
+    row.diag = d;
+    row.lr = tc_.ppo.lr;
+    row.steps_per_s = last_update_s > 0 ? static_cast<double>(col.steps()) / last_update_s : 0.0;
+    row.wall_s = wall_s_;
+    row.rollout_s = col.timing.wall_s;
+    row.render_s = col.timing.render_s;
+    row.inference_s = col.timing.inference_s;
+    row.update_s = update_s;
+
+    write_checkpoint(checkpoint_path(), checkpoint());
+    csv_ += row.csv() + "\n";
+    write_file_atomic(csv_path(), csv_);
+    if (on_update) on_update(row);
+  }
+}
+
+}  // namespace pinpoint::train

@@ -1,0 +1,95 @@
+// ground/train/trainer.hpp - the training loop:
+//   [warm-up: one rollout that only seeds the running statistics]
+//   per update u: collect episodes u*E .. u*E+E-1 (frozen statistics) -> add the rollout to
+//   the running statistics -> PPO update -> checkpoint (atomic) -> row of DIR/train.csv
+//   (atomic rewrite) -> on_update callback (the CLI's progress line).
+// A run killed at any point and continued with resume() reproduces the rows and the
+// parameters of an uninterrupted run bit for bit (wall-time columns aside; they are the
+// last six of train.csv). On resume, rows after the checkpoint's update are dropped.
+//
+// train.csv columns: update, episodes, env_steps, mean_return, pos_err_mean_m,
+// pos_err_max_m, vel_err_mean_mps, vel_err_max_mps, fuel_mean_kg, success_rate,
+// out_of_terrain, kl, clip_fraction, entropy, value_loss, policy_loss, explained_variance,
+// clip, lr, log_std_mean, epochs_run, early_stopped, then the measured time split:
+// steps_per_s, wall_s (cumulative), rollout_s (collection wall time), render_s (sensor
+// time summed over workers), inference_s (rollout forward passes summed over workers),
+// update_s (the PPO update: window forward + backward passes and Adam).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "ground/train/agent.hpp"
+#include "ground/train/checkpoint.hpp"
+#include "ground/train/collector.hpp"
+#include "ground/train/train_config.hpp"
+#include "sim/config.hpp"
+#include "sim/monte_carlo.hpp"
+
+namespace pinpoint::train {
+
+inline constexpr std::uint64_t kWarmupFamily = 0x7761726dULL;  // "warm"
+inline constexpr std::uint64_t kTrainFamily = 0x74726169ULL;   // "trai"
+extern const char* const kTrainCsvHeader;
+inline constexpr int kTimingColumns = 6;
+
+struct Budget {
+  std::int64_t updates = -1;  // stop when this many updates are done in total (< 0: none)
+  double minutes = -1.0;      // wall-time budget of this session (< 0: none)
+};
+
+struct UpdateRow {
+  std::int64_t update = 0;  // 1-based: updates done after this one
+  std::int64_t episodes = 0, env_steps = 0;
+  double mean_return = 0, pos_mean = 0, pos_max = 0, vel_mean = 0, vel_max = 0, fuel_mean = 0, success = 0;
+  int out_of_terrain = 0;
+  ppo::UpdateDiagnostics diag;
+  double lr = 0;
+  double steps_per_s = 0, wall_s = 0, rollout_s = 0, render_s = 0, inference_s = 0, update_s = 0;
+  std::string csv() const;
+};
+
+using FactoryMaker = std::function<EnvironmentFactory(const Config&)>;
+
+class Trainer {
+ public:
+  // A fresh run into out_dir (created): writes config.toml, train.toml and the CSV header.
+  Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
+          const EnvironmentFactory& make_env);
+  // Continues the run in out_dir from out_dir/checkpoint.bin (its configuration and seed).
+  // threads > 0 overrides the worker count (results do not depend on it).
+  static std::unique_ptr<Trainer> resume(const std::string& out_dir, const FactoryMaker& make_factory,
+                                         int threads = 0);
+
+  void run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update = {});
+
+  Agent& agent() { return *agent_; }
+  const Config& config() const { return config_; }
+  const TrainConfig& train_config() const { return tc_; }
+  std::uint64_t seed() const { return seed_; }
+  std::int64_t updates() const { return updates_; }
+  std::string checkpoint_path() const;
+  std::string csv_path() const;
+  // The checkpoint of the current state (what run() writes after every update).
+  Checkpoint checkpoint();
+
+ private:
+  Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
+          const EnvironmentFactory& make_env, bool fresh);
+  void warm_up();
+
+  Config config_;
+  TrainConfig tc_;
+  std::uint64_t seed_;
+  std::string dir_;
+  std::unique_ptr<Agent> agent_;
+  std::unique_ptr<Collector> collector_;
+  std::int64_t updates_ = 0, episodes_ = 0, env_steps_ = 0;
+  double wall_s_ = 0.0;
+  bool warmed_up_ = false;
+  std::string csv_;
+};
+
+}  // namespace pinpoint::train

@@ -1,0 +1,71 @@
+// ground/train/train_config: defaults, round trip, [train] overrides, error messages.
+#include <gtest/gtest.h>
+
+#include "ground/train/train_config.hpp"
+#include "sim/config.hpp"
+#include "sim/error.hpp"
+
+using namespace pinpoint;
+using namespace pinpoint::train;
+
+namespace {
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse_train_config(text, "t.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(TrainConfig, DefaultsAreTheSpecs) {
+  const TrainConfig c;
+  EXPECT_EQ(c.ppo.kl_target, 0.008);
+  EXPECT_EQ(c.ppo.window, 60);
+  EXPECT_EQ(c.episodes_per_update, 10);
+  EXPECT_EQ(c.mode, Mode::kImage);
+}
+
+TEST(TrainConfig, RoundTripsThroughToml) {
+  TrainConfig c;
+  c.mode = Mode::kState;
+  c.episodes_per_update = 17;
+  c.ppo.lr = 1.25e-4;
+  c.ppo.returns.gamma_terminal = 0.999;
+  c.ppo.adaptive_clip = false;
+  const TrainConfig d = parse_train_config(train_config_toml(c), "rt");
+  EXPECT_EQ(train_config_toml(c), train_config_toml(d));
+  EXPECT_EQ(d.mode, Mode::kState);
+  EXPECT_EQ(d.episodes_per_update, 17);
+  EXPECT_EQ(d.ppo.lr, 1.25e-4);
+  EXPECT_FALSE(d.ppo.adaptive_clip);
+}
+
+TEST(TrainConfig, OverridesOnlyTheTrainTable) {
+  const TrainConfig c = parse_train_config("[vehicle]\nisp_s = 1.0\n[train]\nepochs = 7\ngamma = 0.97\n", "t.toml");
+  EXPECT_EQ(c.ppo.epochs, 7);
+  EXPECT_EQ(c.ppo.returns.gamma, 0.97);
+  EXPECT_EQ(parse_train_config("", "empty").ppo.epochs, TrainConfig{}.ppo.epochs);
+}
+
+TEST(TrainConfig, ErrorsNameFileLineKeyAndValue) {
+  const std::string range = error_of("[train]\n\nepochs = 0\n");
+  EXPECT_NE(range.find("t.toml:3"), std::string::npos) << range;
+  EXPECT_NE(range.find("train.epochs"), std::string::npos) << range;
+  EXPECT_NE(range.find("= 0"), std::string::npos) << range;
+  EXPECT_NE(error_of("[train]\nbogus = 1\n").find("unknown configuration key 'train.bogus'"), std::string::npos);
+  EXPECT_NE(error_of("[train]\nlr = \"fast\"\n").find("must be a number"), std::string::npos);
+  EXPECT_NE(error_of("[train]\nmode = \"pixels\"\n").find("pixels"), std::string::npos);
+  EXPECT_NE(error_of("[train]\ngae = true\ngamma_terminal = 0.9\n").find("[train]"), std::string::npos);
+  EXPECT_NE(error_of("[train\n").find("TOML syntax error"), std::string::npos);
+}
+
+// One file for both: the simulator's parser passes over [train] (is_foreign_config_section)
+// and the trainer's reads only [train].
+TEST(TrainConfig, OneFileServesSimulatorAndTrainer) {
+  const std::string text = "[vehicle]\nisp_s = 300.0\n[train]\nepochs = 3\n";
+  EXPECT_EQ(parse_config(text, "c.toml").vehicle.isp_s, 300.0);
+  EXPECT_EQ(parse_train_config(text, "c.toml").ppo.epochs, 3);
+  EXPECT_TRUE(is_foreign_config_section("train"));
+}

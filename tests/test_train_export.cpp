@@ -1,0 +1,75 @@
+// ground/train/export_policy: the flight module (executive init/reset/step, float) built
+// from the exported blob reproduces the trainer's deterministic actions on recorded
+// observation sequences (camera frames when the camera library is there); the fixed
+// error is measured; the header carries the provenance.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ground/train/env_factory.hpp"
+#include "ground/train/export_policy.hpp"
+#include "ground/train/trainer.hpp"
+#include "sim/error.hpp"
+#include "train_tiny.hpp"
+#include "weights_header.hpp"
+
+using namespace pinpoint;
+using namespace pinpoint::train;
+
+TEST(Export, FlightReproducesTrainerActions) {
+  const Config world = test::tiny_world(4.0);
+  TrainConfig tc = test::tiny_train(Mode::kImage);
+  tc.episodes_per_update = 2;
+  const EnvironmentFactory factory = training_environment_factory(world);
+  const auto dir = (std::filesystem::temp_directory_path() / "pinpoint_test_train_export").string();
+  std::filesystem::remove_all(dir);
+  Trainer t(world, tc, 3, dir, factory);
+  t.run(Budget{1, -1.0});
+  const Checkpoint ck = read_checkpoint(t.checkpoint_path());
+  const ExportResult r =
+      export_checkpoint(ck, t.checkpoint_path(), [&](const Config&) { return factory; }, 2, "test export");
+  ASSERT_GT(r.float_errors.steps, 20);
+  std::printf("float max action error %.3g, float->fixed %.3g over %ld steps\n", r.float_errors.max_error,
+              r.fixed_errors.max_error, r.float_errors.steps);
+  EXPECT_LE(r.float_errors.max_error, 1e-5);
+  EXPECT_LT(r.fixed_errors.max_error, 0.1);
+
+  // Through the executive (input checks, thrust mapping) on the same recorded sequences.
+  Agent agent(tc, ck.seed);
+  restore(ck, agent, "ck");
+  Collector col(world, factory, Mode::kImage, 1);
+  const auto rec = col.record(agent, ck.seed, kExportFamily, 0, 2);
+  const ExecutiveErrors e = executive_errors(*r.f32, rec, static_cast<float>(world.vehicle.tmax_n));
+  EXPECT_EQ(e.init_status, 0);
+  EXPECT_EQ(e.skipped, 0);
+  std::printf("executive: %ld steps compared, %ld skipped, max |dT|/Tmax %.3g\n", e.steps, e.skipped, e.max_error);
+  if (world.camera.enabled) {
+    EXPECT_GT(e.steps, 20);
+  }
+  EXPECT_LE(e.max_error, 1e-5);
+
+  // The header: provenance and hash of the exported blob.
+  const std::string header = dir + "/exported_weights.hpp";
+  ground::weights_export::write_weights_header(header, *r.f32, r.provenance);
+  std::ifstream in(header);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  EXPECT_NE(text.find("test export"), std::string::npos);
+  EXPECT_NE(text.find("seed 3, 1 updates"), std::string::npos);
+  EXPECT_NE(text.find("source commit"), std::string::npos);
+  EXPECT_NE(text.find("float->fixed"), std::string::npos);
+  EXPECT_NE(text.find("kl_target"), std::string::npos);
+}
+
+TEST(Export, RejectsStateModeCheckpoints) {
+  const Config world = test::tiny_world(1.0);
+  const auto dir = (std::filesystem::temp_directory_path() / "pinpoint_test_train_export_state").string();
+  std::filesystem::remove_all(dir);
+  Trainer t(world, test::tiny_train(Mode::kState), 3, dir, flat_environment_factory(world));
+  EXPECT_THROW(
+      (void)export_checkpoint(t.checkpoint(), "s", [](const Config& c) { return flat_environment_factory(c); }, 1, ""),
+      InputError);
+}

@@ -1,0 +1,79 @@
+// ground/train/obs_adapter: policy inputs as the flight module sees them, critic inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ground/train/obs_adapter.hpp"
+#include "sim/reward.hpp"
+
+using namespace pinpoint;
+using namespace pinpoint::train;
+
+namespace {
+Observation sample_obs(bool with_frame) {
+  Observation o;
+  o.t_s = 1.2;
+  o.altimeter = {3210.123456789, -24.987654321, true};
+  o.truth.r_m = Vec3(1600.5, -20.25, 2300.125);
+  o.truth.v_mps = Vec3(-90.0, 3.5, -25.0);
+  o.truth.m_kg = 1490.5;
+  if (with_frame) {
+    o.camera.size = pinpoint::flight::kImageSize;
+    o.camera.pixels.resize(kImagePixels);
+    for (int i = 0; i < kImagePixels; ++i) o.camera.pixels[i] = static_cast<float>(i) / kImagePixels;
+  }
+  return o;
+}
+}  // namespace
+
+TEST(ObsAdapter, FlightInputsAreFloatCastsAndRawPixels) {
+  const Observation o = sample_obs(true);
+  FlightInputs fi;
+  flight_inputs(o, fi);
+  EXPECT_TRUE(fi.frame_present);
+  EXPECT_EQ(fi.altitude_m, static_cast<float>(o.altimeter.altitude_m));
+  EXPECT_EQ(fi.vz_mps, static_cast<float>(o.altimeter.vz_mps));
+  for (int i = 0; i < kImagePixels; ++i) ASSERT_EQ(fi.pixels[i], o.camera.pixels[i]);
+}
+
+// The explicit choice without a camera: an all-zero image, frame_present = false.
+TEST(ObsAdapter, NoFrameGivesZeroImage) {
+  Observation o = sample_obs(false);
+  FlightInputs fi;
+  for (float& p : fi.pixels) p = 0.5f;
+  flight_inputs(o, fi);
+  EXPECT_FALSE(fi.frame_present);
+  for (float p : fi.pixels) ASSERT_EQ(p, 0.0f);
+  // A frame of another size is no frame either (the flight bridge's rule).
+  o.camera.size = 8;
+  o.camera.pixels.assign(64, 0.5f);
+  flight_inputs(o, fi);
+  EXPECT_FALSE(fi.frame_present);
+  EXPECT_EQ(fi.pixels[0], 0.0f);
+}
+
+TEST(ObsAdapter, StateInputsAreTheTruth) {
+  const Observation o = sample_obs(false);
+  float s[kStateInputs];
+  state_inputs(o, s);
+  EXPECT_EQ(s[0], 1600.5f);
+  EXPECT_EQ(s[2], 2300.125f);
+  EXPECT_EQ(s[3], -90.0f);
+  EXPECT_EQ(s[6], 1490.5f);
+}
+
+TEST(ObsAdapter, CriticInputsAreVelocityErrorTgoAltitude) {
+  const Observation o = sample_obs(false);
+  const RewardParams p;
+  float c[kCriticInputs];
+  critic_inputs(o, p, c);
+  const VelocityTarget vt = velocity_target(o.truth.r_m, o.truth.v_mps, p);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c[i], static_cast<float>(o.truth.v_mps[i] - vt.v_targ_mps[i]));
+  EXPECT_EQ(c[3], static_cast<float>(vt.tgo_s));
+  EXPECT_EQ(c[4], 2300.125f);
+  // v_hat = 0: tgo is infinite and capped.
+  Observation h = o;
+  h.truth.v_mps = Vec3(0.0, 0.0, -2.0);
+  critic_inputs(h, p, c);
+  EXPECT_EQ(c[3], static_cast<float>(kTgoCapS));
+}

@@ -1,0 +1,115 @@
+// ground/train/trainer: a run stopped after update k and resumed from its checkpoint
+// gives the same train.csv rows (wall-time columns aside) and the same parameters, bit
+// for bit, as an uninterrupted run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "ground/train/env_factory.hpp"
+#include "ground/train/trainer.hpp"
+#include "sim/error.hpp"
+#include "train_tiny.hpp"
+
+using namespace pinpoint;
+using namespace pinpoint::train;
+
+namespace {
+std::string tmpdir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("pinpoint_test_train_" + name);
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+std::vector<std::string> rows_without_timing(const std::string& csv_path) {
+  std::ifstream in(csv_path);
+  std::vector<std::string> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::size_t cut = line.size();
+    for (int k = 0; k < kTimingColumns; ++k) cut = line.rfind(',', cut - 1);
+    rows.push_back(line.substr(0, cut));
+  }
+  return rows;
+}
+
+void check_resume(Mode mode) {
+  const Config world = test::tiny_world(3.0);
+  TrainConfig tc = test::tiny_train(mode);
+  const std::string a = tmpdir(std::string("a_") + mode_name(mode));
+  const std::string b = tmpdir(std::string("b_") + mode_name(mode));
+  {
+    Trainer t(world, tc, 42, a, flat_environment_factory(world));
+    std::vector<std::int64_t> seen;
+    t.run(Budget{3, -1.0}, [&](const UpdateRow& r) { seen.push_back(r.update); });
+    EXPECT_EQ(seen, (std::vector<std::int64_t>{1, 2, 3}));
+  }
+  {
+    Trainer t(world, tc, 42, b, flat_environment_factory(world));
+    t.run(Budget{2, -1.0});
+  }
+  {
+    // Resumed in a fresh trainer (as after a kill), with another worker count.
+    auto t = Trainer::resume(b, [](const Config& c) { return flat_environment_factory(c); }, 2);
+    EXPECT_EQ(t->updates(), 2);
+    t->run(Budget{3, -1.0});
+    EXPECT_EQ(t->updates(), 3);
+  }
+  const auto ra = rows_without_timing(a + "/train.csv");
+  const auto rb = rows_without_timing(b + "/train.csv");
+  ASSERT_EQ(ra.size(), 4u);
+  EXPECT_EQ(ra, rb);
+  const Checkpoint ca = read_checkpoint(a + "/checkpoint.bin");
+  const Checkpoint cb = read_checkpoint(b + "/checkpoint.bin");
+  ASSERT_EQ(ca.params.size(), cb.params.size());
+  for (std::size_t i = 0; i < ca.params.size(); ++i) ASSERT_EQ(ca.params[i], cb.params[i]) << i;
+  EXPECT_EQ(ca.adam_m, cb.adam_m);
+  EXPECT_EQ(ca.adam_v, cb.adam_v);
+  EXPECT_EQ(ca.adam_steps, cb.adam_steps);
+  EXPECT_EQ(ca.clip, cb.clip);
+  EXPECT_EQ(ca.critic_stats, cb.critic_stats);
+  EXPECT_EQ(ca.state_stats, cb.state_stats);
+  EXPECT_EQ(ca.vec_stats, cb.vec_stats);
+  EXPECT_EQ(ca.env_steps, cb.env_steps);
+  EXPECT_GT(ca.adam_steps, 0);
+}
+}  // namespace
+
+TEST(TrainerResume, StateModeIsBitIdentical) { check_resume(Mode::kState); }
+TEST(TrainerResume, ImageModeIsBitIdentical) { check_resume(Mode::kImage); }
+
+TEST(TrainerResume, DropsRowsPastTheCheckpoint) {
+  const Config world = test::tiny_world(2.0);
+  const std::string d = tmpdir("rows");
+  {
+    Trainer t(world, test::tiny_train(Mode::kState), 1, d, flat_environment_factory(world));
+    t.run(Budget{1, -1.0});
+  }
+  {  // a row of an update whose checkpoint never landed
+    std::ofstream out(d + "/train.csv", std::ios::app);
+    out << "2,garbage\n";
+  }
+  auto t = Trainer::resume(d, [](const Config& c) { return flat_environment_factory(c); });
+  EXPECT_EQ(rows_without_timing(d + "/train.csv").size(), 2u);
+}
+
+TEST(Checkpoint, RejectsForeignAndTruncatedFiles) {
+  EXPECT_THROW((void)parse_checkpoint("hello world, not a checkpoint", "x.bin"), InputError);
+  const Config world = test::tiny_world(1.0);
+  const std::string d = tmpdir("trunc");
+  Trainer t(world, test::tiny_train(Mode::kState), 1, d, flat_environment_factory(world));
+  const std::string bytes = serialise_checkpoint(t.checkpoint());
+  EXPECT_NO_THROW((void)parse_checkpoint(bytes, "ok"));
+  EXPECT_THROW((void)parse_checkpoint(bytes.substr(0, bytes.size() - 3), "cut.bin"), InputError);
+}
+
+TEST(TrainerBudget, WallTimeBudgetStopsTheSession) {
+  const Config world = test::tiny_world(1.0);
+  const std::string d = tmpdir("minutes");
+  Trainer t(world, test::tiny_train(Mode::kState), 1, d, flat_environment_factory(world));
+  t.run(Budget{-1, 0.0});
+  EXPECT_EQ(t.updates(), 0);
+  t.run(Budget{2, 10.0});
+  EXPECT_EQ(t.updates(), 2);
+}

@@ -1,0 +1,68 @@
+// `pinpoint export`: a training checkpoint (image mode) -> the flight module's generated
+// weight header (float blob + its quantised twin), with provenance and the measured
+// action errors (ground/train/export_policy.hpp).
+//   pinpoint export --checkpoint FILE --out HEADER [--arith float|fixed] [--episodes N]
+// The header always carries both arithmetics; --arith names the one the export is
+// checked for before writing: float requires the flight float path to reproduce the
+// trainer's deterministic actions within 1e-5, fixed requires the float->fixed error
+// within --fixed-tolerance (default 0.05). Both errors go into the provenance.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "flight_bridge.hpp"
+#include "ground/train/env_factory.hpp"
+#include "ground/train/export_policy.hpp"
+#include "sim/error.hpp"
+#include "weights_header.hpp"
+
+namespace pinpoint {
+
+void add_export_command(CLI::App& app) {
+  struct Options {
+    std::string checkpoint;
+    std::string out;
+    std::string arith = "float";
+    int episodes = 5;
+    double fixed_tolerance = 0.05;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("export", "Write a trained policy as a flight weight header");
+  cmd->add_option("--checkpoint", opt->checkpoint, "Training checkpoint (OUT/checkpoint.bin of pinpoint train)")
+      ->required();
+  cmd->add_option("--out", opt->out, "Output header, e.g. flight/generated/shipped_weights.hpp")->required();
+  cmd->add_option("--arith", opt->arith, "Arithmetic checked before writing: float or fixed")->capture_default_str();
+  cmd->add_option("--episodes", opt->episodes, "Recorded deterministic episodes for the checks")->capture_default_str();
+  cmd->add_option("--fixed-tolerance", opt->fixed_tolerance, "Largest accepted float->fixed action error")
+      ->capture_default_str();
+  cmd->callback([opt]() {
+    const Options& o = *opt;
+    const FlightArith arith = parse_flight_arith(o.arith);
+    if (o.episodes < 1) throw InputError("export: --episodes must be >= 1");
+    const train::Checkpoint ck = train::read_checkpoint(o.checkpoint);
+    const std::string command = "pinpoint export --checkpoint " + o.checkpoint + " --out " + o.out + " --arith " + o.arith;
+    const train::ExportResult r = train::export_checkpoint(
+        ck, o.checkpoint, [](const Config& c) { return train::training_environment_factory(c); }, o.episodes, command);
+    std::printf("export: %ld recorded steps; max action error float %.3g, float->fixed %.3g\n", r.float_errors.steps,
+                r.float_errors.max_error, r.fixed_errors.max_error);
+    if (arith == FlightArith::kFloat && !(r.float_errors.max_error <= 1e-5)) {
+      throw InputError("export: the flight float path differs from the trainer by " +
+                       std::to_string(r.float_errors.max_error) + " (> 1e-5); not written");
+    }
+    if (arith == FlightArith::kFixed && !(r.fixed_errors.max_error <= o.fixed_tolerance)) {
+      throw InputError("export: float->fixed action error " + std::to_string(r.fixed_errors.max_error) + " > " +
+                       std::to_string(o.fixed_tolerance) + "; not written");
+    }
+    try {
+      ground::weights_export::write_weights_header(o.out, *r.f32, r.provenance);
+    } catch (const std::runtime_error& e) {
+      throw InputError(e.what());
+    }
+    std::printf("export: wrote %s (namespace pinpoint::flight::generated::%s)\n", o.out.c_str(),
+                ground::weights_export::header_name_for(o.out).c_str());
+  });
+}
+
+}  // namespace pinpoint
