@@ -14,9 +14,11 @@ common=(--episodes 100 --seed 1 "$@")
 $pp eval --guidance zemzev "${common[@]}" --trajectories --out $out/zemzev
 $pp eval --guidance policy --arith float "${common[@]}" --trajectories --out $out/policy-float
 $pp eval --guidance policy --arith fixed "${common[@]}" --out $out/policy-fixed
+# The camera's view of episode 0 (16 px, as the policy sees it, and 256 px companions).
+$pp render --guidance zemzev --id 0 --seed 1 --every 25 --companion 256 --out $out/frames >/dev/null
 weights=$(sed -n 's/.*"guidance": "policy \([^ ]*\) float".*/\1/p' $out/policy-float/summary.json)
 /usr/bin/python3 tools/report/report.py --out $out --title "pinpoint landing report (embedded defaults, seed 1)" \
   --run "ZEM/ZEV (true state)=$out/zemzev" \
   --run "policy $weights, float=$out/policy-float" \
-  --run "policy $weights, fixed=$out/policy-fixed" \
+  --run "policy $weights, fixed=$out/policy-fixed" --frames $out/frames \
   --note "Policy weights: flight/generated/$weights.hpp (see docs/results.md for how they were made)."

@@ -159,18 +159,23 @@ def fig_learning(train_csv, path):
 
 
 def fig_frames(frames_dir, path, limit=10):
+    """The image strip (the paper's Fig. 4): the policy's frames, and under them the
+    high-resolution companion frames of the same instants when frames_dir/companion/ has them."""
     names = sorted(n for n in os.listdir(frames_dir) if n.endswith(".png"))
     if not names:
         return None
     step = max(1, len(names) // limit)
     chosen = names[::step][:limit]
-    fig, axes = plt.subplots(1, len(chosen), figsize=(2 * len(chosen), 2.4))
-    if len(chosen) == 1:
-        axes = [axes]
-    for ax, n in zip(axes, chosen):
-        ax.imshow(plt.imread(os.path.join(frames_dir, n)), cmap="gray", vmin=0, vmax=1, interpolation="nearest")
-        ax.set_title(n[:-4], fontsize=7)
-        ax.axis("off")
+    comp_dir = os.path.join(frames_dir, "companion")
+    rows = [frames_dir] + ([comp_dir] if all(os.path.exists(os.path.join(comp_dir, n)) for n in chosen) else [])
+    fig, axes = plt.subplots(len(rows), len(chosen), figsize=(2 * len(chosen), 2.3 * len(rows)), squeeze=False)
+    for r, folder in enumerate(rows):
+        for c, n in enumerate(chosen):
+            ax = axes[r][c]
+            ax.imshow(plt.imread(os.path.join(folder, n)), cmap="gray", vmin=0, vmax=1, interpolation="nearest")
+            if r == 0:
+                ax.set_title(n[:-4], fontsize=7)
+            ax.axis("off")
     fig.tight_layout()
     save(fig, path)
     return path
