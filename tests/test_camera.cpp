@@ -163,6 +163,33 @@ TEST(Camera, FastMatchesReferenceAlongADescent64) {
   EXPECT_LE(a.rms_norm, 0.02);
 }
 
+// The fast path reads a coarse SAT level when pixels span many cells (blocks cut by a
+// box's edge taken as uniform); against the exact level 0 along the descent the
+// difference stays far below the fast-vs-reference residual.
+TEST(Camera, SatPyramidAddsLittleErrorAlongADescent) {
+  const World& w = world();
+  const auto& fast = dynamic_cast<const FastRenderer&>(*w.fast);
+  const FastRenderer exact(std::shared_ptr<const RadianceMap>(w.fast, &fast.map()), 1e9);  // same map, level 0 only
+  for (int size : {16, 64}) {
+    const PinholeCamera cam{size, w.config.camera.focal_mm, w.config.camera.sensor_mm};
+    std::vector<float> a, b;
+    double sum = 0.0, worst = 0.0;
+    size_t n = 0;
+    for (const Vec3& p : descent_positions(w.config, 8)) {
+      fast.render(p, cam, a);
+      exact.render(p, cam, b);
+      for (size_t k = 0; k < a.size(); ++k) {
+        sum += (a[k] - b[k]) * (a[k] - b[k]);
+        worst = std::max(worst, static_cast<double>(std::abs(a[k] - b[k])));
+      }
+      n += a.size();
+    }
+    const double rms = std::sqrt(sum / n);
+    std::printf("%dx%d: RMS SAT pyramid - exact level 0 %.5f, worst pixel %.4f\n", size, size, rms, worst);
+    EXPECT_LE(rms, 0.002) << size;
+  }
+}
+
 TEST(CameraSensor, EpisodesCarryDeterministicFramesWithoutReallocation) {
   const World& w = world();
   Config c = w.config;

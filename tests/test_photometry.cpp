@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "sim/camera/renderer.hpp"
+#include "sim/terrain/procedural.hpp"
 
 using namespace pinpoint;
 
@@ -127,4 +129,55 @@ TEST(Photometry, CraterShadowLengthMatchesGeometry) {
     dark_cells += l0 < 0.05 * p.exposure ? post : 0.0;
   }
   EXPECT_NEAR(dark_cells, expected, 3.0 * post);
+}
+
+// The radiance map shares its rows out between threads; every cell depends only on the
+// cell, so the SAT (every pyramid level) and the shadow count are the same bits for any
+// thread count. A 1.2 x 0.8 km procedural patch with craters, boulders and albedo.
+TEST(Photometry, RadianceMapIsBitIdenticalForAnyThreadCount) {
+  TerrainParams tp;
+  tp.crater_max_diameter_m = 300.0;
+  const auto t = std::make_shared<const Terrain>(generate_lunar_terrain(tp, Extent{-600.0, 600.0, -400.0, 400.0}, -1000.0));
+  CameraParams p;
+  p.sun_elevation_deg = 12.0;  // long shadows
+  const Photometry ph = Photometry::from(p);
+  const RadianceMap one(t, ph, 1);
+  EXPECT_GT(one.shadow_fraction(), 0.02);
+  EXPECT_GT(one.sat_levels(), 4);
+  for (int threads : {2, 3, 5}) {
+    const RadianceMap many(t, ph, threads);
+    EXPECT_EQ(many.shadow_fraction(), one.shadow_fraction()) << threads << " threads";
+    ASSERT_EQ(many.sat_levels(), one.sat_levels());
+    for (int l = 0; l < one.sat_levels(); ++l) {
+      const auto& a = one.sat_texels(l);
+      const auto& b = many.sat_texels(l);
+      ASSERT_EQ(a.size(), b.size());
+      size_t first = a.size();
+      for (size_t k = 0; k < a.size() && first == a.size(); ++k) {
+        if (std::memcmp(a[k].c, b[k].c, sizeof a[k].c) != 0) first = k;
+      }
+      EXPECT_EQ(first, a.size()) << threads << " threads, level " << l << ": first differing texel " << first;
+    }
+  }
+}
+
+// A coarse SAT level is the level-0 table subsampled: at block corners the box
+// integrals agree to float rounding, and a box with fractional corners differs only
+// through the blocks its edges cut.
+TEST(Photometry, SatPyramidLevelsAreSubsampledLevelZero) {
+  TerrainParams tp;
+  tp.crater_max_diameter_m = 300.0;
+  const auto t = std::make_shared<const Terrain>(generate_lunar_terrain(tp, Extent{-600.0, 600.0, -400.0, 400.0}, -1000.0));
+  const RadianceMap m(t, Photometry::from(CameraParams{}), 1);
+  for (int l = 1; l < m.sat_levels(); ++l) {
+    const double step = static_cast<double>(1 << l);
+    for (double gx : {0.0, step, 5.0 * step}) {
+      for (double gy : {0.0, 2.0 * step, 3.0 * step}) {
+        double a[4], b[4];
+        m.sat_at(0, gx, gy, a);
+        m.sat_at(l, gx, gy, b);
+        for (int c = 0; c < 4; ++c) EXPECT_EQ(a[c], b[c]) << "level " << l << " at (" << gx << ", " << gy << ") channel " << c;
+      }
+    }
+  }
 }

@@ -1,6 +1,7 @@
 #include "sim/camera/renderer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,50 +41,100 @@ void FastRenderer::render(const Vec3& r, const PinholeCamera& cam, RenderScratch
   h = m.height_at_level(full_level, r.x(), r.y());
   alt = r.z() - h;
   if (!(alt > 0.0)) throw_outside(r, m.terrain(), r.x(), r.y());
-  const double pixel_m = alt * k / n;
-  const int level = std::clamp(static_cast<int>(std::lround(std::log2(std::max(pixel_m * inv_p, 1.0)))), 0, top);
+  const double pixel_cells = alt * k / n * inv_p;
+  const int level = std::clamp(static_cast<int>(std::lround(std::log2(std::max(pixel_cells, 1.0)))), 0, top);
+  const RadianceMap::HeightView hv = m.height_view(level);
+  // SAT level: the coarsest whose blocks still leave min_cells_per_pixel_ per pixel side.
+  const int sat_level = std::clamp(static_cast<int>(std::floor(std::log2(std::max(pixel_cells / min_cells_per_pixel_, 1.0)))), 0,
+                                   m.sat_levels() - 1);
+  const RadianceMap::SatView sv = m.sat_view(sat_level);
 
-  // Corners projected onto the smoothed terrain: cell coordinates (gx, gy) each.
-  scratch.buffer.resize(static_cast<size_t>(nc) * static_cast<size_t>(nc) * 2);
-  double* cbuf = scratch.buffer.data();
+  // Corners projected onto the smoothed terrain, in cell coordinates: corner (b, a) at
+  // cx/cy[b * nc + a]. Two fixed-point iterations, a whole row of corners per pass (the
+  // corners are independent, so their look-ups overlap).
+  const size_t n_corners = static_cast<size_t>(nc) * static_cast<size_t>(nc);
+  const size_t n_edges = static_cast<size_t>(n) * static_cast<size_t>(nc);
+  scratch.buffer.resize(2 * n_corners + 2 * n_edges + 2 * static_cast<size_t>(n));
+  scratch.splits.resize(2 * n_edges);
+  double* cx = scratch.buffer.data();
+  double* cy = cx + n_corners;
+  double* ex = cy + n_corners;  // mid-point x of vertical edge (i, a) at i * nc + a
+  double* ey = ex + n_edges;    // mid-point y of horizontal edge (b, j) at b * n + j
+  double* tx_mid = ey + n_edges;
+  double* ty_mid = tx_mid + n;
   const double gx_max = f.cols - 1.0, gy_max = f.rows - 1.0;
   for (int b = 0; b < nc; ++b) {
     const double ty = cam.ty_edge(b);
+    double* x = cx + static_cast<size_t>(b) * nc;
+    double* y = cy + static_cast<size_t>(b) * nc;
     for (int a = 0; a < nc; ++a) {
-      const double tx = cam.tx_edge(a);
-      double x = r.x() + tx * alt, y = r.y() + ty * alt;
-      for (int it = 0; it < 2; ++it) {
-        const double hz = r.z() - m.height_at_level(level, x, y);
-        x = r.x() + tx * hz;
-        y = r.y() + ty * hz;
+      x[a] = r.x() + cam.tx_edge(a) * alt;
+      y[a] = r.y() + ty * alt;
+    }
+    for (int it = 0; it < 2; ++it) {
+      for (int a = 0; a < nc; ++a) {
+        const double hz = r.z() - hv.at(x[a], y[a]);
+        x[a] = r.x() + cam.tx_edge(a) * hz;
+        y[a] = r.y() + ty * hz;
       }
-      double* c = cbuf + (static_cast<size_t>(b) * nc + a) * 2;
-      c[0] = (x - f.x0_m) * inv_p;
-      c[1] = (y - f.y0_m) * inv_p;
-      if (!(c[0] >= 0.0 && c[0] <= gx_max && c[1] >= 0.0 && c[1] <= gy_max)) throw_outside(r, m.terrain(), x, y);
+    }
+    for (int a = 0; a < nc; ++a) {
+      const double gx = (x[a] - f.x0_m) * inv_p, gy = (y[a] - f.y0_m) * inv_p;
+      if (!(gx >= 0.0 && gx <= gx_max && gy >= 0.0 && gy <= gy_max)) throw_outside(r, m.terrain(), x[a], y[a]);
+      x[a] = gx;
+      y[a] = gy;
     }
   }
   // Each pixel integrates the axis-aligned box through the mid-points of its footprint's
   // edges: neighbouring pixels share those edges, so the boxes tile the ground without
   // gaps or overlaps. (The SAT's four-corner difference is exact only for boxes.)
+  // Pixel (i, j): x from vertical edges (i, j) and (i, j + 1), y from horizontal edges
+  // (i, j) [top] and (i + 1, j) [bottom]; each edge's SAT split is computed once.
+  RadianceMap::SatView::Split* sx = scratch.splits.data();  // vertical edge (i, a) at i * nc + a
+  RadianceMap::SatView::Split* sy = sx + n_edges;           // horizontal edge (b, j) at b * n + j
   for (int i = 0; i < n; ++i) {
-    const double ty = 0.5 * (cam.ty_edge(i) + cam.ty_edge(i + 1));
+    for (int a = 0; a < nc; ++a) {
+      const size_t k = static_cast<size_t>(i) * nc + a;
+      ex[k] = 0.5 * (cx[k] + cx[k + nc]);
+      sx[k] = sv.locate_x(ex[k]);
+    }
+  }
+  for (int b = 0; b < nc; ++b) {
+    const double* row = cy + static_cast<size_t>(b) * nc;
     for (int j = 0; j < n; ++j) {
-      const double tx = 0.5 * (cam.tx_edge(j) + cam.tx_edge(j + 1));
-      const double* tl = cbuf + (static_cast<size_t>(i) * nc + j) * 2;
-      const double* tr = tl + 2;
-      const double* bl = tl + static_cast<size_t>(nc) * 2;
-      const double* br = bl + 2;
-      const double xl = 0.5 * (tl[0] + bl[0]), xr = 0.5 * (tr[0] + br[0]);
-      const double yt = 0.5 * (tl[1] + tr[1]), yb = 0.5 * (bl[1] + br[1]);
+      const size_t k = static_cast<size_t>(b) * n + j;
+      ey[k] = 0.5 * (row[j] + row[j + 1]);
+      sy[k] = sv.locate_y(ey[k]);
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    tx_mid[j] = 0.5 * (cam.tx_edge(j) + cam.tx_edge(j + 1));
+    ty_mid[j] = 0.5 * (cam.ty_edge(j) + cam.ty_edge(j + 1));
+  }
+  const std::array<double, 4>& mean = m.channel_means();
+  for (int i = 0; i < n; ++i) {
+    const double ty = ty_mid[i];
+    for (int j = 0; j < n; ++j) {
+      const double tx = tx_mid[j];
+      const size_t kl = static_cast<size_t>(i) * nc + j, kt = static_cast<size_t>(i) * n + j, kb = kt + n;
+      if (i + 1 < n) {
+        // The texels of the next row's new (bottom) look-ups: large frames read level 0
+        // from memory, and the requests overlap better when issued a row ahead.
+        const RadianceMap::Texel* p0 = sv.t + sy[kb + n].offset + sx[kl + nc].offset;
+        const RadianceMap::Texel* p1 = sv.t + sy[kb + n].offset + sx[kl + nc + 1].offset;
+        __builtin_prefetch(p0);
+        __builtin_prefetch(p0 + sv.cols);
+        __builtin_prefetch(p1);
+        __builtin_prefetch(p1 + sv.cols);
+      }
       double s_tl[4], s_tr[4], s_bl[4], s_br[4];
-      m.sat_at(xl, yt, s_tl);
-      m.sat_at(xr, yt, s_tr);
-      m.sat_at(xl, yb, s_bl);
-      m.sat_at(xr, yb, s_br);
+      sv.bilinear(sx[kl], sy[kt], s_tl);
+      sv.bilinear(sx[kl + 1], sy[kt], s_tr);
+      sv.bilinear(sx[kl], sy[kb], s_bl);
+      sv.bilinear(sx[kl + 1], sy[kb], s_br);
+      const double area = (ex[kl + 1] - ex[kl]) * (ey[kt] - ey[kb]);
       double d[4];
-      for (int c = 0; c < 4; ++c) d[c] = s_tr[c] - s_tl[c] - s_br[c] + s_bl[c];
-      const double area = (xr - xl) * (yt - yb);
+      for (int c = 0; c < 4; ++c) d[c] = (s_tr[c] - s_tl[c]) - (s_br[c] - s_bl[c]) + mean[static_cast<size_t>(c)] * area;
       const double inv_len = 1.0 / std::sqrt(tx * tx + ty * ty + 1.0);
       const double vx = -tx * inv_len, vy = -ty * inv_len, vz = inv_len;
       const double value = area > 0.0 ? (d[0] + vx * d[1] + vy * d[2] + (vz - kMuRef) * d[3]) / area : 0.0;

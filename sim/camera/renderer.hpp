@@ -6,12 +6,15 @@
 //    with a shadow ray per sample; the truth the fast path is checked against. Jitter
 //    comes from a fixed per-pixel seed, so repeated renders give identical bits.
 //  - FastRenderer: per sun direction, the RadianceMap (shaded + shadowed once); a frame
-//    evaluates the SAT at the (N+1)^2 pixel corners projected onto the terrain and takes
-//    four-corner differences. Parallax from relief is handled by projecting each corner
-//    onto the terrain smoothed at the pixel's scale (two fixed-point iterations on the
-//    height pyramid), so footprints tile the ground without gaps; the residual
-//    (occlusion behind relief, within-pixel foreshortening) is bounded by the
-//    fast-vs-reference tests. Cost: O(N^2), independent of the altitude.
+//    projects the (N+1)^2 pixel corners onto the terrain, takes for each pixel the box
+//    through the mid-points of its footprint's edges and integrates it with four SAT
+//    look-ups (four-corner difference). Parallax from relief is handled by projecting
+//    each corner onto the terrain smoothed at the pixel's scale (two fixed-point
+//    iterations on the height pyramid), so footprints tile the ground without gaps; the
+//    residual (occlusion behind relief, within-pixel foreshortening) is bounded by the
+//    fast-vs-reference tests. The SAT level is the coarsest whose blocks leave at least
+//    min_cells_per_pixel (8) per pixel side, so large footprints read a small table that
+//    stays in cache. Cost: O(N^2), independent of the altitude.
 //
 // Renderers are immutable and thread-safe; callers own the RenderScratch (no allocation
 // per frame once it has grown to the frame size). A footprint that leaves the terrain
@@ -29,6 +32,7 @@ namespace pinpoint {
 
 struct RenderScratch {
   std::vector<double> buffer;
+  std::vector<RadianceMap::SatView::Split> splits;
 };
 
 class Renderer {
@@ -42,7 +46,12 @@ class Renderer {
 
 class FastRenderer final : public Renderer {
  public:
-  explicit FastRenderer(std::shared_ptr<const RadianceMap> map) : map_(std::move(map)) {}
+  // min_cells_per_pixel: a frame reads the coarsest SAT level whose blocks still leave at
+  // least this many per pixel side (the blocks cut by a box's edges are taken as
+  // uniform); a huge value forces the exact level 0.
+  static constexpr double kMinCellsPerPixel = 8.0;
+  explicit FastRenderer(std::shared_ptr<const RadianceMap> map, double min_cells_per_pixel = kMinCellsPerPixel)
+      : map_(std::move(map)), min_cells_per_pixel_(min_cells_per_pixel) {}
   using Renderer::render;
   void render(const Vec3& r_cam_m, const PinholeCamera& cam, RenderScratch& scratch, float* pixels) const override;
   const char* name() const override { return "fast"; }
@@ -50,6 +59,7 @@ class FastRenderer final : public Renderer {
 
  private:
   std::shared_ptr<const RadianceMap> map_;
+  double min_cells_per_pixel_;
 };
 
 class ReferenceRenderer final : public Renderer {

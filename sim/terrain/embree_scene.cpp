@@ -49,6 +49,21 @@ RTCRay make_ray(const Vec3& o, const Vec3& d, double tnear_m, double tfar_m) {
   return r;
 }
 
+void set_ray16_lane(RTCRay16& r, int k, const Vec3& o, const Vec3& d, double tnear_m, double tfar_m) {
+  r.org_x[k] = static_cast<float>(o.x());
+  r.org_y[k] = static_cast<float>(o.y());
+  r.org_z[k] = static_cast<float>(o.z());
+  r.tnear[k] = static_cast<float>(tnear_m);
+  r.dir_x[k] = static_cast<float>(d.x());
+  r.dir_y[k] = static_cast<float>(d.y());
+  r.dir_z[k] = static_cast<float>(d.z());
+  r.time[k] = 0.0f;
+  r.tfar[k] = static_cast<float>(tfar_m);
+  r.mask[k] = 0xFFFFFFFFu;
+  r.id[k] = 0;
+  r.flags[k] = 0;
+}
+
 RTCRayHit make_rayhit(const Vec3& o, const Vec3& d, double tnear_m, double tfar_m) {
   RTCRayHit rh;
   rh.ray = make_ray(o, d, tnear_m, tfar_m);
@@ -133,9 +148,10 @@ void EmbreeScene::intersect16(const int* valid, RTCRayHit16& rays) const {
   rtcIntersect16(valid, scene_, &ctx, &rays);
 }
 
-void EmbreeScene::occluded16(const int* valid, RTCRay16& rays) const {
+void EmbreeScene::occluded16(const int* valid, RTCRay16& rays, bool coherent) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
+  if (coherent) ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   rtcOccluded16(valid, scene_, &ctx, &rays);
 }
 

@@ -40,6 +40,8 @@ class EmbreeDevice {
 // flags, time, and the hit reset to "no hit".
 RTCRayHit make_rayhit(const Vec3& origin_m, const Vec3& dir, double tnear_m, double tfar_m);
 RTCRay make_ray(const Vec3& origin_m, const Vec3& dir, double tnear_m, double tfar_m);
+// The same for lane k of a 16-wide packet (every field of the lane set).
+void set_ray16_lane(RTCRay16& rays, int k, const Vec3& origin_m, const Vec3& dir, double tnear_m, double tfar_m);
 
 struct RayHit {
   bool hit = false;
@@ -60,9 +62,10 @@ class EmbreeScene {
   RayHit intersect(const Vec3& origin_m, const Vec3& dir, double tnear_m, double tfar_m) const;
   // True when anything lies on the segment [tnear, tfar].
   bool occluded(const Vec3& origin_m, const Vec3& dir, double tnear_m, double tfar_m) const;
-  // 16-wide packets (valid lanes listed in `valid`, -1 valid / 0 invalid).
+  // 16-wide packets (valid lanes listed in `valid`, -1 valid / 0 invalid). coherent:
+  // hint that the rays are nearly parallel with nearby origins (Embree's coherent mode).
   void intersect16(const int* valid, RTCRayHit16& rays) const;
-  void occluded16(const int* valid, RTCRay16& rays) const;
+  void occluded16(const int* valid, RTCRay16& rays, bool coherent = false) const;
   int tiles() const { return tiles_; }
   RTCScene get() const { return scene_; }
 
