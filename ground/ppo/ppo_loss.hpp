@@ -70,8 +70,11 @@ struct PpoLossWork {
 };
 
 // Forward + (if backward) accumulate gradients of L into policy, head and critic.
-template <class S>
-LossStats ppo_loss(nn::PolicyNet<S>& policy, DiagGaussian<S>& head, nn::Mlp<S>& critic,
+// Policy: nn::PolicyNet<S>, or any network with its calling convention
+// (forward(image, vec, h0, keep, T, B) -> mean, backward(vec, dmean, dh0)), such as the
+// trainer's state-mode policy.
+template <class Policy, class S>
+LossStats ppo_loss(Policy& policy, DiagGaussian<S>& head, nn::Mlp<S>& critic,
                    const WindowBatch<S>& b, const LossCoefficients& c, bool backward,
                    PpoLossWork<S>& w) {
   LossStats st;

@@ -19,7 +19,7 @@ pinpoint_warnings(pinpoint_train)
 
 pinpoint_add_test(NAME test_train_config SOURCES test_train_config.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_obs SOURCES test_train_obs.cpp LIBS pinpoint_train)
-pinpoint_add_test(NAME test_train_recurrent_ppo SOURCES test_train_recurrent_ppo.cpp LIBS pinpoint_train)
+pinpoint_add_test(NAME test_train_state_policy SOURCES test_train_state_policy.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_collector SOURCES test_train_collector.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_resume SOURCES test_train_resume.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_export SOURCES test_train_export.cpp LIBS pinpoint_train)

@@ -22,7 +22,7 @@ Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
   if (mode_ == Mode::kImage) {
     image_updater_ = std::make_unique<ppo::PpoUpdater>(image_policy, head, critic, ppo_config_, shuffle_seed);
   } else {
-    state_updater_ = std::make_unique<PpoUpdaterOf<StatePolicyNet<float>>>(state_policy, head, critic, ppo_config_,
+    state_updater_ = std::make_unique<ppo::PpoUpdaterOf<StatePolicyNet<float>>>(state_policy, head, critic, ppo_config_,
                                                                           shuffle_seed);
   }
 }

@@ -1,8 +1,8 @@
 // ground/train/agent.hpp - what learns, for one observation mode: the policy (the flight
 // module's CNN-GRU in image mode, StatePolicyNet in state mode), the Gaussian head, the
 // critic of spec section 5 (5 -> 60 -> 17 -> 5 -> 1, tanh), the running statistics of the
-// policy and critic inputs, and the PPO updater (ppo::PpoUpdater in image mode, its
-// policy-generic copy PpoUpdaterOf in state mode).
+// policy and critic inputs, and the PPO updater (ppo::PpoUpdaterOf over the image
+// policy or the state-mode policy).
 //
 // Randomness: parameters are initialised from Rng(derive_seed(seed, kInitStream)); the
 // updater's minibatch shuffling is reseeded before every update from (seed, update
@@ -18,7 +18,7 @@
 #include "ground/ppo/gaussian.hpp"
 #include "ground/ppo/ppo.hpp"
 #include "ground/train/obs_adapter.hpp"
-#include "ground/train/recurrent_ppo.hpp"
+#include "ground/ppo/ppo.hpp"
 #include "ground/ppo/normaliser.hpp"
 #include "ground/train/state_policy.hpp"
 #include "ground/train/train_config.hpp"
@@ -75,7 +75,7 @@ class Agent {
   std::uint64_t seed_;
   ppo::PpoConfig ppo_config_;
   std::unique_ptr<ppo::PpoUpdater> image_updater_;
-  std::unique_ptr<PpoUpdaterOf<StatePolicyNet<float>>> state_updater_;
+  std::unique_ptr<ppo::PpoUpdaterOf<StatePolicyNet<float>>> state_updater_;
 };
 
 }  // namespace pinpoint::train
