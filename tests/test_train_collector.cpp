@@ -1,5 +1,6 @@
 // ground/train/collector: deterministic given the seed (and independent of the worker
-// count), stored hidden states, the zero image without a camera.
+// count), stored hidden states, the zero image without a camera, truncation of episodes
+// cut by a simulation limit.
 #include <gtest/gtest.h>
 
 #include "ground/train/collector.hpp"
@@ -87,5 +88,34 @@ TEST(Collector, ImageModeWithoutCameraFeedsZeroImage) {
   const float u = (0.0f - agent.frozen().image.image_offset) * agent.frozen().image.image_scale;
   for (long t = 0; t < c.steps(); ++t) {
     for (int i = 0; i < kImagePixels; ++i) ASSERT_EQ(c.storage.image(t)[i], u);
+  }
+}
+
+// Episodes cut by the time limit are truncations (bootstrapped with the critic's value of
+// the state reached), not terminations; episodes that reach the ground terminate.
+TEST(Collector, TimeLimitTruncatesAndBootstrapsWithTheCritic) {
+  const Config world = test::tiny_world(2.0);  // every episode times out
+  const TrainConfig tc = test::tiny_train(Mode::kState);
+  Agent agent(tc, 4);
+  Collector col(world, flat_environment_factory(world), Mode::kState, 1);
+  const Collection c = col.collect(agent, 3, 1, 0, 3);
+  ASSERT_EQ(c.storage.episodes(), 3);
+  for (int e = 0; e < 3; ++e) {
+    ASSERT_TRUE(c.episodes[static_cast<std::size_t>(e)].record.violations & kViolationTimeout);
+    EXPECT_FALSE(c.storage.episode_terminated(e));
+    EXPECT_NE(c.storage.episode_bootstrap(e), 0.0f);  // a critic value, not the terminal zero
+  }
+  // A descent that reaches the ground terminates.
+  Config ground = test::tiny_world(200.0);
+  ground.initial.r_min_m = Vec3(0, 0, 1);
+  ground.initial.r_max_m = Vec3(1, 1, 2);
+  ground.initial.v_min_mps = Vec3(0, 0, -5);
+  ground.initial.v_max_mps = Vec3(0, 0, -4);
+  Collector down(ground, flat_environment_factory(ground), Mode::kState, 1);
+  const Collection d = down.collect(agent, 3, 1, 0, 2);
+  for (int e = 0; e < d.storage.episodes(); ++e) {
+    ASSERT_TRUE(d.episodes[static_cast<std::size_t>(e)].record.crossed);
+    EXPECT_TRUE(d.storage.episode_terminated(e));
+    EXPECT_EQ(d.storage.episode_bootstrap(e), 0.0f);
   }
 }

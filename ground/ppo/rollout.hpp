@@ -56,6 +56,8 @@ class RolloutStorage {
   long steps() const { return static_cast<long>(logp_.size()); }
   long episode_start(int e) const { return start_[e]; }
   int episode_length(int e) const { return len_[e]; }
+  bool episode_terminated(int e) const { return terminated_[e] != 0; }
+  float episode_bootstrap(int e) const { return boot_[e]; }
   int pixels() const { return P_; }
   int critic_inputs() const { return C_; }
   int hidden() const { return H_; }

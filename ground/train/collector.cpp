@@ -123,7 +123,20 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     out.storage.add_step(s);
     w.h = w.h_next;
   }
-  out.storage.end_episode(true, 0.0f);
+  // A time limit or the terrain edge is a limit of the simulation, not an outcome of the
+  // descent: such an episode is truncated and bootstrapped with the critic's value of the
+  // state it reached, so that ending early is not itself rewarded (the shaped reward is
+  // negative per step). Crossings, glide-slope and propellant violations terminate.
+  const uint32_t v = env.record().violations;
+  const bool truncated = !env.record().crossed && (v & (kViolationOffTerrain | kViolationTimeout)) != 0 &&
+                         (v & (kViolationGlideSlope | kViolationFuelExhausted)) == 0;
+  float boot = 0.0f;
+  if (truncated) {
+    critic_inputs(env.observation(), cfg.reward, cr);
+    for (int i = 0; i < kCriticInputs; ++i) w.crit_u(i, 0) = (cr[i] - fz.critic_offset[i]) * fz.critic_scale[i];
+    boot = w.critic.forward(w.crit_u)(0, 0);
+  }
+  out.storage.end_episode(!truncated, boot);
   EpisodeOutcome o;
   o.record = env.record();
   o.out_of_terrain = (o.record.violations & kViolationOffTerrain) != 0;
