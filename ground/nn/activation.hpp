@@ -27,20 +27,7 @@ inline float tanh_f32_branchless(float x) {
   x = x > fl::kTanhClamp ? fl::kTanhClamp : x;
   x = x < -fl::kTanhClamp ? -fl::kTanhClamp : x;
   const float ax = x < 0.0f ? -x : x;  // |x|: the same test as the flight's two compares
-  const float x2 = x * x;
-  float p = x2 * -2.76076847742355e-16f + 2.00018790482477e-13f;
-  p = x2 * p + -8.60467152213735e-11f;
-  p = x2 * p + 5.12229709037114e-08f;
-  p = x2 * p + 1.48572235717979e-05f;
-  p = x2 * p + 6.37261928875436e-04f;
-  p = x2 * p + 4.89352455891786e-03f;
-  p = x * p;
-  float q = x2 * 1.19825839466702e-06f + 1.18534705686654e-04f;
-  q = x2 * q + 2.26843463243900e-03f;
-  q = x2 * q + 4.89352518554385e-03f;
-  float y = p / q;
-  y = y > 1.0f ? 1.0f : y;
-  y = y < -1.0f ? -1.0f : y;
+  const float y = fl::tanh_f32_rational(x);
   return ax < fl::kTanhLinearBelow ? x : y;
 }
 

@@ -22,16 +22,9 @@ namespace pinpoint::flight {
 inline constexpr float kTanhClamp = 9.0f;         // tanh_f32(+-9) = +-1 in float32
 inline constexpr float kTanhLinearBelow = 4.0e-4f;  // tanh(x) = x to float precision
 
-constexpr float tanh_f32(float x) {
-  if (x > kTanhClamp) {
-    x = kTanhClamp;
-  }
-  if (x < -kTanhClamp) {
-    x = -kTanhClamp;
-  }
-  if (x < kTanhLinearBelow && x > -kTanhLinearBelow) {
-    return x;
-  }
+// The rational interpolant p(x)/q(x) clamped to [-1, 1], for |x| <= kTanhClamp: the
+// one place of the coefficients (the trainer's vectorised twin calls it too).
+constexpr float tanh_f32_rational(float x) {
   const float x2 = x * x;
   float p = x2 * -2.76076847742355e-16f + 2.00018790482477e-13f;
   p = x2 * p + -8.60467152213735e-11f;
@@ -51,6 +44,19 @@ constexpr float tanh_f32(float x) {
     y = -1.0f;
   }
   return y;
+}
+
+constexpr float tanh_f32(float x) {
+  if (x > kTanhClamp) {
+    x = kTanhClamp;
+  }
+  if (x < -kTanhClamp) {
+    x = -kTanhClamp;
+  }
+  if (x < kTanhLinearBelow && x > -kTanhLinearBelow) {
+    return x;
+  }
+  return tanh_f32_rational(x);
 }
 
 constexpr float sigmoid_f32(float x) { return 0.5f + 0.5f * tanh_f32(0.5f * x); }
