@@ -3,6 +3,7 @@
 add_library(pinpoint_sim STATIC
   rng.cpp
   format.cpp
+  csv.cpp
   config.cpp
   dynamics.cpp
   scenario.cpp
@@ -28,6 +29,7 @@ pinpoint_add_test(NAME test_environment SOURCES test_environment.cpp LIBS pinpoi
 pinpoint_add_test(NAME test_zemzev SOURCES test_zemzev.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_monte_carlo SOURCES test_monte_carlo.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_results_io SOURCES test_results_io.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_csv SOURCES test_csv.cpp LIBS pinpoint_sim)
 pinpoint_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS pinpoint_sim)
 
 add_subdirectory(terrain)

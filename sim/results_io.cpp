@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "sim/csv.hpp"
 #include "sim/error.hpp"
 #include "sim/format.hpp"
 
@@ -81,9 +82,12 @@ std::string summary_json(const Summary& s, const std::string& guidance, uint64_t
   return j.dump(2) + "\n";
 }
 
+const char* const kTrajectoryHeader =
+    "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,m_kg,tcmd_x_n,tcmd_y_n,tcmd_z_n,t_x_n,t_y_n,t_z_n,reward,alt_meas_m,vz_meas_mps";
+
 std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
   std::ostringstream os;
-  os << "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,m_kg,tcmd_x_n,tcmd_y_n,tcmd_z_n,t_x_n,t_y_n,t_z_n,reward,alt_meas_m,vz_meas_mps\n";
+  os << kTrajectoryHeader << "\n";
   for (const auto& r : rows) {
     os << format_double(r.t_s);
     for (int i = 0; i < 3; ++i) os << ',' << format_double(r.r_m[i]);
@@ -94,6 +98,31 @@ std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
     os << ',' << format_double(r.reward) << ',' << format_double(r.alt_meas_m) << ',' << format_double(r.vz_meas_mps) << "\n";
   }
   return os.str();
+}
+
+std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open trajectory CSV");
+  const std::vector<std::string> header = split_csv_line(kTrajectoryHeader);
+  std::string line;
+  if (!std::getline(in, line) || split_csv_line(line) != header) {
+    throw InputError(path + ":1: not a trajectory CSV: expected the header '" + std::string(kTrajectoryHeader) + "'");
+  }
+  std::vector<TrajectoryRow> rows;
+  for (int line_no = 2; std::getline(in, line); ++line_no) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::vector<std::string> f = split_csv_line(line);
+    const std::string at = path + ":" + std::to_string(line_no);
+    if (f.size() != header.size()) {
+      throw InputError(at + ": " + std::to_string(f.size()) + " columns, expected " + std::to_string(header.size()));
+    }
+    double v[17];
+    for (size_t i = 0; i < header.size(); ++i) v[i] = parse_csv_number(f[i], at, header[i]);
+    rows.push_back({v[0], Vec3(v[1], v[2], v[3]), Vec3(v[4], v[5], v[6]), v[7], Vec3(v[8], v[9], v[10]), Vec3(v[11], v[12], v[13]),
+                    v[14], v[15], v[16]});
+  }
+  if (rows.empty()) throw InputError(path + ": no trajectory rows after the header");
+  return rows;
 }
 
 std::string summary_table(const Summary& s, const std::string& label) {

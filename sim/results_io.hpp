@@ -19,7 +19,11 @@ void prepare_output_dir(const std::string& dir);
 extern const char* const kEpisodesHeader;
 std::string episodes_csv(const std::vector<EpisodeRecord>& records);
 std::string summary_json(const Summary& s, const std::string& guidance, uint64_t seed);
+extern const char* const kTrajectoryHeader;
 std::string trajectory_csv(const std::vector<TrajectoryRow>& rows);
+// Reads a trajectory CSV written by trajectory_csv() (`pinpoint sim`, eval --trajectories);
+// InputError naming the file, line, column and value for anything else.
+std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path);
 // The spec §8 table layout, for the terminal.
 std::string summary_table(const Summary& s, const std::string& label);
 

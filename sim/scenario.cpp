@@ -1,11 +1,10 @@
 #include "sim/scenario.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include "sim/csv.hpp"
 #include "sim/error.hpp"
 #include "sim/format.hpp"
 
@@ -68,29 +67,6 @@ std::string scenario_csv_fields(const Scenario& s) {
   return os.str();
 }
 
-namespace {
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char ch : line) {
-    if (ch == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else if (ch != '\r') {
-      cur += ch;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t");
-  return s.substr(b, e - b + 1);
-}
-}  // namespace
 
 std::vector<Scenario> read_scenarios_csv(const std::string& path) {
   std::ifstream in(path);
@@ -98,18 +74,14 @@ std::vector<Scenario> read_scenarios_csv(const std::string& path) {
   std::string line;
   const std::vector<std::string> header = split_csv_line(kScenarioHeader);
   if (!std::getline(in, line)) throw InputError(path + ":1: empty file, expected the header '" + std::string(kScenarioHeader) + "'");
-  {
-    std::vector<std::string> got = split_csv_line(line);
-    for (auto& g : got) g = trim(g);
-    if (got != header) {
-      throw InputError(path + ":1: header is '" + line + "', expected '" + std::string(kScenarioHeader) + "'");
-    }
+  if (split_csv_line(line) != header) {
+    throw InputError(path + ":1: header is '" + line + "', expected '" + std::string(kScenarioHeader) + "'");
   }
   std::vector<Scenario> out;
   int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
-    if (trim(line).empty()) continue;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::vector<std::string> f = split_csv_line(line);
     const std::string at = path + ":" + std::to_string(line_no);
     if (f.size() != header.size()) {
@@ -117,18 +89,10 @@ std::vector<Scenario> read_scenarios_csv(const std::string& path) {
                        kScenarioHeader + ")");
     }
     double v[11];
-    for (size_t i = 0; i < header.size(); ++i) {
-      const std::string txt = trim(f[i]);
-      char* end = nullptr;
-      errno = 0;
-      v[i] = std::strtod(txt.c_str(), &end);
-      if (txt.empty() || end != txt.c_str() + txt.size() || errno == ERANGE) {
-        throw InputError(at + ": column '" + header[i] + "' value '" + txt + "' is not a number");
-      }
-    }
+    for (size_t i = 0; i < header.size(); ++i) v[i] = parse_csv_number(f[i], at, header[i]);
     Scenario s;
-    if (v[0] != std::floor(v[0])) throw InputError(at + ": column 'id' value '" + trim(f[0]) + "' is not an integer");
-    if (v[9] != std::floor(v[9])) throw InputError(at + ": column 'failure_axis' value '" + trim(f[9]) + "' is not an integer");
+    if (v[0] != std::floor(v[0])) throw InputError(at + ": column 'id' value '" + f[0] + "' is not an integer");
+    if (v[9] != std::floor(v[9])) throw InputError(at + ": column 'failure_axis' value '" + f[9] + "' is not an integer");
     s.id = static_cast<int64_t>(v[0]);
     s.r0_m = Vec3(v[1], v[2], v[3]);
     s.v0_mps = Vec3(v[4], v[5], v[6]);

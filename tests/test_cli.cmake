@@ -7,7 +7,7 @@ set(_data ${PROJECT_SOURCE_DIR}/tests/data)
 set(_out ${PROJECT_BINARY_DIR}/cli_test_out)
 
 
-foreach(sub eval sim config)
+foreach(sub eval sim config render hil train export weights)
   pinpoint_cli_test(help_${sub} ARGS ${sub} --help EXIT 0 REGEX "Usage|OPTIONS|Options")
 endforeach()
 pinpoint_cli_test(eval_small ARGS eval --episodes 4 --seed 3 --threads 2 --out ${_out}/small
@@ -17,6 +17,10 @@ pinpoint_cli_test(eval_scenarios ARGS eval --scenarios ${_data}/scenarios_ok.csv
 pinpoint_cli_test(sim_trajectory ARGS sim --id 2 --out ${_out}/traj/episode2.csv
   EXIT 0 REGEX "episode 2: pos_err" FILE ${_out}/traj/episode2.csv)
 pinpoint_cli_test(config_dump ARGS config EXIT 0 REGEX "wet_mass_kg = 1500.0")
+pinpoint_cli_test(render_at ARGS render --at 0,0,2000 --companion 64 --out ${_out}/render_at
+  EXIT 0 REGEX "1 frames of 16x16 \\(fast path\\) \\+ 64 px companions" FILE ${_out}/render_at/companion/frame_0000.png)
+pinpoint_cli_test(render_not_a_trajectory ARGS render --trajectory ${_data}/scenarios_ok.csv --out ${_out}/render_bad
+  EXIT 2 REGEX "scenarios_ok.csv:1: not a trajectory CSV")
 
 pinpoint_cli_test(bad_csv_value ARGS eval --scenarios ${_data}/scenarios_bad_value.csv --out ${_out}/bad1
   EXIT 2 REGEX "scenarios_bad_value.csv:3: column 'm0_scale' value 'abc' is not a number" NO_FILE ${_out}/bad1/summary.json)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -68,4 +69,31 @@ TEST(ResultsIo, SummaryJsonCarriesTheStatistics) {
   EXPECT_EQ(j["pos_err_m"]["max"], 2.0);
   EXPECT_EQ(j["seed"], 5);
   EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), 2.0 / 3.0);
+}
+
+TEST(ResultsIo, TrajectoryCsvRoundTripsAndBadRowsAreNamed) {
+  const fs::path dir = fs::temp_directory_path() / "pinpoint_traj_io";
+  fs::remove_all(dir);
+  prepare_output_dir(dir.string());
+  std::vector<TrajectoryRow> rows = {
+      {0.0, Vec3(1800, -20.5, 2300), Vec3(-90, 1, -25), 1500, Vec3(10, 20, 30), Vec3(10, 20, 30), -0.5, 3300.25, -25.125},
+      {0.2, Vec3(1782, -20.3, 2295), Vec3(-89.5, 1, -25.2), 1499.8, Vec3::Zero(), Vec3::Zero(), 0.0, std::nan(""), std::nan("")}};
+  const std::string path = (dir / "t.csv").string();
+  write_file_atomic(path, trajectory_csv(rows));
+  const auto back = read_trajectory_csv(path);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].r_m, rows[0].r_m);
+  EXPECT_EQ(back[0].vz_meas_mps, -25.125);
+  EXPECT_EQ(back[1].m_kg, 1499.8);
+  EXPECT_TRUE(std::isnan(back[1].alt_meas_m));
+  write_file_atomic(path, std::string(kTrajectoryHeader) + "\n0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,oops\n");
+  try {
+    read_trajectory_csv(path);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("t.csv:2: column 'vz_meas_mps' value 'oops' is not a number"), std::string::npos) << e.what();
+  }
+  write_file_atomic(path, "a,b\n1,2\n");
+  EXPECT_THROW(read_trajectory_csv(path), InputError);
+  fs::remove_all(dir);
 }

@@ -4,9 +4,7 @@
 // `pinpoint sim`, or a single frame is taken from a given position.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "commands.hpp"
 #include "run_setup.hpp"
@@ -35,37 +33,6 @@ struct RenderOptions {
   std::string out;
 };
 
-// Positions (x_m, y_m, z_m columns) of a trajectory CSV written by `pinpoint sim`.
-std::vector<Vec3> read_positions(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open trajectory CSV");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path + ": empty trajectory CSV");
-  std::vector<std::string> head;
-  std::stringstream hs(line);
-  for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
-  int ix = -1, iy = -1, iz = -1;
-  for (int k = 0; k < static_cast<int>(head.size()); ++k) {
-    if (head[static_cast<size_t>(k)] == "x_m") ix = k;
-    if (head[static_cast<size_t>(k)] == "y_m") iy = k;
-    if (head[static_cast<size_t>(k)] == "z_m") iz = k;
-  }
-  if (ix < 0 || iy < 0 || iz < 0) throw InputError(path + ": header lacks x_m, y_m, z_m");
-  std::vector<Vec3> out;
-  for (int row = 2; std::getline(in, line); ++row) {
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream ls(line);
-    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
-    try {
-      out.emplace_back(std::stod(cells.at(static_cast<size_t>(ix))), std::stod(cells.at(static_cast<size_t>(iy))), std::stod(cells.at(static_cast<size_t>(iz))));
-    } catch (const std::exception&) {
-      throw InputError(path + ":" + std::to_string(row) + ": bad trajectory row");
-    }
-  }
-  return out;
-}
-
 void run_render(const RenderOptions& o) {
   Config config = load_run_config(o.config);
   if (o.size > 0) config.camera.size = o.size;
@@ -73,23 +40,28 @@ void run_render(const RenderOptions& o) {
   validate_config(config, "render options");
   if (o.every < 1) throw InputError("--every: must be >= 1");
   config.camera.enabled = true;
-  const std::shared_ptr<const World> world = make_world(config);
-  std::fprintf(stderr, "%s\n", world->describe().c_str());
-  const std::shared_ptr<const Renderer>& renderer = world->renderer;
 
+  // Positions given on the command line or in a file are read before the world is built,
+  // so that bad input fails at once.
   std::vector<Vec3> positions;
+  Scenario scenario;
   if (!o.at.empty()) {
     if (o.at.size() != 3) throw InputError("--at: expected x,y,z");
     positions.emplace_back(o.at[0], o.at[1], o.at[2]);
   } else if (!o.trajectory.empty()) {
-    positions = read_positions(o.trajectory);
+    for (const TrajectoryRow& r : read_trajectory_csv(o.trajectory)) positions.push_back(r.r_m);
   } else {
-    Scenario scenario = sample_scenarios(config, o.seed, o.id + 1).back();
+    scenario = sample_scenarios(config, o.seed, o.id + 1).back();
     if (!o.scenarios.empty()) {
       bool found = false;
       for (const Scenario& s : read_scenarios_csv(o.scenarios)) found = found || (s.id == o.id && (scenario = s, true));
       if (!found) throw InputError(o.scenarios + ": no scenario with id " + std::to_string(o.id));
     }
+  }
+  const std::shared_ptr<const World> world = make_world(config);
+  std::fprintf(stderr, "%s\n", world->describe().c_str());
+  const std::shared_ptr<const Renderer>& renderer = world->renderer;
+  if (positions.empty()) {  // fly the descent
     auto env = environment_factory(world)();
     auto guidance = guidance_factory(o.guidance, config)();
     std::vector<TrajectoryRow> rows;
