@@ -22,6 +22,8 @@ class Adam {
   // One step with the gradients currently in the list, at learning rate lr.
   void step(double lr);
   std::int64_t steps() const { return t_; }
+  // Resume: the step count of a checkpoint (the bias corrections depend on it).
+  void set_steps(std::int64_t t) { t_ = t; }
   const AdamConfig& config() const { return c_; }
   // Moments, flat in list order (for checkpoints).
   nn::Vec<double>& m() { return m_; }

@@ -50,12 +50,7 @@ void Agent::set_clip(double c) {
   }
 }
 
-void Agent::restore_adam_steps(std::int64_t steps) {
-  ppo::Adam& a = optimiser();
-  a = ppo::Adam(params(), ppo_config_.adam);
-  nn::zero_grads(params());
-  for (std::int64_t i = 0; i < steps; ++i) a.step(ppo_config_.lr);
-}
+void Agent::restore_adam_steps(std::int64_t steps) { optimiser().set_steps(steps); }
 
 FrozenNormalisation Agent::frozen() const {
   FrozenNormalisation f;

@@ -51,9 +51,7 @@ class Agent {
   ppo::Adam& optimiser();
   double clip() const;
   void set_clip(double c);
-  // Sets the Adam step count of a fresh optimiser (checkpoint restore): ppo::Adam has
-  // no setter, so `steps` zero-gradient steps are replayed on zero moments (they leave
-  // every parameter bit unchanged); the caller then writes the moments.
+  // Sets the Adam step count (checkpoint restore); the caller then writes the moments.
   void restore_adam_steps(std::int64_t steps);
 
   FrozenNormalisation frozen() const;
