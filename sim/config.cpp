@@ -78,6 +78,10 @@ std::vector<Entry> make_table() {
   real("reward", "eta", [](Config& c) -> double& { return c.reward.eta; }, {-kInf, kInf}, "constant reward per step");
   real("reward", "kappa", [](Config& c) -> double& { return c.reward.kappa; }, {-kInf, kInf}, "terminal bonus of a successful landing");
   real("reward", "switch_altitude_m", [](Config& c) -> double& { return c.reward.switch_altitude_m; }, {0, kInf}, "z where r_hat, v_hat and tau switch [m]");
+  real("reward", "terminal_pos_weight", [](Config& c) -> double& { return c.reward.terminal_pos_weight; }, {0, kInf}, "terminal shaping per m of ||r|| (0 = spec reward)");
+  real("reward", "terminal_vel_weight", [](Config& c) -> double& { return c.reward.terminal_vel_weight; }, {0, kInf}, "terminal shaping per m/s of ||v - v_target|| (0 = spec reward)");
+  real("reward", "terminal_pos_cap_m", [](Config& c) -> double& { return c.reward.terminal_pos_cap_m; }, {0, kInf}, "terminal position error counted up to this [m]");
+  real("reward", "terminal_vel_cap_mps", [](Config& c) -> double& { return c.reward.terminal_vel_cap_mps; }, {0, kInf}, "terminal velocity error counted up to this [m/s]");
   real("episode", "dt_s", [](Config& c) -> double& { return c.episode.dt_s; }, {1e-4, 10}, "guidance period [s]");
   integer("episode", "rk4_substeps", [](Config& c) -> int& { return c.episode.rk4_substeps; }, {1, 1000}, "RK4 steps per guidance period");
   real("episode", "max_time_s", [](Config& c) -> double& { return c.episode.max_time_s; }, {1e-3, 1e5}, "episode time limit [s]");

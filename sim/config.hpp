@@ -54,6 +54,15 @@ struct RewardParams {
   double eta = 0.01;
   double kappa = 10.0;
   double switch_altitude_m = 5.0;  // r_hat / v_hat / tau switch at this z
+  // Optional terminal shaping (not in the spec; 0 = the spec's reward): at an episode end
+  // by the z crossing, the glide slope or propellant exhaustion the reward adds
+  //   -(w_r min(||r||, cap_r) + w_v min(||v - v_target||, cap_v)),
+  // a dense signal on exactly the terminal errors the results report. Truncations
+  // (timeout, terrain edge) get none: the trainer bootstraps them.
+  double terminal_pos_weight = 0.0;   // per m
+  double terminal_vel_weight = 0.0;   // per m/s
+  double terminal_pos_cap_m = 100.0;
+  double terminal_vel_cap_mps = 50.0;
 };
 
 struct EpisodeParams {

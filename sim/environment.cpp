@@ -126,6 +126,9 @@ StepResult Environment::step(const Vec3& thrust_command_n) {
   const bool landed = crossed && violations == kViolationNone && record_.violations == kViolationNone &&
                       landing_success(s.r_m, s.v_mps, true, ep);
   info_.reward_terms = step_reward(s.r_m, s.v_mps, info_.thrust_n, config_.vehicle.tmax_n, landed, config_.reward);
+  if (crossed || (ends && !(violations & kViolationTimeout))) {
+    info_.reward_terms.terminal += terminal_shaping(s.r_m, s.v_mps, config_.target.v_mps, config_.reward);
+  }
   const double reward = info_.reward_terms.total();
   record_.total_reward += reward;
   record_.steps += 1;

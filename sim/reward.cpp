@@ -1,5 +1,6 @@
 #include "sim/reward.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -33,6 +34,12 @@ VelocityTarget velocity_target(const Vec3& r_m, const Vec3& v_mps, const RewardP
 
 bool landing_success(const Vec3& r_m, const Vec3& v_mps, bool crossed, const EpisodeParams& e) {
   return crossed && r_m.norm() < e.r_lim_m && v_mps.norm() < e.v_lim_mps;
+}
+
+double terminal_shaping(const Vec3& r_m, const Vec3& v_mps, const Vec3& v_target_mps, const RewardParams& p) {
+  const double er = std::min(r_m.norm(), p.terminal_pos_cap_m);
+  const double ev = std::min((v_mps - v_target_mps).norm(), p.terminal_vel_cap_mps);
+  return -(p.terminal_pos_weight * er + p.terminal_vel_weight * ev);
 }
 
 RewardTerms step_reward(const Vec3& r_m, const Vec3& v_mps, const Vec3& thrust_n, double tmax_n, bool landed,

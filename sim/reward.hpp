@@ -23,9 +23,12 @@ struct RewardTerms {
   double velocity;  // alpha ||v - v_targ||
   double thrust;    // beta ||T|| / Tmax
   double constant;  // eta
-  double terminal;  // kappa if landed
+  double terminal;  // kappa if landed, plus the optional terminal shaping at an end
   double total() const { return velocity + thrust + constant + terminal; }
 };
+
+// The optional terminal shaping of RewardParams (<= 0), for a state where the episode ends.
+double terminal_shaping(const Vec3& r_m, const Vec3& v_mps, const Vec3& v_target_mps, const RewardParams& p);
 RewardTerms step_reward(const Vec3& r_m, const Vec3& v_mps, const Vec3& thrust_n, double tmax_n, bool landed,
                         const RewardParams& p);
 

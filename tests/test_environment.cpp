@@ -125,6 +125,27 @@ TEST(Environment, SuccessfulSoftLandingGetsTheBonus) {
   EXPECT_DOUBLE_EQ(r.info.reward_terms.terminal, 10.0);
 }
 
+TEST(Environment, TerminalShapingAtTheCrossingButNotAtATimeout) {
+  Config c;
+  c.episode.glide_slope_deg = 0;
+  c.reward.terminal_pos_weight = 0.1;
+  c.reward.terminal_vel_weight = 0.5;
+  Environment env = make_env(c);
+  env.reset(scenario(Vec3(3, 4, 100), Vec3(0, 0, -10)), 1);
+  double terminal = 0.0;
+  while (!env.done()) terminal = env.step(Vec3::Zero()).info.reward_terms.terminal;
+  const EpisodeRecord& rec = env.record();
+  ASSERT_TRUE(rec.crossed);
+  EXPECT_NEAR(terminal, -(0.1 * rec.pos_err_m + 0.5 * rec.vel_err_mps), 1e-12);
+
+  c.episode.max_time_s = 2.0;
+  Environment timed = make_env(c);
+  timed.reset(scenario(Vec3(0, 0, 2000), Vec3::Zero()), 1);
+  while (!timed.done()) terminal = timed.step(Vec3(0, 0, 1500 * 1.62)).info.reward_terms.terminal;
+  EXPECT_TRUE(timed.record().violations & kViolationTimeout);
+  EXPECT_EQ(terminal, 0.0);  // a truncation: the trainer bootstraps it
+}
+
 TEST(Environment, FailedAxisLimitsDeliveredThrust) {
   Config c;
   Environment env = make_env(c);

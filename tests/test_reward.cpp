@@ -50,3 +50,15 @@ TEST(Reward, LandingSuccessNeedsCrossingAndLimits) {
   EXPECT_FALSE(landing_success(Vec3(4, 4, 0), Vec3(0, 0, -1), true, e));
   EXPECT_FALSE(landing_success(Vec3(1, 0, 0), Vec3(0, 1.5, -1.5), true, e));
 }
+
+TEST(Reward, TerminalShapingIsOffByDefaultAndCapped) {
+  RewardParams p;
+  const Vec3 vt(0, 0, -1);
+  EXPECT_EQ(terminal_shaping(Vec3(30, 40, 0), Vec3(3, 0, -5), vt, p), 0.0);  // the spec's reward
+  p.terminal_pos_weight = 0.1;
+  p.terminal_vel_weight = 0.5;
+  // ||r|| = 50, ||v - v_target|| = 5.
+  EXPECT_NEAR(terminal_shaping(Vec3(30, 40, 0), Vec3(3, 0, -5), vt, p), -(0.1 * 50 + 0.5 * 5), 1e-12);
+  // Beyond the caps the penalty stops growing.
+  EXPECT_NEAR(terminal_shaping(Vec3(3000, 0, 0), Vec3(0, 0, -501), vt, p), -(0.1 * 100 + 0.5 * 50), 1e-12);
+}
