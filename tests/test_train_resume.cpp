@@ -34,9 +34,27 @@ std::vector<std::string> rows_without_timing(const std::string& csv_path) {
   return rows;
 }
 
+// eval.csv rows without the wall_s column (the 4th).
+std::vector<std::string> eval_rows(const std::string& csv_path) {
+  std::ifstream in(csv_path);
+  std::vector<std::string> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::size_t a = 0;
+    for (int k = 0; k < 3; ++k) a = line.find(',', a) + 1;
+    rows.push_back(line.substr(0, a) + line.substr(line.find(',', a) + 1));
+  }
+  return rows;
+}
+
 void check_resume(Mode mode) {
   const Config world = test::tiny_world(3.0);
   TrainConfig tc = test::tiny_train(mode);
+  // The learning-rate schedule and the periodic evaluation must survive a resume too.
+  tc.lr_final = 2e-4;
+  tc.lr_decay_updates = 2;
+  tc.eval_every = 1;
+  tc.eval_episodes = 2;
   const std::string a = tmpdir(std::string("a_") + mode_name(mode));
   const std::string b = tmpdir(std::string("b_") + mode_name(mode));
   {
@@ -60,6 +78,11 @@ void check_resume(Mode mode) {
   const auto rb = rows_without_timing(b + "/train.csv");
   ASSERT_EQ(ra.size(), 4u);
   EXPECT_EQ(ra, rb);
+  const auto ea = eval_rows(a + "/eval.csv");
+  ASSERT_EQ(ea.size(), 4u);  // header + one evaluation per update
+  EXPECT_EQ(ea, eval_rows(b + "/eval.csv"));
+  EXPECT_TRUE(std::filesystem::exists(a + "/best.bin"));
+  EXPECT_TRUE(std::filesystem::exists(b + "/best.bin"));
   const Checkpoint ca = read_checkpoint(a + "/checkpoint.bin");
   const Checkpoint cb = read_checkpoint(b + "/checkpoint.bin");
   ASSERT_EQ(ca.params.size(), cb.params.size());
@@ -78,6 +101,45 @@ void check_resume(Mode mode) {
 
 TEST(TrainerResume, StateModeIsBitIdentical) { check_resume(Mode::kState); }
 TEST(TrainerResume, ImageModeIsBitIdentical) { check_resume(Mode::kImage); }
+
+TEST(TrainConfigSchedule, LearningRateDecaysLinearlyThenHolds) {
+  TrainConfig tc;
+  tc.ppo.lr = 1e-3;
+  EXPECT_EQ(learning_rate(tc, 0), 1e-3);
+  EXPECT_EQ(learning_rate(tc, 1000000), 1e-3);  // constant by default
+  tc.lr_final = 1e-4;
+  tc.lr_decay_updates = 10;
+  EXPECT_EQ(learning_rate(tc, 0), 1e-3);
+  EXPECT_NEAR(learning_rate(tc, 5), 5.5e-4, 1e-15);
+  EXPECT_NEAR(learning_rate(tc, 10), 1e-4, 1e-15);
+  EXPECT_NEAR(learning_rate(tc, 50), 1e-4, 1e-15);
+}
+
+TEST(TrainerEval, BestCheckpointIsTheLowestScore) {
+  const Config world = test::tiny_world(2.0);
+  TrainConfig tc = test::tiny_train(Mode::kState);
+  tc.eval_every = 1;
+  tc.eval_episodes = 2;
+  const std::string d = tmpdir("eval_best");
+  Trainer t(world, tc, 3, d, flat_environment_factory(world));
+  std::vector<EvalRow> evals;
+  t.run(Budget{4, -1.0}, {}, [&](const EvalRow& e) { evals.push_back(e); });
+  ASSERT_EQ(evals.size(), 4u);
+  double best = 1e300;
+  std::int64_t best_update = -1;
+  for (const EvalRow& e : evals) {
+    EXPECT_NEAR(e.score, e.pos_mean + e.vel_mean, 1e-12);
+    EXPECT_EQ(e.best, e.score < best);
+    if (e.score < best) {
+      best = e.score;
+      best_update = e.update;
+    }
+  }
+  EXPECT_EQ(read_checkpoint(d + "/best.bin").updates, best_update);
+  // evaluate() flies the policy mean: the same policy gives the same row.
+  const EvalRow again = t.evaluate();
+  EXPECT_EQ(again.score, evals.back().score);
+}
 
 TEST(TrainerResume, DropsRowsPastTheCheckpoint) {
   const Config world = test::tiny_world(2.0);

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -53,18 +54,20 @@ void add_train_command(CLI::App& app) {
       if (!o.mode.empty() || !o.config.empty() || o.episodes > 0) {
         std::fprintf(stderr, "train: --resume uses the checkpoint's mode, configuration and seed\n");
       }
-      trainer = train::Trainer::resume(o.out, [](const Config& c) { return train::training_environment_factory(c); },
-                                       o.threads);
+      // The factory needs the checkpoint's mode (state mode does not render).
+      const train::Mode mode = train::parse_mode(
+          train::read_checkpoint((std::filesystem::path(o.out) / "checkpoint.bin").string()).mode, "checkpoint mode");
+      trainer = train::Trainer::resume(
+          o.out, [mode](const Config& c) { return train::training_environment_factory(c, mode); }, o.threads);
     } else {
       const Config config = load_run_config(o.config);
       train::TrainConfig tc = o.config.empty() ? train::TrainConfig{} : train::load_train_config(o.config);
       if (!o.mode.empty()) tc.mode = train::parse_mode(o.mode, "--mode");
       if (o.episodes > 0) tc.episodes_per_update = o.episodes;
       if (o.threads > 0) tc.threads = o.threads;
-      Config world = config;
-      // The state policy never looks at the camera: do not render for it.
-      if (tc.mode == train::Mode::kState) world.camera.enabled = false;
-      trainer = std::make_unique<train::Trainer>(world, tc, o.seed, o.out, train::training_environment_factory(world));
+      // The state policy never looks at the camera: the factory does not render for it.
+      trainer = std::make_unique<train::Trainer>(config, tc, o.seed, o.out,
+                                                 train::training_environment_factory(config, tc.mode));
     }
     const train::TrainConfig& tc = trainer->train_config();
     std::fprintf(stderr, "train: mode %s, %d episodes/update, %d thread(s), seed %llu, from update %lld -> %s\n",
@@ -73,7 +76,7 @@ void add_train_command(CLI::App& app) {
                  o.out.c_str());
     const std::int64_t start = trainer->updates();
     const bool by_updates = o.updates >= 0 && (o.minutes < 0);
-    ProgressLine progress("train", by_updates ? "upd" : "s");
+    ProgressLine progress("train", by_updates ? "upd" : "s", by_updates);
     const auto t0 = std::chrono::steady_clock::now();
     trainer->run(train::Budget{o.updates, o.minutes}, [&](const train::UpdateRow& r) {
       char extra[256];
@@ -87,6 +90,13 @@ void add_train_command(CLI::App& app) {
         const double total = 60.0 * o.minutes;
         progress.update(static_cast<size_t>(std::min(el, total)), static_cast<size_t>(total), extra);
       }
+    }, [&](const train::EvalRow& e) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "eval @ upd %lld: pos %.2f m (max %.2f)  vel %.2f m/s (max %.2f)  fuel %.1f kg  success %.0f%%%s",
+                    static_cast<long long>(e.update), e.pos_mean, e.pos_max, e.vel_mean, e.vel_max, e.fuel_mean,
+                    100.0 * e.success, e.best ? "  best -> best.bin" : "");
+      progress.note(line);
     });
     progress.finish();
     std::printf("train: %lld updates done; %s, %s\n", static_cast<long long>(trainer->updates()),

@@ -9,8 +9,11 @@ namespace pinpoint {
 
 class ProgressLine {
  public:
-  ProgressLine(std::string label, std::string unit);
+  // show_rate = false for a time budget ("done" counts seconds; a rate in s/s says nothing).
+  ProgressLine(std::string label, std::string unit, bool show_rate = true);
   void update(size_t done, size_t total, const std::string& extra = "");
+  // A message line that stays (printed above the live line).
+  void note(const std::string& message);
   void finish();
 
  private:
@@ -18,6 +21,7 @@ class ProgressLine {
   std::string unit_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
+  bool show_rate_;
   bool tty_;
   int last_decile_ = -1;
   bool drawn_ = false;

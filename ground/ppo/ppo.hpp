@@ -155,6 +155,8 @@ class PpoUpdaterOf {
   }
   double clip() const { return clip_; }
   void set_clip(double c) { clip_ = c; }
+  double lr() const { return c_.lr; }
+  void set_lr(double lr) { c_.lr = lr; }
   const nn::ParamList<float>& params() const { return params_; }
   Adam& optimiser() { return adam_; }
   Rng& rng() { return rng_; }

@@ -50,6 +50,14 @@ void Agent::set_clip(double c) {
   }
 }
 
+void Agent::set_lr(double lr) {
+  if (image_updater_) {
+    image_updater_->set_lr(lr);
+  } else {
+    state_updater_->set_lr(lr);
+  }
+}
+
 void Agent::restore_adam_steps(std::int64_t steps) { optimiser().set_steps(steps); }
 
 FrozenNormalisation Agent::frozen() const {

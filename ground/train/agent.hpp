@@ -51,6 +51,7 @@ class Agent {
   ppo::Adam& optimiser();
   double clip() const;
   void set_clip(double c);
+  void set_lr(double lr);
   // Sets the Adam step count (checkpoint restore); the caller then writes the moments.
   void restore_adam_steps(std::int64_t steps);
 

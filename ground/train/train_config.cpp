@@ -1,5 +1,6 @@
 #include "ground/train/train_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -53,6 +54,10 @@ const std::vector<Entry>& table() {
     integer("state_encoder_width", [](TrainConfig& c) -> int& { return c.state_encoder_width; }, 1, 4096, "state mode: encoder width before the GRU");
     real("init_log_std", [](TrainConfig& c) -> double& { return c.init_log_std; }, -10, 2, "initial log-std of the Gaussian head");
     real("critic_hidden_gain", [](TrainConfig& c) -> double& { return c.critic_hidden_gain; }, 1e-6, 10, "orthogonal-init gain of the critic's hidden layers");
+    real("lr_final", [](TrainConfig& c) -> double& { return c.lr_final; }, -1, 1, "learning rate at the end of the decay (< 0: constant lr)");
+    integer("lr_decay_updates", [](TrainConfig& c) -> int& { return c.lr_decay_updates; }, 0, 100000000, "updates of the linear lr decay (0: constant lr)");
+    integer("eval_every", [](TrainConfig& c) -> int& { return c.eval_every; }, 0, 100000000, "deterministic evaluation every this many updates (0: never)");
+    integer("eval_episodes", [](TrainConfig& c) -> int& { return c.eval_episodes; }, 1, 100000, "episodes of each deterministic evaluation");
     integer("epochs", [](TrainConfig& c) -> int& { return c.ppo.epochs; }, 1, 1000, "PPO epochs per update");
     integer("minibatches", [](TrainConfig& c) -> int& { return c.ppo.minibatches; }, 1, 100000, "minibatches per epoch");
     integer("window", [](TrainConfig& c) -> int& { return c.ppo.window; }, 1, 100000, "GRU unroll (steps per training window)");
@@ -150,6 +155,12 @@ TrainConfig parse_train_config(const std::string& toml_text, const std::string& 
   const std::string err = c.ppo.validate();
   if (!err.empty()) throw InputError(source + ": [train] " + err);
   return c;
+}
+
+double learning_rate(const TrainConfig& c, std::int64_t update) {
+  if (c.lr_final < 0.0 || c.lr_decay_updates <= 0) return c.ppo.lr;
+  const double f = std::min(1.0, static_cast<double>(update) / static_cast<double>(c.lr_decay_updates));
+  return c.ppo.lr + (c.lr_final - c.ppo.lr) * f;
 }
 
 TrainConfig load_train_config(const std::string& path) {

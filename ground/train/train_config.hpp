@@ -8,6 +8,7 @@
 // passes over [train] (is_foreign_config_section), this parser reads only [train].
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "ground/ppo/ppo.hpp"
@@ -27,8 +28,20 @@ struct TrainConfig {
   int state_encoder_width = 64;    // state mode: fc state -> width (tanh) before the GRU
   double init_log_std = -0.5;      // Gaussian head, every axis (actions in [-1, 1])
   double critic_hidden_gain = 1.4142135623730951;
+  // Learning rate: ppo.lr, then linearly to lr_final over lr_decay_updates updates and
+  // constant after (lr_final < 0 or lr_decay_updates = 0: constant ppo.lr).
+  double lr_final = -1.0;
+  int lr_decay_updates = 0;
+  // Deterministic evaluation (policy mean) every eval_every updates (0: never) on the same
+  // eval_episodes scenarios of their own stream family: DIR/eval.csv, and DIR/best.bin is
+  // the checkpoint with the lowest score = mean ||r_f|| [m] + mean ||v_f - v_target|| [m/s].
+  int eval_every = 25;
+  int eval_episodes = 20;
   ppo::PpoConfig ppo{};
 };
+
+// The learning rate of update `update` (0-based) under the schedule above.
+double learning_rate(const TrainConfig& c, std::int64_t update);
 
 // Parses the [train] table of `toml_text` over the defaults (other tables are ignored).
 // Unknown keys, wrong types and out-of-range values raise InputError naming source, line,

@@ -1,6 +1,7 @@
 #include "ground/train/trainer.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,10 @@ const char* const kTrainCsvHeader =
     "update,episodes,env_steps,mean_return,pos_err_mean_m,pos_err_max_m,vel_err_mean_mps,vel_err_max_mps,"
     "fuel_mean_kg,success_rate,out_of_terrain,kl,clip_fraction,entropy,value_loss,policy_loss,explained_variance,"
     "clip,lr,log_std_mean,epochs_run,early_stopped,steps_per_s,wall_s,rollout_s,render_s,inference_s,update_s";
+
+const char* const kEvalCsvHeader =
+    "update,episodes,env_steps,wall_s,pos_err_mean_m,pos_err_max_m,vel_err_mean_mps,vel_err_max_mps,fuel_mean_kg,"
+    "success_rate,score,best";
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -45,6 +50,36 @@ std::string UpdateRow::csv() const {
   return os.str();
 }
 
+std::string EvalRow::csv() const {
+  std::ostringstream os;
+  os << update << ',' << episodes << ',' << env_steps << ',' << f(wall_s) << ',' << f(pos_mean) << ',' << f(pos_max)
+     << ',' << f(vel_mean) << ',' << f(vel_max) << ',' << f(fuel_mean) << ',' << f(success) << ',' << f(score) << ','
+     << (best ? 1 : 0);
+  return os.str();
+}
+
+namespace {
+// Rows of a CSV whose first column is an update index <= `last` (resume drops later ones).
+std::string rows_up_to(const std::string& text, const char* header, std::int64_t last,
+                       const std::function<void(const std::string&)>& each = {}) {
+  std::istringstream in(text);
+  std::string line, out = std::string(header) + "\n";
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (first) {
+      first = false;
+      continue;
+    }
+    if (line.empty()) continue;
+    const long u = std::stol(line.substr(0, line.find(',')));
+    if (u > last) continue;
+    out += line + "\n";
+    if (each) each(line);
+  }
+  return out;
+}
+}  // namespace
+
 Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
                  const EnvironmentFactory& make_env)
     : Trainer(config, tc, seed, std::move(out_dir), make_env, true) {}
@@ -65,6 +100,8 @@ Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed
     write_file_atomic(path_in(dir_, "train.toml"), train_config_toml(tc_));
     csv_ = std::string(kTrainCsvHeader) + "\n";
     write_file_atomic(csv_path(), csv_);
+    eval_csv_ = std::string(kEvalCsvHeader) + "\n";
+    if (tc_.eval_every > 0) write_file_atomic(eval_csv_path(), eval_csv_);
   }
 }
 
@@ -81,27 +118,49 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const Facto
   t->env_steps_ = ck.env_steps;
   t->wall_s_ = ck.wall_s;
   t->warmed_up_ = ck.warmed_up;
-  // Keep the header and the rows of updates 1 .. ck.updates (a later row belongs to an
-  // update whose checkpoint was never written).
-  std::istringstream in(read_text(t->csv_path()));
-  std::string line;
-  t->csv_ = std::string(kTrainCsvHeader) + "\n";
-  bool header = true;
-  while (std::getline(in, line)) {
-    if (header) {
-      header = false;
-      continue;
-    }
-    if (line.empty()) continue;
-    const long u = std::stol(line.substr(0, line.find(',')));
-    if (u <= ck.updates) t->csv_ += line + "\n";
-  }
+  // Keep the rows of updates 1 .. ck.updates (a later row belongs to an update whose
+  // checkpoint was never written); the best evaluation score comes back from eval.csv.
+  t->csv_ = rows_up_to(read_text(t->csv_path()), kTrainCsvHeader, ck.updates);
+  Trainer* tp = t.get();
+  t->eval_csv_ = rows_up_to(read_text(t->eval_csv_path()), kEvalCsvHeader, ck.updates, [tp](const std::string& line) {
+    // score is the second-to-last column
+    const std::size_t b = line.rfind(',');
+    const std::size_t a = line.rfind(',', b - 1);
+    tp->best_score_ = std::min(tp->best_score_, std::stod(line.substr(a + 1, b - a - 1)));
+  });
+  if (tc.eval_every > 0) write_file_atomic(t->eval_csv_path(), t->eval_csv_);
   write_file_atomic(t->csv_path(), t->csv_);
   return t;
 }
 
 std::string Trainer::checkpoint_path() const { return path_in(dir_, "checkpoint.bin"); }
 std::string Trainer::csv_path() const { return path_in(dir_, "train.csv"); }
+std::string Trainer::eval_csv_path() const { return path_in(dir_, "eval.csv"); }
+std::string Trainer::best_path() const { return path_in(dir_, "best.bin"); }
+
+EvalRow Trainer::evaluate() {
+  const Collection c = collector_->collect(*agent_, seed_, kEvalFamily, 0, tc_.eval_episodes, true);
+  EvalRow row;
+  row.update = updates_;
+  row.episodes = episodes_;
+  row.env_steps = env_steps_;
+  row.wall_s = wall_s_;
+  for (const auto& e : c.episodes) {
+    row.pos_mean += e.record.pos_err_m;
+    row.pos_max = std::max(row.pos_max, e.record.pos_err_m);
+    row.vel_mean += e.record.vel_err_mps;
+    row.vel_max = std::max(row.vel_max, e.record.vel_err_mps);
+    row.fuel_mean += e.record.fuel_kg;
+    row.success += e.record.success ? 1.0 : 0.0;
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, c.episodes.size()));
+  row.pos_mean /= n;
+  row.vel_mean /= n;
+  row.fuel_mean /= n;
+  row.success /= n;
+  row.score = row.pos_mean + row.vel_mean;
+  return row;
+}
 
 Checkpoint Trainer::checkpoint() {
   Checkpoint ck;
@@ -127,7 +186,8 @@ void Trainer::warm_up() {
   warmed_up_ = true;
 }
 
-void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update) {
+void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update,
+                  const std::function<void(const EvalRow&)>& on_eval) {
   const auto session0 = Clock::now();
   double last_update_s = 0.0;
   const auto t_warm = Clock::now();
@@ -140,6 +200,8 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
     const auto t0 = Clock::now();
     Collection col = collector_->collect(*agent_, seed_, kTrainFamily, updates_ * E, E);
     agent_->update_statistics(col.raw_pixels, col.raw_vec, col.raw_state, col.raw_critic);
+    const double lr = learning_rate(tc_, updates_);
+    agent_->set_lr(lr);
     const auto tu = Clock::now();
     const ppo::UpdateDiagnostics d = agent_->update(col.storage, updates_);
     const double update_s = since(tu);
@@ -173,7 +235,7 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
     row.fuel_mean = fuel / n;
     row.success = succ / n;
     row.diag = d;
-    row.lr = tc_.ppo.lr;
+    row.lr = lr;
     row.steps_per_s = last_update_s > 0 ? static_cast<double>(col.steps()) / last_update_s : 0.0;
     row.wall_s = wall_s_;
     row.rollout_s = col.timing.wall_s;
@@ -181,6 +243,21 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
     row.inference_s = col.timing.inference_s;
     row.update_s = update_s;
 
+    // Evaluation before the checkpoint: a run killed in between repeats the evaluation.
+    if (tc_.eval_every > 0 && updates_ % tc_.eval_every == 0) {
+      const Checkpoint ck = checkpoint();
+      const auto te = Clock::now();
+      EvalRow ev = evaluate();
+      wall_s_ += since(te);
+      ev.best = ev.score < best_score_;
+      if (ev.best) {
+        best_score_ = ev.score;
+        write_checkpoint(best_path(), ck);
+      }
+      eval_csv_ += ev.csv() + "\n";
+      write_file_atomic(eval_csv_path(), eval_csv_);
+      if (on_eval) on_eval(ev);
+    }
     write_checkpoint(checkpoint_path(), checkpoint());
     csv_ += row.csv() + "\n";
     write_file_atomic(csv_path(), csv_);

@@ -14,6 +14,9 @@
 // steps_per_s, wall_s (cumulative), rollout_s (collection wall time), render_s (sensor
 // time summed over workers), inference_s (rollout forward passes summed over workers),
 // update_s (the PPO update: window forward + backward passes and Adam).
+// eval.csv (every eval_every updates): update, episodes, env_steps, wall_s, pos_err_mean_m,
+// pos_err_max_m, vel_err_mean_mps, vel_err_max_mps, fuel_mean_kg, success_rate, score,
+// best; best.bin is the checkpoint of the best-scoring evaluation so far (resume keeps it).
 #pragma once
 
 #include <cstdint>
@@ -32,7 +35,9 @@ namespace pinpoint::train {
 
 inline constexpr std::uint64_t kWarmupFamily = 0x7761726dULL;  // "warm"
 inline constexpr std::uint64_t kTrainFamily = 0x74726169ULL;   // "trai"
+inline constexpr std::uint64_t kEvalFamily = 0x6576616cULL;    // "eval"
 extern const char* const kTrainCsvHeader;
+extern const char* const kEvalCsvHeader;
 inline constexpr int kTimingColumns = 6;
 
 struct Budget {
@@ -51,6 +56,15 @@ struct UpdateRow {
   std::string csv() const;
 };
 
+// One deterministic evaluation (DIR/eval.csv): episodes 0 .. eval_episodes-1 of the eval
+// family, flown with the policy mean. score = pos_mean + vel_mean (lower is better).
+struct EvalRow {
+  std::int64_t update = 0, episodes = 0, env_steps = 0;
+  double wall_s = 0, pos_mean = 0, pos_max = 0, vel_mean = 0, vel_max = 0, fuel_mean = 0, success = 0, score = 0;
+  bool best = false;
+  std::string csv() const;
+};
+
 using FactoryMaker = std::function<EnvironmentFactory(const Config&)>;
 
 class Trainer {
@@ -63,7 +77,10 @@ class Trainer {
   static std::unique_ptr<Trainer> resume(const std::string& out_dir, const FactoryMaker& make_factory,
                                          int threads = 0);
 
-  void run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update = {});
+  void run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update = {},
+           const std::function<void(const EvalRow&)>& on_eval = {});
+  // The deterministic evaluation of the current policy (what run() does every eval_every).
+  EvalRow evaluate();
 
   Agent& agent() { return *agent_; }
   const Config& config() const { return config_; }
@@ -72,6 +89,8 @@ class Trainer {
   std::int64_t updates() const { return updates_; }
   std::string checkpoint_path() const;
   std::string csv_path() const;
+  std::string eval_csv_path() const;
+  std::string best_path() const;
   // The checkpoint of the current state (what run() writes after every update).
   Checkpoint checkpoint();
 
@@ -89,7 +108,8 @@ class Trainer {
   std::int64_t updates_ = 0, episodes_ = 0, env_steps_ = 0;
   double wall_s_ = 0.0;
   bool warmed_up_ = false;
-  std::string csv_;
+  std::string csv_, eval_csv_;
+  double best_score_ = 1e300;
 };
 
 }  // namespace pinpoint::train
