@@ -2,7 +2,7 @@
 """The landing report: figures (PNG) drawn from the CSV outputs of `pinpoint eval`,
 `pinpoint hil` and `pinpoint train`, and one Markdown page with the spec §8 table.
 
-    report.py --out DIR --run LABEL=RUN_DIR [--run ...] [--train TRAIN_CSV] [--frames DIR]
+    report.py --out DIR --run LABEL=RUN_DIR [--run ...] [--train [LABEL=]TRAIN_CSV ...] [--frames DIR]
 
 Every run folder holds episodes.csv and summary.json (and trajectories/ when flown with
 --trajectories). Figures are written next to the report; each figure's data is the CSV
@@ -135,24 +135,45 @@ def fig_terminal(runs, path):
     return path
 
 
-def fig_learning(train_csv, path):
-    rows = read_csv(train_csv)
-    if not rows:
-        return None
-    needed = ["episodes", "pos_err_mean_m", "vel_err_mean_ms", "mean_return"]
-    for k in needed:
-        if k not in rows[0]:
-            fail(f"{train_csv}: column '{k}' missing")
-    ep = [float(r["episodes"]) for r in rows]
+def fig_learning(trains, path):
+    """Learning curves (the paper's Figs. 6-7) of one or more training runs: LABEL=train.csv.
+    Each run's training-episode means (stochastic policy) are drawn thin; when eval.csv sits
+    beside train.csv its deterministic evaluations (policy mean) are drawn as markers."""
     fig, axes = plt.subplots(1, 3, figsize=(15, 4))
-    for ax, key, label in zip(axes, needed[1:], ["terminal position error mean [m]", "terminal velocity error mean [m/s]",
-                                                "mean episode return"]):
-        ax.plot(ep, [float(r[key]) for r in rows])
+    keys = ["pos_err_mean_m", "vel_err_mean_mps", "mean_return"]
+    labels = ["terminal position error mean [m]", "terminal velocity error mean [m/s]", "mean episode return"]
+    drawn = False
+    for n, (label, train_csv) in enumerate(trains):
+        rows = read_csv(train_csv)
+        if not rows:
+            continue
+        for k in ["episodes"] + keys:
+            if k not in rows[0]:
+                fail(f"{train_csv}: column '{k}' missing")
+        color = f"C{n}"
+        ep = [float(r["episodes"]) for r in rows]
+        for ax, key in zip(axes, keys):
+            ax.plot(ep, [float(r[key]) for r in rows], color=color, alpha=0.35, lw=0.8,
+                    label=f"{label}, training (stochastic)")
+        eval_csv = os.path.join(os.path.dirname(train_csv), "eval.csv")
+        if os.path.exists(eval_csv):
+            ev = read_csv(eval_csv)
+            if ev:
+                eep = [float(r["episodes"]) for r in ev]
+                for ax, key in zip(axes[:2], keys[:2]):
+                    ax.plot(eep, [float(r[key]) for r in ev], "o-", color=color, ms=2.5, lw=1.2,
+                            label=f"{label}, evaluation (mean action)")
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    for ax, label in zip(axes, labels):
         ax.set_xlabel("training episodes")
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
     axes[0].set_yscale("log")
     axes[1].set_yscale("log")
+    axes[0].legend(fontsize=7)
     fig.tight_layout()
     save(fig, path)
     return path
@@ -215,7 +236,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True, help="report folder (report.md and the PNGs)")
     ap.add_argument("--run", action="append", default=[], help="LABEL=RUN_DIR of a pinpoint eval/hil run")
-    ap.add_argument("--train", help="train.csv of a training run (learning curves)")
+    ap.add_argument("--train", action="append", default=[],
+                    help="[LABEL=]train.csv of a training run (learning curves; eval.csv beside it is drawn too)")
     ap.add_argument("--frames", help="folder of camera frames (PNG) for the image strip")
     ap.add_argument("--title", default="pinpoint landing report")
     ap.add_argument("--note", action="append", default=[], help="a paragraph for the report")
@@ -237,9 +259,14 @@ def main():
             figures.append((f"Trajectories, {run['label']} (from {run['folder']}/trajectories/)", p))
     figures.append(("Terminal errors (from the runs' episodes.csv)", fig_terminal(runs, os.path.join(out, "fig_terminal_errors.png"))))
     if args.train:
-        p = fig_learning(args.train, os.path.join(out, "fig_learning_curves.png"))
+        trains = [tuple(t.split("=", 1)) if "=" in t else (os.path.basename(os.path.dirname(t)) or "run", t)
+                  for t in args.train]
+        for _, t in trains:
+            if not os.path.exists(t):
+                fail(f"--train: {t}: no such file")
+        p = fig_learning(trains, os.path.join(out, "fig_learning_curves.png"))
         if p:
-            figures.append((f"Learning curves (from {args.train})", p))
+            figures.append((f"Learning curves (from {', '.join(t for _, t in trains)})", p))
     if args.frames and os.path.isdir(args.frames):
         p = fig_frames(args.frames, os.path.join(out, "fig_image_strip.png"))
         if p:
