@@ -15,7 +15,7 @@ using namespace pinpoint::train;
 namespace {
 
 const EnvironmentFactory& camera_factory() {
-  static const EnvironmentFactory f = training_environment_factory(Config{});
+  static const EnvironmentFactory f = training_environment_factory(Config{}, Mode::kImage);
   return f;
 }
 

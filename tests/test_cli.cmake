@@ -40,3 +40,53 @@ pinpoint_cli_test(unknown_guidance ARGS eval --guidance bangbang --episodes 2 --
   EXIT 2 REGEX "unknown guidance 'bangbang'")
 pinpoint_cli_test(bad_episodes ARGS eval --episodes 0 --out ${_out}/bad7 EXIT 2 REGEX "--episodes: must be positive")
 pinpoint_cli_test(missing_out ARGS eval --episodes 2 EXIT 106 REGEX "--out is required")
+
+# pinpoint eval --guidance policy --weights: the policies of 1-update training runs of both
+# modes (tiny episodes), an exported float weight blob, and every bad-weights path.
+set(_w ${_out}/weights)
+set(_tiny ${_data}/train_tiny.toml)
+add_test(NAME cli.weights_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${_w})
+pinpoint_cli_test(weights_train_image EXIT 0 REGEX "1 updates done"
+  ARGS train --mode image --config ${_tiny} --out ${_w}/image --updates 1 --threads 1 FILE ${_w}/image/checkpoint.bin)
+pinpoint_cli_test(weights_train_state EXIT 0 REGEX "1 updates done"
+  ARGS train --mode state --config ${_tiny} --out ${_w}/state --updates 1 --threads 1 FILE ${_w}/state/checkpoint.bin)
+pinpoint_cli_test(eval_weights_image EXIT 0 REGEX "checkpoint:[^ ]*image/checkpoint.bin \\(image, update 1\\) float"
+  ARGS eval --guidance policy --weights ${_w}/image/checkpoint.bin --config ${_tiny} --episodes 2 --threads 1
+  --out ${_w}/eval_image FILE ${_w}/eval_image/summary.json)
+pinpoint_cli_test(eval_weights_image_fixed EXIT 0 REGEX "\\(image, update 1\\) fixed"
+  ARGS eval --guidance policy --weights ${_w}/image/checkpoint.bin --arith fixed --config ${_tiny} --episodes 2
+  --threads 1 --out ${_w}/eval_image_fixed FILE ${_w}/eval_image_fixed/summary.json)
+pinpoint_cli_test(eval_weights_state EXIT 0 REGEX "checkpoint:[^ ]*state/checkpoint.bin \\(state, update 1\\) float"
+  ARGS eval --guidance policy --weights ${_w}/state/checkpoint.bin --config ${_tiny} --episodes 2 --threads 1
+  --out ${_w}/eval_state FILE ${_w}/eval_state/summary.json)
+pinpoint_cli_test(eval_weights_state_fixed EXIT 2 REGEX "state-mode policies run only in the trainer's float arithmetic"
+  ARGS eval --guidance policy --weights ${_w}/state/checkpoint.bin --arith fixed --episodes 2 --out ${_w}/bad_state_fixed
+  NO_FILE ${_w}/bad_state_fixed/summary.json)
+pinpoint_cli_test(eval_weights_no_camera EXIT 2 REGEX "config_no_camera.toml: camera.enabled = false, but the image-mode policy"
+  ARGS eval --guidance policy --weights ${_w}/image/checkpoint.bin --config ${_data}/config_no_camera.toml --episodes 2
+  --out ${_w}/bad_no_camera NO_FILE ${_w}/bad_no_camera/summary.json)
+pinpoint_cli_test(export_blob EXIT 0 REGEX "float weight blob"
+  ARGS export --checkpoint ${_w}/image/checkpoint.bin --blob ${_w}/image.blob --episodes 1 FILE ${_w}/image.blob)
+pinpoint_cli_test(eval_weights_blob EXIT 0 REGEX "blob:[^ ]*image.blob float"
+  ARGS eval --guidance policy --weights ${_w}/image.blob --config ${_tiny} --episodes 2 --threads 1
+  --out ${_w}/eval_blob FILE ${_w}/eval_blob/summary.json)
+pinpoint_cli_test(eval_weights_missing EXIT 2 REGEX "does_not_exist.bin: cannot open the weights file"
+  ARGS eval --guidance policy --weights ${_data}/does_not_exist.bin --episodes 2 --out ${_w}/bad_missing
+  NO_FILE ${_w}/bad_missing/summary.json)
+pinpoint_cli_test(eval_weights_garbage EXIT 2 REGEX "scenarios_ok.csv: neither a training checkpoint.*nor a float weight blob"
+  ARGS eval --guidance policy --weights ${_data}/scenarios_ok.csv --episodes 2 --out ${_w}/bad_garbage
+  NO_FILE ${_w}/bad_garbage/summary.json)
+pinpoint_cli_test(eval_weights_truncated EXIT 2 REGEX "checkpoint_truncated.bin: checkpoint truncated at byte"
+  ARGS eval --guidance policy --weights ${_data}/checkpoint_truncated.bin --episodes 2 --out ${_w}/bad_truncated
+  NO_FILE ${_w}/bad_truncated/summary.json)
+pinpoint_cli_test(eval_weights_zemzev EXIT 2 REGEX "--weights: only --guidance policy flies weights"
+  ARGS eval --guidance zemzev --weights ${_data}/checkpoint_truncated.bin --episodes 2 --out ${_w}/bad_zemzev
+  NO_FILE ${_w}/bad_zemzev/summary.json)
+set_tests_properties(cli.weights_clean PROPERTIES FIXTURES_SETUP weights_clean)
+set_tests_properties(cli.weights_train_image PROPERTIES FIXTURES_REQUIRED weights_clean FIXTURES_SETUP weights_image)
+set_tests_properties(cli.weights_train_state PROPERTIES FIXTURES_REQUIRED weights_clean FIXTURES_SETUP weights_state)
+set_tests_properties(cli.eval_weights_image cli.eval_weights_image_fixed cli.eval_weights_no_camera
+  PROPERTIES FIXTURES_REQUIRED weights_image)
+set_tests_properties(cli.export_blob PROPERTIES FIXTURES_REQUIRED weights_image FIXTURES_SETUP weights_blob)
+set_tests_properties(cli.eval_weights_blob PROPERTIES FIXTURES_REQUIRED weights_blob)
+set_tests_properties(cli.eval_weights_state cli.eval_weights_state_fixed PROPERTIES FIXTURES_REQUIRED weights_state)

@@ -1,10 +1,14 @@
-// Observation -> flight inputs, and the shipped policy flown in-process.
+// Observation -> flight inputs, the shipped policy flown in-process, weight blob files.
 #include "flight_bridge.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
+#include <functional>
+#include <string>
 
+#include "shipped_weights.hpp"
 #include "sim/error.hpp"
 
 using namespace pinpoint;
@@ -72,4 +76,47 @@ TEST(FlightBridge, MissingFrameGivesTheSafeResponse) {
 TEST(FlightBridge, UnknownArithmeticIsAClearError) {
   EXPECT_THROW(parse_flight_arith("double"), InputError);
   EXPECT_EQ(parse_flight_arith("fixed"), FlightArith::kFixed);
+}
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// A weight blob file (pinpoint export --blob) flies like the header it came from, in float
+// and (quantised by the flight module's quantise_blob) in fixed point.
+TEST(FlightBridge, WeightBlobBytesRoundTripAndFlyLikeTheHeader) {
+  const std::string bytes = weight_blob_bytes(flight::shipped::kWeightsF32);
+  ASSERT_EQ(bytes.size(), sizeof(flight::WeightBlobF32));
+  const auto w = parse_weight_blob(bytes, "blob");
+  EXPECT_EQ(w->f32->content_hash, flight::shipped::kWeightsF32.content_hash);
+  EXPECT_EQ(w->q15->content_hash, flight::shipped::kWeightsQ15.content_hash);
+  for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
+    FlightPolicyGuidance shipped(a), loaded(a, w);
+    shipped.reset(Scenario{});
+    loaded.reset(Scenario{});
+    for (int k = 0; k < 10; ++k) {
+      EXPECT_EQ(shipped.command_n(observation(0.2 * k, true)), loaded.command_n(observation(0.2 * k, true)));
+    }
+  }
+}
+
+TEST(FlightBridge, BadWeightBlobsAreClearErrors) {
+  const std::string good = weight_blob_bytes(flight::shipped::kWeightsF32);
+  EXPECT_NE(error_of([&] { parse_weight_blob(good.substr(0, 100), "w.blob"); }).find("w.blob: not a float weight blob: 100 bytes"),
+            std::string::npos);
+  std::string edited = good;
+  edited[offsetof(flight::WeightBlobF32, fc3) + 4] ^= 0x01;  // one weight bit
+  EXPECT_NE(error_of([&] { parse_weight_blob(edited, "w.blob"); }).find("w.blob: weights rejected by the flight module's init(): content hash"),
+            std::string::npos);
+  std::string version = good;
+  version[0] = 7;
+  EXPECT_NE(error_of([&] { parse_weight_blob(version, "w.blob"); }).find("format version (7, expected 1)"), std::string::npos);
+  EXPECT_NE(error_of([] { read_weight_blob("/nonexistent/w.blob"); }).find("/nonexistent/w.blob: cannot open"), std::string::npos);
 }

@@ -22,7 +22,7 @@ TEST(Export, FlightReproducesTrainerActions) {
   const Config world = test::tiny_world(4.0);
   TrainConfig tc = test::tiny_train(Mode::kImage);
   tc.episodes_per_update = 2;
-  const EnvironmentFactory factory = training_environment_factory(world);
+  const EnvironmentFactory factory = training_environment_factory(world, Mode::kImage);
   const auto dir = (std::filesystem::temp_directory_path() / "pinpoint_test_train_export").string();
   std::filesystem::remove_all(dir);
   Trainer t(world, tc, 3, dir, factory);

@@ -1,5 +1,6 @@
 # The wiring between sim/ and flight/ that the subcommands and their tests share: run
-# set-up, the in-process flight policy, the rig link and its guidance, the progress line.
+# set-up (with the policies of training checkpoints and weight blobs), the in-process
+# flight policy, the rig link and its guidance, the progress line.
 add_library(pinpoint_tools STATIC
   progress.cpp
   run_setup.cpp
@@ -9,7 +10,7 @@ add_library(pinpoint_tools STATIC
 )
 target_include_directories(pinpoint_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pinpoint_tools PUBLIC pinpoint_world pinpoint_flight pinpoint_flight_link
-  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+  PRIVATE pinpoint_train nlohmann_json::nlohmann_json Threads::Threads)
 pinpoint_warnings(pinpoint_tools)
 
 # The one `pinpoint` executable: thin subcommands over the libraries.

@@ -18,6 +18,7 @@ namespace {
 struct EvalOptions {
   std::string guidance = "zemzev";
   std::string arith = "float";
+  std::string weights;
   std::string scenarios;
   int64_t episodes = 100;
   uint64_t seed = 1;
@@ -33,9 +34,15 @@ void run_eval(const EvalOptions& o) {
   if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
   const std::vector<Scenario> scenarios =
       o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
-  const GuidanceFactory make_guidance = guidance_factory(o.guidance, config, o.arith);
   // What the records call this guidance: the policy names its weights and arithmetic.
-  const std::string label = o.guidance == "policy" ? "policy " + shipped_policy_name() + " " + o.arith : o.guidance;
+  const GuidanceSetup setup = guidance_setup(o.guidance, config, o.arith, o.weights);
+  const GuidanceFactory& make_guidance = setup.make;
+  const std::string& label = setup.label;
+  if (setup.needs_camera && !config.camera.enabled) {
+    throw InputError((o.config.empty() ? std::string("configuration") : o.config) +
+                     ": camera.enabled = false, but the image-mode policy (" + label +
+                     ") needs camera frames; enable [camera] or fly a state-mode policy or zemzev");
+  }
   prepare_output_dir(o.out);  // before the world is built: a bad folder fails in milliseconds
   const EnvironmentFactory make_env = environment_factory(config);
   // A stale summary from an earlier run must not pass for this one's while it runs.
@@ -90,9 +97,13 @@ void run_eval(const EvalOptions& o) {
 void add_eval_command(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "Fly a Monte Carlo batch of landings and summarise the terminal errors");
-  cmd->add_option("--guidance", o->guidance, "Guidance law: zemzev (baseline, true state) or policy (shipped weights, flight module)")
+  cmd->add_option("--guidance", o->guidance, "Guidance law: zemzev (baseline, true state) or policy (shipped weights or --weights)")
       ->capture_default_str();
   cmd->add_option("--arith", o->arith, "Flight arithmetic of the policy: float or fixed")->capture_default_str();
+  cmd->add_option("--weights", o->weights,
+                  "Policy weights instead of the shipped header: a training checkpoint (OUT/checkpoint.bin of pinpoint "
+                  "train; image mode through the flight module, state mode in the trainer's float forward pass) or a "
+                  "float weight blob (pinpoint export --blob)");
   auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
   auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")->capture_default_str();
   sc->excludes(ep);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "shipped_weights.hpp"
 #include "sim/error.hpp"
@@ -32,21 +34,86 @@ void observation_to_sensor(const Observation& obs, flight::link::SensorMsg& out,
 
 std::string shipped_policy_name() { return flight::shipped::kName; }
 
+std::string init_status_text(flight::InitStatus s) {
+  switch (s) {
+    case flight::InitStatus::kOk: return "accepted";
+    case flight::InitStatus::kBlobVersion: return "wrong weight format version";
+    case flight::InitStatus::kBlobArithmetic: return "wrong arithmetic field (not a float blob)";
+    case flight::InitStatus::kBlobShape: return "network shape differs from the flight module's";
+    case flight::InitStatus::kBlobNormalisation: return "input normalisation out of range or not finite";
+    case flight::InitStatus::kBlobExponent: return "tensor exponents out of range (zero in float blobs)";
+    case flight::InitStatus::kBlobNonFinite: return "non-finite weights";
+    case flight::InitStatus::kBlobHash: return "content hash mismatch (corrupted or edited)";
+    case flight::InitStatus::kConfig: return "invalid flight configuration";
+  }
+  return "unknown init status " + std::to_string(static_cast<unsigned>(s));
+}
+
+std::shared_ptr<const FlightWeights> flight_weights(std::unique_ptr<flight::WeightBlobF32> f32, const std::string& name) {
+  auto probe = std::make_unique<flight::GuidanceF32>();
+  const flight::InitStatus st = flight::init(*probe, flight::Config{}, *f32);
+  if (st != flight::InitStatus::kOk) {
+    std::string what = init_status_text(st);
+    if (st == flight::InitStatus::kBlobVersion) {
+      what += " (" + std::to_string(f32->format_version) + ", expected " + std::to_string(flight::kWeightFormatVersion) + ")";
+    }
+    throw InputError(name + ": weights rejected by the flight module's init(): " + what);
+  }
+  auto w = std::make_shared<FlightWeights>();
+  w->name = name;
+  auto q15 = std::make_unique<flight::WeightBlobQ15>();
+  flight::quantise_blob(*f32, *q15);
+  w->f32 = std::move(f32);
+  w->q15 = std::move(q15);
+  return w;
+}
+
+std::string weight_blob_bytes(const flight::WeightBlobF32& blob) {
+  return std::string(reinterpret_cast<const char*>(&blob), sizeof blob);
+}
+
+std::shared_ptr<const FlightWeights> read_weight_blob(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the weight blob");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_weight_blob(ss.str(), path);
+}
+
+std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes, const std::string& name) {
+  if (bytes.size() != sizeof(flight::WeightBlobF32)) {
+    throw InputError(name + ": not a float weight blob: " + std::to_string(bytes.size()) + " bytes, a WeightBlobF32 has " +
+                     std::to_string(sizeof(flight::WeightBlobF32)));
+  }
+  auto f32 = std::make_unique<flight::WeightBlobF32>();
+  std::memcpy(static_cast<void*>(f32.get()), bytes.data(), sizeof(flight::WeightBlobF32));
+  return flight_weights(std::move(f32), name);
+}
+
 struct FlightPolicyGuidance::Impl {
   FlightArith arith;
+  std::shared_ptr<const FlightWeights> weights;  // null: the shipped header
   flight::GuidanceF32 f32;
   flight::GuidanceQ15 q15;
   flight::link::SensorMsg sensor;
   flight::CameraFrame frame;
 };
 
-FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith) : impl_(std::make_unique<Impl>()) {
+FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith) : FlightPolicyGuidance(arith, nullptr) {}
+
+FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights)
+    : impl_(std::make_unique<Impl>()) {
   impl_->arith = arith;
+  impl_->weights = std::move(weights);
+  const flight::WeightBlobF32& wf = impl_->weights ? *impl_->weights->f32 : flight::shipped::kWeightsF32;
+  const flight::WeightBlobQ15& wq = impl_->weights ? *impl_->weights->q15 : flight::shipped::kWeightsQ15;
   const flight::Config config;
-  const flight::InitStatus st = arith == FlightArith::kFixed ? flight::init(impl_->q15, config, flight::shipped::kWeightsQ15)
-                                                             : flight::init(impl_->f32, config, flight::shipped::kWeightsF32);
+  const flight::InitStatus st = arith == FlightArith::kFixed ? flight::init(impl_->q15, config, wq)
+                                                             : flight::init(impl_->f32, config, wf);
   if (st != flight::InitStatus::kOk) {
-    throw InputError(std::string("shipped weights '") + flight::shipped::kName + "' rejected by the flight module (init status " +
+    const std::string name =
+        impl_->weights ? impl_->weights->name : std::string("shipped weights '") + flight::shipped::kName + "'";
+    throw InputError(name + ": rejected by the flight module (" + init_status_text(st) + ", init status " +
                      std::to_string(static_cast<unsigned>(st)) + ")");
   }
 }

@@ -25,11 +25,35 @@ void observation_to_sensor(const Observation& obs, flight::link::SensorMsg& out,
 // Name of the shipped weight header (flight/generated/shipped_weights.hpp).
 std::string shipped_policy_name();
 
-// The shipped policy (flight/generated/shipped_weights.hpp) run through the flight
-// executive in this process, one instance per thread.
+// A weight set for the flight module other than the shipped header: a float blob and its
+// quantised twin (the flight module's quantise_blob), shared read-only by every instance
+// that flies it. `name` is what error messages call it (a file, a checkpoint).
+struct FlightWeights {
+  std::string name;
+  std::unique_ptr<const flight::WeightBlobF32> f32;
+  std::unique_ptr<const flight::WeightBlobQ15> q15;
+};
+// Checks the float blob with the flight module's init() (InputError naming `name` and the
+// first failure) and makes its quantised twin.
+std::shared_ptr<const FlightWeights> flight_weights(std::unique_ptr<flight::WeightBlobF32> f32, const std::string& name);
+
+// The raw weight-blob file of `pinpoint export --blob`: the bytes of one WeightBlobF32 as
+// it lies in memory on the little-endian hosts and targets (sizeof(WeightBlobF32) bytes).
+std::string weight_blob_bytes(const flight::WeightBlobF32& blob);
+// Reads such a file: the size is checked, then flight_weights() validates it (version,
+// arithmetic, shape, normalisation, exponents, finite values, content hash).
+std::shared_ptr<const FlightWeights> read_weight_blob(const std::string& path);
+// The same on the file's bytes, read already; `name` is the file in messages.
+std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes, const std::string& name);
+// What InitStatus `s` means, for messages ("content hash mismatch", ...).
+std::string init_status_text(flight::InitStatus s);
+
+// A policy run through the flight executive in this process, one instance per thread:
+// the shipped header (flight/generated/shipped_weights.hpp), or `weights`.
 class FlightPolicyGuidance final : public Guidance {
  public:
   explicit FlightPolicyGuidance(FlightArith arith);
+  FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights);
   ~FlightPolicyGuidance() override;
   void reset(const Scenario& scenario) override;
   Vec3 command_n(const Observation& obs) override;

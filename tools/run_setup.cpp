@@ -2,9 +2,14 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "flight_bridge.hpp"
+#include "ground/train/agent_guidance.hpp"
+#include "ground/train/checkpoint.hpp"
+#include "ground/train/export_policy.hpp"
 #include "sim/error.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"
@@ -22,15 +27,78 @@ EnvironmentFactory environment_factory(const Config& config) {
 }
 
 GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith) {
+  return guidance_setup(name, config, arith, "").make;
+}
+
+namespace {
+std::string read_bytes(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path + ": is a folder, not a weights file (a training run's checkpoint is FOLDER/checkpoint.bin)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the weights file (--weights)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+GuidanceFactory flight_policy(FlightArith a, std::shared_ptr<const FlightWeights> w) {
+  // One instance now: weights the flight module rejects fail here, before any output.
+  (void)FlightPolicyGuidance(a, w);
+  return [a, w]() { return std::make_unique<FlightPolicyGuidance>(a, w); };
+}
+}  // namespace
+
+GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
+                             const std::string& weights) {
   const FlightArith a = parse_flight_arith(arith);
+  GuidanceSetup g;
   if (name == "zemzev") {
+    if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance zemzev)");
     const ZemZevParams p = zemzev_params(config);
-    return [p]() { return std::make_unique<ZemZevGuidance>(p); };
+    g.make = [p]() { return std::make_unique<ZemZevGuidance>(p); };
+    g.label = name;
+    return g;
   }
-  if (name == "policy") {
-    return [a]() { return std::make_unique<FlightPolicyGuidance>(a); };
+  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, policy)");
+  g.needs_camera = true;
+  if (weights.empty()) {
+    g.make = flight_policy(a, nullptr);
+    g.label = "policy " + shipped_policy_name() + " " + arith;
+    return g;
   }
-  throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, policy)");
+  const std::string bytes = read_bytes(weights);
+  if (!train::looks_like_checkpoint(bytes)) {
+    if (bytes.size() != sizeof(flight::WeightBlobF32)) {
+      throw InputError(weights + ": neither a training checkpoint (no PINPOINT-TRAIN-CHECKPOINT header) nor a float weight blob (" +
+                       std::to_string(bytes.size()) + " bytes, a blob has " + std::to_string(sizeof(flight::WeightBlobF32)) + ")");
+    }
+    g.make = flight_policy(a, parse_weight_blob(bytes, weights));
+    g.label = "policy blob:" + weights + " " + arith;
+    return g;
+  }
+  const train::Checkpoint ck = train::parse_checkpoint(bytes, weights);
+  const train::Mode mode = train::parse_mode(ck.mode, weights + " (checkpoint mode)");
+  if (mode == train::Mode::kState && a == FlightArith::kFixed) {
+    throw InputError(weights + ": a state-mode checkpoint with --arith fixed: state-mode policies run only in the trainer's "
+                     "float arithmetic");
+  }
+  std::shared_ptr<const train::Agent> agent = train::restore_agent(ck, weights);
+  if (ck.config_toml != to_toml(config)) {
+    std::fprintf(stderr, "eval: %s was trained in another world configuration; it flies this run's (OUT/config.toml)\n",
+                 weights.c_str());
+  }
+  g.label = "policy checkpoint:" + weights + " (" + ck.mode + ", update " + std::to_string(ck.updates) + ") " + arith;
+  if (mode == train::Mode::kImage) {
+    // The flight network: its blob (with the frozen input statistics) through the executive.
+    g.make = flight_policy(a, flight_weights(train::agent_blob(*agent), weights));
+    return g;
+  }
+  // The state policy is not the flight network: the trainer's forward pass, in-process.
+  g.needs_camera = false;
+  g.make = train::agent_guidance_factory(agent, config);
+  return g;
 }
 
 namespace {

@@ -1,15 +1,18 @@
 # ground/train/: the training toolchain around the learning core - observation adapters,
 # the training environments, rollout workers, the Trainer (CSV log, checkpoints, resume),
-# the state-mode policy and the export of a checkpoint to the flight weight header.
+# the state-mode policy, the export of a checkpoint to the flight weight header and a
+# trained policy flown behind sim's Guidance interface (AgentGuidance).
 add_library(pinpoint_train STATIC
   train_config.cpp
   obs_adapter.cpp
   env_factory.cpp
   agent.cpp
+  policy_inputs.cpp
   collector.cpp
   checkpoint.cpp
   trainer.cpp
   export_policy.cpp
+  agent_guidance.cpp
 )
 target_include_directories(pinpoint_train PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pinpoint_train PUBLIC pinpoint_ppo pinpoint_nn pinpoint_export pinpoint_flight pinpoint_world
@@ -23,6 +26,7 @@ pinpoint_add_test(NAME test_train_state_policy SOURCES test_train_state_policy.c
 pinpoint_add_test(NAME test_train_collector SOURCES test_train_collector.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_resume SOURCES test_train_resume.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_export SOURCES test_train_export.cpp LIBS pinpoint_train)
+pinpoint_add_test(NAME test_train_agent_guidance SOURCES test_train_agent_guidance.cpp LIBS pinpoint_train)
 pinpoint_add_benchmark(NAME bench_train SOURCES bench_train.cpp LIBS pinpoint_train)
 
 # Command-line tests of `pinpoint train` / `pinpoint export` (the tool is defined later in

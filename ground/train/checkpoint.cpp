@@ -64,6 +64,19 @@ void restore(const Checkpoint& ck, Agent& agent, const std::string& source) {
   restore_stats(ck.critic_stats, agent.critic_stats, source);
 }
 
+std::unique_ptr<Agent> restore_agent(const Checkpoint& ck, const std::string& source) {
+  const TrainConfig tc = parse_train_config(ck.train_toml, source + " (train)");
+  auto agent = std::make_unique<Agent>(tc, ck.seed);
+  restore(ck, *agent, source);
+  return agent;
+}
+
+bool looks_like_checkpoint(const std::string& bytes) {
+  ByteWriter w;
+  w.str(kMagic);
+  return bytes.compare(0, w.bytes().size(), w.bytes()) == 0;
+}
+
 std::string serialise_checkpoint(const Checkpoint& ck) {
   ByteWriter w;
   w.str(kMagic);

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,13 @@ void capture(Agent& agent, Checkpoint& ck);
 // Writes it back into an agent built from the same configuration; throws InputError
 // (naming `source`) on a size mismatch.
 void restore(const Checkpoint& ck, Agent& agent, const std::string& source);
+
+// A new agent from the checkpoint's [train] configuration and seed, restored from it
+// (InputError naming `source` when the configuration or the sizes do not fit).
+std::unique_ptr<Agent> restore_agent(const Checkpoint& ck, const std::string& source);
+
+// Whether `bytes` start like a checkpoint file (its magic), whatever follows.
+bool looks_like_checkpoint(const std::string& bytes);
 
 std::string serialise_checkpoint(const Checkpoint& ck);
 Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source);

@@ -5,9 +5,8 @@
 #include <exception>
 #include <thread>
 
-#include "ground/nn/flight_blob.hpp"
 #include "ground/train/env_factory.hpp"
-#include "pinpoint/flight/thrust.hpp"
+#include "ground/train/policy_inputs.hpp"
 
 namespace pinpoint::train {
 
@@ -70,17 +69,9 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
   float cr[kCriticInputs];
   while (!env.done()) {
     critic_inputs(*obs, cfg.reward, cr);
-    if (mode == Mode::kImage) {
-      flight_inputs(*obs, fi);
-    } else {
-      state_inputs(*obs, st);
-    }
+    raw_policy_inputs(*obs, mode, fi, st);
     const auto t0 = Clock::now();
-    if (mode == Mode::kImage) {
-      nn::normalise_policy_inputs(fz.image, fi.pixels, fi.altitude_m, fi.vz_mps, w.in_u.data(), w.vec_u.data());
-    } else {
-      for (int i = 0; i < kStateInputs; ++i) w.in_u(i, 0) = (st[i] - fz.state_offset[i]) * fz.state_scale[i];
-    }
+    normalise_policy_inputs(mode, fz, fi, st, w.in_u.data(), w.vec_u.data());
     for (int i = 0; i < kCriticInputs; ++i) w.crit_u(i, 0) = (cr[i] - fz.critic_offset[i]) * fz.critic_scale[i];
     const nn::Mat<float>& mean = policy.forward(w.in_u, w.vec_u, w.h, w.keep, 1, 1);
     if (deterministic) {
@@ -111,10 +102,9 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     out.raw_critic.insert(out.raw_critic.end(), cr, cr + kCriticInputs);
 
     const float act[3] = {w.a(0, 0), w.a(1, 0), w.a(2, 0)};
-    const pinpoint::flight::ThrustCommand tc = pinpoint::flight::action_to_thrust(act, tmax);
     // An episode that flies past the terrain edge is ended by the environment itself
     // (violation off_terrain), like any other termination.
-    const StepResult res = env.step(Vec3(tc.thrust_n[0], tc.thrust_n[1], tc.thrust_n[2]));
+    const StepResult res = env.step(action_thrust_n(act, tmax));
     const double r_total = res.reward;
     const double r_term = res.info.reward_terms.terminal;
     obs = &env.observation();

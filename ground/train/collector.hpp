@@ -18,7 +18,10 @@
 // log-probability, the critic value, and the reward split into shaping and terminal.
 // The raw inputs are kept too, for the running statistics.
 //
-// Actions map to thrust with the flight module's own action_to_thrust (thrust.hpp).
+// Actions map to thrust with the flight module's own action_to_thrust (thrust.hpp). The
+// inputs, their normalisation and the thrust mapping are policy_inputs.hpp, shared with
+// AgentGuidance (agent_guidance.hpp), which flies a policy the same way behind sim's
+// Guidance interface.
 // An episode that flies past the terrain edge is ended by the environment (violation
 // off_terrain) and counted in EpisodeOutcome::out_of_terrain.
 #pragma once

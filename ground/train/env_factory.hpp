@@ -1,6 +1,6 @@
 // ground/train/env_factory.hpp - the environments the trainer flies in: the world of
 // sim/world.hpp (terrain shared by all workers, radar altimeter, and the camera when
-// config.camera.enabled) with every sensor timed.
+// config.camera.enabled and the mode is image) with every sensor timed.
 //
 // Every sensor is wrapped in a TimedSensor that adds the wall time of measure() to a
 // per-thread counter (sensor_seconds_this_thread()): the trainer's "render" time is that
@@ -10,6 +10,7 @@
 
 #include <memory>
 
+#include "ground/train/train_config.hpp"
 #include "sim/config.hpp"
 #include "sim/monte_carlo.hpp"
 #include "sim/sensor.hpp"
@@ -30,7 +31,9 @@ class TimedSensor final : public Sensor {
 };
 
 // Builds the shared terrain (and the camera's renderer) once; prints one line on stderr.
-EnvironmentFactory training_environment_factory(const Config& config);
+// State mode never renders: its policy does not look at the camera, so the environments
+// are built with the camera disabled whatever config.camera.enabled says.
+EnvironmentFactory training_environment_factory(const Config& config, Mode mode);
 // Flat ground, altimeter only (tests and quick runs: no terrain to build).
 EnvironmentFactory flat_environment_factory(const Config& config);
 

@@ -115,9 +115,8 @@ ExportResult export_checkpoint(const Checkpoint& ck, const std::string& source,
                      "' mode checkpoint cannot be exported (only image-mode policies are the flight network)");
   }
   const Config config = parse_config(ck.config_toml, source + " (config)");
-  TrainConfig tc = parse_train_config(ck.train_toml, source + " (train)");
-  Agent agent(tc, ck.seed);
-  restore(ck, agent, source);
+  const std::unique_ptr<Agent> restored = restore_agent(ck, source);
+  const Agent& agent = *restored;
   ExportResult r;
   r.f32 = agent_blob(agent);
   r.q15 = std::make_unique<fl::WeightBlobQ15>();

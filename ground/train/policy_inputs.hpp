@@ -1,0 +1,31 @@
+// ground/train/policy_inputs.hpp - the policy's side of one guidance step, shared by the
+// rollout workers (collector.cpp) and AgentGuidance (agent_guidance.hpp), so that a policy
+// flown behind the simulator's Guidance interface sees exactly the inputs it was trained
+// on and its action reaches the engine the same way:
+//   raw inputs      image mode: flight_inputs (pixels, altitude, vz as the flight module
+//                   sees them); state mode: state_inputs (true r, v, m)
+//   normalisation   u = (raw - offset) * scale with the agent's frozen statistics
+//                   (image mode: nn::normalise_policy_inputs, the flight module's rule;
+//                   state mode: per input; the vec rows are not touched)
+//   thrust          the flight module's action_to_thrust (thrust.hpp)
+#pragma once
+
+#include "ground/train/agent.hpp"
+#include "ground/train/obs_adapter.hpp"
+#include "sim/observation.hpp"
+#include "sim/vec.hpp"
+
+namespace pinpoint::train {
+
+// Fills `fi` (image mode) or `st` (state mode) from the observation.
+void raw_policy_inputs(const Observation& obs, Mode mode, FlightInputs& fi, float st[kStateInputs]);
+
+// Normalised policy inputs: in_u gets kImagePixels (image) or kStateInputs (state) values,
+// vec_u the two normalised altimeter values (image mode only).
+void normalise_policy_inputs(Mode mode, const FrozenNormalisation& fz, const FlightInputs& fi,
+                             const float st[kStateInputs], float* in_u, float* vec_u);
+
+// The thrust command [N, target frame] of an action (flight action_to_thrust).
+Vec3 action_thrust_n(const float action[3], float tmax_n);
+
+}  // namespace pinpoint::train
