@@ -3,16 +3,20 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
+#include "ground/train/agent.hpp"
 #include "ground/train/state_policy.hpp"
+#include "sim/error.hpp"
 #include "nn_gradcheck.hpp"
 #include "ppo_toy.hpp"
 
 using namespace pinpoint;
 
-TEST(StatePolicy, BackwardMatchesFiniteDifferences) {
+namespace {
+void check_gradients(bool recurrent) {
   using S = double;
-  train::StatePolicyNet<S> net(6);
+  train::StatePolicyNet<S> net(6, recurrent);
   Rng rng(21);
   nn::ParamList<S> ps;
   net.collect(ps);
@@ -32,4 +36,36 @@ TEST(StatePolicy, BackwardMatchesFiniteDifferences) {
     const nn::test::CheckResult r = nn::test::check_tensor(p.value, p.grad, p.size, loss, 300);
     EXPECT_LT(r.max_rel, 1e-6) << p.name;
   }
+}
+}  // namespace
+
+TEST(StatePolicy, BackwardMatchesFiniteDifferences) { check_gradients(true); }
+TEST(StatePolicy, FeedForwardAblationBackwardMatchesFiniteDifferences) { check_gradients(false); }
+
+TEST(StatePolicy, FeedForwardAblationHasNoMemory) {
+  train::StatePolicyNet<float> ff(8, false), gru(8, true);
+  Rng rng(5);
+  train::init_state_policy(ff, rng);
+  train::init_state_policy(gru, rng);
+  nn::ParamList<float> ps;
+  ff.collect(ps);
+  for (const auto& p : ps) EXPECT_NE(std::string(p.name).rfind("gru", 0), 0u) << p.name;  // no GRU weights train
+  const int T = 4, B = 1;
+  nn::Mat<float> x = nn::Mat<float>::Ones(train::kStateInputs, T * B), vec = nn::Mat<float>::Zero(2, T * B),
+                 keep = nn::Mat<float>::Ones(T, B);
+  const nn::Mat<float> h0a = nn::Mat<float>::Zero(ff.kHidden, B), h0b = nn::Mat<float>::Constant(ff.kHidden, B, 0.7f);
+  const nn::Mat<float> a = ff.forward(x, vec, h0a, keep, T, B);
+  EXPECT_EQ(a, ff.forward(x, vec, h0b, keep, T, B));                       // h0 ignored
+  for (int t = 1; t < T; ++t) EXPECT_EQ(a.col(t), a.col(0));               // same input, same output
+  const nn::Mat<float> g = gru.forward(x, vec, h0a, keep, T, B);
+  EXPECT_NE(g.col(0), g.col(T - 1));  // while the GRU carries its state along
+}
+
+TEST(StatePolicy, FeedForwardAblationIsStateModeOnly) {
+  train::TrainConfig tc;
+  tc.recurrent = false;
+  tc.mode = train::Mode::kState;
+  EXPECT_NO_THROW(train::Agent(tc, 1));
+  tc.mode = train::Mode::kImage;
+  EXPECT_THROW(train::Agent(tc, 1), InputError);
 }

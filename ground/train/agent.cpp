@@ -1,16 +1,20 @@
 #include "ground/train/agent.hpp"
 
 #include "ground/nn/init.hpp"
+#include "sim/error.hpp"
 
 namespace pinpoint::train {
 
 Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
-    : state_policy(tc.state_encoder_width),
+    : state_policy(tc.state_encoder_width, tc.recurrent),
       head(pinpoint::flight::kActions, tc.init_log_std),
       critic({kCriticInputs, 60, 17, 5, 1}, "critic"),
       mode_(tc.mode),
       seed_(seed),
       ppo_config_(tc.ppo) {
+  if (tc.mode == Mode::kImage && !tc.recurrent) {
+    throw InputError("[train] recurrent = false is the state-mode ablation; the image policy is the flight module's CNN-GRU");
+  }
   Rng rng(derive_seed(seed, kInitStream));
   if (mode_ == Mode::kImage) {
     nn::init_policy(image_policy, rng);

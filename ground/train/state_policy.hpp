@@ -3,6 +3,10 @@
 // identical in kind: encoder (kStateInputs -> width, tanh), GRU (width -> 73), fc1 30
 // tanh, fc2 30 tanh, fc3 3 linear. Flown in-process by the trainer (never exported).
 //
+// recurrent = false is the ablation of the paper's meta-learning claim: the GRU replaced
+// by a feed-forward layer of equal width (width -> 73, tanh) that keeps nothing from one
+// step to the next; h0 and keep are then ignored and hidden() is that layer's output.
+//
 // Same calling convention as nn::PolicyNet, so that the PPO loss and the window batches
 // serve both: the state inputs travel in the batch's `image` rows 0..kStateInputs-1
 // (the rest are ignored), the `vec` rows are unused.
@@ -24,19 +28,28 @@ struct StatePolicyNet {
 
   nn::Dense<S> enc, fc1, fc2, fc3;
   nn::Gru<S> gru;
+  nn::Dense<S> ff;  // the GRU's stand-in when !recurrent
+  bool recurrent = true;
   nn::Mat<S> in_, e_, h_, f1_, f2_, mean_;
   nn::Mat<S> df2_, df1_, dh_, de_;
+  int B_ = 0;
 
-  explicit StatePolicyNet(int width = 64)
+  explicit StatePolicyNet(int width = 64, bool is_recurrent = true)
       : enc(kInputs, width, nn::Activation::kTanh, "enc"),
         fc1(kHidden, pinpoint::flight::kFc1, nn::Activation::kTanh, "fc1"),
         fc2(pinpoint::flight::kFc1, pinpoint::flight::kFc2, nn::Activation::kTanh, "fc2"),
         fc3(pinpoint::flight::kFc2, kActions, nn::Activation::kLinear, "fc3"),
-        gru(width, kHidden, "gru") {}
+        gru(is_recurrent ? width : 1, is_recurrent ? kHidden : 1, "gru"),
+        ff(is_recurrent ? 1 : width, is_recurrent ? 1 : kHidden, nn::Activation::kTanh, "ff"),
+        recurrent(is_recurrent) {}
 
   void collect(nn::ParamList<S>& ps) {
     enc.collect(ps);
-    gru.collect(ps);
+    if (recurrent) {
+      gru.collect(ps);
+    } else {
+      ff.collect(ps);
+    }
     fc1.collect(ps);
     fc2.collect(ps);
     fc3.collect(ps);
@@ -46,6 +59,7 @@ struct StatePolicyNet {
   const nn::Mat<S>& forward(const nn::CRef<S>& state, const nn::CRef<S>& /*vec*/, const nn::CRef<S>& h0,
                             const nn::CRef<S>& keep, int T, int B) {
     const Eigen::Index TB = state.cols();
+    B_ = B;
     in_ = state.topRows(kInputs);
     e_.resize(enc.out(), TB);
     h_.resize(kHidden, TB);
@@ -53,7 +67,11 @@ struct StatePolicyNet {
     f2_.resize(fc2.out(), TB);
     mean_.resize(kActions, TB);
     enc.forward(in_, e_);
-    gru.forward(e_, h0, keep, T, B, h_);
+    if (recurrent) {
+      gru.forward(e_, h0, keep, T, B, h_);
+    } else {
+      ff.forward(e_, h_);
+    }
     fc1.forward(h_, f1_);
     fc2.forward(f1_, f2_);
     fc3.forward(f2_, mean_);
@@ -65,7 +83,12 @@ struct StatePolicyNet {
     fc3.backward(f2_, mean_, dmean, &df2_);
     fc2.backward(f1_, f2_, df2_, &df1_);
     fc1.backward(h_, f1_, df1_, &dh_);
-    gru.backward(e_, dh_, &de_, dh0);
+    if (recurrent) {
+      gru.backward(e_, dh_, &de_, dh0);
+    } else {
+      ff.backward(e_, h_, dh_, &de_);
+      if (dh0 != nullptr) dh0->setZero(kHidden, B_);
+    }
     enc.backward(in_, e_, de_, nullptr);
   }
 };
@@ -78,6 +101,7 @@ void init_state_policy(StatePolicyNet<S>& p, Rng& rng, const nn::InitGains& g = 
     d.b.setZero();
   };
   dense(p.enc, g.hidden);
+  if (!p.recurrent) dense(p.ff, g.hidden);
   const int H = p.gru.hidden;
   for (int gate = 0; gate < 3; ++gate) {
     auto ih = p.gru.W_ih.middleRows(gate * H, H);

@@ -26,6 +26,7 @@ struct TrainConfig {
   int threads = 1;                 // rollout workers (results depend on nothing but the seed)
   int normaliser_warmup_episodes = 10;  // rollout before update 0 that only seeds the statistics
   int state_encoder_width = 64;    // state mode: fc state -> width (tanh) before the GRU
+  bool recurrent = true;           // state mode: false = GRU replaced by a feed-forward layer (ablation)
   double init_log_std = -0.5;      // Gaussian head, every axis (actions in [-1, 1])
   double critic_hidden_gain = 1.4142135623730951;
   // Learning rate: ppo.lr, then linearly to lr_final over lr_decay_updates updates and
