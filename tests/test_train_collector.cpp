@@ -119,3 +119,19 @@ TEST(Collector, TimeLimitTruncatesAndBootstrapsWithTheCritic) {
     EXPECT_EQ(d.storage.episode_bootstrap(e), 0.0f);
   }
 }
+
+TEST(Collector, RewardScaleScalesTheStoredRewardsOnly) {
+  const Config world = test::tiny_world(2.0);
+  const TrainConfig tc = test::tiny_train(Mode::kState);
+  Agent agent(tc, 4);
+  Collector unit(world, flat_environment_factory(world), Mode::kState, 1);
+  Collector tenth(world, flat_environment_factory(world), Mode::kState, 1, 0.1);
+  const Collection a = unit.collect(agent, 9, 1, 0, 2);
+  const Collection b = tenth.collect(agent, 9, 1, 0, 2);
+  ASSERT_EQ(a.steps(), b.steps());
+  for (long t = 0; t < a.steps(); ++t) {
+    EXPECT_FLOAT_EQ(b.storage.reward_shaping(t), 0.1f * a.storage.reward_shaping(t));
+    EXPECT_EQ(a.storage.action(t)[0], b.storage.action(t)[0]);  // same flights
+  }
+  EXPECT_EQ(a.episodes[0].record.total_reward, b.episodes[0].record.total_reward);  // records unscaled
+}

@@ -30,8 +30,9 @@ struct Collector::Worker {
   double render_s = 0.0;
 };
 
-Collector::Collector(const Config& config, const EnvironmentFactory& make_env, Mode mode, int threads)
-    : config_(config), mode_(mode) {
+Collector::Collector(const Config& config, const EnvironmentFactory& make_env, Mode mode, int threads,
+                     double reward_scale)
+    : config_(config), mode_(mode), reward_scale_(reward_scale) {
   const int n = std::max(1, threads);
   for (int i = 0; i < n; ++i) {
     auto w = std::make_unique<Worker>();
@@ -48,7 +49,8 @@ namespace {
 
 template <class Policy>
 void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode mode, const FrozenNormalisation& fz,
-                 std::uint64_t base, std::int64_t g, bool deterministic, Collection& out, RecordedEpisode* rec) {
+                 std::uint64_t base, std::int64_t g, bool deterministic, double reward_scale, Collection& out,
+                 RecordedEpisode* rec) {
   const std::uint64_t gi = static_cast<std::uint64_t>(g);
   Rng srng(derive_seed(derive_seed(base, kScenarioStream), gi));
   const Scenario sc = sample_scenario(cfg, srng, g);
@@ -109,7 +111,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     const double r_term = res.info.reward_terms.terminal;
     obs = &env.observation();
     ppo::StepRecord s{w.in_u.data(), w.vec_u.data(), w.crit_u.data(), w.h.data(), w.a.data(), w.logp(0, 0), value,
-                      static_cast<float>(r_total - r_term), static_cast<float>(r_term)};
+                      static_cast<float>((r_total - r_term) * reward_scale), static_cast<float>(r_term * reward_scale)};
     out.storage.add_step(s);
     w.h = w.h_next;
   }
@@ -165,9 +167,9 @@ Collection Collector::collect(const Agent& agent, std::uint64_t seed, std::uint6
           rec = &w.recorded.back();
         }
         if (mode_ == Mode::kImage) {
-          run_episode(w, w.image_policy, config_, mode_, fz, base, first + e, deterministic, *w.out, rec);
+          run_episode(w, w.image_policy, config_, mode_, fz, base, first + e, deterministic, reward_scale_, *w.out, rec);
         } else {
-          run_episode(w, w.state_policy, config_, mode_, fz, base, first + e, deterministic, *w.out, rec);
+          run_episode(w, w.state_policy, config_, mode_, fz, base, first + e, deterministic, reward_scale_, *w.out, rec);
         }
       }
       w.render_s = sensor_seconds_this_thread() - sensor0;

@@ -72,7 +72,10 @@ using RecordedEpisode = std::vector<RecordedStep>;
 
 class Collector {
  public:
-  Collector(const Config& config, const EnvironmentFactory& make_env, Mode mode, int threads);
+  // reward_scale multiplies the stored rewards (TrainConfig::reward_scale); the episode
+  // records keep the environment's own.
+  Collector(const Config& config, const EnvironmentFactory& make_env, Mode mode, int threads,
+            double reward_scale = 1.0);
   ~Collector();
   Collector(const Collector&) = delete;
   Collector& operator=(const Collector&) = delete;
@@ -94,6 +97,7 @@ class Collector {
  private:
   Config config_;
   Mode mode_;
+  double reward_scale_ = 1.0;
   bool recording_ = false;
   std::vector<std::unique_ptr<Worker>> workers_;
 };

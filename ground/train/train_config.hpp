@@ -27,6 +27,11 @@ struct TrainConfig {
   int normaliser_warmup_episodes = 10;  // rollout before update 0 that only seeds the statistics
   int state_encoder_width = 64;    // state mode: fc state -> width (tanh) before the GRU
   bool recurrent = true;           // state mode: false = GRU replaced by a feed-forward layer (ablation)
+  // Rewards are multiplied by this before they reach the returns and the critic (the
+  // episode returns in train.csv stay unscaled). The critic's linear output moves by
+  // about lr per Adam step, so returns of O(100) take thousands of updates to fit at
+  // scale 1; O(1) returns fit in tens.
+  double reward_scale = 1.0;
   double init_log_std = -0.5;      // Gaussian head, every axis (actions in [-1, 1])
   double critic_hidden_gain = 1.4142135623730951;
   // Learning rate: ppo.lr, then linearly to lr_final over lr_decay_updates updates and

@@ -89,7 +89,7 @@ Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed
     : config_(config), tc_(tc), seed_(seed), dir_(std::move(out_dir)) {
   prepare_output_dir(dir_);
   agent_ = std::make_unique<Agent>(tc_, seed_);
-  collector_ = std::make_unique<Collector>(config_, make_env, tc_.mode, tc_.threads);
+  collector_ = std::make_unique<Collector>(config_, make_env, tc_.mode, tc_.threads, tc_.reward_scale);
   if (tc_.mode == Mode::kImage && !config_.camera.enabled) {
     std::fprintf(stderr,
                  "train: WARNING: image mode without a camera (camera.enabled = false): the policy sees an all-zero "
