@@ -60,6 +60,16 @@ TEST(ObsAdapter, StateInputsAreTheTruth) {
   EXPECT_EQ(s[2], 2300.125f);
   EXPECT_EQ(s[3], -90.0f);
   EXPECT_EQ(s[6], 1490.5f);
+  // The logarithmic copies: sign(x) ln(1 + |x|).
+  EXPECT_FLOAT_EQ(s[7], static_cast<float>(std::log1p(1600.5)));
+  EXPECT_FLOAT_EQ(s[9], static_cast<float>(std::log1p(2300.125)));
+  EXPECT_FLOAT_EQ(s[10], static_cast<float>(-std::log1p(90.0)));
+  Observation near = o;
+  near.truth.r_m = Vec3(0.5, -1.0, 0.0);
+  state_inputs(near, s);
+  EXPECT_FLOAT_EQ(s[7], static_cast<float>(std::log1p(0.5)));
+  EXPECT_FLOAT_EQ(s[8], static_cast<float>(-std::log(2.0)));
+  EXPECT_EQ(s[9], 0.0f);
 }
 
 TEST(ObsAdapter, CriticInputsAreVelocityErrorTgoAltitude) {

@@ -27,6 +27,11 @@ void state_inputs(const Observation& obs, float out[kStateInputs]) {
     out[3 + i] = static_cast<float>(obs.truth.v_mps[i]);
   }
   out[6] = static_cast<float>(obs.truth.m_kg);
+  const auto symlog = [](double x) { return std::copysign(std::log1p(std::abs(x)), x); };
+  for (int i = 0; i < 3; ++i) {
+    out[7 + i] = static_cast<float>(symlog(obs.truth.r_m[i]));
+    out[10 + i] = static_cast<float>(symlog(obs.truth.v_mps[i]));
+  }
 }
 
 void critic_inputs(const Observation& obs, const RewardParams& reward, float out[kCriticInputs]) {

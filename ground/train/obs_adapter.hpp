@@ -10,7 +10,10 @@
 // warns at start-up); the flight executive would flag such a frame as missing.
 //
 // Policy, state mode (upper bound / debugging): the true state r (3, m), v (3, m/s) and
-// the mass m (kg), as float.
+// the mass m (kg), as float, then r and v once more through symlog(x) = sign(x) ln(1 + |x|)
+// (x in m and m/s). Why: the running normalisation divides r by its spread over whole
+// descents (~1 km), so the metre that decides a landing would reach the network as 1e-3;
+// the logarithmic copies keep metres and decimetres near the target distinguishable.
 //
 // Critic (spec section 5): v - v_targ (3, m/s), tgo (s), altitude z (m) from the truth,
 // with v_targ, tgo of sim/reward.hpp velocity_target. tgo is capped at kTgoCapS (it is
@@ -24,7 +27,7 @@
 namespace pinpoint::train {
 
 inline constexpr int kImagePixels = pinpoint::flight::kImagePixels;
-inline constexpr int kStateInputs = 7;
+inline constexpr int kStateInputs = 13;
 inline constexpr int kCriticInputs = 5;
 inline constexpr double kTgoCapS = 1000.0;
 
