@@ -94,7 +94,10 @@ struct TerrainParams {
   std::string dtm_path;                // GDAL-readable raster (source = "dtm")
   int seed = 1;                        // procedural terrain seed (deterministic)
   double post_m = 2.0;                 // post spacing [m] (procedural; DTMs keep theirs)
-  double margin_m = 300.0;             // extra terrain beyond the widest footprint [m]
+  // 1.5 km: a descent that overshoots the target by a kilometre still flies over terrain
+  // (a learning policy must reach the ground to learn from the landing; with 300 m the
+  // early image policies all left the map at ~25 s and never did).
+  double margin_m = 1500.0;            // extra terrain beyond the widest footprint [m]
   double crater_density = 0.05;        // K of the crater SFD N(>D) = K D^-2 per m^2 (D in m)
   double crater_max_diameter_m = 1200.0;
   double roughness_m = 8.0;            // RMS of the fractal relief at 1 km wavelength [m]

@@ -3,6 +3,8 @@
 // the action -> thrust mapping.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -12,6 +14,7 @@
 #include "pinpoint/flight/policy.hpp"
 #include "pinpoint/flight/thrust.hpp"
 #include "random_seed1.hpp"
+#include "shipped_weights.hpp"
 
 namespace {
 
@@ -97,13 +100,15 @@ double clamp1(double v) { return v > 1.0 ? 1.0 : (v < -1.0 ? -1.0 : v); }
 
 // The fixed-point budget: max |a_fixed - a_float| <= 1 % of full scale (the clamp range
 // +-1 of the action) over 10 000 random steps (20 episodes of 500 steps, state carried),
-// on the committed weight header and on a second random set.
+// on the committed random-weight header, on a second random set and on the shipped
+// (trained) weights.
 TEST(FlightPolicy, FixedWithinOnePercentOfFloatOver10000Steps) {
   auto other = flight_test::random_blob(2024);
   auto other_q = flight_test::quantised(*other);
-  const fl::WeightBlobF32* fw[2] = {&gen::kWeightsF32, other.get()};
-  const fl::WeightBlobQ15* qw[2] = {&gen::kWeightsQ15, other_q.get()};
-  for (int set = 0; set < 2; ++set) {
+  const fl::WeightBlobF32* fw[3] = {&gen::kWeightsF32, other.get(), &fl::shipped::kWeightsF32};
+  const fl::WeightBlobQ15* qw[3] = {&gen::kWeightsQ15, other_q.get(), &fl::shipped::kWeightsQ15};
+  const std::string names[3] = {"random_seed1.hpp", "random 2024", std::string("shipped ") + fl::shipped::kName};
+  for (int set = 0; set < 3; ++set) {
     auto nf = std::make_unique<Net<fl::ArithF32>>();
     auto nq = std::make_unique<Net<fl::ArithQ15>>();
     Rng rng(500 + static_cast<std::uint64_t>(set));
@@ -132,7 +137,7 @@ TEST(FlightPolicy, FixedWithinOnePercentOfFloatOver10000Steps) {
     }
     std::printf("weights %s: fixed vs float over 10000 steps: max action error %.4f %% of full "
                 "scale (unclamped %.4f %%), mean %.5f %%\n",
-                set == 0 ? "random_seed1.hpp" : "random 2024", 100.0 * max_err,
+                names[set].c_str(), 100.0 * max_err,
                 100.0 * max_err_raw, 100.0 * sum_err / n);
     EXPECT_LE(max_err, 0.01);
   }
