@@ -34,7 +34,7 @@ void ProgressLine::update(size_t done, size_t total, const std::string& extra) {
   char rate_text[64] = "";
   if (show_rate_) std::snprintf(rate_text, sizeof rate_text, "  %.1f %s/s", rate, unit_.c_str());
   std::fprintf(stderr, "%s%s %zu/%zu %s%s  elapsed %s  ETA %s%s%s", tty_ ? "\r\033[K" : "", label_.c_str(), done, total,
-               unit_.c_str(), rate_text, format_duration(elapsed).c_str(), format_duration(eta).c_str(),
+               unit_.c_str(), rate_text, format_duration(elapsed).c_str(), done > 0 ? format_duration(eta).c_str() : "?",
                extra.empty() ? "" : "  ", extra.c_str());
   if (!tty_) std::fprintf(stderr, "\n");
   std::fflush(stderr);
