@@ -219,16 +219,22 @@ def table(runs):
 
 def split_table(runs):
     """Terminal errors with and without engine failure, per run."""
-    lines = ["| guidance | episodes | pos mean | vel mean | success |", "|---|---|---|---|---|"]
+    lines = ["| guidance | episodes | pos mean | pos max | vel mean | vel max | success |", "|---|---|---|---|---|---|---|"]
+    groups = (("no failure", lambda r: int(r["failure_axis"]) < 0),
+              ("engine failure", lambda r: int(r["failure_axis"]) >= 0),
+              ("of which vertical (z) axis", lambda r: int(r["failure_axis"]) == 2))
     for run in runs:
-        for name, keep in (("no failure", lambda r: int(r["failure_axis"]) < 0), ("engine failure", lambda r: int(r["failure_axis"]) >= 0)):
+        for name, keep in groups:
             rows = [r for r in run["episodes"] if keep(r)]
             if not rows:
                 continue
             pos = sum(float(r["pos_err_m"]) for r in rows) / len(rows)
             vel = sum(float(r["vel_err_ms"]) for r in rows) / len(rows)
             ok = sum(int(r["success"]) for r in rows) / len(rows)
-            lines.append(f"| {run['label']}, {name} | {len(rows)} | {pos:.2f} m | {vel:.2f} m/s | {100 * ok:.0f} % |")
+            pmax = max(float(r["pos_err_m"]) for r in rows)
+            vmax = max(float(r["vel_err_ms"]) for r in rows)
+            lines.append(f"| {run['label']}, {name} | {len(rows)} | {pos:.2f} m | {pmax:.2f} m | {vel:.2f} m/s | "
+                         f"{vmax:.2f} m/s | {100 * ok:.0f} % |")
     return "\n".join(lines)
 
 
