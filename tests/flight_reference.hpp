@@ -291,15 +291,15 @@ inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const floa
   std::vector<std::int16_t> img(static_cast<std::size_t>(n * n));
   for (int i = 0; i < n * n; ++i) {
     img[static_cast<std::size_t>(i)] =
-        fx::quantise_input_q12((pixels[i] - w.norm.image_offset) * w.norm.image_scale);
+        fx::quantise_input((pixels[i] - w.norm.image_offset) * w.norm.image_scale);
   }
   std::vector<std::int16_t> a = conv3x3_tanh(w.conv1, fx::kInputFrac, img, 1, n, n, 4, 1);
   a = conv3x3_tanh(w.conv2, fx::kActFrac, a, 4, n, n, 4, 2);
   a = conv3x3_tanh(w.conv3, fx::kActFrac, a, 4, n / 2, n / 2, 8, 1);
   a = conv3x3_tanh(w.conv4, fx::kActFrac, a, 8, n / 2, n / 2, 8, 2);
   const std::vector<std::int16_t> v = {
-      fx::quantise_input_q12((alt - w.norm.altitude_offset) * w.norm.altitude_scale),
-      fx::quantise_input_q12((vz - w.norm.vz_offset) * w.norm.vz_scale)};
+      fx::quantise_input((alt - w.norm.altitude_offset) * w.norm.altitude_scale),
+      fx::quantise_input((vz - w.norm.vz_offset) * w.norm.vz_scale)};
   const std::vector<std::int16_t> vf =
       tanh_all(linear(w.vec, fx::kInputFrac, v, 2, fl::kVectorFeatures));
   a.insert(a.end(), vf.begin(), vf.end());

@@ -88,17 +88,18 @@ TEST(FlightFixedPoint, QuantisersRoundToNearestTiesAwayAndSaturate) {
   EXPECT_EQ(fx::quantise_i32(1.0, 30), 1 << 30);
   Rng rng(5);
   for (int k = 0; k < 100000; ++k) {
-    const float v = static_cast<float>(rng.uniform(-9.0, 9.0));
-    const double exact = static_cast<double>(v) * 4096.0;
+    const float v = static_cast<float>(rng.uniform(-17.0, 17.0));  // past the Q4.11 range too
+    const double exact = static_cast<double>(v) * 2048.0;
     const double r = exact >= 0 ? std::floor(exact + 0.5) : -std::floor(-exact + 0.5);
     const double clamped = r > 32767 ? 32767 : (r < -32768 ? -32768 : r);
-    ASSERT_EQ(fx::quantise_input_q12(v), static_cast<std::int16_t>(clamped)) << v;
+    ASSERT_EQ(fx::quantise_input(v), static_cast<std::int16_t>(clamped)) << v;
   }
-  EXPECT_EQ(fx::quantise_input_q12(std::numeric_limits<float>::infinity()), 32767);
-  EXPECT_EQ(fx::quantise_input_q12(-std::numeric_limits<float>::infinity()), -32768);
-  EXPECT_EQ(fx::quantise_input_q12(std::numeric_limits<float>::quiet_NaN()), 0);
-  EXPECT_EQ(fx::quantise_input_q12(1.5f / 4096.0f), 2);
-  EXPECT_EQ(fx::quantise_input_q12(-1.5f / 4096.0f), -2);
+  EXPECT_EQ(fx::quantise_input(std::numeric_limits<float>::infinity()), 32767);
+  EXPECT_EQ(fx::quantise_input(-std::numeric_limits<float>::infinity()), -32768);
+  EXPECT_EQ(fx::quantise_input(std::numeric_limits<float>::quiet_NaN()), 0);
+  EXPECT_EQ(fx::quantise_input(1.5f / 2048.0f), 2);
+  EXPECT_EQ(fx::quantise_input(-1.5f / 2048.0f), -2);
+  EXPECT_EQ(fx::quantise_input(10.0f), 20480);  // a trained image input (|u| ~ 10) fits
 }
 
 TEST(FlightFixedPoint, ChooseFracIsTheLargestThatFits) {

@@ -175,3 +175,15 @@ TEST(TrainerBudget, WallTimeBudgetStopsTheSession) {
   t.run(Budget{2, 10.0});
   EXPECT_EQ(t.updates(), 2);
 }
+
+TEST(Checkpoint, OtherModesStatisticsOfAnotherWidthArePassedOver) {
+  const TrainConfig tc = test::tiny_train(Mode::kImage);
+  Agent a(tc, 7);
+  Checkpoint ck;
+  capture(a, ck);
+  ck.state_stats = {0.0, 1.0, 2.0};  // an older, narrower state input: unused in image mode
+  Agent b(tc, 7);
+  EXPECT_NO_THROW(restore(ck, b, "old.bin"));
+  ck.vec_stats = {0.0, 1.0, 2.0};  // but the image mode's own statistics must fit
+  EXPECT_THROW(restore(ck, b, "bad.bin"), InputError);
+}

@@ -58,9 +58,22 @@ void restore(const Checkpoint& ck, Agent& agent, const std::string& source) {
     a.v()[static_cast<Eigen::Index>(i)] = ck.adam_v[i];
   }
   agent.set_clip(ck.clip);
-  restore_stats(ck.image_stats, agent.image_stats, source);
-  restore_stats(ck.vec_stats, agent.vec_stats, source);
-  restore_stats(ck.state_stats, agent.state_stats, source);
+  // The statistics of the other mode's inputs are never updated nor used: restored when
+  // they fit, passed over when an older build stored another input width (an image-mode
+  // checkpoint from before the state input grew its symlog copies).
+  const bool image = agent.mode() == Mode::kImage;
+  auto unused = [&](const std::vector<double>& v, ppo::RunningMeanVar& s) {
+    if (v.size() == 1 + 2 * static_cast<std::size_t>(s.dims())) restore_stats(v, s, source);
+  };
+  if (image) {
+    restore_stats(ck.image_stats, agent.image_stats, source);
+    restore_stats(ck.vec_stats, agent.vec_stats, source);
+    unused(ck.state_stats, agent.state_stats);
+  } else {
+    unused(ck.image_stats, agent.image_stats);
+    unused(ck.vec_stats, agent.vec_stats);
+    restore_stats(ck.state_stats, agent.state_stats, source);
+  }
   restore_stats(ck.critic_stats, agent.critic_stats, source);
 }
 

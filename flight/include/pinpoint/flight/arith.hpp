@@ -69,8 +69,8 @@ struct ArithQ15 {
   using Blob = WeightBlobQ15;
   static constexpr const char* kName = "q15";
 
-  // The boundary quantiser: normalised float to Q3.12 (the only float on the way in).
-  static act_t input(float u) { return fx::quantise_input_q12(u); }
+  // The boundary quantiser: normalised float to Q4.11 (the only float on the way in).
+  static act_t input(float u) { return fx::quantise_input(u); }
   static acc_t mac(acc_t acc, weight_t w, act_t x) {
     return acc + std::int64_t{std::int32_t{w} * std::int32_t{x}};
   }

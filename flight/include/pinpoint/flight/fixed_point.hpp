@@ -4,7 +4,8 @@
 // (ground/export): the ground never re-implements a rounding.
 //
 // Formats (Qm.f = signed, m integer bits, f fractional bits; value = integer * 2^-f):
-//   network input activations   int16  Q3.12   (kInputFrac = 12, range [-8, 8))
+//   network input activations   int16  Q4.11   (kInputFrac = 11, range [-16, 16); trained
+//                                              image statistics put pixels at about +-10)
 //   hidden activations (tanh)   int16  Q0.15   (kActFrac = 15, range [-1, 1))
 //   gate and layer pre-activations, action output
 //                               int32  Q15.16  (kPreFrac = 16, range [-32768, 32768))
@@ -27,7 +28,7 @@ namespace pinpoint::flight::fx {
 
 static_assert((-1 >> 1) == -1, "arithmetic right shift of signed integers is required");
 
-inline constexpr int kInputFrac = 12;
+inline constexpr int kInputFrac = 11;
 inline constexpr int kActFrac = 15;
 inline constexpr int kPreFrac = 16;
 // Allowed per-tensor exponents (validated by init(); the quantiser never exceeds them).
@@ -146,15 +147,15 @@ constexpr std::int32_t quantise_i32(double v, int frac) {
   return static_cast<std::int32_t>(quantise_double(v, frac, -2147483647LL, 2147483647LL));
 }
 
-// The flight boundary quantiser: a float input (already normalised) to Q3.12, round to
+// The flight boundary quantiser: a float input (already normalised) to Q4.11, round to
 // nearest ties away from zero, saturated to [-32768, 32767]; NaN maps to 0. Float-only
-// arithmetic: v * 4096 is exact (power of two) and, below 2^15 in magnitude, + 0.5 is
-// exact too, so truncation gives the correctly rounded result.
-constexpr std::int16_t quantise_input_q12(float v) {
+// arithmetic: v * 2^kInputFrac is exact (power of two) and, below 2^15 in magnitude,
+// + 0.5 is exact too, so truncation gives the correctly rounded result.
+constexpr std::int16_t quantise_input(float v) {
   if (!(v == v)) {
     return 0;
   }
-  const float scaled = v * 4096.0f;
+  const float scaled = v * static_cast<float>(1 << kInputFrac);
   if (scaled >= 32767.0f) {
     return 32767;
   }

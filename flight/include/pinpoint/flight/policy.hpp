@@ -3,8 +3,8 @@
 // head, from a camera frame and an altimeter sample to the network action a (3 floats).
 //
 // Preprocessing (u = (raw - offset) * scale, offsets/scales from the blob):
-//   pixel u = (p - image_offset) * image_scale  (fixed: then Q3.12)
-//   altitude u = (alt_m - altitude_offset) * altitude_scale; vz likewise (Q3.12)
+//   pixel u = (p - image_offset) * image_scale  (fixed: then Q4.11)
+//   altitude u = (alt_m - altitude_offset) * altitude_scale; vz likewise (Q4.11)
 // Image branch conv1..conv4 (tanh), flattened c * 16 + y * 4 + x -> x[0..127];
 // vector branch vec: 2 -> 16, tanh -> x[128..143]; GRU 144 -> 73; fc1 30 tanh, fc2 30
 // tanh, fc3 3 linear. State (h) and scratch are caller-owned; sizes are compile-time.

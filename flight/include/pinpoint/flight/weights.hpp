@@ -26,7 +26,9 @@
 
 namespace pinpoint::flight {
 
-inline constexpr std::uint32_t kWeightFormatVersion = 1;
+// 2: network inputs in Q4.11 (1: Q3.12); a fixed blob quantised for another input format
+// would compute something else, so init() refuses it.
+inline constexpr std::uint32_t kWeightFormatVersion = 2;
 
 enum class Arithmetic : std::uint32_t { kF32 = 1, kQ15 = 2 };
 
