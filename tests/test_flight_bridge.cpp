@@ -117,6 +117,6 @@ TEST(FlightBridge, BadWeightBlobsAreClearErrors) {
             std::string::npos);
   std::string version = good;
   version[0] = 7;
-  EXPECT_NE(error_of([&] { parse_weight_blob(version, "w.blob"); }).find("format version (7, expected 1)"), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_weight_blob(version, "w.blob"); }).find("format version (7, expected 2)"), std::string::npos);
   EXPECT_NE(error_of([] { read_weight_blob("/nonexistent/w.blob"); }).find("/nonexistent/w.blob: cannot open"), std::string::npos);
 }

@@ -77,7 +77,7 @@ TEST_F(FlightInit, AcceptsTheCommittedWeights) {
 }
 
 TEST_F(FlightInit, RejectsAnotherFormatVersion) {
-  f_->format_version = 2;
+  f_->format_version = fl::kWeightFormatVersion + 1;
   EXPECT_EQ(init_f(), fl::InitStatus::kBlobVersion);
   EXPECT_FALSE(gf_->initialised);
 }

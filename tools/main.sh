@@ -2,12 +2,11 @@
 # The main job on the embedded defaults: installs what is missing, builds, flies the same
 # Monte Carlo batch of 100 landings (all dispersions) with the ZEM/ZEV baseline and with
 # the shipped policy through the flight module in float and in fixed point, then writes
-# the landing report (Markdown + PNG figures) and prints its path. Results in out/main/.
+# the landing report (Markdown + PNG figures, with the learning curves of the recorded
+# training run of the shipped policy) and prints its path. Results in out/main/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/deps.sh build
-if [ ! -f build/release/CMakeCache.txt ]; then cmake --preset release >/dev/null; fi
-cmake --build --preset release --target pinpoint
+tools/build_pinpoint.sh
 pp=build/release/bin/pinpoint
 out=out/main
 common=(--episodes 100 --seed 1 "$@")
@@ -21,4 +20,5 @@ weights=$(sed -n 's/.*"guidance": "policy \([^ ]*\) float".*/\1/p' $out/policy-f
   --run "ZEM/ZEV (true state)=$out/zemzev" \
   --run "policy $weights, float=$out/policy-float" \
   --run "policy $weights, fixed=$out/policy-fixed" --frames $out/frames \
+  --train "training run of the shipped policy=docs/results/runs/image/train.csv" \
   --note "Policy weights: flight/generated/$weights.hpp (see docs/results.md for how they were made)."
