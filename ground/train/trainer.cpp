@@ -59,6 +59,32 @@ std::string EvalRow::csv() const {
 }
 
 namespace {
+// Means and maxima of one collection's terminal records (train.csv and eval.csv rows).
+struct EpisodeStats {
+  double mean_return = 0, pos_mean = 0, pos_max = 0, vel_mean = 0, vel_max = 0, fuel_mean = 0, success = 0;
+  int out_of_terrain = 0;
+};
+EpisodeStats episode_stats(const std::vector<EpisodeOutcome>& episodes) {
+  EpisodeStats s;
+  for (const auto& e : episodes) {
+    s.mean_return += e.record.total_reward;
+    s.pos_mean += e.record.pos_err_m;
+    s.pos_max = std::max(s.pos_max, e.record.pos_err_m);
+    s.vel_mean += e.record.vel_err_mps;
+    s.vel_max = std::max(s.vel_max, e.record.vel_err_mps);
+    s.fuel_mean += e.record.fuel_kg;
+    s.success += e.record.success ? 1.0 : 0.0;
+    s.out_of_terrain += e.out_of_terrain ? 1 : 0;
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, episodes.size()));
+  s.mean_return /= n;
+  s.pos_mean /= n;
+  s.vel_mean /= n;
+  s.fuel_mean /= n;
+  s.success /= n;
+  return s;
+}
+
 // Rows of a CSV whose first column is an update index <= `last` (resume drops later ones).
 std::string rows_up_to(const std::string& text, const char* header, std::int64_t last,
                        const std::function<void(const std::string&)>& each = {}) {
@@ -145,19 +171,13 @@ EvalRow Trainer::evaluate() {
   row.episodes = episodes_;
   row.env_steps = env_steps_;
   row.wall_s = wall_s_;
-  for (const auto& e : c.episodes) {
-    row.pos_mean += e.record.pos_err_m;
-    row.pos_max = std::max(row.pos_max, e.record.pos_err_m);
-    row.vel_mean += e.record.vel_err_mps;
-    row.vel_max = std::max(row.vel_max, e.record.vel_err_mps);
-    row.fuel_mean += e.record.fuel_kg;
-    row.success += e.record.success ? 1.0 : 0.0;
-  }
-  const double n = static_cast<double>(std::max<std::size_t>(1, c.episodes.size()));
-  row.pos_mean /= n;
-  row.vel_mean /= n;
-  row.fuel_mean /= n;
-  row.success /= n;
+  const EpisodeStats st = episode_stats(c.episodes);
+  row.pos_mean = st.pos_mean;
+  row.pos_max = st.pos_max;
+  row.vel_mean = st.vel_mean;
+  row.vel_max = st.vel_max;
+  row.fuel_mean = st.fuel_mean;
+  row.success = st.success;
   row.score = row.pos_mean + row.vel_mean;
   return row;
 }
@@ -215,25 +235,15 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
     row.update = updates_;
     row.episodes = episodes_;
     row.env_steps = env_steps_;
-    double ret = 0, pos = 0, pmax = 0, vel = 0, vmax = 0, fuel = 0, succ = 0;
-    for (const auto& e : col.episodes) {
-      ret += e.record.total_reward;
-      pos += e.record.pos_err_m;
-      pmax = std::max(pmax, e.record.pos_err_m);
-      vel += e.record.vel_err_mps;
-      vmax = std::max(vmax, e.record.vel_err_mps);
-      fuel += e.record.fuel_kg;
-      succ += e.record.success ? 1.0 : 0.0;
-      row.out_of_terrain += e.out_of_terrain ? 1 : 0;
-    }
-    const double n = static_cast<double>(std::max<std::size_t>(1, col.episodes.size()));
-    row.mean_return = ret / n;
-    row.pos_mean = pos / n;
-    row.pos_max = pmax;
-    row.vel_mean = vel / n;
-    row.vel_max = vmax;
-    row.fuel_mean = fuel / n;
-    row.success = succ / n;
+    const EpisodeStats st = episode_stats(col.episodes);
+    row.mean_return = st.mean_return;
+    row.pos_mean = st.pos_mean;
+    row.pos_max = st.pos_max;
+    row.vel_mean = st.vel_mean;
+    row.vel_max = st.vel_max;
+    row.fuel_mean = st.fuel_mean;
+    row.success = st.success;
+    row.out_of_terrain = st.out_of_terrain;
     row.diag = d;
     row.lr = lr;
     row.steps_per_s = last_update_s > 0 ? static_cast<double>(col.steps()) / last_update_s : 0.0;
