@@ -34,10 +34,7 @@ void RunningMeanVar::update(const float* x, long n) {
   count_ += static_cast<double>(n);
 }
 
-void RunningMeanVar::update_pooled(const float* x, long n) {
-  if (n <= 0) {
-    return;
-  }
+MeanM2 mean_m2(const float* x, long n) {
   double mean = 0.0;
   for (long k = 0; k < n; ++k) {
     mean += x[k];
@@ -48,7 +45,15 @@ void RunningMeanVar::update_pooled(const float* x, long n) {
     const double d = x[k] - mean;
     m2 += d * d;
   }
-  merge(0, static_cast<double>(n), mean, m2);
+  return {mean, m2};
+}
+
+void RunningMeanVar::update_pooled(const float* x, long n) {
+  if (n <= 0) {
+    return;
+  }
+  const MeanM2 s = mean_m2(x, n);
+  merge(0, static_cast<double>(n), s.mean, s.m2);
   count_ += static_cast<double>(n);
 }
 

@@ -14,6 +14,13 @@
 
 namespace pinpoint::ppo {
 
+// Two-pass mean and sum of squared deviations (M2) of x[0..n), n > 0, in double: the
+// pooled image statistics and the advantage normalisation share it.
+struct MeanM2 {
+  double mean, m2;
+};
+MeanM2 mean_m2(const float* x, long n);
+
 class RunningMeanVar {
  public:
   explicit RunningMeanVar(int dims = 1) : mean_(dims, 0.0), m2_(dims, 0.0) {}

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "ground/ppo/normaliser.hpp"
+
 namespace pinpoint::ppo {
 
 std::string ReturnsConfig::validate() const {
@@ -54,19 +56,10 @@ void normalise_advantages(float* a, long n) {
   if (n <= 0) {
     return;
   }
-  double mean = 0.0;
+  const MeanM2 s = mean_m2(a, n);
+  const double sd = std::sqrt(s.m2 / static_cast<double>(n));
   for (long i = 0; i < n; ++i) {
-    mean += a[i];
-  }
-  mean /= static_cast<double>(n);
-  double var = 0.0;
-  for (long i = 0; i < n; ++i) {
-    const double d = a[i] - mean;
-    var += d * d;
-  }
-  const double sd = std::sqrt(var / static_cast<double>(n));
-  for (long i = 0; i < n; ++i) {
-    a[i] = static_cast<float>((a[i] - mean) / (sd + 1e-8));
+    a[i] = static_cast<float>((a[i] - s.mean) / (sd + 1e-8));
   }
 }
 
