@@ -25,10 +25,15 @@
 namespace pinpoint::ppo {
 
 // Auxiliary regression targets per step: the true r / kAuxPosScaleM and v / kAuxVelScaleMps
-// (target frame), the scales fixed so that the head's error reads back in metres and m/s.
-inline constexpr int kAuxTargets = 6;
+// (target frame), the scales fixed so that the head's error reads back in metres and m/s;
+// then the engine failure: the failed axis one-hot (x, y, z) and its thrust shortfall
+// (1 - factor) / kAuxFailureScale (0 without a failure). A head regresses the first
+// kAuxStateTargets (r, v) or all kAuxTargets (with the failure: [train] aux_failure).
+inline constexpr int kAuxStateTargets = 6;
+inline constexpr int kAuxTargets = 10;
 inline constexpr double kAuxPosScaleM = 1000.0;
 inline constexpr double kAuxVelScaleMps = 50.0;
+inline constexpr double kAuxFailureScale = 0.5;
 
 // One minibatch: B windows of T steps, time-major columns t * B + b (nn/tensor.hpp).
 template <class S>
@@ -157,8 +162,9 @@ LossStats ppo_loss(Policy& policy, DiagGaussian<S>& head, nn::Mlp<S>& critic, nn
     w.aux_y.resize(aux->out(), TB);
     aux->forward(h, w.aux_y);
     w.daux.resize(aux->out(), TB);
-    w.daux.array() = (w.aux_y - b.aux_target).array().rowwise() * b.valid.row(0).array();
-    st.aux = static_cast<double>((w.daux.array() * (w.aux_y - b.aux_target).array()).sum() / n_valid);
+    const auto target = b.aux_target.topRows(aux->out());
+    w.daux.array() = (w.aux_y - target).array().rowwise() * b.valid.row(0).array();
+    st.aux = static_cast<double>((w.daux.array() * (w.aux_y - target).array()).sum() / n_valid);
   }
   st.total = total_loss(c, st);
   if (backward) {

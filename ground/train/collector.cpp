@@ -105,7 +105,15 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
   const bool deterministic = opt.deterministic;
   const std::uint64_t gi = static_cast<std::uint64_t>(g);
   Rng srng(derive_seed(derive_seed(base, kScenarioStream), gi));
-  const Scenario sc = sample_scenario(cfg, srng, g);
+  Scenario sc = sample_scenario(cfg, srng, g);
+  if (!deterministic && opt.hard_failure_share > 0.0) {
+    Rng hrng(derive_seed(derive_seed(base, kHardFailureStream), gi));
+    if (hrng.uniform() < opt.hard_failure_share) {
+      const DispersionParams& d = cfg.dispersion;
+      sc.failure_axis = 2;
+      sc.failure_factor = d.failure_factor_min + (d.failure_factor_max - d.failure_factor_min) * hrng.uniform();
+    }
+  }
   Environment& env = *w.env;
   const Observation* obs = &env.reset(sc, derive_seed(derive_seed(base, kNoiseStream), gi));
   Rng arng(derive_seed(derive_seed(base, kActionStream), gi));
@@ -147,7 +155,9 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     for (int i = 0; i < 3; ++i) {
       aux_t[i] = static_cast<float>(obs->truth.r_m[i] / ppo::kAuxPosScaleM);
       aux_t[3 + i] = static_cast<float>(obs->truth.v_mps[i] / ppo::kAuxVelScaleMps);
+      aux_t[6 + i] = sc.failure_axis == i ? 1.0f : 0.0f;
     }
+    aux_t[9] = static_cast<float>(sc.failure_axis >= 0 ? (1.0 - sc.failure_factor) / ppo::kAuxFailureScale : 0.0);
     const auto t0 = Clock::now();
     fill_critic(*obs, cr);
     normalise_policy_inputs(mode, fz, fi, st, w.in_u.data(), w.vec_u.data());
@@ -167,7 +177,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     const float value = w.critic.forward(w.crit_u)(0, 0);
     w.h_next = policy.hidden();
     if (w.has_aux) {
-      w.aux_y.resize(ppo::kAuxTargets, 1);
+      w.aux_y.resize(w.aux.out(), 1);
       w.aux.forward(w.h_next, w.aux_y);
       double pe = 0.0, ve = 0.0;
       for (int i = 0; i < 3; ++i) {

@@ -52,6 +52,7 @@ inline constexpr std::uint64_t kScenarioStream = 0x7363656eULL;  // "scen"
 inline constexpr std::uint64_t kNoiseStream = 0x6e6f6973ULL;     // "nois"
 inline constexpr std::uint64_t kActionStream = 0x61637469ULL;    // "acti"
 inline constexpr std::uint64_t kTeacherStream = 0x74656163ULL;   // "teac"
+inline constexpr std::uint64_t kHardFailureStream = 0x68617264ULL;  // "hard"
 
 // The auxiliary head's errors are kept per 100 m bin of height z above the target
 // (bin k: [100 k, 100 (k + 1)), the last one open), and reported in train.csv / eval.csv
@@ -81,6 +82,7 @@ struct CollectOptions {
   bool imitation = false;      // imitation episodes (see above); else PPO sampling
   double teacher_share = 0.0;
   double imitation_noise = 0.0;
+  double hard_failure_share = 0.0;  // TrainConfig::hard_failure_share (not with deterministic)
 };
 
 struct EpisodeOutcome {

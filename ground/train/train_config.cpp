@@ -95,6 +95,8 @@ const std::vector<Entry>& table() {
     integer("imitation_anneal_updates", [](TrainConfig& c) -> int& { return c.imitation_anneal_updates; }, 0, 100000000, "PPO updates over which the imitation weight falls to 0");
     real("imitation_noise", [](TrainConfig& c) -> double& { return c.imitation_noise; }, 0, 10, "std of the noise on executed actions during imitation");
     real("aux_coef", [](TrainConfig& c) -> double& { return c.aux_coef; }, 0, kInf, "weight of the auxiliary r, v regression from the GRU state (0: no head)");
+    boolean("aux_failure", [](TrainConfig& c) -> bool& { return c.aux_failure; }, "the auxiliary head also regresses the engine failure axis and factor");
+    real("hard_failure_share", [](TrainConfig& c) -> double& { return c.hard_failure_share; }, 0, 1, "share of training episodes whose failure is moved onto the vertical axis");
     text("critic", [](TrainConfig& c) -> std::string& { return c.critic; }, "critic inputs: paper or privileged");
     // clang-format on
     return e;
@@ -180,6 +182,9 @@ TrainConfig parse_train_config(const std::string& toml_text, const std::string& 
   if (!c.has_teacher() && (c.imitation_updates > 0 || c.imitation_anneal_updates > 0)) {
     throw InputError(source + ": [train] imitation_updates / imitation_anneal_updates need a teacher (train.teacher = "
                      "\"none\")");
+  }
+  if (c.aux_failure && c.aux_coef <= 0.0) {
+    throw InputError(source + ": [train] aux_failure = true needs the auxiliary head (train.aux_coef = 0)");
   }
   const std::string err = c.ppo.validate();
   if (!err.empty()) throw InputError(source + ": [train] " + err);

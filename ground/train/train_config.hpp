@@ -64,6 +64,13 @@ struct TrainConfig {
   // Weight of the auxiliary head's regression of the true r, v from the GRU state
   // (ppo_loss.hpp); 0: no head.
   double aux_coef = 0.0;
+  // The auxiliary head also regresses the engine failure (axis one-hot and thrust
+  // shortfall, ppo_loss.hpp): it teaches the GRU state to identify the failure.
+  bool aux_failure = false;
+  // Share of training episodes (not evaluations) whose failure is moved onto the vertical
+  // axis, factor uniform in the configured range: the failures the policies miss, seen
+  // more often (drawn per episode from its own stream; 0: the configured dispersions).
+  double hard_failure_share = 0.0;
   // Critic inputs: "paper" (v - v_targ, tgo, z: spec section 5) or "privileged" (those and
   // the true r, v, m, gravity and mass scales, failure axis one-hot and factor, time).
   std::string critic = "paper";
