@@ -33,6 +33,7 @@ pinpoint_add_test(NAME test_csv SOURCES test_csv.cpp LIBS pinpoint_sim)
 pinpoint_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS pinpoint_sim)
 
 add_subdirectory(terrain)
+add_subdirectory(optimal)
 add_subdirectory(camera)
 
 # The assembled world (terrain + renderer + sensors) over the parts above.

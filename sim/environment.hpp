@@ -7,6 +7,7 @@
 // sensors. Not thread-safe: one Environment per thread (the Surface may be shared).
 #pragma once
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,10 @@ struct EpisodeRecord {
   uint32_t violations = kViolationNone;
   double total_reward = 0.0;
   int64_t steps = 0;
+  // The scenario's fuel optimum (sim/optimal/), when the run computed or read it: NaN
+  // and "" otherwise; the status is optimal, infeasible or solver_failure.
+  double fuel_opt_kg = std::numeric_limits<double>::quiet_NaN();
+  std::string optimal_status;
 };
 
 struct StepInfo {

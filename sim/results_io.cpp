@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cerrno>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -85,7 +84,7 @@ void prepare_output_dir(const std::string& dir) {
 
 namespace {
 const char* const kRunEntries[] = {"episodes.csv", "summary.json", "config.toml", "run.json", "trajectories", "frames",
-                                   "link.json", "link_episodes.csv", "campaign.csv"};
+                                   "link.json", "link_episodes.csv", "campaign.csv", "optimal.csv"};
 }  // namespace
 
 StagedOutputDir::StagedOutputDir(const std::string& dir) : final_(dir) {
@@ -163,7 +162,8 @@ void StagedOutputDir::commit() {
 }
 
 const char* const kEpisodesHeader =
-    "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations";
+    "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations,"
+    "fuel_opt_kg,fuel_ratio,optimal";
 
 std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
   std::ostringstream os;
@@ -171,7 +171,11 @@ std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
   for (const auto& r : records) {
     os << scenario_csv_fields(r.scenario) << ',' << format_double(r.pos_err_m) << ',' << format_double(r.vel_err_mps) << ','
        << format_double(r.fuel_kg) << ',' << format_double(r.tf_s) << ',' << (r.success ? 1 : 0) << ',' << violation_names(r.violations)
-       << "\n";
+       << ',';
+    // The optimum's columns stay empty where it was not computed or has no value.
+    if (std::isfinite(r.fuel_opt_kg)) os << format_double(r.fuel_opt_kg) << ',' << format_double(r.fuel_kg / r.fuel_opt_kg);
+    else os << ',';
+    os << ',' << r.optimal_status << "\n";
   }
   return os.str();
 }

@@ -10,6 +10,7 @@
 #include "sim/camera/frame_recorder.hpp"
 #include "sim/camera/image_io.hpp"
 #include "sim/error.hpp"
+#include "sim/optimal/optimal_io.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint {
@@ -27,6 +28,7 @@ struct EvalOptions {
   int threads = 0;
   bool trajectories = false;
   std::vector<int64_t> save_frames;
+  std::string optimal = "compute";
 };
 
 void run_eval(const EvalOptions& o) {
@@ -43,6 +45,14 @@ void run_eval(const EvalOptions& o) {
                      ": camera.enabled = false, but the image-mode policy (" + label +
                      ") needs camera frames; enable [camera] or fly a state-mode policy or zemzev");
   }
+  // An optimum file is read and matched to the scenarios before anything is flown.
+  std::vector<OptimalRow> optimum_rows;
+  if (o.optimal != "compute" && o.optimal != "none") {
+    optimum_rows = read_optimal_csv(o.optimal);
+    std::vector<EpisodeRecord> check(scenarios.size());
+    for (size_t i = 0; i < scenarios.size(); ++i) check[i].scenario = scenarios[i];
+    attach_optimum(check, optimum_rows, o.optimal);
+  }
   // Before the world is built: a bad folder fails in milliseconds. The run is written in
   // a staging folder and moved into place at the end, replacing an earlier run whole.
   StagedOutputDir staged(o.out);
@@ -54,8 +64,17 @@ void run_eval(const EvalOptions& o) {
   BatchOptions bo;
   bo.threads = o.threads;
   bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
-  const std::vector<EpisodeRecord> records = run_batch(scenarios, o.seed, make_env, make_guidance, bo);
+  std::vector<EpisodeRecord> records = run_batch(scenarios, o.seed, make_env, make_guidance, bo);
   progress.finish();
+  if (o.optimal == "compute") {
+    ProgressLine opt_progress("fuel optimum", "scenarios");
+    const auto optima = solve_scenarios(config, scenarios, OptimalOptions{}, o.threads,
+                                        [&opt_progress](size_t done, size_t total) { opt_progress.update(done, total); });
+    opt_progress.finish();
+    attach_optimum(records, optima);
+  } else if (o.optimal != "none") {
+    attach_optimum(records, optimum_rows, o.optimal);
+  }
 
   if (o.trajectories) {
     const std::filesystem::path dir = std::filesystem::path(out) / "trajectories";
@@ -99,7 +118,9 @@ void run_eval(const EvalOptions& o) {
 void add_eval_command(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "Fly a Monte Carlo batch of landings and summarise the terminal errors");
-  cmd->add_option("--guidance", o->guidance, "Guidance law: zemzev (baseline, true state) or policy (shipped weights or --weights)")
+  cmd->add_option("--guidance", o->guidance,
+                  "Guidance law: zemzev (baseline, true state), adaptive (failure-identifying fuel-optimal re-planning, "
+                  "true state) or policy (shipped weights or --weights)")
       ->capture_default_str();
   cmd->add_option("--arith", o->arith, "Flight arithmetic of the policy: float or fixed")->capture_default_str();
   cmd->add_option("--weights", o->weights,
@@ -116,6 +137,10 @@ void add_eval_command(CLI::App& app) {
   cmd->add_flag("--trajectories", o->trajectories, "Also write every episode's trajectory to OUT/trajectories/");
   cmd->add_option("--save-frames", o->save_frames, "Episode ids whose camera frames go to OUT/frames/episode_<id>/frame_<k>.png (e.g. 0,3,5)")
       ->delimiter(',');
+  cmd->add_option("--optimal", o->optimal,
+                  "Fuel optimum of each scenario for the fuel_opt_kg / fuel_ratio columns: compute (solve it here), "
+                  "none, or the optimal.csv of pinpoint optimal on the same scenarios")
+      ->capture_default_str();
   cmd->callback([o]() { run_eval(*o); });
 }
 

@@ -13,6 +13,7 @@
 #include "sim/error.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"
+#include "sim/optimal/adaptive_guidance.hpp"
 #include "sim/zemzev.hpp"
 
 namespace pinpoint {
@@ -54,14 +55,19 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
                              const std::string& weights) {
   const FlightArith a = parse_flight_arith(arith);
   GuidanceSetup g;
-  if (name == "zemzev") {
-    if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance zemzev)");
-    const ZemZevParams p = zemzev_params(config);
-    g.make = [p]() { return std::make_unique<ZemZevGuidance>(p); };
+  if (name == "zemzev" || name == "adaptive") {
+    if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
+    if (name == "zemzev") {
+      const ZemZevParams p = zemzev_params(config);
+      g.make = [p]() { return std::make_unique<ZemZevGuidance>(p); };
+    } else {
+      const AdaptiveParams p = adaptive_params(config);
+      g.make = [p]() { return std::make_unique<AdaptiveGuidance>(p); };
+    }
     g.label = name;
     return g;
   }
-  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, policy)");
+  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, adaptive, policy)");
   g.needs_camera = true;
   if (weights.empty()) {
     g.make = flight_policy(a, nullptr);

@@ -1,0 +1,63 @@
+#include "sim/optimal/adaptive_guidance.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sim/environment.hpp"
+#include "sim/monte_carlo.hpp"
+
+using namespace pinpoint;
+
+namespace {
+Scenario hard_vertical_failure() {
+  Scenario s;
+  s.r0_m = Vec3(1900, -200, 2450);
+  s.v0_mps = Vec3(-95, 20, -28);
+  s.failure_axis = 2;
+  s.failure_factor = 0.55;
+  return s;
+}
+}  // namespace
+
+TEST(AdaptiveGuidance, FindsTheFailedAxisAndItsCap) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  AdaptiveGuidance g(adaptive_params(c));
+  const Scenario s = hard_vertical_failure();
+  fly_episode(env, g, s, 1);
+  EXPECT_EQ(g.axis_state(2), AdaptiveGuidance::Axis::kFailed);
+  EXPECT_NEAR(g.axis_cap_n(2), 0.55 * c.vehicle.tmax_n, 0.002 * c.vehicle.tmax_n);
+  EXPECT_EQ(g.axis_state(0), AdaptiveGuidance::Axis::kHealthy);
+  EXPECT_NE(g.axis_state(1), AdaptiveGuidance::Axis::kFailed);
+}
+
+TEST(AdaptiveGuidance, LandsAVerticalFailureThatZemZevMisses) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  const Scenario s = hard_vertical_failure();
+  ZemZevGuidance zz(zemzev_params(c));
+  const EpisodeRecord base = fly_episode(env, zz, s, 1);
+  EXPECT_FALSE(base.success) << "ZEM/ZEV landed it: not a hard case";
+  AdaptiveGuidance g(adaptive_params(c));
+  const EpisodeRecord r = fly_episode(env, g, s, 1);
+  EXPECT_TRUE(r.success) << "pos " << r.pos_err_m << " m, vel " << r.vel_err_mps << " m/s";
+  EXPECT_EQ(g.fallbacks(), 0);
+  // Within a few per cent of the fuel optimum that knows the failure from the start.
+  const OptimalTrajectory opt = solve_fuel_optimal(descent_problem(c, s));
+  ASSERT_TRUE(opt.ok()) << opt.message;
+  EXPECT_LT(r.fuel_kg, 1.05 * opt.fuel_kg) << "optimum " << opt.fuel_kg << " kg";
+}
+
+TEST(AdaptiveGuidance, WithoutAFailureFindsAllProbedAxesHealthyAndLands) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  AdaptiveGuidance g(adaptive_params(c));
+  Scenario s;
+  s.r0_m = Vec3(1600, 150, 2250);
+  s.v0_mps = Vec3(-85, -15, -22);
+  const EpisodeRecord r = fly_episode(env, g, s, 1);
+  EXPECT_TRUE(r.success) << "pos " << r.pos_err_m << " m, vel " << r.vel_err_mps << " m/s";
+  EXPECT_LT(r.pos_err_m, 0.5);
+  EXPECT_LT(r.vel_err_mps, 0.2);
+  EXPECT_EQ(g.axis_state(0), AdaptiveGuidance::Axis::kHealthy);
+  EXPECT_EQ(g.axis_state(2), AdaptiveGuidance::Axis::kHealthy);
+}
