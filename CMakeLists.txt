@@ -38,6 +38,7 @@ if(NOT PINPOINT_FLIGHT_ONLY)
   endif()
   include(PinpointTesting)
 
+  add_subdirectory(common)
   add_subdirectory(sim)
   add_subdirectory(ground)
   add_subdirectory(tools)

@@ -1,8 +1,6 @@
 # sim/: the world. Dynamics, dispersions, reward, sensors, the environment a guidance
 # law or a trainer drives, the ZEM/ZEV baseline and the Monte Carlo runner.
 add_library(pinpoint_sim STATIC
-  rng.cpp
-  format.cpp
   csv.cpp
   config.cpp
   dynamics.cpp
@@ -15,11 +13,10 @@ add_library(pinpoint_sim STATIC
   results_io.cpp
 )
 target_include_directories(pinpoint_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pinpoint_sim PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(pinpoint_sim PUBLIC pinpoint_common Eigen3::Eigen Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)
 pinpoint_warnings(pinpoint_sim)
 
-pinpoint_add_test(NAME test_rng SOURCES test_rng.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_config SOURCES test_config.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_dynamics SOURCES test_dynamics.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_scenario SOURCES test_scenario.cpp LIBS pinpoint_sim)

@@ -4,53 +4,42 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "sim/csv.hpp"
-#include "sim/error.hpp"
-#include "sim/format.hpp"
+#include "common/error.hpp"
+#include "common/file.hpp"
+#include "common/format.hpp"
+#include "common/toml_table.hpp"
 
 namespace pinpoint {
 namespace {
 
 // One row per configurable field: where it lives, its TOML name and its legal range.
-// Parsing, validation and writing all walk this one table.
+// Parsing, validation and writing all walk this one table (common/toml_table.hpp).
 struct Range {
   double lo;
   double hi;
 };
 
-using Getter = std::function<void*(Config&)>;
-enum class Kind { Real, Integer, Boolean, Vector, Text };
+constexpr double kInf = kTomlInf;
 
-struct Entry {
-  std::string section;
-  std::string key;
-  Kind kind;
-  Getter get;
-  Range range;
-  const char* doc;
-};
-
-constexpr double kInf = 1e300;
-
-std::vector<Entry> make_table() {
-  std::vector<Entry> t;
-  auto real = [&t](const char* s, const char* k, auto getter, Range r, const char* doc) {
-    t.push_back({s, k, Kind::Real, [getter](Config& c) -> void* { return &getter(c); }, r, doc});
+TomlTable<Config> make_table() {
+  TomlTable<Config> t;
+  auto real = [&t](const char* s, const char* k, std::function<double&(Config&)> g, Range r, const char* doc) {
+    t.real(s, k, std::move(g), r.lo, r.hi, doc);
   };
-  auto integer = [&t](const char* s, const char* k, auto getter, Range r, const char* doc) {
-    t.push_back({s, k, Kind::Integer, [getter](Config& c) -> void* { return &getter(c); }, r, doc});
+  auto integer = [&t](const char* s, const char* k, std::function<int&(Config&)> g, Range r, const char* doc) {
+    t.integer(s, k, std::move(g), r.lo, r.hi, doc);
   };
-  auto boolean = [&t](const char* s, const char* k, auto getter, const char* doc) {
-    t.push_back({s, k, Kind::Boolean, [getter](Config& c) -> void* { return &getter(c); }, {0, 1}, doc});
+  auto boolean = [&t](const char* s, const char* k, std::function<bool&(Config&)> g, const char* doc) {
+    t.boolean(s, k, std::move(g), doc);
   };
-  auto text = [&t](const char* s, const char* k, auto getter, const char* doc) {
-    t.push_back({s, k, Kind::Text, [getter](Config& c) -> void* { return &getter(c); }, {0, 0}, doc});
+  auto text = [&t](const char* s, const char* k, std::function<std::string&(Config&)> g, const char* doc) {
+    t.text(s, k, std::move(g), doc);
   };
-  auto vector = [&t](const char* s, const char* k, auto getter, Range r, const char* doc) {
-    t.push_back({s, k, Kind::Vector, [getter](Config& c) -> void* { return &getter(c); }, r, doc});
+  auto vector = [&t](const char* s, const char* k, std::function<double*(Config&)> g, Range r, const char* doc) {
+    t.vector3(s, k, std::move(g), r.lo, r.hi, doc);
   };
   // clang-format off
   real("vehicle", "wet_mass_kg", [](Config& c) -> double& { return c.vehicle.wet_mass_kg; }, {1e-3, kInf}, "nominal initial mass [kg]");
@@ -65,11 +54,11 @@ std::vector<Entry> make_table() {
   real("dispersion", "failure_probability", [](Config& c) -> double& { return c.dispersion.failure_probability; }, {0, 1}, "share of episodes with an engine failure");
   real("dispersion", "failure_factor_min", [](Config& c) -> double& { return c.dispersion.failure_factor_min; }, {0, 1}, "lowest thrust factor of the failed axis");
   real("dispersion", "failure_factor_max", [](Config& c) -> double& { return c.dispersion.failure_factor_max; }, {0, 1}, "highest thrust factor of the failed axis");
-  vector("initial", "r_min_m", [](Config& c) -> Vec3& { return c.initial.r_min_m; }, {-1e6, 1e6}, "initial position box, lower corner [m]");
-  vector("initial", "r_max_m", [](Config& c) -> Vec3& { return c.initial.r_max_m; }, {-1e6, 1e6}, "initial position box, upper corner [m]");
-  vector("initial", "v_min_mps", [](Config& c) -> Vec3& { return c.initial.v_min_mps; }, {-1e4, 1e4}, "initial velocity box, lower corner [m/s]");
-  vector("initial", "v_max_mps", [](Config& c) -> Vec3& { return c.initial.v_max_mps; }, {-1e4, 1e4}, "initial velocity box, upper corner [m/s]");
-  vector("target", "v_mps", [](Config& c) -> Vec3& { return c.target.v_mps; }, {-1e3, 1e3}, "target velocity at the z = 0 crossing [m/s]");
+  vector("initial", "r_min_m", [](Config& c) -> double* { return c.initial.r_min_m.data(); }, {-1e6, 1e6}, "initial position box, lower corner [m]");
+  vector("initial", "r_max_m", [](Config& c) -> double* { return c.initial.r_max_m.data(); }, {-1e6, 1e6}, "initial position box, upper corner [m]");
+  vector("initial", "v_min_mps", [](Config& c) -> double* { return c.initial.v_min_mps.data(); }, {-1e4, 1e4}, "initial velocity box, lower corner [m/s]");
+  vector("initial", "v_max_mps", [](Config& c) -> double* { return c.initial.v_max_mps.data(); }, {-1e4, 1e4}, "initial velocity box, upper corner [m/s]");
+  vector("target", "v_mps", [](Config& c) -> double* { return c.target.v_mps.data(); }, {-1e3, 1e3}, "target velocity at the z = 0 crossing [m/s]");
   real("target", "height_above_ground_m", [](Config& c) -> double& { return c.target.height_above_ground_m; }, {0, 1e5}, "height of the target point above the surface [m]");
   real("reward", "v0_mps", [](Config& c) -> double& { return c.reward.v0_mps; }, {0, kInf}, "v0 of the velocity field [m/s]");
   real("reward", "tau1_s", [](Config& c) -> double& { return c.reward.tau1_s; }, {1e-6, kInf}, "tau above the switch altitude [s]");
@@ -121,42 +110,12 @@ std::vector<Entry> make_table() {
   return t;
 }
 
-const std::vector<Entry>& table() {
-  static const std::vector<Entry> t = make_table();
+const TomlTable<Config>& table() {
+  static const TomlTable<Config> t = make_table();
   return t;
 }
 
-std::string fmt_real(double v) {
-  std::string s = format_double(v);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML float, not integer
-  return s;
-}
-
-std::string where(const std::string& source, const toml::source_region& region) {
-  std::ostringstream os;
-  os << source;
-  if (region.begin.line > 0) os << ":" << region.begin.line;
-  return os.str();
-}
-
-double read_number(const toml::node& node, const std::string& source, const std::string& name) {
-  if (auto v = node.value<double>()) {
-    if (node.is_number()) return *v;
-  }
-  std::ostringstream os;
-  os << where(source, node.source()) << ": field '" << name << "' must be a number, got " << node.type();
-  throw InputError(os.str());
-}
-
-void check_range(double v, const Entry& e, const std::string& source, const std::string& at) {
-  if (!std::isfinite(v) || v < e.range.lo || v > e.range.hi) {
-    std::ostringstream os;
-    os << at << ": field '" << e.section << "." << e.key << "' = " << fmt_real(v) << " is out of range [" << fmt_real(e.range.lo) << ", "
-       << (e.range.hi >= kInf ? std::string("inf") : fmt_real(e.range.hi)) << "] (" << e.doc << ")";
-    (void)source;
-    throw InputError(os.str());
-  }
-}
+std::string fmt_real(double v) { return toml_real(v); }
 
 void fail_field(const std::string& source, const std::string& field, const std::string& why) {
   throw InputError(source + ": field '" + field + "' " + why);
@@ -167,100 +126,19 @@ void fail_field(const std::string& source, const std::string& field, const std::
 bool is_foreign_config_section(const std::string& section) { return section == "train"; }
 
 Config parse_config(const std::string& toml_text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: " << e.description();
-    throw InputError(os.str());
-  }
   Config c;
-  for (auto&& [sec_key, sec_node] : root) {
-    const std::string sec(sec_key.str());
-    const toml::table* sec_table = sec_node.as_table();
-    if (is_foreign_config_section(sec)) continue;  // another module reads it from the same file
-    bool known_section = false;
-    for (const auto& e : table()) known_section = known_section || e.section == sec;
-    if (!known_section || !sec_table) {
-      throw InputError(where(source, sec_node.source()) + ": unknown configuration section '" + sec + "'");
-    }
-    for (auto&& [key, node] : *sec_table) {
-      const std::string k(key.str());
-      const Entry* entry = nullptr;
-      for (const auto& e : table()) {
-        if (e.section == sec && e.key == k) entry = &e;
-      }
-      const std::string name = sec + "." + k;
-      const std::string at = where(source, node.source());
-      if (!entry) throw InputError(at + ": unknown configuration key '" + name + "'");
-      void* dst = entry->get(c);
-      switch (entry->kind) {
-        case Kind::Real: {
-          const double v = read_number(node, source, name);
-          check_range(v, *entry, source, at);
-          *static_cast<double*>(dst) = v;
-          break;
-        }
-        case Kind::Integer: {
-          auto v = node.value<int64_t>();
-          if (!node.is_integer() || !v) throw InputError(at + ": field '" + name + "' must be an integer");
-          check_range(static_cast<double>(*v), *entry, source, at);
-          *static_cast<int*>(dst) = static_cast<int>(*v);
-          break;
-        }
-        case Kind::Boolean: {
-          if (!node.is_boolean()) throw InputError(at + ": field '" + name + "' must be true or false");
-          *static_cast<bool*>(dst) = *node.value<bool>();
-          break;
-        }
-        case Kind::Text: {
-          if (!node.is_string()) throw InputError(at + ": field '" + name + "' must be a string");
-          *static_cast<std::string*>(dst) = *node.value<std::string>();
-          break;
-        }
-        case Kind::Vector: {
-          const toml::array* arr = node.as_array();
-          if (!arr || arr->size() != 3) throw InputError(at + ": field '" + name + "' must be an array of 3 numbers [x, y, z]");
-          Vec3 v;
-          for (size_t i = 0; i < 3; ++i) {
-            v[static_cast<Eigen::Index>(i)] = read_number(*arr->get(i), source, name + "[" + std::to_string(i) + "]");
-            check_range(v[static_cast<Eigen::Index>(i)], *entry, source, at);
-          }
-          *static_cast<Vec3*>(dst) = v;
-          break;
-        }
-      }
-    }
-  }
+  table().parse(toml_text, source, c, is_foreign_config_section);
   validate_config(c, source);
   return c;
 }
 
 Config load_config(const std::string& path) {
   check_readable_file(path, "a configuration file");  // a folder would read as an empty file: the defaults
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open configuration file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_config(ss.str(), path);
+  return parse_config(read_file(path, "configuration file"), path);
 }
 
 void validate_config(const Config& c, const std::string& source) {
-  Config copy = c;
-  for (const auto& e : table()) {
-    void* p = e.get(copy);
-    const std::string at = source;
-    switch (e.kind) {
-      case Kind::Real: check_range(*static_cast<double*>(p), e, source, at); break;
-      case Kind::Integer: check_range(*static_cast<int*>(p), e, source, at); break;
-      case Kind::Boolean: break;
-      case Kind::Text: break;
-      case Kind::Vector:
-        for (int i = 0; i < 3; ++i) check_range((*static_cast<Vec3*>(p))[i], e, source, at);
-        break;
-    }
-  }
+  table().check_ranges(c, source);
   // Consistency between fields.
   if (c.vehicle.dry_mass_kg * 1.0 >= c.vehicle.wet_mass_kg * (1.0 - c.dispersion.mass_frac)) {
     fail_field(source, "vehicle.dry_mass_kg", "= " + fmt_real(c.vehicle.dry_mass_kg) +
@@ -291,31 +169,7 @@ void validate_config(const Config& c, const std::string& source) {
 }
 
 std::string to_toml(const Config& config) {
-  Config c = config;
-  std::ostringstream os;
-  os << "# pinpoint configuration (complete; every key shown with the value used)\n";
-  std::string current;
-  for (const auto& e : table()) {
-    if (e.section != current) {
-      os << (current.empty() ? "" : "\n") << "[" << e.section << "]\n";
-      current = e.section;
-    }
-    void* p = e.get(c);
-    os << e.key << " = ";
-    switch (e.kind) {
-      case Kind::Real: os << fmt_real(*static_cast<double*>(p)); break;
-      case Kind::Integer: os << *static_cast<int*>(p); break;
-      case Kind::Boolean: os << (*static_cast<bool*>(p) ? "true" : "false"); break;
-      case Kind::Text: os << toml::value<std::string>(*static_cast<std::string*>(p)); break;
-      case Kind::Vector: {
-        const Vec3& v = *static_cast<Vec3*>(p);
-        os << "[" << fmt_real(v.x()) << ", " << fmt_real(v.y()) << ", " << fmt_real(v.z()) << "]";
-        break;
-      }
-    }
-    os << "  # " << e.doc << "\n";
-  }
-  return os.str();
+  return "# pinpoint configuration (complete; every key shown with the value used)\n" + table().write(config, true, TomlQuotes::kToml);
 }
 
 }  // namespace pinpoint

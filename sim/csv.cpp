@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint {
 

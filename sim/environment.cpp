@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "sim/altimeter.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint {
 

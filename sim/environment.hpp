@@ -15,7 +15,7 @@
 #include "sim/dynamics.hpp"
 #include "sim/observation.hpp"
 #include "sim/reward.hpp"
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 #include "sim/scenario.hpp"
 #include "sim/sensor.hpp"
 #include "sim/surface.hpp"

@@ -15,8 +15,8 @@
 #include <sstream>
 
 #include "sim/csv.hpp"
-#include "sim/error.hpp"
-#include "sim/format.hpp"
+#include "common/error.hpp"
+#include "common/format.hpp"
 
 namespace pinpoint {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "sim/config.hpp"
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 #include "sim/vec.hpp"
 
 namespace pinpoint {

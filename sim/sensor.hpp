@@ -3,7 +3,7 @@
 #pragma once
 #include "sim/dynamics.hpp"
 #include "sim/observation.hpp"
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 #include "sim/surface.hpp"
 
 namespace pinpoint {

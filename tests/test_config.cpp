@@ -2,7 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
+#include "common/file.hpp"
 
 using namespace pinpoint;
 
@@ -105,4 +106,11 @@ TEST(Config, MissingFile) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/x.toml"), std::string::npos);
   }
+}
+
+// The table writes what it always wrote: a recorded run's config.toml comes back byte for byte.
+TEST(Config, RecordedRunConfigIsWrittenBackByteForByte) {
+  const std::string path = std::string(PINPOINT_SOURCE_DIR) + "/docs/results/runs/image_privileged/config.toml";
+  const std::string text = read_file(path, "the recorded configuration");
+  EXPECT_EQ(to_toml(parse_config(text, path)), text);
 }

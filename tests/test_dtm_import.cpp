@@ -15,7 +15,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "sim/terrain/terrain.hpp"
 
 using namespace pinpoint;

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "ground/ppo/normaliser.hpp"
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 
 using namespace pinpoint;
 using namespace pinpoint::ppo;

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 using namespace pinpoint;
 namespace fs = std::filesystem;

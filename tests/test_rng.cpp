@@ -1,4 +1,4 @@
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 
 #include <gtest/gtest.h>
 

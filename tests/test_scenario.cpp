@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 using namespace pinpoint;
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 #include "sim/terrain/procedural.hpp"
 
 using namespace pinpoint;

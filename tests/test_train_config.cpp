@@ -3,7 +3,8 @@
 
 #include "ground/train/train_config.hpp"
 #include "sim/config.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
+#include "common/file.hpp"
 
 using namespace pinpoint;
 using namespace pinpoint::train;
@@ -120,4 +121,11 @@ TEST(TrainConfig, UpdateScheduleHalvesTheTeacherShareThenAnnealsTheImitationWeig
   EXPECT_EQ(update_schedule(c, 38).terms.imitation, 0.0);
   EXPECT_EQ(update_schedule(c, 1000).terms.imitation, 0.0);
   EXPECT_EQ(update_schedule(c, 1000).terms.aux, 0.25);
+}
+
+// The table writes what it always wrote: a recorded run's train.toml comes back byte for byte.
+TEST(TrainConfig, RecordedRunTrainTomlIsWrittenBackByteForByte) {
+  const std::string path = std::string(PINPOINT_SOURCE_DIR) + "/docs/results/runs/image_privileged/train.toml";
+  const std::string text = read_file(path, "the recorded training configuration");
+  EXPECT_EQ(train_config_toml(parse_train_config(text, path)), text);
 }

@@ -7,7 +7,7 @@
 #include "ground/train/diagnose.hpp"
 #include "ground/train/env_factory.hpp"
 #include "ground/train/trainer.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "train_tiny.hpp"
 
 using namespace pinpoint;

@@ -12,7 +12,7 @@
 #include "ground/train/env_factory.hpp"
 #include "ground/train/serial.hpp"
 #include "ground/train/trainer.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "train_tiny.hpp"
 
 using namespace pinpoint;

@@ -7,7 +7,7 @@
 
 #include "ground/train/agent.hpp"
 #include "ground/train/state_policy.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "nn_gradcheck.hpp"
 #include "ppo_toy.hpp"
 

@@ -8,7 +8,7 @@
 #include "commands.hpp"
 #include "ground/train/diagnose.hpp"
 #include "ground/train/env_factory.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint {

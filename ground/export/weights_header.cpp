@@ -1,6 +1,6 @@
 #include "weights_header.hpp"
 
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 
 #include <cmath>
 #include <cstdio>

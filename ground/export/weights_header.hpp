@@ -17,7 +17,7 @@
 
 namespace pinpoint::ground::weights_export {
 
-// A float weight set drawn from the seed with the project generator (sim/rng.hpp):
+// A float weight set drawn from the seed with the project generator (common/rng.hpp):
 // every weight and bias uniform in
 // [-1/sqrt(fan_in), 1/sqrt(fan_in)] (PyTorch's default; fan_in of the GRU = hidden),
 // drawn layer by layer in blob order, weights before biases; default normalisation

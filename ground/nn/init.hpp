@@ -1,5 +1,5 @@
 // ground/nn/init.hpp - orthogonal initialisation (Saxe et al.; the PPO codebases'
-// default) from the project's own generator (sim/rng.hpp: same bits on every platform).
+// default) from the project's own generator (common/rng.hpp: same bits on every platform).
 //
 // init_orthogonal(W, gain): W (rows x cols) = gain * the orthogonal factor Q of a QR
 // decomposition of a standard-normal matrix (rows >= cols: orthonormal columns; else
@@ -12,7 +12,7 @@
 
 #include "ground/nn/mlp.hpp"
 #include "ground/nn/policy_net.hpp"
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 
 namespace pinpoint::nn {
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "ground/nn/tensor.hpp"
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 
 namespace pinpoint::ppo {
 

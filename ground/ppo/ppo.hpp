@@ -38,7 +38,7 @@
 #include "ground/ppo/ppo_loss.hpp"
 #include "ground/ppo/returns.hpp"
 #include "ground/ppo/rollout.hpp"
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 
 namespace pinpoint::ppo {
 

@@ -22,7 +22,7 @@
 
 #include "ground/ppo/ppo_loss.hpp"
 #include "ground/ppo/returns.hpp"
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 
 namespace pinpoint::ppo {
 

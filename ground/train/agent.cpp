@@ -1,7 +1,7 @@
 #include "ground/train/agent.hpp"
 
 #include "ground/nn/init.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint::train {
 

@@ -6,7 +6,8 @@
 #include <sstream>
 
 #include "ground/train/serial.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
+#include "common/file.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint::train {
@@ -213,11 +214,7 @@ Checkpoint parse_checkpoint(const std::string& file, const std::string& source) 
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open checkpoint");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_checkpoint(ss.str(), path);
+  return parse_checkpoint(read_file(path, "checkpoint"), path);
 }
 
 void write_checkpoint(const std::string& path, const Checkpoint& ck) {

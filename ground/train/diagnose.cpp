@@ -3,8 +3,8 @@
 #include <sstream>
 
 #include "ground/train/trainer.hpp"
-#include "sim/error.hpp"
-#include "sim/format.hpp"
+#include "common/error.hpp"
+#include "common/format.hpp"
 
 namespace pinpoint::train {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint::train {
 

@@ -5,12 +5,13 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
-#include <toml++/toml.h>
 #include <vector>
 
 #include "sim/csv.hpp"
-#include "sim/error.hpp"
-#include "sim/format.hpp"
+#include "common/error.hpp"
+#include "common/file.hpp"
+#include "common/format.hpp"
+#include "common/toml_table.hpp"
 
 namespace pinpoint::train {
 
@@ -24,30 +25,25 @@ Mode parse_mode(const std::string& name, const std::string& where) {
 
 namespace {
 
-enum class Kind { Real, Integer, Boolean, Text, String };
-struct Entry {
-  const char* key;
-  Kind kind;
-  std::function<void*(TrainConfig&)> get;
-  double lo, hi;
-  const char* doc;
-};
+constexpr double kInf = kTomlInf;
 
-constexpr double kInf = 1e300;
-
-const std::vector<Entry>& table() {
-  static const std::vector<Entry> t = [] {
-    std::vector<Entry> e;
-    auto real = [&e](const char* k, auto g, double lo, double hi, const char* doc) {
-      e.push_back({k, Kind::Real, [g](TrainConfig& c) -> void* { return &g(c); }, lo, hi, doc});
+// One row per [train] key (common/toml_table.hpp): parsing, checks and writing walk it.
+const TomlTable<TrainConfig>& table() {
+  static const TomlTable<TrainConfig> t = [] {
+    TomlTable<TrainConfig> e;
+    auto real = [&e](const char* k, std::function<double&(TrainConfig&)> g, double lo, double hi, const char* doc) {
+      e.real("train", k, std::move(g), lo, hi, doc);
     };
-    auto integer = [&e](const char* k, auto g, double lo, double hi, const char* doc) {
-      e.push_back({k, Kind::Integer, [g](TrainConfig& c) -> void* { return &g(c); }, lo, hi, doc});
+    auto integer = [&e](const char* k, std::function<int&(TrainConfig&)> g, double lo, double hi, const char* doc) {
+      e.integer("train", k, std::move(g), lo, hi, doc);
     };
-    auto boolean = [&e](const char* k, auto g, const char* doc) {
-      e.push_back({k, Kind::Boolean, [g](TrainConfig& c) -> void* { return &g(c); }, 0, 1, doc});
+    auto boolean = [&e](const char* k, std::function<bool&(TrainConfig&)> g, const char* doc) {
+      e.boolean("train", k, std::move(g), doc);
     };
-    e.push_back({"mode", Kind::Text, [](TrainConfig& c) -> void* { return &c.mode; }, 0, 0, "image or state"});
+    e.choice(
+        "train", "mode",
+        [](TrainConfig& c, const std::string& v, const std::string& at) { c.mode = parse_mode(v, at + ": field 'train.mode'"); },
+        [](const TrainConfig& c) { return std::string(mode_name(c.mode)); }, "image or state");
     // clang-format off
     integer("episodes_per_update", [](TrainConfig& c) -> int& { return c.episodes_per_update; }, 1, 100000, "episodes collected per PPO update");
     integer("threads", [](TrainConfig& c) -> int& { return c.threads; }, 1, 256, "rollout worker threads");
@@ -85,98 +81,40 @@ const std::vector<Entry>& table() {
     real("gamma_terminal", [](TrainConfig& c) -> double& { return c.ppo.returns.gamma_terminal; }, -1, 1, "discount of the terminal bonus (< 0: gamma)");
     boolean("gae", [](TrainConfig& c) -> bool& { return c.ppo.returns.gae; }, "GAE(lambda) advantages");
     real("lambda", [](TrainConfig& c) -> double& { return c.ppo.returns.lambda; }, 0, 1, "GAE lambda");
-    auto text = [&e](const char* k, auto g, const char* doc) {
-      e.push_back({k, Kind::String, [g](TrainConfig& c) -> void* { return &g(c); }, 0, 0, doc});
-    };
-    text("teacher", [](TrainConfig& c) -> std::string& { return c.teacher; }, "privileged teacher: none, zemzev or the path of a state-mode checkpoint");
+    e.choice(
+        "train", "teacher",
+        [](TrainConfig& c, const std::string& v, const std::string& at) {
+          if (v.empty()) throw InputError(at + ": field 'train.teacher' is empty (none, zemzev or a checkpoint path)");
+          c.teacher = v;
+        },
+        [](const TrainConfig& c) { return c.teacher; }, "privileged teacher: none, zemzev or the path of a state-mode checkpoint");
     integer("imitation_updates", [](TrainConfig& c) -> int& { return c.imitation_updates; }, 0, 100000000, "updates of pure imitation (DAgger) before PPO");
     real("teacher_share_halflife", [](TrainConfig& c) -> double& { return c.teacher_share_halflife; }, 1e-9, kInf, "updates in which the teacher's share of episodes halves");
     real("imitation_coef", [](TrainConfig& c) -> double& { return c.imitation_coef; }, 0, kInf, "weight of the imitation loss");
     integer("imitation_anneal_updates", [](TrainConfig& c) -> int& { return c.imitation_anneal_updates; }, 0, 100000000, "PPO updates over which the imitation weight falls to 0");
     real("imitation_noise", [](TrainConfig& c) -> double& { return c.imitation_noise; }, 0, 10, "std of the noise on executed actions during imitation");
     real("aux_coef", [](TrainConfig& c) -> double& { return c.aux_coef; }, 0, kInf, "weight of the auxiliary r, v regression from the GRU state (0: no head)");
-    text("critic", [](TrainConfig& c) -> std::string& { return c.critic; }, "critic inputs: paper or privileged");
+    e.choice(
+        "train", "critic",
+        [](TrainConfig& c, const std::string& v, const std::string& at) {
+          if (v != "paper" && v != "privileged") {
+            throw InputError(at + ": field 'train.critic' = '" + v + "' is not one of paper, privileged");
+          }
+          c.critic = v;
+        },
+        [](const TrainConfig& c) { return c.critic; }, "critic inputs: paper or privileged");
     // clang-format on
     return e;
   }();
   return t;
 }
 
-std::string where(const std::string& source, const toml::source_region& r) {
-  return r.begin.line > 0 ? source + ":" + std::to_string(r.begin.line) : source;
-}
-
-std::string fmt(double v) { return v >= kInf ? std::string("inf") : format_double(v); }
-
-void check(double v, const Entry& e, const std::string& at) {
-  if (!std::isfinite(v) || v < e.lo || v > e.hi) {
-    throw InputError(at + ": field 'train." + e.key + "' = " + format_double(v) + " is out of range [" + fmt(e.lo) +
-                     ", " + fmt(e.hi) + "] (" + e.doc + ")");
-  }
-}
-
 }  // namespace
 
 TrainConfig parse_train_config(const std::string& toml_text, const std::string& source) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, source);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column
-       << ": TOML syntax error: " << e.description();
-    throw InputError(os.str());
-  }
   TrainConfig c;
-  const toml::node* sec = root.get("train");
-  if (sec == nullptr) return c;
-  const toml::table* t = sec->as_table();
-  if (t == nullptr) throw InputError(where(source, sec->source()) + ": 'train' must be a table");
-  for (auto&& [key, node] : *t) {
-    const std::string k(key.str());
-    const std::string at = where(source, node.source());
-    const Entry* entry = nullptr;
-    for (const auto& e : table()) {
-      if (k == e.key) entry = &e;
-    }
-    if (entry == nullptr) throw InputError(at + ": unknown configuration key 'train." + k + "'");
-    void* dst = entry->get(c);
-    const std::string name = "train." + k;
-    switch (entry->kind) {
-      case Kind::Real: {
-        auto v = node.value<double>();
-        if (!node.is_number() || !v) throw InputError(at + ": field '" + name + "' must be a number");
-        check(*v, *entry, at);
-        *static_cast<double*>(dst) = *v;
-        break;
-      }
-      case Kind::Integer: {
-        auto v = node.value<std::int64_t>();
-        if (!node.is_integer() || !v) throw InputError(at + ": field '" + name + "' must be an integer");
-        check(static_cast<double>(*v), *entry, at);
-        *static_cast<int*>(dst) = static_cast<int>(*v);
-        break;
-      }
-      case Kind::Boolean:
-        if (!node.is_boolean()) throw InputError(at + ": field '" + name + "' must be true or false");
-        *static_cast<bool*>(dst) = *node.value<bool>();
-        break;
-      case Kind::Text:
-        if (!node.is_string()) throw InputError(at + ": field '" + name + "' must be a string");
-        *static_cast<Mode*>(dst) = parse_mode(*node.value<std::string>(), at + ": field '" + name + "'");
-        break;
-      case Kind::String:
-        if (!node.is_string()) throw InputError(at + ": field '" + name + "' must be a string");
-        *static_cast<std::string*>(dst) = *node.value<std::string>();
-        if (k == "critic" && c.critic != "paper" && c.critic != "privileged") {
-          throw InputError(at + ": field 'train.critic' = '" + c.critic + "' is not one of paper, privileged");
-        }
-        if (k == "teacher" && c.teacher.empty()) {
-          throw InputError(at + ": field 'train.teacher' is empty (none, zemzev or a checkpoint path)");
-        }
-        break;
-    }
-  }
+  // The world's sections of the same file are sim/config's.
+  table().parse(toml_text, source, c, [](const std::string& section) { return section != "train"; });
   if (!c.has_teacher() && (c.imitation_updates > 0 || c.imitation_anneal_updates > 0)) {
     throw InputError(source + ": [train] imitation_updates / imitation_anneal_updates need a teacher (train.teacher = "
                      "\"none\")");
@@ -211,43 +149,9 @@ UpdateSchedule update_schedule(const TrainConfig& c, std::int64_t update) {
 
 TrainConfig load_train_config(const std::string& path) {
   check_readable_file(path, "a training configuration file");  // a folder would read as an empty file: the defaults
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open training configuration file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_train_config(ss.str(), path);
+  return parse_train_config(read_file(path, "training configuration file"), path);
 }
 
-std::string train_config_toml(const TrainConfig& config) {
-  TrainConfig c = config;
-  std::ostringstream os;
-  os << "[train]\n";
-  for (const auto& e : table()) {
-    void* p = e.get(c);
-    os << e.key << " = ";
-    switch (e.kind) {
-      case Kind::Real: {
-        std::string s = format_double(*static_cast<double*>(p));
-        if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-        os << s;
-        break;
-      }
-      case Kind::Integer: os << *static_cast<int*>(p); break;
-      case Kind::Boolean: os << (*static_cast<bool*>(p) ? "true" : "false"); break;
-      case Kind::Text: os << '"' << mode_name(*static_cast<Mode*>(p)) << '"'; break;
-      case Kind::String: {
-        os << '"';
-        for (char ch : *static_cast<std::string*>(p)) {
-          if (ch == '"' || ch == '\\') os << '\\';
-          os << ch;
-        }
-        os << '"';
-        break;
-      }
-    }
-    os << "\n";
-  }
-  return os.str();
-}
+std::string train_config_toml(const TrainConfig& config) { return table().write(config, false, TomlQuotes::kBasic); }
 
 }  // namespace pinpoint::train

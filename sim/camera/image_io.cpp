@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 
 namespace pinpoint {
 namespace {

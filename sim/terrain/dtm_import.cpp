@@ -10,7 +10,7 @@
 #include <memory>
 #include <mutex>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint {
 namespace {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/rng.hpp"
+#include "common/rng.hpp"
 
 namespace pinpoint {
 namespace {

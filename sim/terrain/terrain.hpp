@@ -7,7 +7,7 @@
 #include <string>
 
 #include "sim/config.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "sim/surface.hpp"
 #include "sim/terrain/embree_scene.hpp"
 #include "sim/terrain/height_field.hpp"

@@ -1,4 +1,4 @@
-#include "sim/format.hpp"
+#include "common/format.hpp"
 
 #include <charconv>
 
