@@ -6,11 +6,15 @@
 # by ground/export and the trainer. -ffp-contract=off travels with it so that every user
 # of the float code computes the same bits (no FMA fusion).
 add_library(pinpoint_flight_headers INTERFACE)
-target_include_directories(pinpoint_flight_headers INTERFACE
-  ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/generated)
+target_include_directories(pinpoint_flight_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(pinpoint_flight_headers INTERFACE cxx_std_17)
 target_compile_options(pinpoint_flight_headers INTERFACE -ffp-contract=off)
+
+# The generated weight headers: a target of their own, included by qualified path
+# ("generated/shipped_weights.hpp"), so only code that flies stored weights sees them.
+add_library(pinpoint_flight_weights INTERFACE)
+target_include_directories(pinpoint_flight_weights INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pinpoint_flight_weights INTERFACE pinpoint_flight_headers)
 
 # The executive (init/reset/step) compiled as flight code.
 set(PINPOINT_FLIGHT_CODE_FLAGS -fno-exceptions -fno-rtti -fno-threadsafe-statics)
@@ -31,7 +35,7 @@ else()
   add_executable(flight_hash test_program/flight_hash.cpp test_program/platform_hosted.cpp)
 endif()
 target_include_directories(flight_hash PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test_program)
-target_link_libraries(flight_hash PRIVATE pinpoint_flight)
+target_link_libraries(flight_hash PRIVATE pinpoint_flight pinpoint_flight_weights)
 target_compile_options(flight_hash PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS})
 pinpoint_warnings(flight_hash)
 
@@ -43,7 +47,7 @@ target_compile_options(pinpoint_flight_link PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS
 pinpoint_warnings(pinpoint_flight_link)
 if(NOT CMAKE_SYSTEM_NAME STREQUAL "Generic")
   add_executable(flight_computer fc/flight_computer.cpp)
-  target_link_libraries(flight_computer PRIVATE pinpoint_flight pinpoint_flight_link)
+  target_link_libraries(flight_computer PRIVATE pinpoint_flight pinpoint_flight_link pinpoint_flight_weights)
   target_compile_options(flight_computer PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS})
   pinpoint_warnings(flight_computer)
   set_target_properties(flight_computer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
@@ -72,14 +76,16 @@ pinpoint_add_test(NAME test_flight_kernels SOURCES test_flight_kernels.cpp
   LIBS pinpoint_flight)
 pinpoint_add_test(NAME test_flight_gru SOURCES test_flight_gru.cpp LIBS pinpoint_flight)
 pinpoint_add_test(NAME test_flight_policy SOURCES test_flight_policy.cpp
-  LIBS pinpoint_flight)
+  LIBS pinpoint_flight pinpoint_flight_weights)
 pinpoint_add_test(NAME test_flight_weights SOURCES test_flight_weights.cpp
-  LIBS pinpoint_flight)
+  LIBS pinpoint_flight pinpoint_flight_weights)
 pinpoint_add_test(NAME test_flight_executive SOURCES test_flight_executive.cpp
-  LIBS pinpoint_flight)
+  LIBS pinpoint_flight pinpoint_flight_weights)
 pinpoint_add_test(NAME test_flight_link SOURCES test_flight_link.cpp LIBS pinpoint_flight_link)
+pinpoint_add_test(NAME test_flight_icd SOURCES test_flight_icd.cpp
+  LIBS pinpoint_flight pinpoint_flight_weights)
 pinpoint_add_test(NAME test_flight_noalloc SOURCES test_flight_noalloc.cpp
-  LIBS pinpoint_flight)
+  LIBS pinpoint_flight pinpoint_flight_weights)
 if(TARGET test_flight_noalloc)
   target_link_options(test_flight_noalloc PRIVATE
     -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free)
@@ -88,7 +94,7 @@ endif()
 find_package(benchmark QUIET)
 if(PINPOINT_BUILD_BENCHMARKS AND benchmark_FOUND)
   include(PinpointTesting)
-  pinpoint_add_benchmark(NAME bench_flight SOURCES bench_flight.cpp LIBS pinpoint_flight)
+  pinpoint_add_benchmark(NAME bench_flight SOURCES bench_flight.cpp LIBS pinpoint_flight pinpoint_flight_weights)
 endif()
 
 set(_compare ${CMAKE_CURRENT_SOURCE_DIR}/cmake/compare_output.cmake)

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "pinpoint/flight/weights.hpp"
-#include "random_seed1.hpp"
+#include "generated/random_seed1.hpp"
 #include "weights_header.hpp"
 
 namespace {
@@ -30,7 +30,7 @@ TEST(ExportWeights, RandomSetIsSeededAndValid) {
   auto c = we::random_weights(2);
   EXPECT_EQ(a->content_hash, b->content_hash);
   EXPECT_NE(a->content_hash, c->content_hash);
-  EXPECT_EQ(fl::validate_blob(*a), fl::BlobError::kNone);
+  EXPECT_EQ(fl::validate_blob(*a), fl::InitStatus::kOk);
   EXPECT_EQ(a->content_hash, fl::generated::random_seed1::kWeightsF32.content_hash);
   const double bound = 1.0 / std::sqrt(static_cast<double>(fl::Gru::kHidden));
   for (float w : a->gru_ih.weight) {

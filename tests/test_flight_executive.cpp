@@ -10,7 +10,7 @@
 
 #include "flight_reference.hpp"
 #include "pinpoint/flight/executive.hpp"
-#include "random_seed1.hpp"
+#include "generated/random_seed1.hpp"
 
 namespace {
 

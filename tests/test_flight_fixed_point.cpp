@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "flight_accuracy.hpp"
 #include "flight_reference.hpp"
 #include "pinpoint/flight/activations.hpp"
 #include "pinpoint/flight/activations_q15.hpp"
@@ -117,30 +118,16 @@ TEST(FlightFixedPoint, ChooseFracIsTheLargestThatFits) {
 }
 
 TEST(FlightActivations, TanhF32IsAccurateBoundedAndOdd) {
-  double max_err = 0.0;
   for (int i = -200000; i <= 200000; ++i) {
     const float x = static_cast<float>(i) * 1.0e-4f;  // [-20, 20]
     const float y = fl::tanh_f32(x);
     ASSERT_LE(std::fabs(y), 1.0f);
     ASSERT_EQ(fl::tanh_f32(-x), -y);
-    max_err = std::fmax(max_err, std::fabs(double{y} - std::tanh(double{x})));
   }
-  std::printf("tanh_f32 max abs error vs std::tanh on [-20, 20]: %.3g\n", max_err);
-  EXPECT_LT(max_err, 5.0e-7);
+  // Its accuracy: test_flight_icd measures it against the figure docs/icd.md states.
   EXPECT_EQ(fl::tanh_f32(1.0e-5f), 1.0e-5f);
   EXPECT_EQ(fl::tanh_f32(50.0f), 1.0f);
   EXPECT_EQ(fl::tanh_f32(-50.0f), -1.0f);
-}
-
-TEST(FlightActivations, SigmoidF32IsAccurate) {
-  double max_err = 0.0;
-  for (int i = -100000; i <= 100000; ++i) {
-    const float x = static_cast<float>(i) * 2.0e-4f;
-    const double exact = 1.0 / (1.0 + std::exp(-double{x}));
-    max_err = std::fmax(max_err, std::fabs(double{fl::sigmoid_f32(x)} - exact));
-  }
-  std::printf("sigmoid_f32 max abs error on [-20, 20]: %.3g\n", max_err);
-  EXPECT_LT(max_err, 5.0e-7);
 }
 
 TEST(FlightActivations, TanhTableIsMonotoneAndFromTanhF32) {
@@ -153,23 +140,11 @@ TEST(FlightActivations, TanhTableIsMonotoneAndFromTanhF32) {
 }
 
 TEST(FlightActivations, Q15TanhAndSigmoidWithinBudget) {
-  int max_tanh_lsb = 0;
-  int max_sig_lsb = 0;
-  for (std::int64_t pre = -(12 << 16); pre <= (12 << 16); pre += 7) {
-    const auto p = static_cast<std::int32_t>(pre);
-    const float x = static_cast<float>(pre) / 65536.0f;
-    const double t = std::fmin(double{fl::tanh_f32(x)} * 32768.0, 32767.0);
-    const double s = std::fmin(double{fl::sigmoid_f32(x)} * 32768.0, 32767.0);
-    const int et = static_cast<int>(std::lround(std::fabs(fx::tanh_q15(p) - t)));
-    const int es = static_cast<int>(std::lround(std::fabs(fx::sigmoid_q15(p) - s)));
-    max_tanh_lsb = et > max_tanh_lsb ? et : max_tanh_lsb;
-    max_sig_lsb = es > max_sig_lsb ? es : max_sig_lsb;
-    ASSERT_EQ(fx::tanh_q15(-p), -fx::tanh_q15(p));
-  }
-  std::printf("tanh_q15 max error %d LSB, sigmoid_q15 max error %d LSB (Q0.15)\n",
-              max_tanh_lsb, max_sig_lsb);
-  EXPECT_LE(max_tanh_lsb, fx::kTanhQ15MaxErrorLsb);
-  EXPECT_LE(max_sig_lsb, fx::kTanhQ15MaxErrorLsb);
+  const flight_test::Q15ActivationErrors e = flight_test::q15_activation_errors();
+  std::printf("tanh_q15 max error %d LSB, sigmoid_q15 max error %d LSB (Q0.15)\n", e.tanh_lsb, e.sigmoid_lsb);
+  EXPECT_TRUE(e.odd);
+  EXPECT_LE(e.tanh_lsb, fx::kTanhQ15MaxErrorLsb);
+  EXPECT_LE(e.sigmoid_lsb, fx::kTanhQ15MaxErrorLsb);
   EXPECT_EQ(fx::tanh_q15(std::numeric_limits<std::int32_t>::max()), 32767);
   EXPECT_EQ(fx::tanh_q15(std::numeric_limits<std::int32_t>::min()), -32767);
   EXPECT_EQ(fx::sigmoid_q15(std::numeric_limits<std::int32_t>::min()), 1);  // tanh floor -32767

@@ -10,11 +10,12 @@
 #include <memory>
 #include <vector>
 
+#include "flight_accuracy.hpp"
 #include "flight_reference.hpp"
 #include "pinpoint/flight/policy.hpp"
 #include "pinpoint/flight/thrust.hpp"
-#include "random_seed1.hpp"
-#include "shipped_weights.hpp"
+#include "generated/random_seed1.hpp"
+#include "generated/shipped_weights.hpp"
 
 namespace {
 
@@ -23,55 +24,18 @@ namespace fx = pinpoint::flight::fx;
 namespace gen = pinpoint::flight::generated::random_seed1;
 using flight_test::Rng;
 
-template <class A>
-struct Net {
-  fl::PolicyState<A> state;
-  fl::PolicyScratch<A> scratch;
-  Net() {
-    fl::policy_reset(state);
-    fl::policy_clear_scratch(scratch);
-  }
-};
-
-struct Obs {
-  float pixels[fl::kImagePixels];
-  float alt;
-  float vz;
-};
-
-void random_obs(Rng& rng, Obs& o) {
-  flight_test::random_image(rng, o.pixels);
-  o.alt = static_cast<float>(rng.uniform(0.0, 4000.0));
-  o.vz = static_cast<float>(rng.uniform(-80.0, 20.0));
-}
+using flight_test::Net;
+using flight_test::Obs;
+using flight_test::random_obs;
 
 // Float policy vs double: |a - a_ref| <= 1e-5 * max(|a_ref|, 1) per action component
 // (1e-5 of the full scale +-1 of the action; relative above it).
 TEST(FlightPolicy, FloatMatchesDoubleReference) {
-  double max_err = 0.0;
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
-    auto w = flight_test::random_blob(seed, seed == 3u ? 2.5 : 1.0);
-    auto net = std::make_unique<Net<fl::ArithF32>>();
-    std::vector<double> h(fl::kGruHidden, 0.0);
-    Rng rng(seed * 17);
-    Obs o;
-    for (int step = 0; step < 200; ++step) {
-      random_obs(rng, o);
-      float a[3];
-      fl::policy_step<fl::ArithF32>(*w, o.pixels, o.alt, o.vz, net->state, net->scratch, a);
-      const std::array<double, 3> r = flight_test::ref::policy(*w, o.pixels, o.alt, o.vz, h);
-      for (int i = 0; i < 3; ++i) {
-        const double e = std::fabs(a[i] - r[static_cast<std::size_t>(i)]) /
-                         std::fmax(std::fabs(r[static_cast<std::size_t>(i)]), 1.0);
-        max_err = std::fmax(max_err, e);
-        ASSERT_LE(e, 1.0e-5) << "seed " << seed << " step " << step << " axis " << i;
-      }
-      for (int i = 0; i < fl::kGruHidden; ++i) {
-        ASSERT_NEAR(net->state.h[i], h[static_cast<std::size_t>(i)], 1.0e-5) << "unit " << i;
-      }
-    }
-  }
-  std::printf("policy float32 vs double: max action error %.3g (of full scale)\n", max_err);
+  const flight_test::FloatPolicyErrors e = flight_test::float_policy_errors();
+  std::printf("policy float32 vs double: max action error %.3g (of full scale), hidden state %.3g\n", e.action,
+              e.hidden);
+  EXPECT_LE(e.action, 1.0e-5);
+  EXPECT_LE(e.hidden, 1.0e-5);
 }
 
 TEST(FlightPolicy, FixedIsBitExactAgainstIntegerReference) {
@@ -109,37 +73,12 @@ TEST(FlightPolicy, FixedWithinOnePercentOfFloatOver10000Steps) {
   const fl::WeightBlobQ15* qw[3] = {&gen::kWeightsQ15, other_q.get(), &fl::shipped::kWeightsQ15};
   const std::string names[3] = {"random_seed1.hpp", "random 2024", std::string("shipped ") + fl::shipped::kName};
   for (int set = 0; set < 3; ++set) {
-    auto nf = std::make_unique<Net<fl::ArithF32>>();
-    auto nq = std::make_unique<Net<fl::ArithQ15>>();
-    Rng rng(500 + static_cast<std::uint64_t>(set));
-    Obs o;
-    double max_err = 0.0;
-    double max_err_raw = 0.0;
-    double sum_err = 0.0;
-    int n = 0;
-    for (int episode = 0; episode < 20; ++episode) {
-      fl::policy_reset(nf->state);
-      fl::policy_reset(nq->state);
-      for (int step = 0; step < 500; ++step) {
-        random_obs(rng, o);
-        float af[3];
-        float aq[3];
-        fl::policy_step<fl::ArithF32>(*fw[set], o.pixels, o.alt, o.vz, nf->state, nf->scratch, af);
-        fl::policy_step<fl::ArithQ15>(*qw[set], o.pixels, o.alt, o.vz, nq->state, nq->scratch, aq);
-        for (int i = 0; i < 3; ++i) {
-          const double e = std::fabs(clamp1(aq[i]) - clamp1(af[i]));
-          max_err = std::fmax(max_err, e);
-          max_err_raw = std::fmax(max_err_raw, std::fabs(double{aq[i]} - af[i]));
-          sum_err += e;
-          ++n;
-        }
-      }
-    }
+    const flight_test::FixedPolicyErrors e =
+        flight_test::fixed_policy_errors(*fw[set], *qw[set], 500 + static_cast<std::uint64_t>(set));
     std::printf("weights %s: fixed vs float over 10000 steps: max action error %.4f %% of full "
                 "scale (unclamped %.4f %%), mean %.5f %%\n",
-                names[set].c_str(), 100.0 * max_err,
-                100.0 * max_err_raw, 100.0 * sum_err / n);
-    EXPECT_LE(max_err, 0.01);
+                names[set].c_str(), 100.0 * e.max, 100.0 * e.max_unclamped, 100.0 * e.mean);
+    EXPECT_LE(e.max, 0.01);
   }
 }
 

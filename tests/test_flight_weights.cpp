@@ -8,7 +8,7 @@
 #include "flight_reference.hpp"
 #include "pinpoint/flight/executive.hpp"
 #include "pinpoint/flight/weights.hpp"
-#include "random_seed1.hpp"
+#include "generated/random_seed1.hpp"
 
 namespace {
 
@@ -20,8 +20,8 @@ static_assert(gen::kFormatVersion == fl::kWeightFormatVersion, "header version")
 static_assert(fl::same_shape(gen::kShape, fl::kShape), "header shape");
 
 TEST(FlightWeights, CommittedHeaderValidatesAndHashesMatch) {
-  EXPECT_EQ(fl::validate_blob(gen::kWeightsF32), fl::BlobError::kNone);
-  EXPECT_EQ(fl::validate_blob(gen::kWeightsQ15), fl::BlobError::kNone);
+  EXPECT_EQ(fl::validate_blob(gen::kWeightsF32), fl::InitStatus::kOk);
+  EXPECT_EQ(fl::validate_blob(gen::kWeightsQ15), fl::InitStatus::kOk);
   EXPECT_EQ(fl::blob_hash(gen::kWeightsF32), gen::kWeightsF32.content_hash);
   // The header's fixed set is the quantisation of its float set, bit for bit.
   auto q = flight_test::quantised(gen::kWeightsF32);
@@ -32,7 +32,7 @@ TEST(FlightWeights, CommittedHeaderValidatesAndHashesMatch) {
 TEST(FlightWeights, QuantiserIsWithinHalfAnLsbAndUsesValidExponents) {
   auto f = flight_test::random_blob(3, 3.0);
   auto q = flight_test::quantised(*f);
-  ASSERT_EQ(fl::validate_blob(*q), fl::BlobError::kNone);
+  ASSERT_EQ(fl::validate_blob(*q), fl::InitStatus::kOk);
   auto check = [](const auto& lf, const auto& lq, int in_frac) {
     EXPECT_GE(lq.q.weight_frac, fx::kMinWeightFrac);
     EXPECT_LE(lq.q.weight_frac, fx::kMaxWeightFrac);

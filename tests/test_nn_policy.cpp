@@ -81,7 +81,7 @@ TEST(NnPolicy, FlightBlobRoundTripAndValidates) {
   static fl::WeightBlobF32 blob;
   const fl::Normalisation norm{0.4f, 4.0f, 2500.0f, 1.0f / 800.0f, -20.0f, 0.1f};
   to_flight_blob(net, norm, blob);
-  EXPECT_EQ(fl::validate_blob(blob), fl::BlobError::kNone);
+  EXPECT_EQ(fl::validate_blob(blob), fl::InitStatus::kOk);
   EXPECT_EQ(blob.conv2.weight[((3 * 4 + 2) * 3 + 1) * 3 + 0], net.conv2.W(3, (2 * 3 + 1) * 3 + 0));
   EXPECT_EQ(blob.gru_ih.weight[100 * 144 + 130], net.gru.W_ih(100, 130));
   EXPECT_EQ(blob.fc1.weight[29 * 73 + 72], net.fc1.W(29, 72));
@@ -104,7 +104,7 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightPolicyStep) {
   static fl::WeightBlobF32 blob;
   const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f};
   to_flight_blob(net, norm, blob);
-  ASSERT_EQ(fl::validate_blob(blob), fl::BlobError::kNone);
+  ASSERT_EQ(fl::validate_blob(blob), fl::InitStatus::kOk);
 
   constexpr int T = 40;
   constexpr int P = fl::kImagePixels;
@@ -119,7 +119,7 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightPolicyStep) {
     }
     alt[t] = static_cast<float>(3300.0 - 20.0 * t + 5.0 * rng.normal());
     vz[t] = static_cast<float>(-25.0 + 2.0 * rng.normal());
-    normalise_policy_inputs(norm, pixels[t].data(), alt[t], vz[t], img.col(t).data(),
+    fl::normalise_inputs(norm, pixels[t].data(), alt[t], vz[t], img.col(t).data(),
                             vec.col(t).data());
   }
   const Mat<float> h0 = Mat<float>::Zero(73, 1);
@@ -161,7 +161,7 @@ TEST(NnPolicy, FlightAgreementTestDetectsALayoutError) {
   Rng rng(2);
   for (float& v : px) v = static_cast<float>(rng.uniform());
   Mat<float> img(fl::kImagePixels, 1), vec(2, 1);
-  normalise_policy_inputs(norm, px.data(), 3000.0f, -20.0f, img.data(), vec.data());
+  fl::normalise_inputs(norm, px.data(), 3000.0f, -20.0f, img.data(), vec.data());
   const Mat<float> mean =
       net.forward(img, vec, Mat<float>::Zero(73, 1), Mat<float>::Ones(1, 1), 1, 1);
   static fl::PolicyState<fl::ArithF32> state;
@@ -202,7 +202,7 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
       frames[t].pixels[i] = static_cast<float>(std::min(0.99, std::max(0.0, v)));
     }
     alt[t] = fl::AltimeterSample{static_cast<float>(3200.0 - 15.0 * t), -22.0f, true};
-    normalise_policy_inputs(norm, frames[t].pixels, alt[t].altitude_m,
+    fl::normalise_inputs(norm, frames[t].pixels, alt[t].altitude_m,
                             alt[t].vertical_velocity_mps, img.col(t).data(), vec.col(t).data());
   }
   const Mat<float> mean =

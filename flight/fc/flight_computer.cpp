@@ -3,6 +3,12 @@
 // against flight/ (no simulator code); hosted POSIX (Linux x86-64, aarch64).
 //
 //   flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]
+//                   [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]
+//
+// The executive's configuration comes at start-up from the simulator's side (the rig
+// derives it from the world's, bridge/flight_config.hpp); unset values keep the flight
+// module's defaults. It is checked before the first frame: an image size other than the
+// compiled one, or a configuration init() refuses, ends the program with status 2.
 //
 // Loop: read bytes (poll with the deadline), decode frames, and answer every sensor frame
 // with one command frame. Link faults (CRC, length, sequence) are counted and reported in
@@ -23,7 +29,7 @@
 
 #include "pinpoint/flight/executive.hpp"
 #include "pinpoint/flight/link.hpp"
-#include "shipped_weights.hpp"
+#include "generated/shipped_weights.hpp"
 
 namespace fl = pinpoint::flight;
 namespace lk = pinpoint::flight::link;
@@ -181,14 +187,30 @@ bool process(Session& s, lk::DecodeResult r) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n");
+  std::fprintf(stderr,
+               "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n"
+               "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n");
   return 2;
+}
+
+// A whole-string number, or false.
+bool parse_float(const char* s, float* out) {
+  char* end = nullptr;
+  *out = std::strtof(s, &end);
+  return end != s && *end == '\0';
+}
+bool parse_int(const char* s, long long* out) {
+  char* end = nullptr;
+  *out = std::strtoll(s, &end, 10);
+  return end != s && *end == '\0';
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Session s;
+  fl::Config config;
+  long long image_size = fl::kImageSize;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--arith") == 0 && i + 1 < argc) {
       const char* a = argv[++i];
@@ -200,6 +222,24 @@ int main(int argc, char** argv) {
     } else if (std::strcmp(argv[i], "--deadline-ms") == 0 && i + 1 < argc) {
       s.deadline_ms = std::atoi(argv[++i]);
       if (s.deadline_ms <= 0) {
+        return usage();
+      }
+    } else if (std::strcmp(argv[i], "--tmax-n") == 0 && i + 1 < argc) {
+      if (!parse_float(argv[++i], &config.tmax_n)) {
+        return usage();
+      }
+    } else if (std::strcmp(argv[i], "--fallback-n") == 0 && i + 1 < argc) {
+      if (!parse_float(argv[++i], &config.fallback_thrust_up_n)) {
+        return usage();
+      }
+    } else if (std::strcmp(argv[i], "--period-us") == 0 && i + 1 < argc) {
+      long long v = 0;
+      if (!parse_int(argv[++i], &v)) {
+        return usage();
+      }
+      config.period_us = v;
+    } else if (std::strcmp(argv[i], "--image-size") == 0 && i + 1 < argc) {
+      if (!parse_int(argv[++i], &image_size)) {
         return usage();
       }
     } else if (std::strcmp(argv[i], "--device") == 0 && i + 1 < argc) {
@@ -220,11 +260,24 @@ int main(int argc, char** argv) {
       return usage();
     }
   }
-  fl::Config config;
+  if (image_size != fl::kImageSize) {
+    std::fprintf(stderr, "flight_computer: --image-size %lld: this build takes %d x %d frames\n", image_size,
+                 fl::kImageSize, fl::kImageSize);
+    return 2;
+  }
+  if (!fl::config_valid(config)) {
+    std::fprintf(stderr,
+                 "flight_computer: configuration refused (tmax %g N, fallback %g N, period %lld us; this build "
+                 "flies a %lld us period with 0 <= fallback <= tmax)\n",
+                 static_cast<double>(config.tmax_n), static_cast<double>(config.fallback_thrust_up_n),
+                 static_cast<long long>(config.period_us), static_cast<long long>(fl::kGuidancePeriodUs));
+    return 2;
+  }
   const fl::InitStatus st = s.fixed ? fl::init(g_q15, config, pinpoint::flight::shipped::kWeightsQ15)
                                     : fl::init(g_f32, config, pinpoint::flight::shipped::kWeightsF32);
   if (st != fl::InitStatus::kOk) {
-    std::fprintf(stderr, "flight_computer: weight table rejected (init status %u)\n", static_cast<unsigned>(st));
+    std::fprintf(stderr, "flight_computer: weight table rejected (init status %u: %s)\n", static_cast<unsigned>(st),
+                 fl::to_string(st));
     return 3;
   }
   lk::decoder_reset(g_decoder);

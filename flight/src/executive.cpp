@@ -8,20 +8,6 @@ namespace {
 
 bool finite(float v) { return finite_f32(v); }
 
-InitStatus from_blob_error(BlobError e) {
-  switch (e) {
-    case BlobError::kNone: return InitStatus::kOk;
-    case BlobError::kVersion: return InitStatus::kBlobVersion;
-    case BlobError::kArithmetic: return InitStatus::kBlobArithmetic;
-    case BlobError::kShape: return InitStatus::kBlobShape;
-    case BlobError::kNormalisation: return InitStatus::kBlobNormalisation;
-    case BlobError::kExponent: return InitStatus::kBlobExponent;
-    case BlobError::kNonFinite: return InitStatus::kBlobNonFinite;
-    case BlobError::kHash: return InitStatus::kBlobHash;
-  }
-  return InitStatus::kBlobVersion;
-}
-
 std::uint32_t check_time(const ExecutiveState& e, const Config& c, TimeUs t_us) {
   if (!e.has_call) {
     return 0u;
@@ -86,7 +72,7 @@ bool config_valid(const Config& c) {
                           finite(c.vz_max_mps) && finite(c.blank_min_contrast) &&
                           finite(c.saturated_level) && finite(c.saturated_max_fraction) &&
                           finite(c.fallback_thrust_up_n);
-  return finite_all && c.tmax_n > 0.0f && c.period_us > 0 && c.period_tolerance_us >= 0 &&
+  return finite_all && c.tmax_n > 0.0f && c.period_us == kGuidancePeriodUs && c.period_tolerance_us >= 0 &&
          c.period_tolerance_us < c.period_us && c.max_frame_age_us >= 0 &&
          c.altitude_min_m < c.altitude_max_m && c.vz_min_mps < c.vz_max_mps &&
          c.blank_min_contrast >= 0.0f && c.saturated_level > 0.0f &&
@@ -154,7 +140,7 @@ InitStatus init(Guidance<A>& g, const Config& config, const typename A::Blob& we
   if (!config_valid(config)) {
     return InitStatus::kConfig;
   }
-  const InitStatus s = from_blob_error(validate_blob(weights));
+  const InitStatus s = validate_blob(weights);
   if (s != InitStatus::kOk) {
     return s;
   }

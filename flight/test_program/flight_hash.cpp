@@ -19,7 +19,7 @@
 
 #include "pinpoint/flight/executive.hpp"
 #include "platform.hpp"
-#include "random_seed1.hpp"
+#include "generated/random_seed1.hpp"
 
 namespace {
 

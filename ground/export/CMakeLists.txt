@@ -6,4 +6,4 @@ target_link_libraries(pinpoint_export PUBLIC pinpoint_flight_headers PRIVATE pin
 pinpoint_warnings(pinpoint_export)
 
 pinpoint_add_test(NAME test_export_weights SOURCES test_export_weights.cpp
-  LIBS pinpoint_export pinpoint_flight)
+  LIBS pinpoint_export pinpoint_flight pinpoint_flight_weights)

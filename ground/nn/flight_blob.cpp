@@ -66,13 +66,4 @@ void from_flight_blob(const pinpoint::flight::WeightBlobF32& blob, PolicyNet<flo
   get(blob.fc3, net.fc3.W, net.fc3.b);
 }
 
-void normalise_policy_inputs(const pinpoint::flight::Normalisation& n, const float* pixels,
-                             float altitude_m, float vz_mps, float* image_u, float* vec_u) {
-  for (int i = 0; i < pinpoint::flight::kImagePixels; ++i) {
-    image_u[i] = (pixels[i] - n.image_offset) * n.image_scale;
-  }
-  vec_u[0] = (altitude_m - n.altitude_offset) * n.altitude_scale;
-  vec_u[1] = (vz_mps - n.vz_offset) * n.vz_scale;
-}
-
 }  // namespace pinpoint::nn

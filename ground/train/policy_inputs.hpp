@@ -5,7 +5,7 @@
 //   raw inputs      image mode: flight_inputs (pixels, altitude, vz as the flight module
 //                   sees them); state mode: state_inputs (true r, v, m)
 //   normalisation   u = (raw - offset) * scale with the agent's frozen statistics
-//                   (image mode: nn::normalise_policy_inputs, the flight module's rule;
+//                   (image mode: flight::normalise_inputs, the flight module's own;
 //                   state mode: per input; the vec rows are not touched)
 //   thrust          the flight module's action_to_thrust (thrust.hpp)
 #pragma once

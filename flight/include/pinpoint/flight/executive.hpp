@@ -20,6 +20,7 @@
 #include "pinpoint/flight/arith.hpp"
 #include "pinpoint/flight/policy.hpp"
 #include "pinpoint/flight/shapes.hpp"
+#include "pinpoint/flight/status.hpp"
 #include "pinpoint/flight/thrust.hpp"
 #include "pinpoint/flight/weights.hpp"
 
@@ -28,9 +29,13 @@ namespace pinpoint::flight {
 // Time stamps are int64 microseconds on the caller's monotonic clock.
 using TimeUs = std::int64_t;
 
+// The guidance period the network was trained for (5 Hz): the recurrent state's time
+// step, so init() refuses any other Config::period_us.
+inline constexpr TimeUs kGuidancePeriodUs = 200000;
+
 struct Config {
   float tmax_n = 6000.0f;              // thrust norm ceiling
-  TimeUs period_us = 200000;           // guidance period (5 Hz)
+  TimeUs period_us = kGuidancePeriodUs;  // guidance period
   TimeUs period_tolerance_us = 10000;  // |t - t_prev - period| above this: off rate
   TimeUs max_frame_age_us = 100000;    // frame must satisfy t - age <= t_frame <= t
   float altitude_min_m = -10.0f;       // accepted altimeter range (above ground)
@@ -80,18 +85,6 @@ enum StatusBit : std::uint32_t {
 };
 inline constexpr int kFaultBitCount = 14;
 inline constexpr std::uint32_t kFaultMask = (1u << kFaultBitCount) - 1u;
-
-enum class InitStatus : std::uint32_t {
-  kOk = 0,
-  kBlobVersion = 1,
-  kBlobArithmetic = 2,
-  kBlobShape = 3,
-  kBlobNormalisation = 4,
-  kBlobExponent = 5,
-  kBlobNonFinite = 6,
-  kBlobHash = 7,
-  kConfig = 8,
-};
 
 struct Telemetry {
   std::uint32_t steps;        // step() calls since reset

@@ -68,20 +68,41 @@ void policy_clear_scratch(PolicyScratch<A>& s) {
   for (auto& v : s.acc) v = typename A::acc_t{0};
 }
 
+// The input normalisation u = (raw - offset) * scale, in float, of the blob's
+// Normalisation: the one definition, called by policy_step and by the trainer, so both
+// sides give the network the same bits. pixel_out(i, u) receives pixel i (row-major) in
+// order; vec_u gets the altitude's and the vertical velocity's.
+template <class PixelOut>
+void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
+                      float vz_mps, PixelOut&& pixel_out, float vec_u[kVectorInputs]) {
+  for (int i = 0; i < kImagePixels; ++i) {
+    pixel_out(i, (pixels[i] - n.image_offset) * n.image_scale);
+  }
+  vec_u[0] = (altitude_m - n.altitude_offset) * n.altitude_scale;
+  vec_u[1] = (vz_mps - n.vz_offset) * n.vz_scale;
+}
+// The same into kImagePixels floats.
+inline void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
+                             float vz_mps, float* image_u, float vec_u[kVectorInputs]) {
+  normalise_inputs(n, pixels, altitude_m, vz_mps, [image_u](int i, float u) { image_u[i] = u; },
+                   vec_u);
+}
+
 // One network step. pixels: kImagePixels floats, row-major, row 0 = image top.
 // The inputs must be finite (the executive checks them); action: 3 floats out.
 template <class A>
 void policy_step(const typename A::Blob& w, const float* pixels, float altitude_m,
                  float vz_mps, PolicyState<A>& state, PolicyScratch<A>& s, float action[3]) {
-  const Normalisation& n = w.norm;
-  for (int y = 0; y < kImageSize; ++y) {
-    for (int x = 0; x < kImageSize; ++x) {
-      const float u = (pixels[y * kImageSize + x] - n.image_offset) * n.image_scale;
-      s.image[(y + 1) * Conv1::kPaddedInW + (x + 1)] = A::input(u);
-    }
-  }
-  s.vec_in[0] = A::input((altitude_m - n.altitude_offset) * n.altitude_scale);
-  s.vec_in[1] = A::input((vz_mps - n.vz_offset) * n.vz_scale);
+  float vec_u[kVectorInputs];
+  normalise_inputs(w.norm, pixels, altitude_m, vz_mps,
+                   [&s](int i, float u) {
+                     const int y = i / kImageSize;
+                     const int x = i - y * kImageSize;
+                     s.image[(y + 1) * Conv1::kPaddedInW + (x + 1)] = A::input(u);
+                   },
+                   vec_u);
+  s.vec_in[0] = A::input(vec_u[0]);
+  s.vec_in[1] = A::input(vec_u[1]);
 
   conv3x3_tanh<Conv1, A, true>(w.conv1, in_frac::kConv1, s.image, s.c1, s.acc);
   conv3x3_tanh<Conv2, A, true>(w.conv2, in_frac::kHidden, s.c1, s.c2, s.acc);

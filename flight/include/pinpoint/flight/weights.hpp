@@ -23,6 +23,7 @@
 
 #include "pinpoint/flight/fixed_point.hpp"
 #include "pinpoint/flight/shapes.hpp"
+#include "pinpoint/flight/status.hpp"
 
 namespace pinpoint::flight {
 
@@ -186,16 +187,6 @@ std::uint64_t blob_hash(const Blob& b) {
 }
 
 // ---- validation (init) --------------------------------------------------------------
-enum class BlobError : std::uint32_t {
-  kNone = 0,
-  kVersion = 1,
-  kArithmetic = 2,
-  kShape = 3,
-  kNormalisation = 4,
-  kExponent = 5,
-  kNonFinite = 6,
-  kHash = 7,
-};
 
 inline bool finite_f32(float v) {
   std::uint32_t u = 0;
@@ -211,27 +202,27 @@ inline bool offset_ok(float o) { return finite_f32(o) && o >= -1.0e6f && o <= 1.
 inline constexpr int kBiasAlignMaxShift = 30;
 
 template <class Blob>
-BlobError validate_blob(const Blob& b) {
+InitStatus validate_blob(const Blob& b) {
   if (b.format_version != kWeightFormatVersion) {
-    return BlobError::kVersion;
+    return InitStatus::kBlobVersion;
   }
   if (b.arithmetic != static_cast<std::uint32_t>(Blob::kArithmetic)) {
-    return BlobError::kArithmetic;
+    return InitStatus::kBlobArithmetic;
   }
   if (!same_shape(b.shape, kShape)) {
-    return BlobError::kShape;
+    return InitStatus::kBlobShape;
   }
   const Normalisation& n = b.norm;
   if (!offset_ok(n.image_offset) || !scale_ok(n.image_scale) ||
       !offset_ok(n.altitude_offset) || !scale_ok(n.altitude_scale) ||
       !offset_ok(n.vz_offset) || !scale_ok(n.vz_scale)) {
-    return BlobError::kNormalisation;
+    return InitStatus::kBlobNormalisation;
   }
-  BlobError err = BlobError::kNone;
+  InitStatus err = InitStatus::kOk;
   for_each_layer(b, [&err](const char*, const auto& layer, int input_frac) {
     if (Blob::kArithmetic == Arithmetic::kF32) {
       if (layer.q.weight_frac != 0 || layer.q.bias_frac != 0) {
-        err = BlobError::kExponent;
+        err = InitStatus::kBlobExponent;
       }
       bool finite = true;
       for (int i = 0; i < layer.kWeights; ++i) {
@@ -240,8 +231,8 @@ BlobError validate_blob(const Blob& b) {
       for (int i = 0; i < layer.kBiases; ++i) {
         finite = finite && finite_f32(static_cast<float>(layer.bias[i]));
       }
-      if (!finite && err == BlobError::kNone) {
-        err = BlobError::kNonFinite;
+      if (!finite && err == InitStatus::kOk) {
+        err = InitStatus::kBlobNonFinite;
       }
     } else {
       const int wf = layer.q.weight_frac;
@@ -249,17 +240,17 @@ BlobError validate_blob(const Blob& b) {
       const int bf = layer.q.bias_frac;
       if (wf < fx::kMinWeightFrac || wf > fx::kMaxWeightFrac || bf < fx::kMinBiasFrac ||
           bf > acc_frac || bf < acc_frac - kBiasAlignMaxShift) {
-        err = BlobError::kExponent;
+        err = InitStatus::kBlobExponent;
       }
     }
   });
-  if (err != BlobError::kNone) {
+  if (err != InitStatus::kOk) {
     return err;
   }
   if (blob_hash(b) != b.content_hash) {
-    return BlobError::kHash;
+    return InitStatus::kBlobHash;
   }
-  return BlobError::kNone;
+  return InitStatus::kOk;
 }
 
 // ---- quantiser (ground side; allocation-free, not on the inference path) -----------

@@ -1,0 +1,36 @@
+// pinpoint/flight/status.hpp - the one status of the flight module's init() and weight-blob
+// check (validate_blob returns the blob's part of it), with its text for ground tools.
+#pragma once
+
+#include <cstdint>
+
+namespace pinpoint::flight {
+
+enum class InitStatus : std::uint32_t {
+  kOk = 0,
+  kBlobVersion = 1,
+  kBlobArithmetic = 2,
+  kBlobShape = 3,
+  kBlobNormalisation = 4,
+  kBlobExponent = 5,
+  kBlobNonFinite = 6,
+  kBlobHash = 7,
+  kConfig = 8,
+};
+
+constexpr const char* to_string(InitStatus s) {
+  switch (s) {
+    case InitStatus::kOk: return "accepted";
+    case InitStatus::kBlobVersion: return "wrong weight format version";
+    case InitStatus::kBlobArithmetic: return "wrong arithmetic field (not a float blob)";
+    case InitStatus::kBlobShape: return "network shape differs from the flight module's";
+    case InitStatus::kBlobNormalisation: return "input normalisation out of range or not finite";
+    case InitStatus::kBlobExponent: return "tensor exponents out of range (zero in float blobs)";
+    case InitStatus::kBlobNonFinite: return "non-finite weights";
+    case InitStatus::kBlobHash: return "content hash mismatch (corrupted or edited)";
+    case InitStatus::kConfig: return "invalid flight configuration";
+  }
+  return "unknown init status";
+}
+
+}  // namespace pinpoint::flight
