@@ -40,6 +40,7 @@ if(NOT PINPOINT_FLIGHT_ONLY)
 
   add_subdirectory(common)
   add_subdirectory(sim)
+  add_subdirectory(bridge)
   add_subdirectory(ground)
   add_subdirectory(tools)
 endif()

@@ -1,14 +1,14 @@
 // The rig: the real flight_computer process over the framed link. Outcomes match the
 // in-process run bit for bit; every injected fault is flagged and never crashes or hangs
 // either side.
-#include "hil/hil_guidance.hpp"
+#include "bridge/hil/hil_guidance.hpp"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 
-#include "flight_bridge.hpp"
-#include "sim/error.hpp"
+#include "bridge/flight_policy.hpp"
+#include "common/error.hpp"
 #include "sim/monte_carlo.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"

@@ -9,9 +9,10 @@
 #include <sstream>
 
 #include "ground/train/env_factory.hpp"
+#include "bridge/flight_config.hpp"
 #include "ground/train/export_policy.hpp"
 #include "ground/train/trainer.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "train_tiny.hpp"
 #include "weights_header.hpp"
 
@@ -41,7 +42,7 @@ TEST(Export, FlightReproducesTrainerActions) {
   restore(ck, agent, "ck");
   Collector col(world, factory, Mode::kImage, 1);
   const auto rec = col.record(agent, ck.seed, kExportFamily, 0, 2);
-  const ExecutiveErrors e = executive_errors(*r.f32, rec, static_cast<float>(world.vehicle.tmax_n));
+  const ExecutiveErrors e = executive_errors(*r.f32, rec, flight_config(world));
   EXPECT_EQ(e.init_status, 0);
   EXPECT_EQ(e.skipped, 0);
   std::printf("executive: %ld steps compared, %ld skipped, max |dT|/Tmax %.3g\n", e.steps, e.skipped, e.max_error);

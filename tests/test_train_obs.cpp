@@ -1,4 +1,4 @@
-// ground/train/obs_adapter: policy inputs as the flight module sees them, critic inputs.
+// ground/train/obs_adapter: state-mode policy inputs, critic inputs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,32 +25,6 @@ Observation sample_obs(bool with_frame) {
   return o;
 }
 }  // namespace
-
-TEST(ObsAdapter, FlightInputsAreFloatCastsAndRawPixels) {
-  const Observation o = sample_obs(true);
-  FlightInputs fi;
-  flight_inputs(o, fi);
-  EXPECT_TRUE(fi.frame_present);
-  EXPECT_EQ(fi.altitude_m, static_cast<float>(o.altimeter.altitude_m));
-  EXPECT_EQ(fi.vz_mps, static_cast<float>(o.altimeter.vz_mps));
-  for (int i = 0; i < kImagePixels; ++i) ASSERT_EQ(fi.pixels[i], o.camera.pixels[i]);
-}
-
-// The explicit choice without a camera: an all-zero image, frame_present = false.
-TEST(ObsAdapter, NoFrameGivesZeroImage) {
-  Observation o = sample_obs(false);
-  FlightInputs fi;
-  for (float& p : fi.pixels) p = 0.5f;
-  flight_inputs(o, fi);
-  EXPECT_FALSE(fi.frame_present);
-  for (float p : fi.pixels) ASSERT_EQ(p, 0.0f);
-  // A frame of another size is no frame either (the flight bridge's rule).
-  o.camera.size = 8;
-  o.camera.pixels.assign(64, 0.5f);
-  flight_inputs(o, fi);
-  EXPECT_FALSE(fi.frame_present);
-  EXPECT_EQ(fi.pixels[0], 0.0f);
-}
 
 TEST(ObsAdapter, StateInputsAreTheTruth) {
   const Observation o = sample_obs(false);

@@ -1,16 +1,12 @@
-# The wiring between sim/ and flight/ that the subcommands and their tests share: run
-# set-up (with the policies of training checkpoints and weight blobs), the in-process
-# flight policy, the rig link and its guidance, the progress line.
+# What the subcommands share besides the libraries: loading the configuration and
+# recording the run, the progress line.
 add_library(pinpoint_tools STATIC
   progress.cpp
-  run_setup.cpp
-  flight_bridge.cpp
-  hil/flight_link.cpp
-  hil/hil_guidance.cpp
+  run_context.cpp
 )
 target_include_directories(pinpoint_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pinpoint_tools PUBLIC pinpoint_world pinpoint_flight pinpoint_flight_link
-  PRIVATE pinpoint_train nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(pinpoint_tools PUBLIC pinpoint_guidance pinpoint_world
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 pinpoint_warnings(pinpoint_tools)
 
 # The one `pinpoint` executable: thin subcommands over the libraries.
@@ -26,17 +22,11 @@ add_executable(pinpoint
   cmd_export.cpp
   cmd_diagnose.cpp
 )
-target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_export pinpoint_train CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_guidance pinpoint_bridge pinpoint_flight_weights pinpoint_export pinpoint_train CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 pinpoint_warnings(pinpoint)
 set_target_properties(pinpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 include(${PROJECT_SOURCE_DIR}/tests/test_cli.cmake)
 
-pinpoint_add_test(NAME test_flight_bridge SOURCES test_flight_bridge.cpp LIBS pinpoint_tools)
-pinpoint_add_test(NAME test_hil SOURCES test_hil.cpp LIBS pinpoint_tools)
-if(TARGET test_hil)
-  target_compile_definitions(test_hil PRIVATE PINPOINT_FLIGHT_COMPUTER="$<TARGET_FILE:flight_computer>")
-  add_dependencies(test_hil flight_computer)
-endif()
 
 # The rig with the aarch64 flight computer under qemu matches the host rig bit for bit.
 if(PINPOINT_BUILD_TESTS)

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "run_setup.hpp"
+#include "run_context.hpp"
 
 namespace pinpoint {
 

@@ -4,12 +4,12 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "flight_bridge.hpp"
+#include "bridge/flight_policy.hpp"
 #include "progress.hpp"
-#include "run_setup.hpp"
+#include "run_context.hpp"
 #include "sim/camera/frame_recorder.hpp"
 #include "sim/camera/image_io.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint {

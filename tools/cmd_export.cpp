@@ -7,17 +7,17 @@
 // trainer's deterministic actions within 1e-5, fixed requires the float->fixed error
 // within --fixed-tolerance (default 0.05). Both errors go into the provenance.
 // --blob also (or instead of --out) writes the float WeightBlobF32 as raw bytes, the file
-// `pinpoint eval --guidance policy --weights FILE` flies (flight_bridge.hpp).
+// `pinpoint eval --guidance policy --weights FILE` flies (bridge/flight_policy.hpp).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
-#include "flight_bridge.hpp"
+#include "bridge/flight_policy.hpp"
 #include "ground/train/env_factory.hpp"
 #include "ground/train/export_policy.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "sim/results_io.hpp"
 #include "weights_header.hpp"
 

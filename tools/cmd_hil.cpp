@@ -14,12 +14,13 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "flight_bridge.hpp"
-#include "hil/hil_guidance.hpp"
+#include "bridge/flight_config.hpp"
+#include "bridge/flight_policy.hpp"
+#include "bridge/hil/hil_guidance.hpp"
 #include "progress.hpp"
-#include "run_setup.hpp"
-#include "sim/error.hpp"
-#include "sim/format.hpp"
+#include "run_context.hpp"
+#include "common/error.hpp"
+#include "common/format.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint {
@@ -174,6 +175,11 @@ void run_hil(const HilCliOptions& o) {
   // The computer's own deadline: three periods without a sensor frame and it steps alone.
   h.process.argv.push_back("--deadline-ms");
   h.process.argv.push_back(std::to_string(3 * o.deadline_ms));
+  // The executive's configuration, the world's, given to the computer at its start.
+  const std::string source = o.config.empty() ? std::string("configuration") : o.config;
+  for (const std::string& w : flight_computer_args(flight_config(config, source), config.camera.size)) {
+    h.process.argv.push_back(w);
+  }
   if (o.medium == "pipe") h.process.medium = LinkMedium::kPipe;
   else if (o.medium == "pty") h.process.medium = LinkMedium::kPty;
   else throw InputError("--link: unknown medium '" + o.medium + "' (known: pipe, pty)");

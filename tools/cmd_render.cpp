@@ -8,10 +8,10 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "run_setup.hpp"
+#include "run_context.hpp"
 #include "sim/camera/image_io.hpp"
 #include "sim/camera/renderer.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"
 

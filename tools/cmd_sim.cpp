@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "run_setup.hpp"
-#include "sim/error.hpp"
+#include "run_context.hpp"
+#include "common/error.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint {

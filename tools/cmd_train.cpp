@@ -20,8 +20,8 @@
 #include "ground/train/env_factory.hpp"
 #include "ground/train/trainer.hpp"
 #include "progress.hpp"
-#include "run_setup.hpp"
-#include "sim/error.hpp"
+#include "run_context.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint {
 namespace {

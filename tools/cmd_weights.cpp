@@ -13,9 +13,9 @@
 #include <string>
 
 #include "commands.hpp"
-#include "flight_bridge.hpp"
-#include "shipped_weights.hpp"
-#include "sim/error.hpp"
+#include "bridge/flight_policy.hpp"
+#include "generated/shipped_weights.hpp"
+#include "common/error.hpp"
 #include "sim/results_io.hpp"
 #include "weights_header.hpp"
 

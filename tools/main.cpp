@@ -6,8 +6,8 @@
 #include <exception>
 
 #include "commands.hpp"
-#include "run_setup.hpp"
-#include "sim/error.hpp"
+#include "run_context.hpp"
+#include "common/error.hpp"
 
 int main(int argc, char** argv) {
   pinpoint::set_invocation(argc, argv);

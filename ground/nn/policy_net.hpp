@@ -16,27 +16,27 @@
 
 namespace pinpoint::nn {
 
-namespace fs = pinpoint::flight;
+namespace fl = pinpoint::flight;
 
 template <class S>
 struct PolicyNet {
-  static constexpr int kPixels = fs::kImagePixels;
-  static constexpr int kGruIn = fs::kGruInputs;
-  static constexpr int kHidden = fs::kGruHidden;
-  static constexpr int kActions = fs::kActions;
+  static constexpr int kPixels = fl::kImagePixels;
+  static constexpr int kGruIn = fl::kGruInputs;
+  static constexpr int kHidden = fl::kGruHidden;
+  static constexpr int kActions = fl::kActions;
 
-  Conv3x3<S> conv1{1, fs::Conv1::kInH, fs::Conv1::kInW, fs::Conv1::kOutC, 1, "conv1"};
-  Conv3x3<S> conv2{fs::Conv2::kInC, fs::Conv2::kInH, fs::Conv2::kInW, fs::Conv2::kOutC, 2,
+  Conv3x3<S> conv1{1, fl::Conv1::kInH, fl::Conv1::kInW, fl::Conv1::kOutC, 1, "conv1"};
+  Conv3x3<S> conv2{fl::Conv2::kInC, fl::Conv2::kInH, fl::Conv2::kInW, fl::Conv2::kOutC, 2,
                    "conv2"};
-  Conv3x3<S> conv3{fs::Conv3::kInC, fs::Conv3::kInH, fs::Conv3::kInW, fs::Conv3::kOutC, 1,
+  Conv3x3<S> conv3{fl::Conv3::kInC, fl::Conv3::kInH, fl::Conv3::kInW, fl::Conv3::kOutC, 1,
                    "conv3"};
-  Conv3x3<S> conv4{fs::Conv4::kInC, fs::Conv4::kInH, fs::Conv4::kInW, fs::Conv4::kOutC, 2,
+  Conv3x3<S> conv4{fl::Conv4::kInC, fl::Conv4::kInH, fl::Conv4::kInW, fl::Conv4::kOutC, 2,
                    "conv4"};
-  Dense<S> vec{fs::kVectorInputs, fs::kVectorFeatures, Activation::kTanh, "vec"};
+  Dense<S> vec{fl::kVectorInputs, fl::kVectorFeatures, Activation::kTanh, "vec"};
   Gru<S> gru{kGruIn, kHidden, "gru"};
-  Dense<S> fc1{kHidden, fs::kFc1, Activation::kTanh, "fc1"};
-  Dense<S> fc2{fs::kFc1, fs::kFc2, Activation::kTanh, "fc2"};
-  Dense<S> fc3{fs::kFc2, kActions, Activation::kLinear, "fc3"};
+  Dense<S> fc1{kHidden, fl::kFc1, Activation::kTanh, "fc1"};
+  Dense<S> fc2{fl::kFc1, fl::kFc2, Activation::kTanh, "fc2"};
+  Dense<S> fc3{fl::kFc2, kActions, Activation::kLinear, "fc3"};
 
   // Forward record and work buffers.
   Mat<S> a1_, a2_, a3_;  // conv1..3 outputs
@@ -45,7 +45,7 @@ struct PolicyNet {
   Mat<S> f1_, f2_, mean_;
   Mat<S> df2_, df1_, dh_, dx_, da3_, da2_, da1_;
 
-  static_assert(fs::kImageFeatures == fs::Conv4::kOutSize, "conv4 flattening");
+  static_assert(fl::kImageFeatures == fl::Conv4::kOutSize, "conv4 flattening");
 
   void collect(ParamList<S>& ps) {
     conv1.collect(ps);
@@ -75,8 +75,8 @@ struct PolicyNet {
     conv1.forward(image, a1_);
     conv2.forward(a1_, a2_);
     conv3.forward(a2_, a3_);
-    conv4.forward(a3_, x_.topRows(fs::kImageFeatures));
-    vec.forward(vecin, x_.bottomRows(fs::kVectorFeatures));
+    conv4.forward(a3_, x_.topRows(fl::kImageFeatures));
+    vec.forward(vecin, x_.bottomRows(fl::kVectorFeatures));
     gru.forward(x_, h0, keep, T, B, h_);
     fc1.forward(h_, f1_);
     fc2.forward(f1_, f2_);
@@ -95,9 +95,9 @@ struct PolicyNet {
     fc1.backward(h_, f1_, df1_, &dh_);
     if (dh_extra != nullptr) dh_ += *dh_extra;
     gru.backward(x_, dh_, &dx_, dh0);
-    vec.backward(vecin, x_.bottomRows(fs::kVectorFeatures),
-                 dx_.bottomRows(fs::kVectorFeatures), nullptr);
-    conv4.backward(x_.topRows(fs::kImageFeatures), dx_.topRows(fs::kImageFeatures), &da3_);
+    vec.backward(vecin, x_.bottomRows(fl::kVectorFeatures),
+                 dx_.bottomRows(fl::kVectorFeatures), nullptr);
+    conv4.backward(x_.topRows(fl::kImageFeatures), dx_.topRows(fl::kImageFeatures), &da3_);
     conv3.backward(a3_, da3_, &da2_);
     conv2.backward(a2_, da2_, &da1_);
     conv1.backward(a1_, da1_, nullptr);

@@ -16,8 +16,8 @@ add_library(pinpoint_train STATIC
   diagnose.cpp
 )
 target_include_directories(pinpoint_train PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pinpoint_train PUBLIC pinpoint_ppo pinpoint_nn pinpoint_export pinpoint_flight pinpoint_world
-  Threads::Threads PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(pinpoint_train PUBLIC pinpoint_bridge pinpoint_ppo pinpoint_nn pinpoint_export pinpoint_flight pinpoint_world
+  Threads::Threads)
 target_compile_definitions(pinpoint_train PRIVATE PINPOINT_TRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pinpoint_warnings(pinpoint_train)
 

@@ -7,9 +7,10 @@
 #include <sstream>
 
 #include "ground/nn/flight_blob.hpp"
+#include "bridge/flight_config.hpp"
 #include "pinpoint/flight/executive.hpp"
 #include "pinpoint/flight/policy.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint::train {
 
@@ -52,11 +53,11 @@ ActionErrors fixed_action_errors(const fl::WeightBlobQ15& blob, const std::vecto
   return policy_errors<fl::ArithQ15>(blob, rec);
 }
 
-ExecutiveErrors executive_errors(const fl::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec, float tmax_n) {
+ExecutiveErrors executive_errors(const fl::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec,
+                                 const fl::Config& cfg) {
   ExecutiveErrors e;
+  const float tmax_n = cfg.tmax_n;
   auto g = std::make_unique<fl::GuidanceF32>();
-  fl::Config cfg;
-  cfg.tmax_n = tmax_n;
   const fl::InitStatus st = fl::init(*g, cfg, blob);
   e.init_status = static_cast<int>(st);
   if (st != fl::InitStatus::kOk) return e;
@@ -115,6 +116,7 @@ ExportResult export_checkpoint(const Checkpoint& ck, const std::string& source,
                      "' mode checkpoint cannot be exported (only image-mode policies are the flight network)");
   }
   const Config config = parse_config(ck.config_toml, source + " (config)");
+  (void)flight_config(config, source + " (config)");  // a world the flight module cannot fly
   const std::unique_ptr<Agent> restored = restore_agent(ck, source);
   const Agent& agent = *restored;
   ExportResult r;

@@ -17,6 +17,7 @@
 
 #include "ground/train/checkpoint.hpp"
 #include "ground/train/collector.hpp"
+#include "pinpoint/flight/executive.hpp"
 #include "pinpoint/flight/weights.hpp"
 
 namespace pinpoint::train {
@@ -33,7 +34,8 @@ std::unique_ptr<pinpoint::flight::WeightBlobF32> agent_blob(const Agent& agent);
 ActionErrors float_action_errors(const pinpoint::flight::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec);
 ActionErrors fixed_action_errors(const pinpoint::flight::WeightBlobQ15& blob, const std::vector<RecordedEpisode>& rec);
 
-// The flight executive (init / reset / step, float) over the recorded sequences: max of
+// The flight executive (init / reset / step, float, configured by `config`: the world's,
+// bridge/flight_config.hpp) over the recorded sequences: max of
 // |T_exec - action_to_thrust(mean)| / Tmax over the steps where the executive inferred;
 // `skipped` counts the steps it did not (input faults, e.g. blank frames).
 struct ExecutiveErrors {
@@ -43,7 +45,7 @@ struct ExecutiveErrors {
   int init_status = 0;
 };
 ExecutiveErrors executive_errors(const pinpoint::flight::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec,
-                                 float tmax_n);
+                                 const pinpoint::flight::Config& config);
 
 struct ExportResult {
   std::unique_ptr<pinpoint::flight::WeightBlobF32> f32;

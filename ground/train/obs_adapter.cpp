@@ -2,24 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "sim/reward.hpp"
 
 namespace pinpoint::train {
-
-void flight_inputs(const Observation& obs, FlightInputs& out) {
-  // Same rule and casts as tools/flight_bridge.cpp observation_to_sensor.
-  out.frame_present = obs.camera.size == pinpoint::flight::kImageSize &&
-                      obs.camera.pixels.size() == static_cast<std::size_t>(kImagePixels);
-  out.altitude_m = static_cast<float>(obs.altimeter.altitude_m);
-  out.vz_mps = static_cast<float>(obs.altimeter.vz_mps);
-  if (out.frame_present) {
-    std::memcpy(out.pixels, obs.camera.pixels.data(), sizeof out.pixels);
-  } else {
-    std::memset(out.pixels, 0, sizeof out.pixels);
-  }
-}
 
 void state_inputs(const Observation& obs, float out[kStateInputs]) {
   for (int i = 0; i < 3; ++i) {

@@ -1,13 +1,9 @@
 // ground/train/obs_adapter.hpp - from the simulator's Observation to the networks' raw
 // inputs (before the running normalisation).
 //
-// Policy, image mode: exactly what the flight module sees through tools/flight_bridge.cpp
-// `observation_to_sensor`: altitude and vertical velocity cast to float, the pixels as
-// they are. The flight module then normalises u = (raw - offset) * scale with the blob's
-// Normalisation (flight/policy.hpp); the trainer does the same with
-// nn::normalise_policy_inputs. Without a frame of the flight module's size (no camera),
-// the image is all zeros and frame_present is false: an explicit choice (the trainer
-// warns at start-up); the flight executive would flag such a frame as missing.
+// Policy, image mode: exactly what the flight module sees, bridge/flight_inputs.hpp
+// (FlightInputs, flight_inputs). The flight module then normalises them with
+// flight::normalise_inputs (flight/policy.hpp), and so does the trainer.
 //
 // Policy, state mode (upper bound / debugging): the true state r (3, m), v (3, m/s) and
 // the mass m (kg), as float, then r and v once more through symlog(x) = sign(x) ln(1 + |x|)
@@ -23,6 +19,7 @@
 // failure factor (1 without) and the time since the start (s). Training only.
 #pragma once
 
+#include "bridge/flight_inputs.hpp"
 #include "pinpoint/flight/shapes.hpp"
 #include "sim/config.hpp"
 #include "sim/observation.hpp"
@@ -37,14 +34,6 @@ inline constexpr int kPrivilegedInputs = 14;
 inline constexpr int kCriticInputsMax = kCriticInputs + kPrivilegedInputs;
 inline constexpr double kTgoCapS = 1000.0;
 
-struct FlightInputs {
-  float pixels[kImagePixels];
-  float altitude_m;
-  float vz_mps;
-  bool frame_present;
-};
-
-void flight_inputs(const Observation& obs, FlightInputs& out);
 void state_inputs(const Observation& obs, float out[kStateInputs]);
 void critic_inputs(const Observation& obs, const RewardParams& reward, float out[kCriticInputs]);
 void privileged_inputs(const Observation& obs, const Scenario& scenario, float out[kPrivilegedInputs]);

@@ -1,6 +1,6 @@
 #include "ground/train/policy_inputs.hpp"
 
-#include "ground/nn/flight_blob.hpp"
+#include "pinpoint/flight/policy.hpp"
 #include "pinpoint/flight/thrust.hpp"
 
 namespace pinpoint::train {
@@ -16,7 +16,7 @@ void raw_policy_inputs(const Observation& obs, Mode mode, FlightInputs& fi, floa
 void normalise_policy_inputs(Mode mode, const FrozenNormalisation& fz, const FlightInputs& fi,
                              const float st[kStateInputs], float* in_u, float* vec_u) {
   if (mode == Mode::kImage) {
-    nn::normalise_policy_inputs(fz.image, fi.pixels, fi.altitude_m, fi.vz_mps, in_u, vec_u);
+    pinpoint::flight::normalise_inputs(fz.image, fi.pixels, fi.altitude_m, fi.vz_mps, in_u, vec_u);
   } else {
     for (int i = 0; i < kStateInputs; ++i) in_u[i] = (st[i] - fz.state_offset[i]) * fz.state_scale[i];
   }
@@ -24,7 +24,7 @@ void normalise_policy_inputs(Mode mode, const FrozenNormalisation& fz, const Fli
 
 Vec3 action_thrust_n(const float action[3], float tmax_n) {
   const pinpoint::flight::ThrustCommand tc = pinpoint::flight::action_to_thrust(action, tmax_n);
-  return Vec3(tc.thrust_n[0], tc.thrust_n[1], tc.thrust_n[2]);
+  return world_command(tc.thrust_n);
 }
 
 }  // namespace pinpoint::train

@@ -1,12 +1,14 @@
-#include "flight_bridge.hpp"
+#include "bridge/flight_policy.hpp"
 
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 
-#include "shipped_weights.hpp"
-#include "sim/error.hpp"
+#include "bridge/flight_inputs.hpp"
+#include "generated/shipped_weights.hpp"
+#include "common/error.hpp"
+#include "common/file.hpp"
 
 namespace pinpoint {
 
@@ -16,44 +18,13 @@ FlightArith parse_flight_arith(const std::string& name) {
   throw InputError("--arith: unknown arithmetic '" + name + "' (known: float, fixed)");
 }
 
-void observation_to_sensor(const Observation& obs, flight::link::SensorMsg& out, int64_t* t_us) {
-  *t_us = std::llround(obs.t_s * 1e6);
-  out.frame_present = obs.camera.size == flight::kImageSize &&
-                      obs.camera.pixels.size() == static_cast<size_t>(flight::kImagePixels);
-  out.frame_t_us = std::llround(obs.camera.t_s * 1e6);
-  out.image_size = static_cast<uint16_t>(flight::kImageSize);
-  out.altimeter_valid = obs.altimeter.valid;
-  out.altitude_m = static_cast<float>(obs.altimeter.altitude_m);
-  out.vertical_velocity_mps = static_cast<float>(obs.altimeter.vz_mps);
-  if (out.frame_present) {
-    std::memcpy(out.pixels, obs.camera.pixels.data(), sizeof out.pixels);
-  } else {
-    std::memset(out.pixels, 0, sizeof out.pixels);
-  }
-}
-
 std::string shipped_policy_name() { return flight::shipped::kName; }
-
-std::string init_status_text(flight::InitStatus s) {
-  switch (s) {
-    case flight::InitStatus::kOk: return "accepted";
-    case flight::InitStatus::kBlobVersion: return "wrong weight format version";
-    case flight::InitStatus::kBlobArithmetic: return "wrong arithmetic field (not a float blob)";
-    case flight::InitStatus::kBlobShape: return "network shape differs from the flight module's";
-    case flight::InitStatus::kBlobNormalisation: return "input normalisation out of range or not finite";
-    case flight::InitStatus::kBlobExponent: return "tensor exponents out of range (zero in float blobs)";
-    case flight::InitStatus::kBlobNonFinite: return "non-finite weights";
-    case flight::InitStatus::kBlobHash: return "content hash mismatch (corrupted or edited)";
-    case flight::InitStatus::kConfig: return "invalid flight configuration";
-  }
-  return "unknown init status " + std::to_string(static_cast<unsigned>(s));
-}
 
 std::shared_ptr<const FlightWeights> flight_weights(std::unique_ptr<flight::WeightBlobF32> f32, const std::string& name) {
   auto probe = std::make_unique<flight::GuidanceF32>();
   const flight::InitStatus st = flight::init(*probe, flight::Config{}, *f32);
   if (st != flight::InitStatus::kOk) {
-    std::string what = init_status_text(st);
+    std::string what = flight::to_string(st);
     if (st == flight::InitStatus::kBlobVersion) {
       what += " (" + std::to_string(f32->format_version) + ", expected " + std::to_string(flight::kWeightFormatVersion) + ")";
     }
@@ -73,11 +44,7 @@ std::string weight_blob_bytes(const flight::WeightBlobF32& blob) {
 }
 
 std::shared_ptr<const FlightWeights> read_weight_blob(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the weight blob");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_weight_blob(ss.str(), path);
+  return parse_weight_blob(read_file(path, "the weight blob"), path);
 }
 
 std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes, const std::string& name) {
@@ -99,21 +66,19 @@ struct FlightPolicyGuidance::Impl {
   flight::CameraFrame frame;
 };
 
-FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith) : FlightPolicyGuidance(arith, nullptr) {}
-
-FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights)
+FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights,
+                                           const flight::Config& config)
     : impl_(std::make_unique<Impl>()) {
   impl_->arith = arith;
   impl_->weights = std::move(weights);
   const flight::WeightBlobF32& wf = impl_->weights ? *impl_->weights->f32 : flight::shipped::kWeightsF32;
   const flight::WeightBlobQ15& wq = impl_->weights ? *impl_->weights->q15 : flight::shipped::kWeightsQ15;
-  const flight::Config config;
   const flight::InitStatus st = arith == FlightArith::kFixed ? flight::init(impl_->q15, config, wq)
                                                              : flight::init(impl_->f32, config, wf);
   if (st != flight::InitStatus::kOk) {
     const std::string name =
         impl_->weights ? impl_->weights->name : std::string("shipped weights '") + flight::shipped::kName + "'";
-    throw InputError(name + ": rejected by the flight module (" + init_status_text(st) + ", init status " +
+    throw InputError(name + ": rejected by the flight module (" + flight::to_string(st) + ", init status " +
                      std::to_string(static_cast<unsigned>(st)) + ")");
   }
 }
@@ -135,7 +100,7 @@ Vec3 FlightPolicyGuidance::command_n(const Observation& obs) {
   const flight::StepOutput o = impl_->arith == FlightArith::kFixed ? flight::step(impl_->q15, frame, alt, t_us)
                                                                    : flight::step(impl_->f32, frame, alt, t_us);
   last_status_ = o.status;
-  return Vec3(o.thrust_n[0], o.thrust_n[1], o.thrust_n[2]);
+  return world_command(o.thrust_n);
 }
 
 }  // namespace pinpoint

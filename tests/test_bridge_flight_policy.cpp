@@ -1,5 +1,5 @@
-// Observation -> flight inputs, the shipped policy flown in-process, weight blob files.
-#include "flight_bridge.hpp"
+// bridge/flight_policy: the shipped policy flown in-process, weight blob files.
+#include "bridge/flight_policy.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <functional>
 #include <string>
 
-#include "shipped_weights.hpp"
-#include "sim/error.hpp"
+#include "generated/shipped_weights.hpp"
+#include "common/error.hpp"
 
 using namespace pinpoint;
 
@@ -27,25 +27,6 @@ Observation observation(double t, bool with_frame) {
   return o;
 }
 }  // namespace
-
-TEST(FlightBridge, ConvertsUnitsTimesAndFrames) {
-  flight::link::SensorMsg m{};
-  int64_t t_us = 0;
-  observation_to_sensor(observation(12.4, true), m, &t_us);
-  EXPECT_EQ(t_us, 12400000);
-  EXPECT_EQ(m.frame_t_us, 12400000);
-  EXPECT_TRUE(m.frame_present);
-  EXPECT_EQ(m.altitude_m, static_cast<float>(3300.123456789));
-  EXPECT_EQ(m.vertical_velocity_mps, -25.5f);
-  EXPECT_EQ(m.pixels[8], 0.2f + 0.5f * 1.0f / 7.0f);
-  observation_to_sensor(observation(12.4, false), m, &t_us);
-  EXPECT_FALSE(m.frame_present);
-  // A frame of another size is not the flight module's frame.
-  Observation o = observation(1.0, true);
-  o.camera.size = 2 * flight::kImageSize;
-  observation_to_sensor(o, m, &t_us);
-  EXPECT_FALSE(m.frame_present);
-}
 
 TEST(FlightBridge, PolicyIsDeterministicAndResetClearsItsMemory) {
   for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {

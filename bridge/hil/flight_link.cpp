@@ -1,4 +1,4 @@
-#include "hil/flight_link.hpp"
+#include "bridge/hil/flight_link.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <thread>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint {
 

@@ -1,30 +1,18 @@
-#include "run_setup.hpp"
+#include "bridge/guidance_setup.hpp"
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <nlohmann/json.hpp>
 
-#include "flight_bridge.hpp"
+#include "bridge/flight_config.hpp"
+#include "bridge/flight_policy.hpp"
 #include "ground/train/agent_guidance.hpp"
 #include "ground/train/checkpoint.hpp"
 #include "ground/train/export_policy.hpp"
-#include "sim/error.hpp"
-#include "sim/results_io.hpp"
-#include "sim/world.hpp"
+#include "common/error.hpp"
+#include "common/file.hpp"
 #include "sim/zemzev.hpp"
 
 namespace pinpoint {
-
-Config load_run_config(const std::string& path) { return path.empty() ? Config{} : load_config(path); }
-
-EnvironmentFactory environment_factory(const Config& config) {
-  // The terrain (and the camera's radiance map) is built once and shared by all threads.
-  const std::shared_ptr<const World> world = make_world(config);
-  std::fprintf(stderr, "%s\n", world->describe().c_str());
-  return environment_factory(world);
-}
 
 GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith) {
   return guidance_setup(name, config, arith, "").make;
@@ -36,17 +24,14 @@ std::string read_bytes(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path + ": is a folder, not a weights file (a training run's checkpoint is FOLDER/checkpoint.bin)");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the weights file (--weights)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return read_file(path, "the weights file (--weights)");
 }
 
-GuidanceFactory flight_policy(FlightArith a, std::shared_ptr<const FlightWeights> w) {
+GuidanceFactory flight_policy(FlightArith a, std::shared_ptr<const FlightWeights> w, const Config& world) {
+  const flight::Config c = flight_config(world);
   // One instance now: weights the flight module rejects fail here, before any output.
-  (void)FlightPolicyGuidance(a, w);
-  return [a, w]() { return std::make_unique<FlightPolicyGuidance>(a, w); };
+  (void)FlightPolicyGuidance(a, w, c);
+  return [a, w, c]() { return std::make_unique<FlightPolicyGuidance>(a, w, c); };
 }
 }  // namespace
 
@@ -64,7 +49,7 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
   if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, policy)");
   g.needs_camera = true;
   if (weights.empty()) {
-    g.make = flight_policy(a, nullptr);
+    g.make = flight_policy(a, nullptr, config);
     g.label = "policy " + shipped_policy_name() + " " + arith;
     return g;
   }
@@ -74,7 +59,7 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
       throw InputError(weights + ": neither a training checkpoint (no PINPOINT-TRAIN-CHECKPOINT header) nor a float weight blob (" +
                        std::to_string(bytes.size()) + " bytes, a blob has " + std::to_string(sizeof(flight::WeightBlobF32)) + ")");
     }
-    g.make = flight_policy(a, parse_weight_blob(bytes, weights));
+    g.make = flight_policy(a, parse_weight_blob(bytes, weights), config);
     g.label = "policy blob:" + weights + " " + arith;
     return g;
   }
@@ -92,32 +77,13 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
   g.label = "policy checkpoint:" + weights + " (" + ck.mode + ", update " + std::to_string(ck.updates) + ") " + arith;
   if (mode == train::Mode::kImage) {
     // The flight network: its blob (with the frozen input statistics) through the executive.
-    g.make = flight_policy(a, flight_weights(train::agent_blob(*agent), weights));
+    g.make = flight_policy(a, flight_weights(train::agent_blob(*agent), weights), config);
     return g;
   }
   // The state policy is not the flight network: the trainer's forward pass, in-process.
   g.needs_camera = false;
   g.make = train::agent_guidance_factory(agent, config);
   return g;
-}
-
-namespace {
-std::string& invocation() {
-  static std::string s;
-  return s;
-}
-}  // namespace
-
-void set_invocation(int argc, char** argv) {
-  std::string s;
-  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
-  invocation() = s;
-}
-
-void record_run(const std::string& dir, const Config& config, uint64_t seed, const std::string& guidance) {
-  write_file_atomic((std::filesystem::path(dir) / "config.toml").string(), to_toml(config));
-  nlohmann::json j{{"seed", seed}, {"guidance", guidance}, {"command", invocation()}, {"version", "0.1.0"}};
-  write_file_atomic((std::filesystem::path(dir) / "run.json").string(), j.dump(2) + "\n");
 }
 
 }  // namespace pinpoint

@@ -1,14 +1,13 @@
-// The bridge between the simulator's observation and the flight module's inputs, and the
-// learned policy flown in-process behind the simulator's Guidance interface. The HIL
-// harness (tools/hil/) converts through the very same function, so an in-process run and
-// a rig run of the same scenarios see the same input bits.
+// bridge/flight_policy.hpp - the learned policy flown in-process through the flight
+// executive behind the simulator's Guidance interface, and the weight sets it flies. Its
+// inputs come from bridge/flight_inputs.hpp, as the rig's (bridge/hil/) do, so an
+// in-process run and a rig run of the same scenarios see the same input bits.
 #pragma once
 #include <cstdint>
 #include <memory>
 #include <string>
 
 #include "pinpoint/flight/executive.hpp"
-#include "pinpoint/flight/link.hpp"
 #include "sim/guidance.hpp"
 
 namespace pinpoint {
@@ -16,11 +15,6 @@ namespace pinpoint {
 enum class FlightArith { kFloat, kFixed };
 // "float" / "fixed"; InputError otherwise.
 FlightArith parse_flight_arith(const std::string& name);
-
-// Observation -> the flight module's sensor message (time stamps in integer us, pixels
-// and altimeter values rounded to float32). No frame when the observation carries none
-// of the flight module's size.
-void observation_to_sensor(const Observation& obs, flight::link::SensorMsg& out, int64_t* t_us);
 
 // Name of the shipped weight header (flight/generated/shipped_weights.hpp).
 std::string shipped_policy_name();
@@ -45,15 +39,13 @@ std::string weight_blob_bytes(const flight::WeightBlobF32& blob);
 std::shared_ptr<const FlightWeights> read_weight_blob(const std::string& path);
 // The same on the file's bytes, read already; `name` is the file in messages.
 std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes, const std::string& name);
-// What InitStatus `s` means, for messages ("content hash mismatch", ...).
-std::string init_status_text(flight::InitStatus s);
-
 // A policy run through the flight executive in this process, one instance per thread:
-// the shipped header (flight/generated/shipped_weights.hpp), or `weights`.
+// the shipped header (flight/generated/shipped_weights.hpp), or `weights`, with the
+// executive configured by `config` (bridge/flight_config.hpp derives it from the world's).
 class FlightPolicyGuidance final : public Guidance {
  public:
-  explicit FlightPolicyGuidance(FlightArith arith);
-  FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights);
+  explicit FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights = nullptr,
+                                const flight::Config& config = flight::Config{});
   ~FlightPolicyGuidance() override;
   void reset(const Scenario& scenario) override;
   Vec3 command_n(const Observation& obs) override;

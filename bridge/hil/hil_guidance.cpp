@@ -1,4 +1,4 @@
-#include "hil/hil_guidance.hpp"
+#include "bridge/hil/hil_guidance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <limits>
 #include <thread>
 
-#include "flight_bridge.hpp"
-#include "sim/error.hpp"
+#include "bridge/flight_inputs.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint {
 
@@ -211,7 +211,7 @@ Vec3 HilGuidance::command_n(const Observation& obs) {
       answered = true;
       ++stats_.replies;
       stats_.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-      last_command_ = Vec3(c->thrust_n[0], c->thrust_n[1], c->thrust_n[2]);
+      last_command_ = world_command(c->thrust_n);
     }
   }
   if (!answered) {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "hil/flight_link.hpp"
+#include "bridge/hil/flight_link.hpp"
 #include "sim/guidance.hpp"
 
 namespace pinpoint {

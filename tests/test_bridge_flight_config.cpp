@@ -1,0 +1,75 @@
+// bridge/flight_config: the flight configuration derived from the world's, and the
+// mismatches the flight module cannot honour refused with both values named.
+#include "bridge/flight_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "common/error.hpp"
+
+using namespace pinpoint;
+
+namespace {
+std::string refusal(const Config& c) {
+  try {
+    (void)flight_config(c, "world.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// The world's defaults give exactly the flight module's defaults: the defaults of the two
+// sides cannot drift apart unnoticed.
+TEST(FlightConfig, TheDefaultWorldGivesTheFlightModulesDefaults) {
+  const flight::Config c = flight_config(Config{});
+  const flight::Config d;
+  EXPECT_EQ(c.tmax_n, d.tmax_n);
+  EXPECT_EQ(c.period_us, d.period_us);
+  EXPECT_EQ(c.fallback_thrust_up_n, d.fallback_thrust_up_n);
+  EXPECT_EQ(c.hold_steps, d.hold_steps);
+  EXPECT_EQ(c.max_frame_age_us, d.max_frame_age_us);
+}
+
+TEST(FlightConfig, ThrustLimitAndHoverFallbackFollowTheVehicle) {
+  Config w;
+  w.vehicle.tmax_n = 3000.0;
+  flight::Config c = flight_config(w);
+  EXPECT_EQ(c.tmax_n, 3000.0f);
+  EXPECT_EQ(c.fallback_thrust_up_n, static_cast<float>(1500.0 * 1.62));
+  w.vehicle.tmax_n = 2000.0;  // cannot hover: the fallback is the whole thrust
+  c = flight_config(w);
+  EXPECT_EQ(c.fallback_thrust_up_n, 2000.0f);
+  w.vehicle.wet_mass_kg = 1000.0;
+  w.world.gravity_mps2 = 1.0;
+  EXPECT_EQ(flight_config(w).fallback_thrust_up_n, 1000.0f);
+}
+
+TEST(FlightConfig, AnotherImageSizeIsRefusedNamingBothSizes) {
+  Config w;
+  w.camera.size = 32;
+  const std::string m = refusal(w);
+  EXPECT_NE(m.find("world.toml: camera.size = 32"), std::string::npos) << m;
+  EXPECT_NE(m.find(std::to_string(flight::kImageSize) + " x " + std::to_string(flight::kImageSize)), std::string::npos) << m;
+}
+
+TEST(FlightConfig, AnotherGuidancePeriodIsRefusedNamingBothPeriods) {
+  Config w;
+  w.episode.dt_s = 0.1;
+  const std::string m = refusal(w);
+  EXPECT_NE(m.find("episode.dt_s = 0.1 s"), std::string::npos) << m;
+  EXPECT_NE(m.find("0.2 s guidance period"), std::string::npos) << m;
+  w.episode.dt_s = 0.2000001;  // rounds to the same microsecond count: accepted
+  EXPECT_EQ(flight_config(w).period_us, flight::kGuidancePeriodUs);
+}
+
+TEST(FlightConfig, TheFlightComputerGetsEveryDerivedValue) {
+  Config w;
+  w.vehicle.tmax_n = 3000.0;
+  const std::vector<std::string> a = flight_computer_args(flight_config(w), w.camera.size);
+  const std::vector<std::string> expected = {"--tmax-n", "3000", "--fallback-n", "2430", "--period-us", "200000",
+                                             "--image-size", std::to_string(flight::kImageSize)};
+  EXPECT_EQ(a, expected);
+}

@@ -1,0 +1,40 @@
+#include "run_context.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "sim/results_io.hpp"
+#include "sim/world.hpp"
+
+namespace pinpoint {
+
+Config load_run_config(const std::string& path) { return path.empty() ? Config{} : load_config(path); }
+
+EnvironmentFactory environment_factory(const Config& config) {
+  // The terrain (and the camera's radiance map) is built once and shared by all threads.
+  const std::shared_ptr<const World> world = make_world(config);
+  std::fprintf(stderr, "%s\n", world->describe().c_str());
+  return environment_factory(world);
+}
+
+namespace {
+std::string& invocation() {
+  static std::string s;
+  return s;
+}
+}  // namespace
+
+void set_invocation(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  invocation() = s;
+}
+
+void record_run(const std::string& dir, const Config& config, uint64_t seed, const std::string& guidance) {
+  write_file_atomic((std::filesystem::path(dir) / "config.toml").string(), to_toml(config));
+  nlohmann::json j{{"seed", seed}, {"guidance", guidance}, {"command", invocation()}, {"version", "0.1.0"}};
+  write_file_atomic((std::filesystem::path(dir) / "run.json").string(), j.dump(2) + "\n");
+}
+
+}  // namespace pinpoint

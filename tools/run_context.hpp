@@ -1,0 +1,22 @@
+// What every simulating subcommand shares: loading the configuration, making the
+// environment, and recording the run's configuration and seed in its output folder. The
+// guidance named on the command line is bridge/guidance_setup.hpp's.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "bridge/guidance_setup.hpp"
+#include "sim/config.hpp"
+#include "sim/monte_carlo.hpp"
+
+namespace pinpoint {
+
+// Defaults when `path` is empty.
+Config load_run_config(const std::string& path);
+EnvironmentFactory environment_factory(const Config& config);
+// The command line of this process, kept by main() for the run records.
+void set_invocation(int argc, char** argv);
+// Writes DIR/config.toml and DIR/run.json (command line, seed, guidance).
+void record_run(const std::string& dir, const Config& config, uint64_t seed, const std::string& guidance);
+
+}  // namespace pinpoint
