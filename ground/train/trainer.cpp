@@ -7,30 +7,19 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
-#include "sim/error.hpp"
-#include "sim/format.hpp"
+#include "common/error.hpp"
+#include "common/file.hpp"
+#include "bridge/flight_config.hpp"
+#include "common/format.hpp"
 #include "sim/results_io.hpp"
 #include "sim/zemzev.hpp"
 #include "ground/train/agent_guidance.hpp"
 
 namespace pinpoint::train {
 
-#define PINPOINT_AUX_COLUMNS                                                                                  \
-  "aux_pos_rmse_m_0_100,aux_pos_rmse_m_100_500,aux_pos_rmse_m_500_1000,aux_pos_rmse_m_1000_2000,"              \
-  "aux_pos_rmse_m_2000_up,aux_vel_rmse_mps_0_100,aux_vel_rmse_mps_100_500,aux_vel_rmse_mps_500_1000,"          \
-  "aux_vel_rmse_mps_1000_2000,aux_vel_rmse_mps_2000_up"
-
-const char* const kTrainCsvHeader =
-    "update,episodes,env_steps,mean_return,pos_err_mean_m,pos_err_max_m,vel_err_mean_mps,vel_err_max_mps,"
-    "fuel_mean_kg,success_rate,out_of_terrain,kl,clip_fraction,entropy,value_loss,policy_loss,explained_variance,"
-    "clip,lr,log_std_mean,epochs_run,early_stopped,teacher_share,teacher_episodes,imitation_coef,imitation_loss,"
-    "aux_loss," PINPOINT_AUX_COLUMNS ",steps_per_s,wall_s,rollout_s,render_s,inference_s,update_s";
-
-const char* const kEvalCsvHeader =
-    "update,episodes,env_steps,wall_s,pos_err_mean_m,pos_err_max_m,vel_err_mean_mps,vel_err_max_mps,fuel_mean_kg,"
-    "success_rate," PINPOINT_AUX_COLUMNS ",score,best";
-#undef PINPOINT_AUX_COLUMNS
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -38,43 +27,134 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 std::string f(double v) { return format_double(v); }
 std::string path_in(const std::string& dir, const char* name) { return (std::filesystem::path(dir) / name).string(); }
 
-void aux_csv(std::ostream& os, const AuxBands& a) {
-  for (int b = 0; b < kAuxBands; ++b) os << ',' << format_double(a.pos_rmse(b));
-  for (int b = 0; b < kAuxBands; ++b) os << ',' << format_double(a.vel_rmse(b));
+std::string read_text(const std::string& path) { return read_file_if_present(path).value_or(std::string()); }
+}  // namespace
+
+namespace {
+// A CSV file's columns, stated once: each column's name and how a row gives its value.
+// The header, the rows and the resume's lookups by name all walk the same table.
+template <class Row>
+struct CsvSchema {
+  struct Column {
+    std::string name;
+    std::function<std::string(const Row&)> value;
+  };
+  std::vector<Column> columns;
+
+  void add(std::string name, std::function<std::string(const Row&)> value) {
+    columns.push_back({std::move(name), std::move(value)});
+  }
+  std::string header() const {
+    std::string h;
+    for (const Column& c : columns) h += (h.empty() ? "" : ",") + c.name;
+    return h;
+  }
+  std::string row(const Row& r) const {
+    std::string out;
+    for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i].value(r);
+    return out;
+  }
+  std::size_t index(const std::string& name) const {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      if (columns[i].name == name) return i;
+    }
+    throw std::logic_error("no CSV column " + name);
+  }
+};
+
+// The altitude bands of collector.hpp (kAuxBandFirstBin) as column-name suffixes.
+constexpr const char* kAuxBandNames[kAuxBands] = {"0_100", "100_500", "500_1000", "1000_2000", "2000_up"};
+
+template <class Row>
+void add_aux_columns(CsvSchema<Row>& s) {
+  for (int b = 0; b < kAuxBands; ++b) {
+    s.add(std::string("aux_pos_rmse_m_") + kAuxBandNames[b], [b](const Row& r) { return f(r.aux.pos_rmse(b)); });
+  }
+  for (int b = 0; b < kAuxBands; ++b) {
+    s.add(std::string("aux_vel_rmse_mps_") + kAuxBandNames[b], [b](const Row& r) { return f(r.aux.vel_rmse(b)); });
+  }
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+template <class T>
+std::string n(T v) { return std::to_string(v); }
+
+const CsvSchema<UpdateRow>& train_csv() {
+  static const CsvSchema<UpdateRow> s = [] {
+    using R = const UpdateRow&;
+    CsvSchema<UpdateRow> c;
+    c.add("update", [](R r) { return n(r.update); });
+    c.add("episodes", [](R r) { return n(r.episodes); });
+    c.add("env_steps", [](R r) { return n(r.env_steps); });
+    c.add("mean_return", [](R r) { return f(r.mean_return); });
+    c.add("pos_err_mean_m", [](R r) { return f(r.pos_mean); });
+    c.add("pos_err_max_m", [](R r) { return f(r.pos_max); });
+    c.add("vel_err_mean_mps", [](R r) { return f(r.vel_mean); });
+    c.add("vel_err_max_mps", [](R r) { return f(r.vel_max); });
+    c.add("fuel_mean_kg", [](R r) { return f(r.fuel_mean); });
+    c.add("success_rate", [](R r) { return f(r.success); });
+    c.add("out_of_terrain", [](R r) { return n(r.out_of_terrain); });
+    c.add("kl", [](R r) { return f(r.diag.kl); });
+    c.add("clip_fraction", [](R r) { return f(r.diag.clip_fraction); });
+    c.add("entropy", [](R r) { return f(r.diag.entropy); });
+    c.add("value_loss", [](R r) { return f(r.diag.value_loss); });
+    c.add("policy_loss", [](R r) { return f(r.diag.policy_loss); });
+    c.add("explained_variance", [](R r) { return f(r.diag.explained_variance); });
+    c.add("clip", [](R r) { return f(r.diag.clip); });
+    c.add("lr", [](R r) { return f(r.lr); });
+    c.add("log_std_mean", [](R r) { return f(r.diag.log_std_mean); });
+    c.add("epochs_run", [](R r) { return n(r.diag.epochs_run); });
+    c.add("early_stopped", [](R r) { return n(r.diag.early_stopped ? 1 : 0); });
+    c.add("teacher_share", [](R r) { return f(r.teacher_share); });
+    c.add("teacher_episodes", [](R r) { return n(r.teacher_episodes); });
+    c.add("imitation_coef", [](R r) { return f(r.imitation_coef); });
+    c.add("imitation_loss", [](R r) { return f(r.diag.imitation_loss); });
+    c.add("aux_loss", [](R r) { return f(r.diag.aux_loss); });
+    add_aux_columns(c);
+    // The measured time split: the last kTimingColumns columns.
+    c.add("steps_per_s", [](R r) { return f(r.steps_per_s); });
+    c.add("wall_s", [](R r) { return f(r.wall_s); });
+    c.add("rollout_s", [](R r) { return f(r.rollout_s); });
+    c.add("render_s", [](R r) { return f(r.render_s); });
+    c.add("inference_s", [](R r) { return f(r.inference_s); });
+    c.add("update_s", [](R r) { return f(r.update_s); });
+    return c;
+  }();
+  return s;
+}
+
+const CsvSchema<EvalRow>& eval_csv() {
+  static const CsvSchema<EvalRow> s = [] {
+    using R = const EvalRow&;
+    CsvSchema<EvalRow> c;
+    c.add("update", [](R r) { return n(r.update); });
+    c.add("episodes", [](R r) { return n(r.episodes); });
+    c.add("env_steps", [](R r) { return n(r.env_steps); });
+    c.add("wall_s", [](R r) { return f(r.wall_s); });
+    c.add("pos_err_mean_m", [](R r) { return f(r.pos_mean); });
+    c.add("pos_err_max_m", [](R r) { return f(r.pos_max); });
+    c.add("vel_err_mean_mps", [](R r) { return f(r.vel_mean); });
+    c.add("vel_err_max_mps", [](R r) { return f(r.vel_max); });
+    c.add("fuel_mean_kg", [](R r) { return f(r.fuel_mean); });
+    c.add("success_rate", [](R r) { return f(r.success); });
+    add_aux_columns(c);
+    c.add("score", [](R r) { return f(r.score); });
+    c.add("best", [](R r) { return n(r.best ? 1 : 0); });
+    return c;
+  }();
+  return s;
 }
 }  // namespace
 
-std::string UpdateRow::csv() const {
-  std::ostringstream os;
-  os << update << ',' << episodes << ',' << env_steps << ',' << f(mean_return) << ',' << f(pos_mean) << ','
-     << f(pos_max) << ',' << f(vel_mean) << ',' << f(vel_max) << ',' << f(fuel_mean) << ',' << f(success) << ','
-     << out_of_terrain << ',' << f(diag.kl) << ',' << f(diag.clip_fraction) << ',' << f(diag.entropy) << ','
-     << f(diag.value_loss) << ',' << f(diag.policy_loss) << ',' << f(diag.explained_variance) << ',' << f(diag.clip)
-     << ',' << f(lr) << ',' << f(diag.log_std_mean) << ',' << diag.epochs_run << ',' << (diag.early_stopped ? 1 : 0)
-     << ',' << f(teacher_share) << ',' << teacher_episodes << ',' << f(imitation_coef) << ',' << f(diag.imitation_loss)
-     << ',' << f(diag.aux_loss);
-  aux_csv(os, aux);
-  os << ',' << f(steps_per_s) << ',' << f(wall_s) << ',' << f(rollout_s) << ',' << f(render_s) << ','
-     << f(inference_s) << ',' << f(update_s);
-  return os.str();
+const std::string& train_csv_header() {
+  static const std::string h = train_csv().header();
+  return h;
 }
-
-std::string EvalRow::csv() const {
-  std::ostringstream os;
-  os << update << ',' << episodes << ',' << env_steps << ',' << f(wall_s) << ',' << f(pos_mean) << ',' << f(pos_max)
-     << ',' << f(vel_mean) << ',' << f(vel_max) << ',' << f(fuel_mean) << ',' << f(success);
-  aux_csv(os, aux);
-  os << ',' << f(score) << ',' << (best ? 1 : 0);
-  return os.str();
+const std::string& eval_csv_header() {
+  static const std::string h = eval_csv().header();
+  return h;
 }
+std::string UpdateRow::csv() const { return train_csv().row(*this); }
+std::string EvalRow::csv() const { return eval_csv().row(*this); }
 
 namespace {
 // Means and maxima of one collection's terminal records (train.csv and eval.csv rows).
@@ -104,10 +184,10 @@ EpisodeStats episode_stats(const std::vector<EpisodeOutcome>& episodes) {
 }
 
 // Rows of a CSV whose first column is an update index <= `last` (resume drops later ones).
-std::string rows_up_to(const std::string& text, const char* header, std::int64_t last,
+std::string rows_up_to(const std::string& text, const std::string& header, std::int64_t last,
                        const std::function<void(const std::string&)>& each = {}) {
   std::istringstream in(text);
-  std::string line, out = std::string(header) + "\n";
+  std::string line, out = header + "\n";
   bool first = true;
   while (std::getline(in, line)) {
     if (first) {
@@ -153,6 +233,8 @@ Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed
   agent_ = std::make_unique<Agent>(tc_, seed_);
   collector_ = std::make_unique<Collector>(config_, make_env, tc_.mode, tc_.threads, tc_.reward_scale);
   collector_->set_teacher(make_teacher(tc_, config_));
+  // The image policy is the flight network: a world it cannot fly is refused before training.
+  if (tc_.mode == Mode::kImage) (void)flight_config(config_, "train (world configuration)");
   if (tc_.mode == Mode::kImage && !config_.camera.enabled) {
     std::fprintf(stderr,
                  "train: WARNING: image mode without a camera (camera.enabled = false): the policy sees an all-zero "
@@ -161,9 +243,9 @@ Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed
   if (fresh) {
     write_file_atomic(path_in(dir_, "config.toml"), to_toml(config_));
     write_file_atomic(path_in(dir_, "train.toml"), train_config_toml(tc_));
-    csv_ = std::string(kTrainCsvHeader) + "\n";
+    csv_ = train_csv_header() + "\n";
     write_file_atomic(csv_path(), csv_);
-    eval_csv_ = std::string(kEvalCsvHeader) + "\n";
+    eval_csv_ = eval_csv_header() + "\n";
     if (tc_.eval_every > 0) write_file_atomic(eval_csv_path(), eval_csv_);
   }
 }
@@ -183,17 +265,20 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const Facto
   t->warmed_up_ = ck.warmed_up;
   // Keep the rows of updates 1 .. ck.updates (a later row belongs to an update whose
   // checkpoint was never written); the best evaluation score comes back from eval.csv.
-  t->csv_ = rows_up_to(read_text(t->csv_path()), kTrainCsvHeader, ck.updates);
+  t->csv_ = rows_up_to(read_text(t->csv_path()), train_csv_header(), ck.updates);
   check_rows_complete(t->csv_, ck.updates, t->csv_path());
   Trainer* tp = t.get();
-  t->eval_csv_ = rows_up_to(read_text(t->eval_csv_path()), kEvalCsvHeader, ck.updates, [tp](const std::string& line) {
+  const std::size_t pos = eval_csv().index("pos_err_mean_m"), vel = eval_csv().index("vel_err_mean_mps"),
+                    success = eval_csv().index("success_rate");
+  const std::size_t cells = std::max({pos, vel, success}) + 1;
+  t->eval_csv_ = rows_up_to(read_text(t->eval_csv_path()), eval_csv_header(), ck.updates, [&](const std::string& line) {
     // The score of each row under today's rule (eval_score) from its pos, vel and success
-    // columns (5th, 7th, 10th), not its score column: a rule changed since keeps one scale.
+    // columns, not its score column: a rule changed since keeps one scale.
     std::vector<double> v;
     std::istringstream in(line);
     std::string cell;
-    while (std::getline(in, cell, ',') && v.size() < 10) v.push_back(std::stod(cell));
-    if (v.size() == 10) tp->best_score_ = std::min(tp->best_score_, eval_score(v[4], v[6], v[9]));
+    while (std::getline(in, cell, ',') && v.size() < cells) v.push_back(std::stod(cell));
+    if (v.size() == cells) tp->best_score_ = std::min(tp->best_score_, eval_score(v[pos], v[vel], v[success]));
   });
   if (tc.eval_every > 0) write_file_atomic(t->eval_csv_path(), t->eval_csv_);
   write_file_atomic(t->csv_path(), t->csv_);

@@ -7,20 +7,15 @@
 // parameters of an uninterrupted run bit for bit (wall-time columns aside; they are the
 // last six of train.csv). On resume, rows after the checkpoint's update are dropped.
 //
-// train.csv columns: update, episodes, env_steps, mean_return, pos_err_mean_m,
-// pos_err_max_m, vel_err_mean_mps, vel_err_max_mps, fuel_mean_kg, success_rate,
-// out_of_terrain, kl, clip_fraction, entropy, value_loss, policy_loss, explained_variance,
-// clip, lr, log_std_mean, epochs_run, early_stopped, the privileged-training columns
-// teacher_share (the schedule's beta), teacher_episodes (flown by the teacher),
-// imitation_coef, imitation_loss, aux_loss, aux_pos_rmse_m_<band>, aux_vel_rmse_mps_<band>
-// (the auxiliary head's r, v errors over the rollout per altitude band of collector.hpp;
-// nan without a head or without steps in the band), then the measured time split:
-// steps_per_s, wall_s (cumulative), rollout_s (collection wall time), render_s (sensor
-// time summed over workers), inference_s (rollout forward passes summed over workers),
-// update_s (the PPO update: window forward + backward passes and Adam).
-// eval.csv (every eval_every updates): update, episodes, env_steps, wall_s, pos_err_mean_m,
-// pos_err_max_m, vel_err_mean_mps, vel_err_max_mps, fuel_mean_kg, success_rate, the
-// aux_pos_rmse_m_<band> and aux_vel_rmse_mps_<band> columns, score, best; best.bin is the checkpoint of the best-scoring evaluation so far (resume keeps it).
+// train.csv and eval.csv (every eval_every updates; best.bin is the checkpoint of the
+// best-scoring evaluation so far, resume keeps it): their columns are stated once, in the
+// column tables of trainer.cpp (train_csv / eval_csv: name and value of each), from which
+// the headers below, the rows and the resume's lookups are made. train.csv holds the
+// update's rollout outcomes, the PPO diagnostics, the privileged-training columns, the
+// auxiliary head's r, v errors per altitude band of collector.hpp (nan without a head or
+// without steps in the band), and last the time split (steps_per_s, wall_s, rollout_s,
+// render_s, inference_s, update_s); eval.csv the evaluation's outcomes, the same band
+// errors, score and best.
 #pragma once
 
 #include <cstdint>
@@ -40,8 +35,8 @@ namespace pinpoint::train {
 inline constexpr std::uint64_t kWarmupFamily = 0x7761726dULL;  // "warm"
 inline constexpr std::uint64_t kTrainFamily = 0x74726169ULL;   // "trai"
 inline constexpr std::uint64_t kEvalFamily = 0x6576616cULL;    // "eval"
-extern const char* const kTrainCsvHeader;
-extern const char* const kEvalCsvHeader;
+const std::string& train_csv_header();
+const std::string& eval_csv_header();
 inline constexpr int kTimingColumns = 6;
 
 struct Budget {
