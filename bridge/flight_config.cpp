@@ -8,7 +8,7 @@
 
 namespace pinpoint {
 
-flight::Config flight_config(const Config& world, const std::string& source) {
+flight::FlightConfig flight_config(const Config& world, const std::string& source) {
   if (world.camera.size != flight::kImageSize) {
     throw InputError(source + ": camera.size = " + std::to_string(world.camera.size) + ", but the flight module's network takes " +
                      std::to_string(flight::kImageSize) + " x " + std::to_string(flight::kImageSize) +
@@ -19,7 +19,7 @@ flight::Config flight_config(const Config& world, const std::string& source) {
     throw InputError(source + ": episode.dt_s = " + format_double(world.episode.dt_s) + " s, but the flight module is built for a " +
                      built + " s guidance period (the network's time step): set episode.dt_s = " + built);
   }
-  flight::Config c;
+  flight::FlightConfig c;
   c.tmax_n = static_cast<float>(world.vehicle.tmax_n);
   c.period_us = flight::kGuidancePeriodUs;
   const double hover_n = world.vehicle.wet_mass_kg * world.world.gravity_mps2;
@@ -31,7 +31,7 @@ flight::Config flight_config(const Config& world, const std::string& source) {
   return c;
 }
 
-std::vector<std::string> flight_computer_args(const flight::Config& c, int image_size) {
+std::vector<std::string> flight_computer_args(const flight::FlightConfig& c, int image_size) {
   return {"--tmax-n", format_double(c.tmax_n), "--fallback-n", format_double(c.fallback_thrust_up_n),
           "--period-us", std::to_string(c.period_us), "--image-size", std::to_string(image_size)};
 }

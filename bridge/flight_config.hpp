@@ -18,10 +18,10 @@ namespace pinpoint {
 // what the flight module cannot honour: a camera.size other than its compiled frame size,
 // a guidance period other than the one it was built for, a configuration its init()
 // refuses. `source` names the configuration in messages.
-flight::Config flight_config(const Config& world, const std::string& source = "configuration");
+flight::FlightConfig flight_config(const Config& world, const std::string& source = "configuration");
 
 // The flight computer's start-up options carrying `c` (flight/fc/flight_computer.cpp
 // checks them as init() does and refuses an image size other than its compiled one).
-std::vector<std::string> flight_computer_args(const flight::Config& c, int image_size);
+std::vector<std::string> flight_computer_args(const flight::FlightConfig& c, int image_size);
 
 }  // namespace pinpoint

@@ -22,7 +22,7 @@ std::string shipped_policy_name() { return flight::shipped::kName; }
 
 std::shared_ptr<const FlightWeights> flight_weights(std::unique_ptr<flight::WeightBlobF32> f32, const std::string& name) {
   auto probe = std::make_unique<flight::GuidanceF32>();
-  const flight::InitStatus st = flight::init(*probe, flight::Config{}, *f32);
+  const flight::InitStatus st = flight::init(*probe, flight::FlightConfig{}, *f32);
   if (st != flight::InitStatus::kOk) {
     std::string what = flight::to_string(st);
     if (st == flight::InitStatus::kBlobVersion) {
@@ -63,11 +63,11 @@ struct FlightPolicyGuidance::Impl {
   flight::GuidanceF32 f32;
   flight::GuidanceQ15 q15;
   flight::link::SensorMsg sensor;
-  flight::CameraFrame frame;
+  flight::FlightCameraFrame frame;
 };
 
 FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights,
-                                           const flight::Config& config)
+                                           const flight::FlightConfig& config)
     : impl_(std::make_unique<Impl>()) {
   impl_->arith = arith;
   impl_->weights = std::move(weights);
@@ -93,10 +93,10 @@ void FlightPolicyGuidance::reset(const Scenario&) {
 Vec3 FlightPolicyGuidance::command_n(const Observation& obs) {
   int64_t t_us = 0;
   observation_to_sensor(obs, impl_->sensor, &t_us);
-  const flight::AltimeterSample alt{impl_->sensor.altitude_m, impl_->sensor.vertical_velocity_mps, impl_->sensor.altimeter_valid};
+  const flight::FlightAltimeterSample alt{impl_->sensor.altitude_m, impl_->sensor.vertical_velocity_mps, impl_->sensor.altimeter_valid};
   impl_->frame.t_us = impl_->sensor.frame_t_us;
   std::memcpy(impl_->frame.pixels, impl_->sensor.pixels, sizeof impl_->frame.pixels);
-  const flight::CameraFrame* frame = impl_->sensor.frame_present ? &impl_->frame : nullptr;
+  const flight::FlightCameraFrame* frame = impl_->sensor.frame_present ? &impl_->frame : nullptr;
   const flight::StepOutput o = impl_->arith == FlightArith::kFixed ? flight::step(impl_->q15, frame, alt, t_us)
                                                                    : flight::step(impl_->f32, frame, alt, t_us);
   last_status_ = o.status;

@@ -45,7 +45,7 @@ std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes,
 class FlightPolicyGuidance final : public Guidance {
  public:
   explicit FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights = nullptr,
-                                const flight::Config& config = flight::Config{});
+                                const flight::FlightConfig& config = flight::FlightConfig{});
   ~FlightPolicyGuidance() override;
   void reset(const Scenario& scenario) override;
   Vec3 command_n(const Observation& obs) override;

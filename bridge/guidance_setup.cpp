@@ -28,7 +28,7 @@ std::string read_bytes(const std::string& path) {
 }
 
 GuidanceFactory flight_policy(FlightArith a, std::shared_ptr<const FlightWeights> w, const Config& world) {
-  const flight::Config c = flight_config(world);
+  const flight::FlightConfig c = flight_config(world);
   // One instance now: weights the flight module rejects fail here, before any output.
   (void)FlightPolicyGuidance(a, w, c);
   return [a, w, c]() { return std::make_unique<FlightPolicyGuidance>(a, w, c); };

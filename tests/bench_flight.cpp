@@ -15,11 +15,11 @@ namespace gen = pinpoint::flight::generated::random_seed1;
 
 template <class A>
 void bench_step(benchmark::State& state, const typename A::Blob& w) {
-  auto g = std::make_unique<fl::Guidance<A>>();
-  auto frame = std::make_unique<fl::CameraFrame>();
+  auto g = std::make_unique<fl::FlightGuidance<A>>();
+  auto frame = std::make_unique<fl::FlightCameraFrame>();
   flight_test::Rng rng(1);
   flight_test::random_image(rng, frame->pixels);
-  if (fl::init(*g, fl::Config{}, w) != fl::InitStatus::kOk) {
+  if (fl::init(*g, fl::FlightConfig{}, w) != fl::InitStatus::kOk) {
     state.SkipWithError("init failed");
     return;
   }

@@ -24,8 +24,8 @@ std::string refusal(const Config& c) {
 // The world's defaults give exactly the flight module's defaults: the defaults of the two
 // sides cannot drift apart unnoticed.
 TEST(FlightConfig, TheDefaultWorldGivesTheFlightModulesDefaults) {
-  const flight::Config c = flight_config(Config{});
-  const flight::Config d;
+  const flight::FlightConfig c = flight_config(Config{});
+  const flight::FlightConfig d;
   EXPECT_EQ(c.tmax_n, d.tmax_n);
   EXPECT_EQ(c.period_us, d.period_us);
   EXPECT_EQ(c.fallback_thrust_up_n, d.fallback_thrust_up_n);
@@ -36,7 +36,7 @@ TEST(FlightConfig, TheDefaultWorldGivesTheFlightModulesDefaults) {
 TEST(FlightConfig, ThrustLimitAndHoverFallbackFollowTheVehicle) {
   Config w;
   w.vehicle.tmax_n = 3000.0;
-  flight::Config c = flight_config(w);
+  flight::FlightConfig c = flight_config(w);
   EXPECT_EQ(c.tmax_n, 3000.0f);
   EXPECT_EQ(c.fallback_thrust_up_n, static_cast<float>(1500.0 * 1.62));
   w.vehicle.tmax_n = 2000.0;  // cannot hover: the fallback is the whole thrust

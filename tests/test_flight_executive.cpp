@@ -32,7 +32,7 @@ class FlightExecutive : public ::testing::Test {
  protected:
   void SetUp() override {
     blob_ = std::make_unique<typename A::Blob>(committed<A>());
-    g_ = std::make_unique<fl::Guidance<A>>();
+    g_ = std::make_unique<fl::FlightGuidance<A>>();
     ASSERT_EQ(fl::init(*g_, cfg_, *blob_), fl::InitStatus::kOk);
     fl::reset(*g_);
   }
@@ -42,7 +42,7 @@ class FlightExecutive : public ::testing::Test {
     flight_test::random_image(rng, frame_.pixels);
     t_ = static_cast<fl::TimeUs>(k) * kPeriod;
     frame_.t_us = t_ - 15000;
-    alt_ = fl::AltimeterSample{2000.0f - 10.0f * static_cast<float>(k), -20.0f, true};
+    alt_ = fl::FlightAltimeterSample{2000.0f - 10.0f * static_cast<float>(k), -20.0f, true};
   }
   fl::StepOutput run(int k) {
     clean(k);
@@ -81,11 +81,11 @@ class FlightExecutive : public ::testing::Test {
     EXPECT_EQ(g_->telemetry.holds, 1u);
   }
 
-  fl::Config cfg_;
+  fl::FlightConfig cfg_;
   std::unique_ptr<typename A::Blob> blob_;
-  std::unique_ptr<fl::Guidance<A>> g_;
-  fl::CameraFrame frame_{};
-  fl::AltimeterSample alt_{};
+  std::unique_ptr<fl::FlightGuidance<A>> g_;
+  fl::FlightCameraFrame frame_{};
+  fl::FlightAltimeterSample alt_{};
   fl::TimeUs t_ = 0;
 };
 
@@ -249,7 +249,7 @@ TYPED_TEST(FlightExecutive, SaturationIsReportedAndCounted) {
 }
 
 TYPED_TEST(FlightExecutive, NotInitialisedGivesZeroThrustAndAFault) {
-  auto g = std::make_unique<fl::Guidance<TypeParam>>();  // value-initialised: not init()ed
+  auto g = std::make_unique<fl::FlightGuidance<TypeParam>>();  // value-initialised: not init()ed
   this->clean(0);
   const fl::StepOutput o = fl::step(*g, &this->frame_, this->alt_, this->t_);
   EXPECT_NE(o.status & fl::kFaultNotInitialised, 0u);
@@ -264,12 +264,12 @@ TYPED_TEST(FlightExecutive, NotInitialisedGivesZeroThrustAndAFault) {
 TEST(FlightExecutiveF32, NonFiniteActionIsANumericFaultAndResetsTheState) {
   auto blob = std::make_unique<fl::WeightBlobF32>(gen::kWeightsF32);
   auto g = std::make_unique<fl::GuidanceF32>();
-  ASSERT_EQ(fl::init(*g, fl::Config{}, *blob), fl::InitStatus::kOk);
-  fl::CameraFrame frame{};
+  ASSERT_EQ(fl::init(*g, fl::FlightConfig{}, *blob), fl::InitStatus::kOk);
+  fl::FlightCameraFrame frame{};
   Rng rng(4);
   flight_test::random_image(rng, frame.pixels);
   frame.t_us = -1000;
-  const fl::AltimeterSample alt{1500.0f, -10.0f, true};
+  const fl::FlightAltimeterSample alt{1500.0f, -10.0f, true};
   const fl::StepOutput valid = fl::step(*g, &frame, alt, 0);
   ASSERT_NE(valid.status & fl::kStatusInferred, 0u);
   blob->fc3.bias[1] = std::nanf("");  // corrupt the (already validated) weights in RAM
@@ -282,7 +282,7 @@ TEST(FlightExecutiveF32, NonFiniteActionIsANumericFaultAndResetsTheState) {
 }
 
 TEST(FlightExecutiveChecks, AltimeterAndPixelChecksArePure) {
-  const fl::Config c;
+  const fl::FlightConfig c;
   EXPECT_EQ(fl::check_altimeter(c, {100.0f, -5.0f, true}), 0u);
   EXPECT_EQ(fl::check_altimeter(c, {c.altitude_min_m - 1.0f, -5.0f, true}), fl::kFaultAltRange);
   EXPECT_EQ(fl::check_altimeter(c, {100.0f, c.vz_min_mps - 1.0f, true}), fl::kFaultAltRange);

@@ -81,17 +81,17 @@ namespace gen = pinpoint::flight::generated::random_seed1;
 
 template <class A>
 void run_armed(const typename A::Blob& w) {
-  auto g = std::make_unique<fl::Guidance<A>>();
-  auto frame = std::make_unique<fl::CameraFrame>();
+  auto g = std::make_unique<fl::FlightGuidance<A>>();
+  auto frame = std::make_unique<fl::FlightCameraFrame>();
   flight_test::Rng rng(1);
   flight_test::random_image(rng, frame->pixels);
   g_armed = true;
-  const fl::InitStatus s = fl::init(*g, fl::Config{}, w);
+  const fl::InitStatus s = fl::init(*g, fl::FlightConfig{}, w);
   fl::reset(*g);
   std::uint32_t inferred = 0;
   for (int k = 0; k < 50; ++k) {
     frame->t_us = k * 200000 - 1000;
-    const fl::AltimeterSample alt{2000.0f - k, -20.0f, k != 20};
+    const fl::FlightAltimeterSample alt{2000.0f - k, -20.0f, k != 20};
     const fl::StepOutput o = fl::step(*g, k == 30 ? nullptr : frame.get(), alt, k * 200000);
     inferred += (o.status & fl::kStatusInferred) != 0u ? 1u : 0u;
   }

@@ -62,8 +62,8 @@ class FlightInit : public ::testing::Test {
     gf_ = std::make_unique<fl::GuidanceF32>();
     gq_ = std::make_unique<fl::GuidanceQ15>();
   }
-  fl::InitStatus init_f() { return fl::init(*gf_, fl::Config{}, *f_); }
-  fl::InitStatus init_q() { return fl::init(*gq_, fl::Config{}, *q_); }
+  fl::InitStatus init_f() { return fl::init(*gf_, fl::FlightConfig{}, *f_); }
+  fl::InitStatus init_q() { return fl::init(*gq_, fl::FlightConfig{}, *q_); }
   std::unique_ptr<fl::WeightBlobF32> f_;
   std::unique_ptr<fl::WeightBlobQ15> q_;
   std::unique_ptr<fl::GuidanceF32> gf_;
@@ -128,13 +128,13 @@ TEST_F(FlightInit, RejectsAHashMismatch) {
 }
 
 TEST_F(FlightInit, RejectsABadConfig) {
-  fl::Config c;
+  fl::FlightConfig c;
   c.tmax_n = -1.0f;
   EXPECT_EQ(fl::init(*gf_, c, *f_), fl::InitStatus::kConfig);
-  c = fl::Config{};
+  c = fl::FlightConfig{};
   c.fallback_thrust_up_n = 7000.0f;  // above tmax
   EXPECT_EQ(fl::init(*gf_, c, *f_), fl::InitStatus::kConfig);
-  c = fl::Config{};
+  c = fl::FlightConfig{};
   c.period_tolerance_us = c.period_us;
   EXPECT_EQ(fl::init(*gq_, c, *q_), fl::InitStatus::kConfig);
 }

@@ -185,15 +185,15 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
   const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f};
   to_flight_blob(net, norm, blob);
   static fl::GuidanceF32 g;
-  const fl::Config config{};
+  const fl::FlightConfig config{};
   ASSERT_EQ(fl::init(g, config, blob), fl::InitStatus::kOk);
   fl::reset(g);
 
   constexpr int T = 30;
   constexpr int P = fl::kImagePixels;
   Rng rng(13);
-  static fl::CameraFrame frames[T];
-  fl::AltimeterSample alt[T];
+  static fl::FlightCameraFrame frames[T];
+  fl::FlightAltimeterSample alt[T];
   Mat<float> img(P, T), vec(2, T);
   for (int t = 0; t < T; ++t) {
     frames[t].t_us = static_cast<fl::TimeUs>(t) * config.period_us;
@@ -201,7 +201,7 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
       const double v = 0.5 + 0.3 * std::sin(0.25 * i + 0.3 * t) + 0.05 * rng.normal();
       frames[t].pixels[i] = static_cast<float>(std::min(0.99, std::max(0.0, v)));
     }
-    alt[t] = fl::AltimeterSample{static_cast<float>(3200.0 - 15.0 * t), -22.0f, true};
+    alt[t] = fl::FlightAltimeterSample{static_cast<float>(3200.0 - 15.0 * t), -22.0f, true};
     fl::normalise_inputs(norm, frames[t].pixels, alt[t].altitude_m,
                             alt[t].vertical_velocity_mps, img.col(t).data(), vec.col(t).data());
   }

@@ -6,7 +6,7 @@
 //                   [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]
 //
 // The executive's configuration comes at start-up from the simulator's side (the rig
-// derives it from the world's, bridge/flight_config.hpp); unset values keep the flight
+// derives it from the world's, docs/icd.md §11); unset values keep the flight
 // module's defaults. It is checked before the first frame: an image size other than the
 // compiled one, or a configuration init() refuses, ends the program with status 2.
 //
@@ -40,7 +40,7 @@ fl::GuidanceF32 g_f32;
 fl::GuidanceQ15 g_q15;
 lk::Decoder g_decoder;
 lk::SensorMsg g_sensor;
-fl::CameraFrame g_frame;
+fl::FlightCameraFrame g_frame;
 std::uint8_t g_payload[lk::kCommandPayloadBytes];
 std::uint8_t g_out[lk::kHeaderBytes + lk::kCommandPayloadBytes + lk::kCrcBytes];
 std::uint8_t g_in[4096];
@@ -74,7 +74,7 @@ bool write_all(int fd, const std::uint8_t* p, std::size_t n) {
   return n == 0;
 }
 
-fl::StepOutput run_step(Session& s, const fl::CameraFrame* frame, const fl::AltimeterSample& alt,
+fl::StepOutput run_step(Session& s, const fl::FlightCameraFrame* frame, const fl::FlightAltimeterSample& alt,
                         fl::TimeUs t_us) {
   return s.fixed ? fl::step(g_q15, frame, alt, t_us) : fl::step(g_f32, frame, alt, t_us);
 }
@@ -144,10 +144,10 @@ bool handle_frame(Session& s) {
       s.last_seq = h.seq;
       if (!lk::decode_sensor(g_decoder.payload, h.length, &g_sensor)) {
         s.link_status |= lk::kLinkBadPayload;
-        const fl::AltimeterSample none{0.0f, 0.0f, false};
+        const fl::FlightAltimeterSample none{0.0f, 0.0f, false};
         s.last_output = run_step(s, nullptr, none, h.t_us);
       } else {
-        const fl::AltimeterSample alt{g_sensor.altitude_m, g_sensor.vertical_velocity_mps,
+        const fl::FlightAltimeterSample alt{g_sensor.altitude_m, g_sensor.vertical_velocity_mps,
                                       g_sensor.altimeter_valid};
         g_frame.t_us = g_sensor.frame_t_us;
         std::memcpy(g_frame.pixels, g_sensor.pixels, sizeof g_frame.pixels);
@@ -209,7 +209,7 @@ bool parse_int(const char* s, long long* out) {
 
 int main(int argc, char** argv) {
   Session s;
-  fl::Config config;
+  fl::FlightConfig config;
   long long image_size = fl::kImageSize;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--arith") == 0 && i + 1 < argc) {
@@ -290,7 +290,7 @@ int main(int argc, char** argv) {
     if (ready == 0) {
       // Deadline: no sensor frame. Step without inputs (safe response) and say so.
       s.link_status |= lk::kLinkTimeout;
-      const fl::AltimeterSample none{0.0f, 0.0f, false};
+      const fl::FlightAltimeterSample none{0.0f, 0.0f, false};
       s.last_t_us += config.period_us;
       s.last_output = run_step(s, nullptr, none, s.last_t_us);
       if (!send_command(s, s.last_output, s.last_seq, s.last_t_us)) {

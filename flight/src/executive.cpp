@@ -8,7 +8,7 @@ namespace {
 
 bool finite(float v) { return finite_f32(v); }
 
-std::uint32_t check_time(const ExecutiveState& e, const Config& c, TimeUs t_us) {
+std::uint32_t check_time(const ExecutiveState& e, const FlightConfig& c, TimeUs t_us) {
   if (!e.has_call) {
     return 0u;
   }
@@ -23,8 +23,8 @@ std::uint32_t check_time(const ExecutiveState& e, const Config& c, TimeUs t_us) 
   return error > c.period_tolerance_us ? std::uint32_t{kFaultOffRate} : std::uint32_t{0};
 }
 
-std::uint32_t check_frame_time(const ExecutiveState& e, const Config& c,
-                               const CameraFrame& f, TimeUs t_us) {
+std::uint32_t check_frame_time(const ExecutiveState& e, const FlightConfig& c,
+                               const FlightCameraFrame& f, TimeUs t_us) {
   if (e.has_frame && f.t_us == e.last_frame_us) {
     return kFaultFrameRepeated;
   }
@@ -36,7 +36,7 @@ std::uint32_t check_frame_time(const ExecutiveState& e, const Config& c,
 }
 
 template <class A>
-void count_faults(Guidance<A>& g, std::uint32_t faults) {
+void count_faults(FlightGuidance<A>& g, std::uint32_t faults) {
   for (int b = 0; b < kFaultBitCount; ++b) {
     if ((faults & (1u << b)) != 0u) {
       ++g.telemetry.fault_counts[b];
@@ -45,7 +45,7 @@ void count_faults(Guidance<A>& g, std::uint32_t faults) {
 }
 
 template <class A>
-StepOutput safe_response(Guidance<A>& g, std::uint32_t faults) {
+StepOutput safe_response(FlightGuidance<A>& g, std::uint32_t faults) {
   StepOutput out{{0.0f, 0.0f, 0.0f}, faults};
   ++g.telemetry.consecutive_faulted;
   const bool hold = g.exec.has_valid_command &&
@@ -66,7 +66,7 @@ StepOutput safe_response(Guidance<A>& g, std::uint32_t faults) {
 
 }  // namespace
 
-bool config_valid(const Config& c) {
+bool config_valid(const FlightConfig& c) {
   const bool finite_all = finite(c.tmax_n) && finite(c.altitude_min_m) &&
                           finite(c.altitude_max_m) && finite(c.vz_min_mps) &&
                           finite(c.vz_max_mps) && finite(c.blank_min_contrast) &&
@@ -81,7 +81,7 @@ bool config_valid(const Config& c) {
          c.fallback_thrust_up_n >= 0.0f && c.fallback_thrust_up_n <= c.tmax_n;
 }
 
-std::uint32_t check_altimeter(const Config& c, const AltimeterSample& a) {
+std::uint32_t check_altimeter(const FlightConfig& c, const FlightAltimeterSample& a) {
   if (!a.valid) {
     return kFaultAltInvalid;
   }
@@ -95,7 +95,7 @@ std::uint32_t check_altimeter(const Config& c, const AltimeterSample& a) {
   return 0u;
 }
 
-std::uint32_t check_frame_pixels(const Config& c, const float* pixels) {
+std::uint32_t check_frame_pixels(const FlightConfig& c, const float* pixels) {
   bool bad = false;
   float lo = 1.0f;
   float hi = 0.0f;
@@ -125,14 +125,14 @@ std::uint32_t check_frame_pixels(const Config& c, const float* pixels) {
 }
 
 template <class A>
-void reset(Guidance<A>& g) {
+void reset(FlightGuidance<A>& g) {
   policy_reset(g.policy);
   g.exec = ExecutiveState{false, 0, false, 0, false, {0.0f, 0.0f, 0.0f}};
   g.telemetry = Telemetry{};
 }
 
 template <class A>
-InitStatus init(Guidance<A>& g, const Config& config, const typename A::Blob& weights) {
+InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename A::Blob& weights) {
   g.initialised = false;
   g.weights = nullptr;
   policy_clear_scratch(g.scratch);
@@ -151,7 +151,7 @@ InitStatus init(Guidance<A>& g, const Config& config, const typename A::Blob& we
 }
 
 template <class A>
-StepOutput step(Guidance<A>& g, const CameraFrame* frame, const AltimeterSample& altimeter,
+StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame, const FlightAltimeterSample& altimeter,
                 TimeUs t_us) {
   ++g.telemetry.steps;
   if (!g.initialised) {
@@ -160,7 +160,7 @@ StepOutput step(Guidance<A>& g, const CameraFrame* frame, const AltimeterSample&
     count_faults(g, kFaultNotInitialised);
     return StepOutput{{0.0f, 0.0f, 0.0f}, kFaultNotInitialised | kStatusFallback};
   }
-  const Config& c = g.config;
+  const FlightConfig& c = g.config;
   std::uint32_t faults = check_time(g.exec, c, t_us);
   if (faults != kFaultTimeRepeated && faults != kFaultTimeBackwards) {
     g.exec.has_call = true;
@@ -207,13 +207,13 @@ StepOutput step(Guidance<A>& g, const CameraFrame* frame, const AltimeterSample&
   return out;
 }
 
-template InitStatus init<ArithF32>(GuidanceF32&, const Config&, const WeightBlobF32&);
-template InitStatus init<ArithQ15>(GuidanceQ15&, const Config&, const WeightBlobQ15&);
+template InitStatus init<ArithF32>(GuidanceF32&, const FlightConfig&, const WeightBlobF32&);
+template InitStatus init<ArithQ15>(GuidanceQ15&, const FlightConfig&, const WeightBlobQ15&);
 template void reset<ArithF32>(GuidanceF32&);
 template void reset<ArithQ15>(GuidanceQ15&);
-template StepOutput step<ArithF32>(GuidanceF32&, const CameraFrame*, const AltimeterSample&,
+template StepOutput step<ArithF32>(GuidanceF32&, const FlightCameraFrame*, const FlightAltimeterSample&,
                                    TimeUs);
-template StepOutput step<ArithQ15>(GuidanceQ15&, const CameraFrame*, const AltimeterSample&,
+template StepOutput step<ArithQ15>(GuidanceQ15&, const FlightCameraFrame*, const FlightAltimeterSample&,
                                    TimeUs);
 
 }  // namespace pinpoint::flight

@@ -60,8 +60,8 @@ class Hash {
 };
 
 struct Inputs {
-  fl::CameraFrame frame;
-  fl::AltimeterSample alt;
+  fl::FlightCameraFrame frame;
+  fl::FlightAltimeterSample alt;
   fl::TimeUs t_us;
   bool frame_present;
   bool reset_before;
@@ -113,10 +113,10 @@ void make_inputs(int k, Inputs& in) {
 
 template <class A>
 std::uint64_t run(const typename A::Blob& weights, int steps) {
-  static fl::Guidance<A> g;
+  static fl::FlightGuidance<A> g;
   static Inputs in;
   Hash h;
-  fl::Config cfg;
+  fl::FlightConfig cfg;
   if (fl::init(g, cfg, weights) != fl::InitStatus::kOk) {
     pinpoint::flight::platform::write("flight_hash: init failed\n");
     pinpoint::flight::platform::exit(2);

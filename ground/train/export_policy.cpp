@@ -54,20 +54,20 @@ ActionErrors fixed_action_errors(const fl::WeightBlobQ15& blob, const std::vecto
 }
 
 ExecutiveErrors executive_errors(const fl::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec,
-                                 const fl::Config& cfg) {
+                                 const fl::FlightConfig& cfg) {
   ExecutiveErrors e;
   const float tmax_n = cfg.tmax_n;
   auto g = std::make_unique<fl::GuidanceF32>();
   const fl::InitStatus st = fl::init(*g, cfg, blob);
   e.init_status = static_cast<int>(st);
   if (st != fl::InitStatus::kOk) return e;
-  auto frame = std::make_unique<fl::CameraFrame>();
+  auto frame = std::make_unique<fl::FlightCameraFrame>();
   for (const auto& ep : rec) {
     fl::reset(*g);
     for (const auto& s : ep) {
       frame->t_us = s.frame_t_us;
       std::copy(s.inputs.pixels, s.inputs.pixels + fl::kImagePixels, frame->pixels);
-      const fl::AltimeterSample alt{s.inputs.altitude_m, s.inputs.vz_mps, true};
+      const fl::FlightAltimeterSample alt{s.inputs.altitude_m, s.inputs.vz_mps, true};
       const fl::StepOutput o = fl::step(*g, s.inputs.frame_present ? frame.get() : nullptr, alt, s.t_us);
       if ((o.status & fl::kStatusInferred) == 0) {
         ++e.skipped;

@@ -45,7 +45,7 @@ struct ExecutiveErrors {
   int init_status = 0;
 };
 ExecutiveErrors executive_errors(const pinpoint::flight::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec,
-                                 const pinpoint::flight::Config& config);
+                                 const pinpoint::flight::FlightConfig& config);
 
 struct ExportResult {
   std::unique_ptr<pinpoint::flight::WeightBlobF32> f32;

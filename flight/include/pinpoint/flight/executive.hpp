@@ -1,6 +1,6 @@
 // pinpoint/flight/executive.hpp - the fixed-rate guidance executive (the flight API).
 //
-//   Guidance<A> g;                          // caller-owned, one compile-time-sized struct
+//   FlightGuidance<A> g;                    // caller-owned, one compile-time-sized struct
 //   InitStatus s = init(g, config, blob);   // validates config + weight blob (table load)
 //   reset(g);                               // episode start: zero hidden state, history
 //   StepOutput o = step(g, &frame, alt, t_us);  // once per guidance period
@@ -10,7 +10,7 @@
 // allocates, and every loop in it is bounded by compile-time sizes. Faults and the safe
 // response are specified in docs/icd.md ("Faults"): on any input fault the network is
 // not stepped (the hidden state keeps the last clean step), the last valid command is
-// held for up to Config::hold_steps consecutive faulted steps, then the fallback command
+// held for up to FlightConfig::hold_steps consecutive faulted steps, then the fallback command
 // (0, 0, fallback_thrust_up_n) is output until a clean step.
 #pragma once
 
@@ -30,10 +30,12 @@ namespace pinpoint::flight {
 using TimeUs = std::int64_t;
 
 // The guidance period the network was trained for (5 Hz): the recurrent state's time
-// step, so init() refuses any other Config::period_us.
+// step, so init() refuses any other FlightConfig::period_us.
 inline constexpr TimeUs kGuidancePeriodUs = 200000;
 
-struct Config {
+// The executive's configuration (the host derives it from the world's: docs/icd.md §11).
+// Named Flight* like the other types below, which the simulator has namesakes of.
+struct FlightConfig {
   float tmax_n = 6000.0f;              // thrust norm ceiling
   TimeUs period_us = kGuidancePeriodUs;  // guidance period
   TimeUs period_tolerance_us = 10000;  // |t - t_prev - period| above this: off rate
@@ -49,13 +51,13 @@ struct Config {
   float fallback_thrust_up_n = 2430.0f;      // then (0, 0, this): about hover at 1500 kg
 };
 
-struct CameraFrame {
+struct FlightCameraFrame {
   TimeUs t_us;                 // exposure time stamp
   float pixels[kImagePixels];  // [0, 1], row-major, row 0 = image top (+y of the target
                                // frame up, +x right)
 };
 
-struct AltimeterSample {
+struct FlightAltimeterSample {
   float altitude_m;             // above ground
   float vertical_velocity_mps;  // positive up
   bool valid;                   // the sensor's own validity flag
@@ -64,7 +66,7 @@ struct AltimeterSample {
 // Status word bits (StepOutput::status). Bits 0..13 are faults of this step.
 enum StatusBit : std::uint32_t {
   kFaultNotInitialised = 1u << 0,  // init() did not succeed: fallback command, no inference
-  kFaultAltInvalid = 1u << 1,      // AltimeterSample::valid false
+  kFaultAltInvalid = 1u << 1,      // FlightAltimeterSample::valid false
   kFaultAltNonFinite = 1u << 2,    // altitude or vertical velocity NaN/Inf
   kFaultAltRange = 1u << 3,        // outside [altitude_min_m, max] or [vz_min, vz_max]
   kFaultFrameMissing = 1u << 4,    // no frame (nullptr)
@@ -111,8 +113,8 @@ struct ExecutiveState {
 };
 
 template <class A>
-struct Guidance {
-  Config config;
+struct FlightGuidance {
+  FlightConfig config;
   const typename A::Blob* weights;  // validated by init(); in flash
   bool initialised;
   PolicyState<A> policy;
@@ -121,36 +123,36 @@ struct Guidance {
   Telemetry telemetry;
 };
 
-using GuidanceF32 = Guidance<ArithF32>;
-using GuidanceQ15 = Guidance<ArithQ15>;
+using GuidanceF32 = FlightGuidance<ArithF32>;
+using GuidanceQ15 = FlightGuidance<ArithQ15>;
 
 // RAM budget (spec §11.1, docs/icd.md §8): state + scratch <= 32 KiB per instance, checked here.
 inline constexpr std::size_t kRamBudgetBytes = 32 * 1024;
 static_assert(sizeof(GuidanceF32) <= kRamBudgetBytes, "float guidance state over budget");
 static_assert(sizeof(GuidanceQ15) <= kRamBudgetBytes, "fixed guidance state over budget");
 
-bool config_valid(const Config& c);
+bool config_valid(const FlightConfig& c);
 
 template <class A>
-[[nodiscard]] InitStatus init(Guidance<A>& g, const Config& config,
+[[nodiscard]] InitStatus init(FlightGuidance<A>& g, const FlightConfig& config,
                               const typename A::Blob& weights);
 template <class A>
-void reset(Guidance<A>& g);
+void reset(FlightGuidance<A>& g);
 template <class A>
-[[nodiscard]] StepOutput step(Guidance<A>& g, const CameraFrame* frame,
-                              const AltimeterSample& altimeter, TimeUs t_us);
+[[nodiscard]] StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
+                              const FlightAltimeterSample& altimeter, TimeUs t_us);
 
 // Input checks, exposed for tests and ground tools (pure functions of their inputs).
-std::uint32_t check_altimeter(const Config& c, const AltimeterSample& a);
-std::uint32_t check_frame_pixels(const Config& c, const float* pixels);
+std::uint32_t check_altimeter(const FlightConfig& c, const FlightAltimeterSample& a);
+std::uint32_t check_frame_pixels(const FlightConfig& c, const float* pixels);
 
-extern template InitStatus init<ArithF32>(GuidanceF32&, const Config&, const WeightBlobF32&);
-extern template InitStatus init<ArithQ15>(GuidanceQ15&, const Config&, const WeightBlobQ15&);
+extern template InitStatus init<ArithF32>(GuidanceF32&, const FlightConfig&, const WeightBlobF32&);
+extern template InitStatus init<ArithQ15>(GuidanceQ15&, const FlightConfig&, const WeightBlobQ15&);
 extern template void reset<ArithF32>(GuidanceF32&);
 extern template void reset<ArithQ15>(GuidanceQ15&);
-extern template StepOutput step<ArithF32>(GuidanceF32&, const CameraFrame*,
-                                          const AltimeterSample&, TimeUs);
-extern template StepOutput step<ArithQ15>(GuidanceQ15&, const CameraFrame*,
-                                          const AltimeterSample&, TimeUs);
+extern template StepOutput step<ArithF32>(GuidanceF32&, const FlightCameraFrame*,
+                                          const FlightAltimeterSample&, TimeUs);
+extern template StepOutput step<ArithQ15>(GuidanceQ15&, const FlightCameraFrame*,
+                                          const FlightAltimeterSample&, TimeUs);
 
 }  // namespace pinpoint::flight
