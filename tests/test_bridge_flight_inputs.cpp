@@ -4,36 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include "sample_observations.hpp"
+
 using namespace pinpoint;
 
 namespace {
 constexpr int kImagePixels = flight::kImagePixels;
-Observation sample_obs(bool with_frame) {
-  Observation o;
-  o.t_s = 1.2;
-  o.altimeter = {3210.123456789, -24.987654321, true};
-  o.truth.r_m = Vec3(1600.5, -20.25, 2300.125);
-  o.truth.v_mps = Vec3(-90.0, 3.5, -25.0);
-  o.truth.m_kg = 1490.5;
-  if (with_frame) {
-    o.camera.size = pinpoint::flight::kImageSize;
-    o.camera.pixels.resize(kImagePixels);
-    for (int i = 0; i < kImagePixels; ++i) o.camera.pixels[i] = static_cast<float>(i) / kImagePixels;
-  }
-  return o;
-}
-Observation observation(double t, bool with_frame) {
-  Observation o;
-  o.t_s = t;
-  o.altimeter = {3300.123456789, -25.5, true};
-  if (with_frame) {
-    o.camera.size = flight::kImageSize;
-    o.camera.t_s = t;
-    o.camera.pixels.resize(flight::kImagePixels);
-    for (int i = 0; i < flight::kImagePixels; ++i) o.camera.pixels[static_cast<size_t>(i)] = 0.2f + 0.5f * static_cast<float>(i % 7) / 7.0f;
-  }
-  return o;
-}
+using pinpoint::test::observation;
+using pinpoint::test::sample_obs;
 }  // namespace
 
 TEST(FlightInputs, FlightInputsAreFloatCastsAndRawPixels) {

@@ -9,24 +9,12 @@
 #include <string>
 
 #include "generated/shipped_weights.hpp"
+#include "sample_observations.hpp"
 #include "common/error.hpp"
 
 using namespace pinpoint;
 
-namespace {
-Observation observation(double t, bool with_frame) {
-  Observation o;
-  o.t_s = t;
-  o.altimeter = {3300.123456789, -25.5, true};
-  if (with_frame) {
-    o.camera.size = flight::kImageSize;
-    o.camera.t_s = t;
-    o.camera.pixels.resize(flight::kImagePixels);
-    for (int i = 0; i < flight::kImagePixels; ++i) o.camera.pixels[static_cast<size_t>(i)] = 0.2f + 0.5f * static_cast<float>(i % 7) / 7.0f;
-  }
-  return o;
-}
-}  // namespace
+using pinpoint::test::observation;
 
 TEST(FlightBridge, PolicyIsDeterministicAndResetClearsItsMemory) {
   for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {

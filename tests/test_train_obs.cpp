@@ -4,27 +4,13 @@
 #include <cmath>
 
 #include "ground/train/obs_adapter.hpp"
+#include "sample_observations.hpp"
 #include "sim/reward.hpp"
 
 using namespace pinpoint;
 using namespace pinpoint::train;
 
-namespace {
-Observation sample_obs(bool with_frame) {
-  Observation o;
-  o.t_s = 1.2;
-  o.altimeter = {3210.123456789, -24.987654321, true};
-  o.truth.r_m = Vec3(1600.5, -20.25, 2300.125);
-  o.truth.v_mps = Vec3(-90.0, 3.5, -25.0);
-  o.truth.m_kg = 1490.5;
-  if (with_frame) {
-    o.camera.size = pinpoint::flight::kImageSize;
-    o.camera.pixels.resize(kImagePixels);
-    for (int i = 0; i < kImagePixels; ++i) o.camera.pixels[i] = static_cast<float>(i) / kImagePixels;
-  }
-  return o;
-}
-}  // namespace
+using pinpoint::test::sample_obs;
 
 TEST(ObsAdapter, StateInputsAreTheTruth) {
   const Observation o = sample_obs(false);

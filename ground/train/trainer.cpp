@@ -78,20 +78,32 @@ void add_aux_columns(CsvSchema<Row>& s) {
 template <class T>
 std::string n(T v) { return std::to_string(v); }
 
+// The counters both files start with.
+template <class Row>
+void add_count_columns(CsvSchema<Row>& s) {
+  s.add("update", [](const Row& r) { return n(r.update); });
+  s.add("episodes", [](const Row& r) { return n(r.episodes); });
+  s.add("env_steps", [](const Row& r) { return n(r.env_steps); });
+}
+
+// The terminal outcomes of a collection (EpisodeStats), in both files.
+template <class Row>
+void add_outcome_columns(CsvSchema<Row>& s) {
+  s.add("pos_err_mean_m", [](const Row& r) { return f(r.pos_mean); });
+  s.add("pos_err_max_m", [](const Row& r) { return f(r.pos_max); });
+  s.add("vel_err_mean_mps", [](const Row& r) { return f(r.vel_mean); });
+  s.add("vel_err_max_mps", [](const Row& r) { return f(r.vel_max); });
+  s.add("fuel_mean_kg", [](const Row& r) { return f(r.fuel_mean); });
+  s.add("success_rate", [](const Row& r) { return f(r.success); });
+}
+
 const CsvSchema<UpdateRow>& train_csv() {
   static const CsvSchema<UpdateRow> s = [] {
     using R = const UpdateRow&;
     CsvSchema<UpdateRow> c;
-    c.add("update", [](R r) { return n(r.update); });
-    c.add("episodes", [](R r) { return n(r.episodes); });
-    c.add("env_steps", [](R r) { return n(r.env_steps); });
+    add_count_columns(c);
     c.add("mean_return", [](R r) { return f(r.mean_return); });
-    c.add("pos_err_mean_m", [](R r) { return f(r.pos_mean); });
-    c.add("pos_err_max_m", [](R r) { return f(r.pos_max); });
-    c.add("vel_err_mean_mps", [](R r) { return f(r.vel_mean); });
-    c.add("vel_err_max_mps", [](R r) { return f(r.vel_max); });
-    c.add("fuel_mean_kg", [](R r) { return f(r.fuel_mean); });
-    c.add("success_rate", [](R r) { return f(r.success); });
+    add_outcome_columns(c);
     c.add("out_of_terrain", [](R r) { return n(r.out_of_terrain); });
     c.add("kl", [](R r) { return f(r.diag.kl); });
     c.add("clip_fraction", [](R r) { return f(r.diag.clip_fraction); });
@@ -126,16 +138,9 @@ const CsvSchema<EvalRow>& eval_csv() {
   static const CsvSchema<EvalRow> s = [] {
     using R = const EvalRow&;
     CsvSchema<EvalRow> c;
-    c.add("update", [](R r) { return n(r.update); });
-    c.add("episodes", [](R r) { return n(r.episodes); });
-    c.add("env_steps", [](R r) { return n(r.env_steps); });
+    add_count_columns(c);
     c.add("wall_s", [](R r) { return f(r.wall_s); });
-    c.add("pos_err_mean_m", [](R r) { return f(r.pos_mean); });
-    c.add("pos_err_max_m", [](R r) { return f(r.pos_max); });
-    c.add("vel_err_mean_mps", [](R r) { return f(r.vel_mean); });
-    c.add("vel_err_max_mps", [](R r) { return f(r.vel_max); });
-    c.add("fuel_mean_kg", [](R r) { return f(r.fuel_mean); });
-    c.add("success_rate", [](R r) { return f(r.success); });
+    add_outcome_columns(c);
     add_aux_columns(c);
     c.add("score", [](R r) { return f(r.score); });
     c.add("best", [](R r) { return n(r.best ? 1 : 0); });
