@@ -12,9 +12,10 @@ struct State {
   double m_kg = 0.0;
 };
 
-// What the engine can deliver in this episode.
+// What the engine can deliver in this episode. No defaults of its own: the environment
+// fills it from the configuration (sim/config.hpp holds the world's defaults, once).
 struct EngineLimits {
-  double tmax_n = 6000.0;
+  double tmax_n = 0.0;
   double tmin_n = 0.0;
   int failure_axis = -1;        // -1: no failure; 0/1/2: x/y/z
   double failure_factor = 1.0;  // the failed axis delivers at most factor * tmax_n
@@ -26,9 +27,10 @@ struct EngineLimits {
 // command was changed.
 Vec3 saturate_thrust(const Vec3& command_n, const EngineLimits& limits, bool* saturated);
 
+// Filled by the environment from the configuration and the scenario (no defaults here).
 struct DynamicsParams {
-  Vec3 gravity_mps2{0.0, 0.0, -1.62};
-  double exhaust_velocity_mps = 225.0 * 9.80665;  // Isp * g0
+  Vec3 gravity_mps2 = Vec3::Zero();
+  double exhaust_velocity_mps = 0.0;  // Isp * g0
 };
 
 // d/dt of (r, v, m) under constant thrust.
