@@ -3,11 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <functional>
 #include <string>
 
+#include "bridge/flight_config.hpp"
 #include "generated/shipped_weights.hpp"
 #include "sample_observations.hpp"
 #include "common/error.hpp"
@@ -88,4 +90,19 @@ TEST(FlightBridge, BadWeightBlobsAreClearErrors) {
   version[0] = 7;
   EXPECT_NE(error_of([&] { parse_weight_blob(version, "w.blob"); }).find("format version (7, expected 2)"), std::string::npos);
   EXPECT_NE(error_of([] { read_weight_blob("/nonexistent/w.blob"); }).find("/nonexistent/w.blob: cannot open"), std::string::npos);
+}
+
+// The executive flies the world's configuration: a 3000 N vehicle gets at most 3000 N
+// (before, the default 6000 N was commanded and the simulator clipped it).
+TEST(FlightBridge, FliesTheWorldsThrustLimit) {
+  Config world;
+  world.vehicle.tmax_n = 3000.0;
+  for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
+    FlightPolicyGuidance g(a, nullptr, flight_config(world));
+    g.reset(Scenario{});
+    double largest = 0.0;
+    for (int k = 0; k < 30; ++k) largest = std::max(largest, g.command_n(observation(0.2 * k, true)).norm());
+    EXPECT_LE(largest, 3000.0);
+    EXPECT_GT(largest, 0.0);
+  }
 }

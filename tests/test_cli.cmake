@@ -251,3 +251,15 @@ pinpoint_cli_test(hil_threads_zero ARGS hil --flight-exe ${_fc} --threads 0 --ep
 set_tests_properties(cli.hil_fc_cat cli.hil_fc_exits_midrun cli.hil_fc_stops_reading PROPERTIES TIMEOUT 120)
 set_tests_properties(cli.hil_fc_folder cli.hil_fc_not_executable cli.hil_fc_true cli.hil_fc_cat cli.hil_fc_crash
   cli.hil_fc_exits_midrun cli.hil_fc_stops_reading cli.hil_threads_zero PROPERTIES FIXTURES_REQUIRED hil_bad_clean)
+
+# The flight module cannot honour another frame size or guidance period: refused, both
+# values named, nothing written (before, every step flew the fallback command).
+pinpoint_cli_test(eval_policy_camera_size EXIT 2 REGEX "camera.size = 32, but the flight module's network takes 16 x 16"
+  ARGS eval --guidance policy --config ${_data}/config_camera_32.toml --episodes 1 --out ${_out}/cam32 NO_FILE ${_out}/cam32/summary.json)
+pinpoint_cli_test(eval_policy_period EXIT 2 REGEX "episode.dt_s = 0.1 s, but the flight module is built for a 0.2 s guidance period"
+  ARGS eval --guidance policy --config ${_data}/config_dt_0p1.toml --episodes 1 --out ${_out}/dt01 NO_FILE ${_out}/dt01/summary.json)
+pinpoint_cli_test(hil_camera_size EXIT 2 REGEX "camera.size = 32"
+  ARGS hil --flight-exe $<TARGET_FILE:flight_computer> --config ${_data}/config_camera_32.toml --episodes 1 --out ${_out}/hcam32
+  NO_FILE ${_out}/hcam32/summary.json)
+pinpoint_cli_test(eval_zemzev_any_camera_size EXIT 0 REGEX "pos mean"
+  ARGS eval --guidance zemzev --config ${_data}/config_camera_32.toml --episodes 1 --out ${_out}/zcam32)

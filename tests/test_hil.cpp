@@ -5,7 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 
 #include "bridge/flight_policy.hpp"
 #include "common/error.hpp"
@@ -180,4 +186,30 @@ TEST(Hil, AComputerThatNeverAnswersIsRefused) {
     EXPECT_NE(m.find("/bin/true"), std::string::npos) << m;
     EXPECT_NE(m.find("exit status 0"), std::string::npos) << m;
   }
+}
+
+// The flight computer checks the configuration it is started with: another frame size or
+// a configuration init() refuses ends it with status 2 and a message, before any frame.
+TEST(FlightComputer, RefusesAConfigurationItCannotHonour) {
+  const std::string out = testing::TempDir() + "fc_refusal.txt";
+  const auto run_fc = [&out](const std::string& args) {
+    const std::string cmd = std::string(PINPOINT_FLIGHT_COMPUTER) + " " + args + " </dev/null >" + out + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(out);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str());
+  };
+  const std::string n = std::to_string(pinpoint::flight::kImageSize);
+  auto r = run_fc("--image-size " + std::to_string(2 * pinpoint::flight::kImageSize));
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("this build takes " + n + " x " + n + " frames"), std::string::npos) << r.second;
+  r = run_fc("--period-us 100000");
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("configuration refused"), std::string::npos) << r.second;
+  r = run_fc("--tmax-n 2000 --fallback-n 2430");
+  EXPECT_EQ(r.first, 2);
+  r = run_fc("--tmax-n 3000 --fallback-n 2430 --period-us 200000 --image-size " + n);
+  EXPECT_EQ(r.first, 0) << r.second;  // accepted; exits at the end of its input
+  std::remove(out.c_str());
 }
