@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 #include "sim/results_io.hpp"
 
 using namespace pinpoint;

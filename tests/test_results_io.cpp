@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 using namespace pinpoint;
 namespace fs = std::filesystem;
@@ -55,8 +55,14 @@ TEST(ResultsIo, EpisodesCsvHasTheDocumentedColumns) {
   r.success = true;
   const std::string csv = episodes_csv({r});
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations");
-  EXPECT_NE(csv.find("\n7,0,0,0,0,0,0,1,1,-1,1,0.5,0.25,150,40,1,none\n"), std::string::npos) << csv;
+            "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations,"
+            "fuel_opt_kg,fuel_ratio,optimal");
+  // Without an optimum its three columns are empty; with one, fuel / optimum.
+  EXPECT_NE(csv.find("\n7,0,0,0,0,0,0,1,1,-1,1,0.5,0.25,150,40,1,none,,,\n"), std::string::npos) << csv;
+  r.fuel_opt_kg = 120;
+  r.optimal_status = "optimal";
+  const std::string with = episodes_csv({r});
+  EXPECT_NE(with.find(",150,40,1,none,120,1.25,optimal\n"), std::string::npos) << with;
 }
 
 TEST(ResultsIo, SummaryJsonCarriesTheStatistics) {

@@ -7,8 +7,8 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
-#include "run_setup.hpp"
-#include "sim/error.hpp"
+#include "run_context.hpp"
+#include "common/error.hpp"
 #include "sim/optimal/optimal_io.hpp"
 #include "sim/results_io.hpp"
 

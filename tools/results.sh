@@ -8,7 +8,10 @@
 # the shipped policy (the run's best.bin, update 1275 of the DAgger phase) in float and
 # fixed point; then one report (out/results/report.md) with the
 # split by engine failure, the learning curves of the recorded runs and the auxiliary
-# head's error against altitude. About 3 minutes.
+# head's error against altitude. Also the fuel optimum of every scenario (the reference of
+# the fuel columns), the failure-adaptive guidance, the state-mode GRU trained to adapt
+# (docs/results/runs/state_adapt/) and the meta-learning ablation over three seeds per
+# arm (tools/report/seeds.py). About 12 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build_pinpoint.sh
@@ -16,7 +19,17 @@ pp=build/release/bin/pinpoint
 out=out/results
 runs=docs/results/runs
 common=(--episodes 200 --seed 1 "$@")
+$pp optimal "${common[@]}" --out $out/optimal
+common+=(--optimal $out/optimal/optimal.csv)
 $pp eval --guidance zemzev "${common[@]}" --trajectories --out $out/zemzev
+$pp eval --guidance adaptive "${common[@]}" --out $out/adaptive
+adapt=$runs/state_adapt
+for arm in gru ff; do
+  for s in 1 2 3; do
+    $pp eval --guidance policy --weights $adapt/${arm}_s$s.bin "${common[@]}" --out $out/adapt-${arm}-s$s
+  done
+done
+$pp eval --guidance policy --weights $adapt/gru_long.bin "${common[@]}" --out $out/adapt-gru-long
 $pp eval --guidance policy --weights $runs/state_gru/best.bin "${common[@]}" --trajectories --out $out/state-gru
 $pp eval --guidance policy --weights $runs/state_ff/best.bin "${common[@]}" --out $out/state-ff
 $pp eval --guidance policy --weights $runs/image/ppo_image_seed1.blob "${common[@]}" --out $out/image-ppo
@@ -25,7 +38,10 @@ $pp eval --guidance policy --weights $runs/image_privileged/ppo_upd1825.bin "${c
 $pp eval --guidance policy --arith float "${common[@]}" --trajectories --out $out/image-float
 $pp eval --guidance policy --arith fixed "${common[@]}" --out $out/image-fixed
 /usr/bin/python3 tools/report/report.py --out $out --title "pinpoint results (200 test episodes, seed 1)" \
+  --optimal $out/optimal/optimal.csv \
   --run "ZEM/ZEV (true state)=$out/zemzev" \
+  --run "adaptive (true state, identifies the failure)=$out/adaptive" \
+  --run "state mode, GRU trained to adapt (seed 1, 45 min)=$out/adapt-gru-long" \
   --run "state mode, GRU=$out/state-gru" \
   --run "state mode, feed-forward=$out/state-ff" \
   --run "image mode, reward-only PPO=$out/image-ppo" \
@@ -38,3 +54,6 @@ $pp eval --guidance policy --arith fixed "${common[@]}" --out $out/image-fixed
   --train "image, reward-only PPO=$runs/image/train.csv" \
   --train "image, privileged=$runs/image_privileged/train.csv" \
   --aux "image, privileged (shipped checkpoint)=$runs/image_privileged/aux_profile.csv"
+/usr/bin/python3 tools/report/seeds.py --out $out/ablation.md \
+  --arm "GRU=$out/adapt-gru-s1,$out/adapt-gru-s2,$out/adapt-gru-s3" \
+  --arm "feed-forward=$out/adapt-ff-s1,$out/adapt-ff-s2,$out/adapt-ff-s3"

@@ -3,6 +3,12 @@
 // against flight/ (no simulator code); hosted POSIX (Linux x86-64, aarch64).
 //
 //   flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]
+//                   [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]
+//
+// The executive's configuration comes at start-up from the simulator's side (the rig
+// derives it from the world's, docs/icd.md §11); unset values keep the flight
+// module's defaults. It is checked before the first frame: an image size other than the
+// compiled one, or a configuration init() refuses, ends the program with status 2.
 //
 // Loop: read bytes (poll with the deadline), decode frames, and answer every sensor frame
 // with one command frame. Link faults (CRC, length, sequence) are counted and reported in
@@ -23,7 +29,7 @@
 
 #include "pinpoint/flight/executive.hpp"
 #include "pinpoint/flight/link.hpp"
-#include "shipped_weights.hpp"
+#include "generated/shipped_weights.hpp"
 
 namespace fl = pinpoint::flight;
 namespace lk = pinpoint::flight::link;
@@ -34,7 +40,7 @@ fl::GuidanceF32 g_f32;
 fl::GuidanceQ15 g_q15;
 lk::Decoder g_decoder;
 lk::SensorMsg g_sensor;
-fl::CameraFrame g_frame;
+fl::FlightCameraFrame g_frame;
 std::uint8_t g_payload[lk::kCommandPayloadBytes];
 std::uint8_t g_out[lk::kHeaderBytes + lk::kCommandPayloadBytes + lk::kCrcBytes];
 std::uint8_t g_in[4096];
@@ -68,7 +74,7 @@ bool write_all(int fd, const std::uint8_t* p, std::size_t n) {
   return n == 0;
 }
 
-fl::StepOutput run_step(Session& s, const fl::CameraFrame* frame, const fl::AltimeterSample& alt,
+fl::StepOutput run_step(Session& s, const fl::FlightCameraFrame* frame, const fl::FlightAltimeterSample& alt,
                         fl::TimeUs t_us) {
   return s.fixed ? fl::step(g_q15, frame, alt, t_us) : fl::step(g_f32, frame, alt, t_us);
 }
@@ -138,10 +144,10 @@ bool handle_frame(Session& s) {
       s.last_seq = h.seq;
       if (!lk::decode_sensor(g_decoder.payload, h.length, &g_sensor)) {
         s.link_status |= lk::kLinkBadPayload;
-        const fl::AltimeterSample none{0.0f, 0.0f, false};
+        const fl::FlightAltimeterSample none{0.0f, 0.0f, false};
         s.last_output = run_step(s, nullptr, none, h.t_us);
       } else {
-        const fl::AltimeterSample alt{g_sensor.altitude_m, g_sensor.vertical_velocity_mps,
+        const fl::FlightAltimeterSample alt{g_sensor.altitude_m, g_sensor.vertical_velocity_mps,
                                       g_sensor.altimeter_valid};
         g_frame.t_us = g_sensor.frame_t_us;
         std::memcpy(g_frame.pixels, g_sensor.pixels, sizeof g_frame.pixels);
@@ -181,14 +187,30 @@ bool process(Session& s, lk::DecodeResult r) {
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n");
+  std::fprintf(stderr,
+               "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n"
+               "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n");
   return 2;
+}
+
+// A whole-string number, or false.
+bool parse_float(const char* s, float* out) {
+  char* end = nullptr;
+  *out = std::strtof(s, &end);
+  return end != s && *end == '\0';
+}
+bool parse_int(const char* s, long long* out) {
+  char* end = nullptr;
+  *out = std::strtoll(s, &end, 10);
+  return end != s && *end == '\0';
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   Session s;
+  fl::FlightConfig config;
+  long long image_size = fl::kImageSize;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--arith") == 0 && i + 1 < argc) {
       const char* a = argv[++i];
@@ -200,6 +222,24 @@ int main(int argc, char** argv) {
     } else if (std::strcmp(argv[i], "--deadline-ms") == 0 && i + 1 < argc) {
       s.deadline_ms = std::atoi(argv[++i]);
       if (s.deadline_ms <= 0) {
+        return usage();
+      }
+    } else if (std::strcmp(argv[i], "--tmax-n") == 0 && i + 1 < argc) {
+      if (!parse_float(argv[++i], &config.tmax_n)) {
+        return usage();
+      }
+    } else if (std::strcmp(argv[i], "--fallback-n") == 0 && i + 1 < argc) {
+      if (!parse_float(argv[++i], &config.fallback_thrust_up_n)) {
+        return usage();
+      }
+    } else if (std::strcmp(argv[i], "--period-us") == 0 && i + 1 < argc) {
+      long long v = 0;
+      if (!parse_int(argv[++i], &v)) {
+        return usage();
+      }
+      config.period_us = v;
+    } else if (std::strcmp(argv[i], "--image-size") == 0 && i + 1 < argc) {
+      if (!parse_int(argv[++i], &image_size)) {
         return usage();
       }
     } else if (std::strcmp(argv[i], "--device") == 0 && i + 1 < argc) {
@@ -220,11 +260,24 @@ int main(int argc, char** argv) {
       return usage();
     }
   }
-  fl::Config config;
+  if (image_size != fl::kImageSize) {
+    std::fprintf(stderr, "flight_computer: --image-size %lld: this build takes %d x %d frames\n", image_size,
+                 fl::kImageSize, fl::kImageSize);
+    return 2;
+  }
+  if (!fl::config_valid(config)) {
+    std::fprintf(stderr,
+                 "flight_computer: configuration refused (tmax %g N, fallback %g N, period %lld us; this build "
+                 "flies a %lld us period with 0 <= fallback <= tmax)\n",
+                 static_cast<double>(config.tmax_n), static_cast<double>(config.fallback_thrust_up_n),
+                 static_cast<long long>(config.period_us), static_cast<long long>(fl::kGuidancePeriodUs));
+    return 2;
+  }
   const fl::InitStatus st = s.fixed ? fl::init(g_q15, config, pinpoint::flight::shipped::kWeightsQ15)
                                     : fl::init(g_f32, config, pinpoint::flight::shipped::kWeightsF32);
   if (st != fl::InitStatus::kOk) {
-    std::fprintf(stderr, "flight_computer: weight table rejected (init status %u)\n", static_cast<unsigned>(st));
+    std::fprintf(stderr, "flight_computer: weight table rejected (init status %u: %s)\n", static_cast<unsigned>(st),
+                 fl::to_string(st));
     return 3;
   }
   lk::decoder_reset(g_decoder);
@@ -237,7 +290,7 @@ int main(int argc, char** argv) {
     if (ready == 0) {
       // Deadline: no sensor frame. Step without inputs (safe response) and say so.
       s.link_status |= lk::kLinkTimeout;
-      const fl::AltimeterSample none{0.0f, 0.0f, false};
+      const fl::FlightAltimeterSample none{0.0f, 0.0f, false};
       s.last_t_us += config.period_us;
       s.last_output = run_step(s, nullptr, none, s.last_t_us);
       if (!send_command(s, s.last_output, s.last_seq, s.last_t_us)) {

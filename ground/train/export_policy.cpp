@@ -7,9 +7,10 @@
 #include <sstream>
 
 #include "ground/nn/flight_blob.hpp"
+#include "bridge/flight_config.hpp"
 #include "pinpoint/flight/executive.hpp"
 #include "pinpoint/flight/policy.hpp"
-#include "sim/error.hpp"
+#include "common/error.hpp"
 
 namespace pinpoint::train {
 
@@ -52,21 +53,21 @@ ActionErrors fixed_action_errors(const fl::WeightBlobQ15& blob, const std::vecto
   return policy_errors<fl::ArithQ15>(blob, rec);
 }
 
-ExecutiveErrors executive_errors(const fl::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec, float tmax_n) {
+ExecutiveErrors executive_errors(const fl::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec,
+                                 const fl::FlightConfig& cfg) {
   ExecutiveErrors e;
+  const float tmax_n = cfg.tmax_n;
   auto g = std::make_unique<fl::GuidanceF32>();
-  fl::Config cfg;
-  cfg.tmax_n = tmax_n;
   const fl::InitStatus st = fl::init(*g, cfg, blob);
   e.init_status = static_cast<int>(st);
   if (st != fl::InitStatus::kOk) return e;
-  auto frame = std::make_unique<fl::CameraFrame>();
+  auto frame = std::make_unique<fl::FlightCameraFrame>();
   for (const auto& ep : rec) {
     fl::reset(*g);
     for (const auto& s : ep) {
       frame->t_us = s.frame_t_us;
       std::copy(s.inputs.pixels, s.inputs.pixels + fl::kImagePixels, frame->pixels);
-      const fl::AltimeterSample alt{s.inputs.altitude_m, s.inputs.vz_mps, true};
+      const fl::FlightAltimeterSample alt{s.inputs.altitude_m, s.inputs.vz_mps, true};
       const fl::StepOutput o = fl::step(*g, s.inputs.frame_present ? frame.get() : nullptr, alt, s.t_us);
       if ((o.status & fl::kStatusInferred) == 0) {
         ++e.skipped;
@@ -115,6 +116,7 @@ ExportResult export_checkpoint(const Checkpoint& ck, const std::string& source,
                      "' mode checkpoint cannot be exported (only image-mode policies are the flight network)");
   }
   const Config config = parse_config(ck.config_toml, source + " (config)");
+  (void)flight_config(config, source + " (config)");  // a world the flight module cannot fly
   const std::unique_ptr<Agent> restored = restore_agent(ck, source);
   const Agent& agent = *restored;
   ExportResult r;

@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "sim/csv.hpp"
-#include "sim/error.hpp"
-#include "sim/format.hpp"
+#include "common/error.hpp"
+#include "common/format.hpp"
 
 namespace pinpoint {
 

@@ -226,27 +226,40 @@ def fig_frames(frames_dir, path, limit=10):
     return path
 
 
-def table(runs):
-    lines = ["| guidance | pos mean | pos std | pos max | vel mean | vel std | vel max | fuel mean | success | N |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+def ratio_on_landings(rows):
+    """Mean fuel / fuel optimum over the landed episodes that have an optimum ('' if none)."""
+    r = [float(x["fuel_ratio"]) for x in rows if x.get("fuel_ratio") and int(x["success"]) == 1]
+    return f"{sum(r) / len(r):.3f}" if r else ""
+
+
+def table(runs, optimal=None):
+    lines = ["| guidance | pos mean | pos std | pos max | vel mean | vel std | vel max | fuel mean | fuel / optimum (landings) | success | N |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    if optimal:
+        fuel = [float(r["fuel_opt_kg"]) for r in optimal if r["status"] == "optimal"]
+        mean = f"{sum(fuel) / len(fuel):.1f} kg" if fuel else ""
+        lines.append(f"| fuel optimum (knows the failure; {len(fuel)}/{len(optimal)} feasible) | | | | | | | {mean} | 1 | | {len(optimal)} |")
     for run in runs:
         s = run["summary"]
         p, v = s["pos_err_m"], s["vel_err_ms"]
         lines.append(f"| {run['label']} | {p['mean']:.2f} m | {p['std']:.2f} m | {p['max']:.2f} m | {v['mean']:.2f} m/s | "
                      f"{v['std']:.2f} m/s | {v['max']:.2f} m/s | {s['fuel_kg']['mean']:.1f} kg | "
-                     f"{100 * s['success_rate']:.0f} % | {s['episodes']} |")
+                     f"{ratio_on_landings(run['episodes'])} | {100 * s['success_rate']:.0f} % | {s['episodes']} |")
     pp, pv = PAPER["pos"], PAPER["vel"]
     lines.append(f"| {PAPER['label']} | {pp[0]} m | {pp[1]} m | {pp[2]} m | {pv[0]} m/s | {pv[1]} m/s | {pv[2]} m/s | "
-                 f"{PAPER['fuel']} kg | | |")
+                 f"{PAPER['fuel']} kg | | | |")
     return "\n".join(lines)
 
 
 def split_table(runs):
-    """Terminal errors with and without engine failure, per run."""
-    lines = ["| guidance | episodes | pos mean | pos max | vel mean | vel max | success |", "|---|---|---|---|---|---|---|"]
+    """Terminal errors without engine failure and per failed axis, per run."""
+    lines = ["| guidance | episodes | pos mean | pos max | vel mean | vel max | fuel / optimum (landings) | success |",
+             "|---|---|---|---|---|---|---|---|"]
     groups = (("no failure", lambda r: int(r["failure_axis"]) < 0),
               ("engine failure", lambda r: int(r["failure_axis"]) >= 0),
-              ("of which vertical (z) axis", lambda r: int(r["failure_axis"]) == 2))
+              ("x-axis failure", lambda r: int(r["failure_axis"]) == 0),
+              ("y-axis failure", lambda r: int(r["failure_axis"]) == 1),
+              ("vertical (z) axis failure", lambda r: int(r["failure_axis"]) == 2))
     for run in runs:
         for name, keep in groups:
             rows = [r for r in run["episodes"] if keep(r)]
@@ -258,7 +271,7 @@ def split_table(runs):
             pmax = max(float(r["pos_err_m"]) for r in rows)
             vmax = max(float(r["vel_err_ms"]) for r in rows)
             lines.append(f"| {run['label']}, {name} | {len(rows)} | {pos:.2f} m | {pmax:.2f} m | {vel:.2f} m/s | "
-                         f"{vmax:.2f} m/s | {100 * ok:.0f} % |")
+                         f"{vmax:.2f} m/s | {ratio_on_landings(rows)} | {100 * ok:.0f} % |")
     return "\n".join(lines)
 
 
@@ -271,6 +284,7 @@ def main():
     ap.add_argument("--frames", help="folder of camera frames (PNG) for the image strip")
     ap.add_argument("--aux", action="append", default=[],
                     help="LABEL=aux_profile.csv of `pinpoint diagnose` (auxiliary head error against altitude)")
+    ap.add_argument("--optimal", help="optimal.csv of pinpoint optimal on the runs' scenarios (the optimum row)")
     ap.add_argument("--title", default="pinpoint landing report")
     ap.add_argument("--note", action="append", default=[], help="a paragraph for the report")
     args = ap.parse_args()
@@ -316,7 +330,10 @@ def main():
             figures.append((f"Camera frames (from {args.frames})", p))
 
     md = [f"# {args.title}", "", "Terminal errors at the z = 0 crossing over the same scenarios (spec §8 layout).", "",
-          table(runs), "", "## With and without engine failure", "", split_table(runs), ""]
+          table(runs, read_csv(args.optimal) if args.optimal else None), "",
+          "Fuel / optimum: each landed episode's fuel over the fuel-optimal descent of its scenario (pinpoint optimal: "
+          "lossless convexification, knows the failure from the start), averaged.", "",
+          "## Without engine failure and per failed axis", "", split_table(runs), ""]
     for n in args.note:
         md += [n, ""]
     md += ["## Figures", ""]

@@ -1,51 +1,22 @@
-// Observation -> flight inputs, the shipped policy flown in-process, weight blob files.
-#include "flight_bridge.hpp"
+// bridge/flight_policy: the shipped policy flown in-process, weight blob files.
+#include "bridge/flight_policy.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <functional>
 #include <string>
 
-#include "shipped_weights.hpp"
-#include "sim/error.hpp"
+#include "bridge/flight_config.hpp"
+#include "generated/shipped_weights.hpp"
+#include "sample_observations.hpp"
+#include "common/error.hpp"
 
 using namespace pinpoint;
 
-namespace {
-Observation observation(double t, bool with_frame) {
-  Observation o;
-  o.t_s = t;
-  o.altimeter = {3300.123456789, -25.5, true};
-  if (with_frame) {
-    o.camera.size = flight::kImageSize;
-    o.camera.t_s = t;
-    o.camera.pixels.resize(flight::kImagePixels);
-    for (int i = 0; i < flight::kImagePixels; ++i) o.camera.pixels[static_cast<size_t>(i)] = 0.2f + 0.5f * static_cast<float>(i % 7) / 7.0f;
-  }
-  return o;
-}
-}  // namespace
-
-TEST(FlightBridge, ConvertsUnitsTimesAndFrames) {
-  flight::link::SensorMsg m{};
-  int64_t t_us = 0;
-  observation_to_sensor(observation(12.4, true), m, &t_us);
-  EXPECT_EQ(t_us, 12400000);
-  EXPECT_EQ(m.frame_t_us, 12400000);
-  EXPECT_TRUE(m.frame_present);
-  EXPECT_EQ(m.altitude_m, static_cast<float>(3300.123456789));
-  EXPECT_EQ(m.vertical_velocity_mps, -25.5f);
-  EXPECT_EQ(m.pixels[8], 0.2f + 0.5f * 1.0f / 7.0f);
-  observation_to_sensor(observation(12.4, false), m, &t_us);
-  EXPECT_FALSE(m.frame_present);
-  // A frame of another size is not the flight module's frame.
-  Observation o = observation(1.0, true);
-  o.camera.size = 2 * flight::kImageSize;
-  observation_to_sensor(o, m, &t_us);
-  EXPECT_FALSE(m.frame_present);
-}
+using pinpoint::test::observation;
 
 TEST(FlightBridge, PolicyIsDeterministicAndResetClearsItsMemory) {
   for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
@@ -119,4 +90,19 @@ TEST(FlightBridge, BadWeightBlobsAreClearErrors) {
   version[0] = 7;
   EXPECT_NE(error_of([&] { parse_weight_blob(version, "w.blob"); }).find("format version (7, expected 2)"), std::string::npos);
   EXPECT_NE(error_of([] { read_weight_blob("/nonexistent/w.blob"); }).find("/nonexistent/w.blob: cannot open"), std::string::npos);
+}
+
+// The executive flies the world's configuration: a 3000 N vehicle gets at most 3000 N
+// (before, the default 6000 N was commanded and the simulator clipped it).
+TEST(FlightBridge, FliesTheWorldsThrustLimit) {
+  Config world;
+  world.vehicle.tmax_n = 3000.0;
+  for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
+    FlightPolicyGuidance g(a, nullptr, flight_config(world));
+    g.reset(Scenario{});
+    double largest = 0.0;
+    for (int k = 0; k < 30; ++k) largest = std::max(largest, g.command_n(observation(0.2 * k, true)).norm());
+    EXPECT_LE(largest, 3000.0);
+    EXPECT_GT(largest, 0.0);
+  }
 }
