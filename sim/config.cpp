@@ -117,6 +117,18 @@ std::vector<Entry> make_table() {
   real("camera", "noise_sigma", [](Config& c) -> double& { return c.camera.noise_sigma; }, {0, 1}, "pixel noise, 1-sigma");
   text("camera", "renderer", [](Config& c) -> std::string& { return c.camera.renderer; }, "\"fast\" or \"reference\"");
   integer("camera", "reference_samples", [](Config& c) -> int& { return c.camera.reference_samples; }, {1, 64}, "reference path: n x n samples per pixel");
+  text("camera", "photometry", [](Config& c) -> std::string& { return c.camera.photometry; }, "\"lommel-seeliger\", \"lambert\" or \"lunar-lambert\" (McEwen)");
+  integer("nav", "map_levels", [](Config& c) -> int& { return c.nav.map_levels; }, {1, 12}, "reference-map pyramid levels (2^l posts per pixel)");
+  real("nav", "search_sigmas", [](Config& c) -> double& { return c.nav.search_sigmas; }, {0.5, 10}, "TRN search half-width in sigmas of the predicted position");
+  integer("nav", "max_search_px", [](Config& c) -> int& { return c.nav.max_search_px; }, {2, 256}, "TRN search half-width limit [map pixels]; wider moves to a coarser level");
+  real("nav", "min_peak", [](Config& c) -> double& { return c.nav.min_peak; }, {0, 1}, "TRN: NCC peak below this gives no fix");
+  real("nav", "min_contrast", [](Config& c) -> double& { return c.nav.min_contrast; }, {0, 1}, "TRN: map window standard deviation below this gives no fix");
+  real("nav", "fix_sigma_floor_px", [](Config& c) -> double& { return c.nav.fix_sigma_floor_px; }, {0, 100}, "TRN fix 1-sigma floor [map pixels]");
+  real("nav", "fix_sigma_scale", [](Config& c) -> double& { return c.nav.fix_sigma_scale; }, {1e-3, 1e3}, "TRN fix sigma multiplier");
+  real("nav", "accel_sigma_mps2", [](Config& c) -> double& { return c.nav.accel_sigma_mps2; }, {1e-6, 100}, "navigation filter white acceleration noise [m/s^2]");
+  real("nav", "alt_sigma_m", [](Config& c) -> double& { return c.nav.alt_sigma_m; }, {1e-3, 1e4}, "altimeter altitude 1-sigma assumed by the filter [m]");
+  real("nav", "vz_sigma_mps", [](Config& c) -> double& { return c.nav.vz_sigma_mps; }, {1e-4, 100}, "altimeter vertical-speed 1-sigma assumed by the filter [m/s]");
+  real("nav", "gate_chi2", [](Config& c) -> double& { return c.nav.gate_chi2; }, {0, 1e6}, "TRN fix gate on the squared Mahalanobis distance");
   // clang-format on
   return t;
 }
@@ -284,6 +296,10 @@ void validate_config(const Config& c, const std::string& source) {
   if (c.terrain.source == "dtm" && c.terrain.dtm_path.empty()) fail_field(source, "terrain.dtm_path", "is empty but terrain.source = \"dtm\"");
   if (c.camera.renderer != "fast" && c.camera.renderer != "reference") {
     fail_field(source, "camera.renderer", "= \"" + c.camera.renderer + "\" is not one of \"fast\", \"reference\"");
+  }
+  if (c.camera.photometry != "lommel-seeliger" && c.camera.photometry != "lambert" && c.camera.photometry != "lunar-lambert") {
+    fail_field(source, "camera.photometry",
+               "= \"" + c.camera.photometry + "\" is not one of \"lommel-seeliger\", \"lambert\", \"lunar-lambert\"");
   }
   if (c.initial.r_min_m.z() <= 0.0) {
     fail_field(source, "initial.r_min_m", "z = " + fmt_real(c.initial.r_min_m.z()) + " must be above the target (z > 0)");

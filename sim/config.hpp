@@ -121,6 +121,23 @@ struct CameraParams {
   double noise_sigma = 0.0;            // white Gaussian pixel noise (1-sigma, in [0, 1] units)
   std::string renderer = "fast";       // "fast" (radiance map + SAT) or "reference" (Embree)
   int reference_samples = 8;           // reference path: n x n stratified samples per pixel
+  std::string photometry = "lommel-seeliger";  // or "lambert", "lunar-lambert" (photometry.hpp)
+};
+
+// Terrain-relative navigation (nav/): the map-relative localisation of camera frames and
+// the Kalman filter that guidance "trn-zemzev" flies. Only that guidance reads it.
+struct NavParams {
+  int map_levels = 7;                // reference-map pyramid: 2^l posts per pixel, l = 0..levels-1
+  double search_sigmas = 3.0;        // search window half-width, in sigmas of the predicted position
+  int max_search_px = 24;            // a wider window moves to a coarser map level
+  double min_peak = 0.5;             // NCC peak below this: no fix
+  double min_contrast = 2e-3;        // map window standard deviation below this: no fix (texture-less)
+  double fix_sigma_floor_px = 0.1;   // fix 1-sigma never below this many map pixels
+  double fix_sigma_scale = 1.0;      // multiplies the sigma derived from the correlation peak
+  double accel_sigma_mps2 = 0.3;     // filter process noise: white acceleration (thrust, mass, gravity errors)
+  double alt_sigma_m = 1.0;          // altimeter altitude 1-sigma the filter assumes (added to the map's height error)
+  double vz_sigma_mps = 0.1;         // altimeter vertical-speed 1-sigma the filter assumes
+  double gate_chi2 = 13.8;           // fixes whose Mahalanobis distance^2 exceeds this are rejected (99.9 %, 2 dof)
 };
 
 struct Config {
@@ -134,6 +151,7 @@ struct Config {
   AltimeterParams altimeter;
   TerrainParams terrain;
   CameraParams camera;
+  NavParams nav;
 };
 
 // Parses TOML text (`source` names it in errors) over the defaults. Unknown sections

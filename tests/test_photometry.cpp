@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 
 #include "sim/camera/renderer.hpp"
 #include "sim/terrain/procedural.hpp"
@@ -77,6 +78,53 @@ TEST(Photometry, FlatPlaneMatchesTheClosedFormOnBothPaths) {
   EXPECT_LT(worst_fast, 1e-3);  // first-order expansion in the view direction
   // Limb darkening goes the right way: Lommel-Seeliger brightens off nadir.
   EXPECT_GT(ref[0], ref[7 * 16 + 7]);
+}
+
+// The other laws: Lambert has no view dependence (a flat plane renders uniform), lunar-
+// Lambert sits between it and Lommel-Seeliger; both paths against the closed form.
+TEST(Photometry, LambertAndLunarLambertFlatPlanes) {
+  EXPECT_NEAR(mcewen_lunar_lambert_l(0.0), 1.0, 1e-15);
+  EXPECT_NEAR(mcewen_lunar_lambert_l(60.0), 1.0 - 1.14 + 0.8712 - 0.31536, 1e-12);
+  const auto t = flat_terrain(300.0, 2.0, -1000.0);
+  for (const std::string law : {"lambert", "lunar-lambert"}) {
+    CameraParams p;
+    p.photometry = law;
+    p.sun_elevation_deg = 25.0;
+    p.sun_azimuth_deg = 40.0;
+    p.reference_samples = 6;
+    const Photometry ph = Photometry::from(p);
+    EXPECT_NEAR(ph.radiance(Vec3::UnitZ(), Vec3::UnitZ(), 1.0), p.exposure, 1e-12) << law;
+    const PinholeCamera cam{16, 50.0, 36.0};
+    const Vec3 r(5.0, -3.0, -200.0);
+    std::vector<float> ref, fast;
+    make_renderer("reference", t, p)->render(r, cam, ref);
+    make_renderer("fast", t, p, nullptr, 1)->render(r, cam, fast);
+    const double mu0 = std::sin(25.0 * M_PI / 180.0);
+    double worst_ref = 0.0, worst_fast = 0.0;
+    for (int i = 0; i < 16; ++i) {
+      for (int j = 0; j < 16; ++j) {
+        double sum = 0.0;
+        const int q = 32;
+        for (int a = 0; a < q; ++a) {
+          for (int b = 0; b < q; ++b) {
+            const double tx = cam.tx_edge(j + (b + 0.5) / q), ty = cam.ty_edge(i + (a + 0.5) / q);
+            const double mu = 1.0 / std::sqrt(1.0 + tx * tx + ty * ty);
+            sum += p.exposure * ph.law(mu0, mu) / ph.law(mu0, 1.0);
+          }
+        }
+        const double expect = sum / (q * q);
+        worst_ref = std::max(worst_ref, std::abs(ref[static_cast<size_t>(i) * 16 + j] - expect));
+        worst_fast = std::max(worst_fast, std::abs(fast[static_cast<size_t>(i) * 16 + j] - expect));
+      }
+    }
+    EXPECT_LT(worst_ref, 2e-4) << law;
+    EXPECT_LT(worst_fast, 1e-3) << law;
+    if (law == "lambert") {
+      EXPECT_NEAR(ref[0], ref[7 * 16 + 7], 1e-5);  // no limb brightening
+    } else {
+      EXPECT_GT(ref[0], ref[7 * 16 + 7]);
+    }
+  }
 }
 
 // A parabolic bowl z = -d (1 - r^2 / R^2) lit from +x at elevation e: along the centre

@@ -40,8 +40,8 @@ void shade(const Photometry& ph, const Triangle& t, bool lit, double out[4]) {
   const double mu0 = t.mu0;
   const double mu = kMuRef * n.z();
   const double c = ph.scale * t.albedo;
-  out[0] = c * mu0 / (mu0 + mu);
-  const double d = -c * mu0 / ((mu0 + mu) * (mu0 + mu));
+  out[0] = c * ph.law(mu0, mu);
+  const double d = c * ph.law_dmu(mu0, mu);
   out[1] = d * n.x();
   out[2] = d * n.y();
   out[3] = d * n.z();

@@ -5,11 +5,11 @@
 // Shading: each cell is the two triangles of the Embree grid; each triangle contributes
 // half the cell's area with its facet normal n, its cast shadow (a shadow ray from its
 // centroid towards the sun) and the relative albedo at its centroid. Because the view
-// direction v changes across the image (+/- 20 degrees), the Lommel-Seeliger radiance is
+// direction v changes across the image (+/- 20 degrees), the radiance (photometry.hpp) is
 // stored as its first-order expansion in mu = n . v about mu* = kMuRef n_z (the view
 // cosine of the middle of the field, kMuRef = 0.95):
 //   L(v) = L0 + G . (v - kMuRef e_z),  L0 = c a vis f(mu0, mu*),  G = c a vis (df/dmu)(mu0, mu*) n,
-// f(mu0, mu) = mu0 / (mu0 + mu); the second-order error 0.5 f'' (mu - mu*)^2 stays near
+// f(mu0, mu) the photometric law (Lommel-Seeliger: mu0 / (mu0 + mu)); the second-order error 0.5 f'' (mu - mu*)^2 stays near
 // 1e-3 of full scale at the image corners on flat ground. Channels: {L0, Gx, Gy, Gz}.
 //
 // SAT layout: (rows x cols) texels over the (rows-1) x (cols-1) cells of the height field;
