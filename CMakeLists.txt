@@ -39,6 +39,7 @@ if(NOT PINPOINT_FLIGHT_ONLY)
   include(PinpointTesting)
 
   add_subdirectory(sim)
+  add_subdirectory(nav)
   add_subdirectory(ground)
   add_subdirectory(tools)
 endif()

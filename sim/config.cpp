@@ -129,6 +129,7 @@ std::vector<Entry> make_table() {
   real("nav", "alt_sigma_m", [](Config& c) -> double& { return c.nav.alt_sigma_m; }, {1e-3, 1e4}, "altimeter altitude 1-sigma assumed by the filter [m]");
   real("nav", "vz_sigma_mps", [](Config& c) -> double& { return c.nav.vz_sigma_mps; }, {1e-4, 100}, "altimeter vertical-speed 1-sigma assumed by the filter [m/s]");
   real("nav", "gate_chi2", [](Config& c) -> double& { return c.nav.gate_chi2; }, {0, 1e6}, "TRN fix gate on the squared Mahalanobis distance");
+  real("nav", "terminal_descent_m", [](Config& c) -> double& { return c.nav.terminal_descent_m; }, {0, 1e3}, "trn-zemzev: below this estimated z hold the target velocity to the crossing [m]");
   // clang-format on
   return t;
 }

@@ -138,6 +138,7 @@ struct NavParams {
   double alt_sigma_m = 1.0;          // altimeter altitude 1-sigma the filter assumes (added to the map's height error)
   double vz_sigma_mps = 0.1;         // altimeter vertical-speed 1-sigma the filter assumes
   double gate_chi2 = 13.8;           // fixes whose Mahalanobis distance^2 exceeds this are rejected (99.9 %, 2 dof)
+  double terminal_descent_m = 0.0;   // trn-zemzev: below this estimated z, hold the target velocity to the crossing
 };
 
 struct Config {

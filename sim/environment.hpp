@@ -6,6 +6,7 @@
 // propellant exhaustion, glide slope and time limit. Observations come from pluggable
 // sensors. Not thread-safe: one Environment per thread (the Surface may be shared).
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -53,6 +54,10 @@ struct EpisodeRecord {
   // and "" otherwise; the status is optimal, infeasible or solver_failure.
   double fuel_opt_kg = std::numeric_limits<double>::quiet_NaN();
   std::string optimal_status;
+  // Navigation error of a guidance flying an estimate (Guidance::navigation_error at
+  // the last step); NaN for laws on the true state.
+  double nav_pos_err_m = std::nan("");
+  double nav_vel_err_mps = std::nan("");
 };
 
 struct StepInfo {

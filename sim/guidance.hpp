@@ -12,12 +12,22 @@
 
 namespace pinpoint {
 
+// A guidance law that flies a navigation estimate reports its error against the true
+// state at its latest step (for an episode: the last step before touchdown).
+struct NavigationError {
+  bool valid = false;
+  double pos_m = 0.0;
+  double vel_mps = 0.0;
+};
+
 class Guidance {
  public:
   virtual ~Guidance() = default;
   // Start of an episode: clear any memory (e.g. a recurrent state).
   virtual void reset(const Scenario& scenario) = 0;
   virtual Vec3 command_n(const Observation& obs) = 0;
+  // Laws on the true state have no navigation error to report.
+  virtual NavigationError navigation_error() const { return {}; }
 };
 
 // Each worker thread makes its own guidance instance.

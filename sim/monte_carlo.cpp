@@ -35,7 +35,13 @@ EpisodeRecord fly_episode(Environment& env, Guidance& guidance, const Scenario& 
     const State& s = env.state();
     trajectory->push_back({env.time_s(), s.r_m, s.v_mps, s.m_kg, Vec3::Zero(), Vec3::Zero(), 0.0, std::nan(""), std::nan("")});
   }
-  return env.record();
+  EpisodeRecord record = env.record();
+  const NavigationError nav = guidance.navigation_error();
+  if (nav.valid) {
+    record.nav_pos_err_m = nav.pos_m;
+    record.nav_vel_err_mps = nav.vel_mps;
+  }
+  return record;
 }
 
 std::vector<EpisodeRecord> run_batch(const std::vector<Scenario>& scenarios, uint64_t seed, const EnvironmentFactory& make_env,

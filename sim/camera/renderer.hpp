@@ -56,6 +56,7 @@ class FastRenderer final : public Renderer {
   void render(const Vec3& r_cam_m, const PinholeCamera& cam, RenderScratch& scratch, float* pixels) const override;
   const char* name() const override { return "fast"; }
   const RadianceMap& map() const { return *map_; }
+  const std::shared_ptr<const RadianceMap>& shared_map() const { return map_; }
 
  private:
   std::shared_ptr<const RadianceMap> map_;
