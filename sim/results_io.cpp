@@ -167,7 +167,10 @@ const char* const kEpisodesHeader =
 
 std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
   std::ostringstream os;
-  os << kEpisodesHeader << "\n";
+  // A guidance flying a navigation estimate adds its navigation error at touchdown.
+  bool nav = false;
+  for (const auto& r : records) nav = nav || std::isfinite(r.nav_pos_err_m);
+  os << kEpisodesHeader << (nav ? ",nav_pos_err_m,nav_vel_err_mps" : "") << "\n";
   for (const auto& r : records) {
     os << scenario_csv_fields(r.scenario) << ',' << format_double(r.pos_err_m) << ',' << format_double(r.vel_err_mps) << ','
        << format_double(r.fuel_kg) << ',' << format_double(r.tf_s) << ',' << (r.success ? 1 : 0) << ',' << violation_names(r.violations)
@@ -175,7 +178,9 @@ std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
     // The optimum's columns stay empty where it was not computed or has no value.
     if (std::isfinite(r.fuel_opt_kg)) os << format_double(r.fuel_opt_kg) << ',' << format_double(r.fuel_kg / r.fuel_opt_kg);
     else os << ',';
-    os << ',' << r.optimal_status << "\n";
+    os << ',' << r.optimal_status;
+    if (nav) os << ',' << format_double(r.nav_pos_err_m) << ',' << format_double(r.nav_vel_err_mps);
+    os << "\n";
   }
   return os.str();
 }

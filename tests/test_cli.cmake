@@ -7,13 +7,23 @@ set(_data ${PROJECT_SOURCE_DIR}/tests/data)
 set(_out ${PROJECT_BINARY_DIR}/cli_test_out)
 
 
-foreach(sub eval sim config render hil train export weights)
+foreach(sub eval sim config render hil train export weights nav-profile)
   pinpoint_cli_test(help_${sub} ARGS ${sub} --help EXIT 0 REGEX "Usage|OPTIONS|Options")
 endforeach()
 pinpoint_cli_test(eval_small ARGS eval --episodes 4 --seed 3 --threads 2 --out ${_out}/small
   EXIT 0 REGEX "pos mean.*zemzev" FILE ${_out}/small/summary.json)
 pinpoint_cli_test(eval_scenarios ARGS eval --scenarios ${_data}/scenarios_ok.csv --out ${_out}/scn
   EXIT 0 REGEX "\\| +2 \\|" FILE ${_out}/scn/episodes.csv)
+# Terrain-relative navigation: ZEM/ZEV on the filter's estimate adds the navigation error
+# at touchdown to episodes.csv; nav-profile writes the error against altitude.
+pinpoint_cli_test(eval_trn_zemzev ARGS eval --guidance trn-zemzev --episodes 2 --threads 1 --out ${_out}/trn
+  EXIT 0 REGEX "pos mean.*trn-zemzev" FILE ${_out}/trn/episodes.csv)
+pinpoint_cli_test(nav_profile_small ARGS nav-profile --sizes 16 --episodes 1 --threads 1 --out ${_out}/nav_profile
+  EXIT 0 REGEX "\\| 16 px \\| 3[0-9]+-3[0-9]+ \\|" FILE ${_out}/nav_profile/nav_profile.png)
+pinpoint_cli_test(trn_with_weights ARGS eval --guidance trn-zemzev --weights x.bin --episodes 2 --out ${_out}/bad_trn
+  EXIT 2 REGEX "only --guidance policy flies weights \\(got --guidance trn-zemzev\\)")
+pinpoint_cli_test(bad_photometry ARGS eval --config ${_data}/config_bad_photometry.toml --episodes 2 --out ${_out}/bad_phot
+  EXIT 2 REGEX "config_bad_photometry.toml: field 'camera.photometry' = \"phong\" is not one of")
 pinpoint_cli_test(sim_trajectory ARGS sim --id 2 --out ${_out}/traj/episode2.csv
   EXIT 0 REGEX "episode 2: pos_err" FILE ${_out}/traj/episode2.csv)
 pinpoint_cli_test(config_dump ARGS config EXIT 0 REGEX "wet_mass_kg = 1500.0")

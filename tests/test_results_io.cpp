@@ -59,6 +59,19 @@ TEST(ResultsIo, EpisodesCsvHasTheDocumentedColumns) {
   EXPECT_NE(csv.find("\n7,0,0,0,0,0,0,1,1,-1,1,0.5,0.25,150,40,1,none\n"), std::string::npos) << csv;
 }
 
+// A guidance flying a navigation estimate appends its error at touchdown.
+TEST(ResultsIo, EpisodesCsvAppendsTheNavigationErrorWhenThereIsOne) {
+  EpisodeRecord r;
+  r.scenario.id = 3;
+  r.nav_pos_err_m = 1.5;
+  r.nav_vel_err_mps = 0.125;
+  const std::string csv = episodes_csv({r});
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations,"
+            "fuel_opt_kg,fuel_ratio,optimal,nav_pos_err_m,nav_vel_err_mps");
+  EXPECT_NE(csv.find(",none,,,,1.5,0.125\n"), std::string::npos) << csv;
+}
+
 TEST(ResultsIo, SummaryJsonCarriesTheStatistics) {
   Summary s;
   s.episodes = 3;

@@ -9,7 +9,7 @@ add_library(pinpoint_tools STATIC
   hil/hil_guidance.cpp
 )
 target_include_directories(pinpoint_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pinpoint_tools PUBLIC pinpoint_world pinpoint_optimal pinpoint_flight pinpoint_flight_link
+target_link_libraries(pinpoint_tools PUBLIC pinpoint_world pinpoint_optimal pinpoint_nav pinpoint_flight pinpoint_flight_link
   PRIVATE pinpoint_train nlohmann_json::nlohmann_json Threads::Threads)
 pinpoint_warnings(pinpoint_tools)
 
@@ -26,6 +26,7 @@ add_executable(pinpoint
   cmd_export.cpp
   cmd_diagnose.cpp
   cmd_optimal.cpp
+  cmd_nav_profile.cpp
 )
 target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_export pinpoint_train CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 pinpoint_warnings(pinpoint)

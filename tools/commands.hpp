@@ -27,4 +27,5 @@ void add_train_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_diagnose_command(CLI::App& app);
 void add_optimal_command(CLI::App& app);
+void add_nav_profile_command(CLI::App& app);
 }  // namespace pinpoint

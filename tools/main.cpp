@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   pinpoint::add_export_command(app);
   pinpoint::add_diagnose_command(app);
   pinpoint::add_optimal_command(app);
+  pinpoint::add_nav_profile_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

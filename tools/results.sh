@@ -24,6 +24,10 @@ $pp eval --guidance policy --weights $runs/image_privileged/dagger_upd1800.bin "
 $pp eval --guidance policy --weights $runs/image_privileged/ppo_upd1825.bin "${common[@]}" --out $out/image-ppo1825
 $pp eval --guidance policy --arith float "${common[@]}" --trajectories --out $out/image-float
 $pp eval --guidance policy --arith fixed "${common[@]}" --out $out/image-fixed
+# The classical image-based baseline: terrain-relative navigation + ZEM/ZEV on its estimate.
+$pp eval --guidance trn-zemzev "${common[@]}" --out $out/trn-zemzev-16
+$pp eval --guidance trn-zemzev --config configs/camera_64px.toml "${common[@]}" --out $out/trn-zemzev-64
+$pp nav-profile --sizes 16,64,256 --episodes 20 --seed 1 --out $out/nav-profile
 /usr/bin/python3 tools/report/report.py --out $out --title "pinpoint results (200 test episodes, seed 1)" \
   --run "ZEM/ZEV (true state)=$out/zemzev" \
   --run "state mode, GRU=$out/state-gru" \
@@ -33,6 +37,8 @@ $pp eval --guidance policy --arith fixed "${common[@]}" --out $out/image-fixed
   --run "image mode, privileged, + PPO fine-tuning (update 1825)=$out/image-ppo1825" \
   --run "image mode, privileged (shipped), float=$out/image-float" \
   --run "image mode, privileged (shipped), fixed=$out/image-fixed" \
+  --run "TRN + ZEM/ZEV, 16 x 16 frames=$out/trn-zemzev-16" \
+  --run "TRN + ZEM/ZEV, 64 x 64 frames=$out/trn-zemzev-64" \
   --train "state GRU=$runs/state_gru/train.csv" \
   --train "state feed-forward=$runs/state_ff/train.csv" \
   --train "image, reward-only PPO=$runs/image/train.csv" \

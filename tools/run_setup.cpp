@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <nlohmann/json.hpp>
 
@@ -10,6 +12,7 @@
 #include "ground/train/agent_guidance.hpp"
 #include "ground/train/checkpoint.hpp"
 #include "ground/train/export_policy.hpp"
+#include "nav/trn_guidance.hpp"
 #include "sim/error.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"
@@ -20,9 +23,24 @@ namespace pinpoint {
 
 Config load_run_config(const std::string& path) { return path.empty() ? Config{} : load_config(path); }
 
+std::shared_ptr<const World> shared_world(const Config& config) {
+  // One world per configuration while anyone holds it: the guidance that navigates on the
+  // terrain (trn-zemzev) and the environments share the terrain and the radiance map.
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<const World>> worlds;
+  std::lock_guard<std::mutex> lock(mutex);
+  std::weak_ptr<const World>& slot = worlds[to_toml(config)];
+  std::shared_ptr<const World> w = slot.lock();
+  if (!w) {
+    w = make_world(config);
+    slot = w;
+  }
+  return w;
+}
+
 EnvironmentFactory environment_factory(const Config& config) {
   // The terrain (and the camera's radiance map) is built once and shared by all threads.
-  const std::shared_ptr<const World> world = make_world(config);
+  const std::shared_ptr<const World> world = shared_world(config);
   std::fprintf(stderr, "%s\n", world->describe().c_str());
   return environment_factory(world);
 }
@@ -67,7 +85,17 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     g.label = name;
     return g;
   }
-  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, adaptive, policy)");
+  if (name == "trn-zemzev") {
+    if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance trn-zemzev)");
+    if (!config.camera.enabled) throw InputError("--guidance trn-zemzev: needs camera frames, but camera.enabled = false");
+    // ZEM/ZEV on the terrain-relative navigation estimate; the map is built once per run.
+    const auto map = nav::reference_map_for(*shared_world(config));
+    g.make = [map, config]() { return std::make_unique<nav::TrnZemZevGuidance>(map, config); };
+    g.label = name;
+    g.needs_camera = true;
+    return g;
+  }
+  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, adaptive, trn-zemzev, policy)");
   g.needs_camera = true;
   if (weights.empty()) {
     g.make = flight_policy(a, nullptr);

@@ -8,13 +8,17 @@
 #include "sim/config.hpp"
 #include "sim/guidance.hpp"
 #include "sim/monte_carlo.hpp"
+#include "sim/world.hpp"
 
 namespace pinpoint {
 
 // Defaults when `path` is empty.
 Config load_run_config(const std::string& path);
 EnvironmentFactory environment_factory(const Config& config);
-// "zemzev" (the baseline on the true state) or "policy" (the shipped weights through the
+// The world of `config`, shared by everyone who asks while one holder keeps it alive.
+std::shared_ptr<const World> shared_world(const Config& config);
+// "zemzev" (the baseline on the true state), "trn-zemzev" (ZEM/ZEV on the terrain-relative
+// navigation estimate, nav/) or "policy" (the shipped weights through the
 // flight module, arithmetic "float" or "fixed"); InputError for an unknown name.
 GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith = "float");
 
