@@ -136,9 +136,10 @@ Fix Localiser::locate(const CameraFrame& frame, const Vec2& pred, const Mat2& pr
   cv::Mat blurred;
   const cv::Mat* in = &src;
   if (a > 1.2) {
-    // Downsampling: box-filter to the map pixel first (the map's pixels are box means).
-    const int k = std::max(1, static_cast<int>(std::lround(a)));
-    cv::blur(src, blurred, cv::Size(k, k), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    // Downsampling: low-pass to the map pixel first (the map's pixels are box means; a
+    // box of a frame pixels has standard deviation a / sqrt(12)). A Gaussian stays
+    // centred for any a (an even box kernel would shift the frame by half a pixel).
+    cv::GaussianBlur(src, blurred, cv::Size(0, 0), a / std::sqrt(12.0), 0.0, cv::BORDER_REPLICATE);
     in = &blurred;
   }
   const double half = 0.5 * tm;
