@@ -55,8 +55,9 @@ TEST(ResultsIo, EpisodesCsvHasTheDocumentedColumns) {
   r.success = true;
   const std::string csv = episodes_csv({r});
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations");
-  EXPECT_NE(csv.find("\n7,0,0,0,0,0,0,1,1,-1,1,0.5,0.25,150,40,1,none\n"), std::string::npos) << csv;
+            "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations,"
+            "fuel_opt_kg,fuel_ratio,optimal");
+  EXPECT_NE(csv.find("\n7,0,0,0,0,0,0,1,1,-1,1,0.5,0.25,150,40,1,none,,,\n"), std::string::npos) << csv;
 }
 
 // A guidance flying a navigation estimate appends its error at touchdown.
