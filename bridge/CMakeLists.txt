@@ -21,7 +21,7 @@ add_library(pinpoint_guidance STATIC
   hil/flight_link.cpp
   hil/hil_guidance.cpp
 )
-target_link_libraries(pinpoint_guidance PUBLIC pinpoint_bridge pinpoint_world pinpoint_optimal pinpoint_flight pinpoint_flight_link
+target_link_libraries(pinpoint_guidance PUBLIC pinpoint_bridge pinpoint_world pinpoint_optimal pinpoint_nav pinpoint_flight pinpoint_flight_link
   PRIVATE pinpoint_flight_weights pinpoint_train Threads::Threads)
 pinpoint_warnings(pinpoint_guidance)
 

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "bridge/flight_config.hpp"
 #include "bridge/flight_policy.hpp"
@@ -10,10 +12,27 @@
 #include "ground/train/export_policy.hpp"
 #include "common/error.hpp"
 #include "common/file.hpp"
+#include "nav/trn_guidance.hpp"
+#include "sim/world.hpp"
 #include "sim/optimal/adaptive_guidance.hpp"
 #include "sim/zemzev.hpp"
 
 namespace pinpoint {
+
+std::shared_ptr<const World> shared_world(const Config& config) {
+  // One world per configuration while anyone holds it: the guidance that navigates on the
+  // terrain (trn-zemzev) and the environments share the terrain and the radiance map.
+  static std::mutex mutex;
+  static std::map<std::string, std::weak_ptr<const World>> worlds;
+  std::lock_guard<std::mutex> lock(mutex);
+  std::weak_ptr<const World>& slot = worlds[to_toml(config)];
+  std::shared_ptr<const World> w = slot.lock();
+  if (!w) {
+    w = make_world(config);
+    slot = w;
+  }
+  return w;
+}
 
 GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith) {
   return guidance_setup(name, config, arith, "").make;
@@ -52,7 +71,17 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     g.label = name;
     return g;
   }
-  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, adaptive, policy)");
+  if (name == "trn-zemzev") {
+    if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance trn-zemzev)");
+    if (!config.camera.enabled) throw InputError("--guidance trn-zemzev: needs camera frames, but camera.enabled = false");
+    // ZEM/ZEV on the terrain-relative navigation estimate; the map is built once per run.
+    const auto map = nav::reference_map_for(*shared_world(config));
+    g.make = [map, config]() { return std::make_unique<nav::TrnZemZevGuidance>(map, config); };
+    g.label = name;
+    g.needs_camera = true;
+    return g;
+  }
+  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, adaptive, trn-zemzev, policy)");
   g.needs_camera = true;
   if (weights.empty()) {
     g.make = flight_policy(a, nullptr, config);

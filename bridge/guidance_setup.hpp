@@ -7,10 +7,16 @@
 
 #include "sim/config.hpp"
 #include "sim/guidance.hpp"
+#include "sim/world.hpp"
 
 namespace pinpoint {
 
-// "zemzev" (the baseline on the true state) or "policy" (the shipped weights through the
+// The world of `config`, shared by everyone who asks while one holder keeps it alive
+// (the environments and a guidance that navigates on the terrain).
+std::shared_ptr<const World> shared_world(const Config& config);
+// "zemzev" (the baseline on the true state), "adaptive" (failure-identifying fuel-optimal
+// re-planning on the true state, sim/optimal/), "trn-zemzev" (ZEM/ZEV on the
+// terrain-relative navigation estimate, nav/) or "policy" (the shipped weights through the
 // flight module, arithmetic "float" or "fixed"); InputError for an unknown name.
 GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith = "float");
 

@@ -22,6 +22,7 @@ add_executable(pinpoint
   cmd_export.cpp
   cmd_diagnose.cpp
   cmd_optimal.cpp
+  cmd_nav_profile.cpp
 )
 target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_guidance pinpoint_bridge pinpoint_flight_weights pinpoint_export pinpoint_train CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 pinpoint_warnings(pinpoint)

@@ -13,7 +13,7 @@ Config load_run_config(const std::string& path) { return path.empty() ? Config{}
 
 EnvironmentFactory environment_factory(const Config& config) {
   // The terrain (and the camera's radiance map) is built once and shared by all threads.
-  const std::shared_ptr<const World> world = make_world(config);
+  const std::shared_ptr<const World> world = shared_world(config);
   std::fprintf(stderr, "%s\n", world->describe().c_str());
   return environment_factory(world);
 }
