@@ -25,7 +25,7 @@ void BM_SolveFreeFinalTime(benchmark::State& state) {
     solves = t.solves;
     benchmark::DoNotOptimize(t.fuel_kg);
   }
-  state.counters["ipopt_solves"] = solves;
+  state.counters["lp_solves"] = solves;
 }
 BENCHMARK(BM_SolveFreeFinalTime)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 

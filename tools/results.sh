@@ -29,7 +29,6 @@ for arm in gru ff; do
     $pp eval --guidance policy --weights $adapt/${arm}_s$s.bin "${common[@]}" --out $out/adapt-${arm}-s$s
   done
 done
-$pp eval --guidance policy --weights $adapt/gru_long.bin "${common[@]}" --out $out/adapt-gru-long
 $pp eval --guidance policy --weights $runs/state_gru/best.bin "${common[@]}" --trajectories --out $out/state-gru
 $pp eval --guidance policy --weights $runs/state_ff/best.bin "${common[@]}" --out $out/state-ff
 $pp eval --guidance policy --weights $runs/image/ppo_image_seed1.blob "${common[@]}" --out $out/image-ppo
@@ -45,7 +44,8 @@ $pp nav-profile --sizes 16,64,256 --episodes 20 --seed 1 --out $out/nav-profile
   --optimal $out/optimal/optimal.csv \
   --run "ZEM/ZEV (true state)=$out/zemzev" \
   --run "adaptive (true state, identifies the failure)=$out/adaptive" \
-  --run "state mode, GRU trained to adapt (seed 1, 45 min)=$out/adapt-gru-long" \
+  --run "state mode, GRU trained to adapt (seed 1)=$out/adapt-gru-s1" \
+  --run "state mode, feed-forward trained to adapt (seed 1)=$out/adapt-ff-s1" \
   --run "state mode, GRU=$out/state-gru" \
   --run "state mode, feed-forward=$out/state-ff" \
   --run "image mode, reward-only PPO=$out/image-ppo" \
