@@ -24,7 +24,7 @@ struct NavFilterParams {
   double accel_sigma_mps2 = 0.3;
   double gate_chi2 = 13.8;
   Vec3 gravity_mps2{0.0, 0.0, -1.62};
-  EngineLimits engine;  // nominal: no failure
+  EngineLimits engine;  // nominal: no failure (from() sets it from the vehicle; sim types keep no defaults)
   double isp_s = 225.0, g0_mps2 = 9.80665, dry_mass_kg = 1000.0;
   static NavFilterParams from(const Config& c);
 };

@@ -108,9 +108,19 @@ TEST(Config, MissingFile) {
   }
 }
 
-// The table writes what it always wrote: a recorded run's config.toml comes back byte for byte.
+// The table writes what it always wrote: a recorded run's config.toml comes back byte for
+// byte, apart from the keys added since it was recorded (camera.photometry and the [nav]
+// table, the last one), which appear at their defaults.
 TEST(Config, RecordedRunConfigIsWrittenBackByteForByte) {
   const std::string path = std::string(PINPOINT_SOURCE_DIR) + "/docs/results/runs/image_privileged/config.toml";
   const std::string text = read_file(path, "the recorded configuration");
-  EXPECT_EQ(to_toml(parse_config(text, path)), text);
+  std::string out = to_toml(parse_config(text, path));
+  const size_t nav = out.find("\n[nav]\n");
+  ASSERT_NE(nav, std::string::npos);
+  out.erase(nav);
+  const size_t ph = out.find("photometry = 'lommel-seeliger'");
+  ASSERT_NE(ph, std::string::npos);
+  out.erase(ph, out.find('\n', ph) + 1 - ph);
+  if (!out.empty() && out.back() != '\n') out += '\n';
+  EXPECT_EQ(out, text);
 }

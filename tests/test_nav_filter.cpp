@@ -27,7 +27,7 @@ double chi2_quantile(double nu, double z) {
 // Without noise and measurements the filter flies the ballistic arc and the rocket
 // equation exactly.
 TEST(NavFilter, PropagationIsTheNominalModel) {
-  nav::NavFilterParams p;
+  nav::NavFilterParams p = nav::NavFilterParams::from(Config{});
   nav::NavFilter f(p);
   Vec6 x;
   x << 100.0, -20.0, 2000.0, -50.0, 3.0, -10.0;
@@ -50,7 +50,7 @@ TEST(NavFilter, PropagationIsTheNominalModel) {
 // (chi^2 with 6 x 200 dof, divided by 200) at >= 90 % of the steps (95 % expected), and
 // their mean over the steps within the same bounds.
 TEST(NavFilter, NeesWithinItsNinetyFivePercentBounds) {
-  nav::NavFilterParams p;
+  nav::NavFilterParams p = nav::NavFilterParams::from(Config{});
   p.accel_sigma_mps2 = 0.3;
   p.gate_chi2 = 0.0;  // no gating: the consistency of the linear filter itself
   const int runs = 200, steps = 150;
@@ -107,7 +107,7 @@ TEST(NavFilter, NeesWithinItsNinetyFivePercentBounds) {
 
 // A fix far outside the predicted covariance is gated out and leaves the estimate alone.
 TEST(NavFilter, GatesOutliers) {
-  nav::NavFilterParams p;
+  nav::NavFilterParams p = nav::NavFilterParams::from(Config{});
   nav::NavFilter f(p);
   Vec6 x = Vec6::Zero();
   f.reset(x, Mat6::Identity() * 25.0, 1500.0);
