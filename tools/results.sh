@@ -11,7 +11,9 @@
 # head's error against altitude. Also the fuel optimum of every scenario (the reference of
 # the fuel columns), the failure-adaptive guidance, the state-mode GRU trained to adapt
 # (docs/results/runs/state_adapt/) and the meta-learning ablation over three seeds per
-# arm (tools/report/seeds.py). About 12 minutes on 2 cores.
+# arm (tools/report/seeds.py), and the terrain-relative navigation rows. Measured in
+# parts on 2 cores: the optimum of the 200 scenarios about 5 min, the other evaluations
+# about 5 min, plus the two TRN evaluations and the navigation profile.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build_pinpoint.sh
