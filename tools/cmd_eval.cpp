@@ -33,9 +33,7 @@ struct EvalOptions {
 
 void run_eval(const EvalOptions& o) {
   const Config config = load_run_config(o.config);
-  if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
-  const std::vector<Scenario> scenarios =
-      o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
+  const std::vector<Scenario> scenarios = batch_scenarios(config, o.scenarios, o.episodes, o.seed);
   // What the records call this guidance: the policy names its weights and arithmetic.
   const GuidanceSetup setup = guidance_setup(o.guidance, config, o.arith, o.weights);
   const GuidanceFactory& make_guidance = setup.make;

@@ -27,10 +27,8 @@ struct OptimalCmdOptions {
 
 void run_optimal(const OptimalCmdOptions& o) {
   const Config config = load_run_config(o.config);
-  if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
+  const std::vector<Scenario> scenarios = batch_scenarios(config, o.scenarios, o.episodes, o.seed);
   if (o.nodes < 4) throw InputError("--nodes: must be at least 4, got " + std::to_string(o.nodes));
-  const std::vector<Scenario> scenarios =
-      o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
   StagedOutputDir staged(o.out);
   record_run(staged.path(), config, o.seed, "optimal");
   OptimalOptions opt;

@@ -4,12 +4,19 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "common/error.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"
 
 namespace pinpoint {
 
 Config load_run_config(const std::string& path) { return path.empty() ? Config{} : load_config(path); }
+
+std::vector<Scenario> batch_scenarios(const Config& config, const std::string& file, int64_t episodes, uint64_t seed) {
+  if (!file.empty()) return read_scenarios_csv(file);
+  if (episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(episodes));
+  return sample_scenarios(config, seed, episodes);
+}
 
 EnvironmentFactory environment_factory(const Config& config) {
   // The terrain (and the camera's radiance map) is built once and shared by all threads.

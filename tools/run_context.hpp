@@ -4,15 +4,20 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "bridge/guidance_setup.hpp"
 #include "sim/config.hpp"
 #include "sim/monte_carlo.hpp"
+#include "sim/scenario.hpp"
 
 namespace pinpoint {
 
 // Defaults when `path` is empty.
 Config load_run_config(const std::string& path);
+// The scenarios of a batch: the CSV `file` when given, else `episodes` (> 0, InputError
+// naming --episodes otherwise) drawn under `seed`.
+std::vector<Scenario> batch_scenarios(const Config& config, const std::string& file, int64_t episodes, uint64_t seed);
 EnvironmentFactory environment_factory(const Config& config);
 // The command line of this process, kept by main() for the run records.
 void set_invocation(int argc, char** argv);
