@@ -15,7 +15,6 @@ AdaptiveParams adaptive_params(const Config& config) {
   p.fallback = zemzev_params(config);
   p.landing_pos_m = config.episode.r_lim_m;
   p.landing_vel_mps = config.episode.v_lim_mps;
-  p.optimal.refine_tf = false;  // the plan is re-solved anyway; the coarse tf is enough
   return p;
 }
 
