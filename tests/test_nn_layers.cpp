@@ -50,12 +50,11 @@ void check_dense(Activation act, const char* label) {
   EXPECT_LE(rx.max_rel, kTol);
 }
 
-void check_conv(int in_c, int hw, int out_c, int stride) {
+void check_conv(int in_c, int hw, int out_c, int stride, int N = 3) {
   Rng rng(static_cast<uint64_t>(100 + stride * 10 + in_c));
   Conv3x3<double> c(in_c, hw, hw, out_c, stride, "c");
   fill_normal(c.W, rng, 0.4);
   fill_normal(c.b, rng, 0.2);
-  const int N = 3;
   Mat<double> x(c.in_size(), N), G(c.out_size(), N), y(c.out_size(), N), dx;
   fill_normal(x, rng, 1.0);
   fill_normal(G, rng, 1.0);
@@ -122,6 +121,25 @@ TEST(NnConv, Stride1GradientMatchesFiniteDifferences) { check_conv(1, 8, 4, 1); 
 TEST(NnConv, Stride1MultiChannelGradientMatchesFiniteDifferences) { check_conv(4, 4, 8, 1); }
 TEST(NnConv, Stride2GradientMatchesFiniteDifferences) { check_conv(4, 8, 4, 2); }
 TEST(NnConv, Stride2OddSizeGradientMatchesFiniteDifferences) { check_conv(2, 5, 3, 2); }
+// Two blocks of samples, the second partly filled (conv.hpp computes kConvBlock at a time).
+TEST(NnConv, SeveralSampleBlocksGradientMatchesFiniteDifferences) { check_conv(2, 5, 5, 2, kConvBlock + 3); }
+
+TEST(NnConv, EverySampleIsComputedAloneWhateverItsBlock) {
+  // 19 samples = 2 full blocks + 3 lanes: each output column must carry exactly the bits
+  // of that sample convolved on its own (no lane leaks into another, padding included).
+  Rng rng(8);
+  Conv3x3<float> c(4, 8, 8, 8, 1, "c");
+  for (Eigen::Index i = 0; i < c.W.size(); ++i) c.W.data()[i] = static_cast<float>(0.3 * rng.normal());
+  for (Eigen::Index i = 0; i < c.b.size(); ++i) c.b[i] = static_cast<float>(0.2 * rng.normal());
+  const int N = 2 * kConvBlock + 3;
+  Mat<float> x(c.in_size(), N), y(c.out_size(), N), y1(c.out_size(), 1);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = static_cast<float>(rng.normal());
+  c.forward(x, y);
+  for (int n = 0; n < N; ++n) {
+    c.forward(x.col(n), y1);
+    for (int f = 0; f < c.out_size(); ++f) ASSERT_EQ(y(f, n), y1(f, 0)) << "sample " << n << " feature " << f;
+  }
+}
 
 TEST(NnMlp, CriticGradientMatchesFiniteDifferences) {
   Rng rng(21);

@@ -117,25 +117,23 @@ struct Gru {
     for (int t = T - 1; t >= 0; --t) {
       const Eigen::Index c0 = static_cast<Eigen::Index>(t) * B;
       dh_ = dhout.middleCols(c0, B) + dhp_;
-      for (int b = 0; b < B; ++b) {
-        const Eigen::Index c = c0 + b;
-        for (int i = 0; i < H; ++i) {
-          const S g = dh_(i, b);
-          const S r = r_(i, c), z = z_(i, c), n = n_(i, c), hp = hp_(i, c);
-          const S dn = g * (S{1} - z);
-          const S dz = g * (hp - n);
-          const S dan = dn * (S{1} - n * n);
-          const S dar = dan * gh_(2 * H + i, c) * r * (S{1} - r);
-          const S daz = dz * z * (S{1} - z);
-          dgi_(i, c) = dar;
-          dgi_(H + i, c) = daz;
-          dgi_(2 * H + i, c) = dan;
-          dgh_(i, c) = dar;
-          dgh_(H + i, c) = daz;
-          dgh_(2 * H + i, c) = dan * r;
-          dhp_(i, b) = g * z;  // direct path hp -> h
-        }
-      }
+      // Element-wise over the H x B block of this step (array expressions: vectorised,
+      // the same operations per element as written).
+      const auto g = dh_.array();
+      const auto r = r_.middleCols(c0, B).array();
+      const auto z = z_.middleCols(c0, B).array();
+      const auto n = n_.middleCols(c0, B).array();
+      const auto hp = hp_.middleCols(c0, B).array();
+      auto dar = dgi_.block(0, c0, H, B).array();
+      auto daz = dgi_.block(H, c0, H, B).array();
+      auto dan = dgi_.block(2 * H, c0, H, B).array();
+      dan = (g * (S{1} - z)) * (S{1} - n * n);
+      dar = dan * gh_.block(2 * H, c0, H, B).array() * r * (S{1} - r);
+      daz = (g * (hp - n)) * z * (S{1} - z);
+      dgh_.block(0, c0, H, B) = dgi_.block(0, c0, H, B);
+      dgh_.block(H, c0, H, B) = dgi_.block(H, c0, H, B);
+      dgh_.block(2 * H, c0, H, B).array() = dan * r;
+      dhp_.array() = g * z;  // direct path hp -> h
       gemm(W_hh.transpose(), dgh_.middleCols(c0, B), dhp_, true);
       for (int b = 0; b < B; ++b) {
         dhp_.col(b) *= keep_(t, b);

@@ -38,8 +38,10 @@ struct PolicyNet {
   Dense<S> fc2{fl::kFc1, fl::kFc2, Activation::kTanh, "fc2"};
   Dense<S> fc3{fl::kFc2, kActions, Activation::kLinear, "fc3"};
 
-  // Forward record and work buffers.
-  Mat<S> a1_, a2_, a3_;  // conv1..3 outputs
+  // Forward record and work buffers. The CNN runs on blocked copies (conv.hpp): the
+  // image, conv1..4 outputs and their gradients, samples innermost.
+  Mat<S> img_b_, a1_, a2_, a3_, a4_;
+  Mat<S> da4_;
   Mat<S> x_;             // GRU input: [conv4 out; vec features] (144 x TB)
   Mat<S> h_;             // GRU outputs (73 x TB)
   Mat<S> f1_, f2_, mean_;
@@ -64,18 +66,22 @@ struct PolicyNet {
   const Mat<S>& forward(const CRef<S>& image, const CRef<S>& vecin, const CRef<S>& h0,
                         const CRef<S>& keep, int T, int B) {
     const Eigen::Index TB = image.cols();
-    a1_.resize(conv1.out_size(), TB);
-    a2_.resize(conv2.out_size(), TB);
-    a3_.resize(conv3.out_size(), TB);
+    pack_blocks<S>(image, img_b_);
+    const Eigen::Index nb = img_b_.cols();
+    a1_.resize(static_cast<Eigen::Index>(conv1.out_size()) * kConvBlock, nb);
+    a2_.resize(static_cast<Eigen::Index>(conv2.out_size()) * kConvBlock, nb);
+    a3_.resize(static_cast<Eigen::Index>(conv3.out_size()) * kConvBlock, nb);
+    a4_.resize(static_cast<Eigen::Index>(conv4.out_size()) * kConvBlock, nb);
     x_.resize(kGruIn, TB);
     h_.resize(kHidden, TB);
     f1_.resize(fc1.out(), TB);
     f2_.resize(fc2.out(), TB);
     mean_.resize(kActions, TB);
-    conv1.forward(image, a1_);
-    conv2.forward(a1_, a2_);
-    conv3.forward(a2_, a3_);
-    conv4.forward(a3_, x_.topRows(fl::kImageFeatures));
+    conv1.forward_blocked(img_b_.data(), a1_.data(), nb);
+    conv2.forward_blocked(a1_.data(), a2_.data(), nb);
+    conv3.forward_blocked(a2_.data(), a3_.data(), nb);
+    conv4.forward_blocked(a3_.data(), a4_.data(), nb);
+    unpack_blocks<S>(a4_, x_.topRows(fl::kImageFeatures));
     vec.forward(vecin, x_.bottomRows(fl::kVectorFeatures));
     gru.forward(x_, h0, keep, T, B, h_);
     fc1.forward(h_, f1_);
@@ -97,10 +103,15 @@ struct PolicyNet {
     gru.backward(x_, dh_, &dx_, dh0);
     vec.backward(vecin, x_.bottomRows(fl::kVectorFeatures),
                  dx_.bottomRows(fl::kVectorFeatures), nullptr);
-    conv4.backward(x_.topRows(fl::kImageFeatures), dx_.topRows(fl::kImageFeatures), &da3_);
-    conv3.backward(a3_, da3_, &da2_);
-    conv2.backward(a2_, da2_, &da1_);
-    conv1.backward(a1_, da1_, nullptr);
+    pack_blocks<S>(dx_.topRows(fl::kImageFeatures), da4_);
+    const Eigen::Index nb = da4_.cols();
+    da3_.resize(a3_.rows(), nb);
+    da2_.resize(a2_.rows(), nb);
+    da1_.resize(a1_.rows(), nb);
+    conv4.backward_blocked(a3_.data(), a4_.data(), da4_.data(), da3_.data(), nb);
+    conv3.backward_blocked(a2_.data(), a3_.data(), da3_.data(), da2_.data(), nb);
+    conv2.backward_blocked(a1_.data(), a2_.data(), da2_.data(), da1_.data(), nb);
+    conv1.backward_blocked(img_b_.data(), a1_.data(), da1_.data(), nullptr, nb);
   }
 };
 
