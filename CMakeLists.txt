@@ -16,6 +16,9 @@ option(PINPOINT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(PinpointWarnings)
+if(NOT PINPOINT_FLIGHT_ONLY)
+  include(PinpointSimd)
+endif()
 
 add_subdirectory(flight)
 

@@ -8,6 +8,8 @@ target_include_directories(pinpoint_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pinpoint_tools PUBLIC pinpoint_guidance pinpoint_world
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 pinpoint_warnings(pinpoint_tools)
+# run.json records the host instruction set (cmake/PinpointSimd.cmake): bits depend on it.
+target_compile_definitions(pinpoint_tools PRIVATE PINPOINT_SIMD_NAME="${PINPOINT_SIMD_EFFECTIVE}")
 
 # The one `pinpoint` executable: thin subcommands over the libraries.
 add_executable(pinpoint
@@ -65,6 +67,7 @@ if(PINPOINT_BUILD_TESTS)
   add_test(NAME shipped_header_reexport COMMAND ${CMAKE_COMMAND} -DPINPOINT=$<TARGET_FILE:pinpoint>
     -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/reexport
     -DCHECKPOINT=docs/results/runs/image_privileged/best.bin
-    -DHEADER=flight/generated/ppo_image_privileged_seed1.hpp -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
+    -DHEADER=flight/generated/ppo_image_privileged_seed1.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
+    -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
   set_tests_properties(shipped_header_reexport PROPERTIES TIMEOUT 300)
 endif()

@@ -40,7 +40,8 @@ void set_invocation(int argc, char** argv) {
 
 void record_run(const std::string& dir, const Config& config, uint64_t seed, const std::string& guidance) {
   write_file_atomic((std::filesystem::path(dir) / "config.toml").string(), to_toml(config));
-  nlohmann::json j{{"seed", seed}, {"guidance", guidance}, {"command", invocation()}, {"version", "0.1.0"}};
+  nlohmann::json j{{"seed", seed}, {"guidance", guidance}, {"command", invocation()}, {"version", "0.1.0"},
+                   {"instruction_set", PINPOINT_SIMD_NAME}};
   write_file_atomic((std::filesystem::path(dir) / "run.json").string(), j.dump(2) + "\n");
 }
 

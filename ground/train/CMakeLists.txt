@@ -18,7 +18,8 @@ add_library(pinpoint_train STATIC
 target_include_directories(pinpoint_train PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pinpoint_train PUBLIC pinpoint_bridge pinpoint_ppo pinpoint_nn pinpoint_export pinpoint_flight pinpoint_world
   Threads::Threads)
-target_compile_definitions(pinpoint_train PRIVATE PINPOINT_TRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(pinpoint_train PRIVATE PINPOINT_TRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PINPOINT_SIMD_NAME="${PINPOINT_SIMD_EFFECTIVE}")
 pinpoint_warnings(pinpoint_train)
 
 pinpoint_add_test(NAME test_train_config SOURCES test_train_config.cpp LIBS pinpoint_train)

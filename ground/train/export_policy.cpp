@@ -136,7 +136,7 @@ ExportResult export_checkpoint(const Checkpoint& ck, const std::string& source,
     << ck.wall_s << " s training wall time)"
     << "\n// source commit: " << source_commit(PINPOINT_TRAIN_SOURCE_DIR)
     << "\n// measured on " << r.float_errors.steps << " recorded steps of " << rec.size()
-    << " deterministic episodes: max action error float " << r.float_errors.max_error << ", float->fixed "
+    << " deterministic episodes (host instruction set " << PINPOINT_SIMD_NAME << "): max action error float " << r.float_errors.max_error << ", float->fixed "
     << r.fixed_errors.max_error << "\n// training configuration:" << commented(ck.train_toml)
     << "\n// world configuration:" << commented(ck.config_toml);
   r.provenance = p.str();
