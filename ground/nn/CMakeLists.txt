@@ -26,3 +26,15 @@ if(TARGET test_nn_nomalloc)
   target_compile_options(test_nn_nomalloc PRIVATE ${PINPOINT_NN_FLAGS})
 endif()
 pinpoint_add_benchmark(NAME bench_nn SOURCES bench_nn.cpp LIBS pinpoint_nn pinpoint_sim)
+# Optional: Eigen against libxsmm on the trainer's GEMM shapes (only if libxsmm-dev is
+# installed; the project does not depend on it).
+find_path(PINPOINT_LIBXSMM_INCLUDE libxsmm.h)
+find_library(PINPOINT_LIBXSMM_LIB xsmm)
+find_library(PINPOINT_LIBXSMM_NOBLAS_LIB xsmmnoblas)
+if(PINPOINT_LIBXSMM_INCLUDE AND PINPOINT_LIBXSMM_LIB AND PINPOINT_LIBXSMM_NOBLAS_LIB)
+  pinpoint_add_benchmark(NAME bench_gemm_backends SOURCES bench_gemm_backends.cpp
+    LIBS pinpoint_nn ${PINPOINT_LIBXSMM_LIB} ${PINPOINT_LIBXSMM_NOBLAS_LIB} Threads::Threads ${CMAKE_DL_LIBS} m rt)
+  if(TARGET bench_gemm_backends)
+    target_include_directories(bench_gemm_backends PRIVATE ${PINPOINT_LIBXSMM_INCLUDE})
+  endif()
+endif()
