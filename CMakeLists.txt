@@ -25,6 +25,18 @@ if(NOT PINPOINT_FLIGHT_ONLY)
   find_package(tomlplusplus REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 REQUIRED)
+  # Optional: with MPI, `mpirun -np N pinpoint eval|train` splits the work over the ranks
+  # (ground/dist/); without it the same code runs as one process.
+  option(PINPOINT_WITH_MPI "Build the MPI split of eval and train when MPI is found" ON)
+  if(PINPOINT_WITH_MPI)
+    find_package(MPI COMPONENTS CXX)
+  endif()
+  if(MPI_CXX_FOUND)
+    # How the tests launch ranks (Open MPI's mpirun): more ranks than cores, as root in a
+    # container, and shared memory without the single-copy mechanism that containers deny.
+    set(PINPOINT_MPIRUN ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root --mca btl self,vader
+        --mca btl_vader_single_copy_mechanism none CACHE STRING "mpirun and its options for the MPI tests")
+  endif()
   if(PINPOINT_BUILD_TESTS)
     enable_testing()
     find_package(GTest REQUIRED)

@@ -3,11 +3,15 @@
 add_library(pinpoint_tools STATIC
   progress.cpp
   run_context.cpp
+  run_processes.cpp
 )
 target_include_directories(pinpoint_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pinpoint_tools PUBLIC pinpoint_guidance pinpoint_world
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 pinpoint_warnings(pinpoint_tools)
+if(TARGET pinpoint_dist)
+  target_link_libraries(pinpoint_tools PRIVATE pinpoint_dist)  # run_processes: MPI ranks
+endif()
 
 # The one `pinpoint` executable: thin subcommands over the libraries.
 add_executable(pinpoint

@@ -5,7 +5,8 @@ set -euo pipefail
 group=${1:-build}
 build_pkgs=(g++ cmake ninja-build pkg-config libeigen3-dev libembree-dev libopencv-dev
   libgdal-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev libtomlplusplus-dev
-  nlohmann-json3-dev python3-matplotlib libglpk-dev)
+  nlohmann-json3-dev python3-matplotlib libglpk-dev
+  libopenmpi-dev openmpi-bin)  # MPI: mpirun -np N pinpoint eval|train (optional to the build)
 # Cross targets of the flight module (with the C++ library of the bare-metal target)
 # and the emulators that run them.
 test_pkgs=(g++-aarch64-linux-gnu gcc-arm-none-eabi libnewlib-arm-none-eabi
