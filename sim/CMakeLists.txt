@@ -11,6 +11,7 @@ add_library(pinpoint_sim STATIC
   zemzev.cpp
   monte_carlo.cpp
   results_io.cpp
+  record_wire.cpp
 )
 target_include_directories(pinpoint_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pinpoint_sim PUBLIC pinpoint_common Eigen3::Eigen Threads::Threads
@@ -27,6 +28,7 @@ pinpoint_add_test(NAME test_zemzev SOURCES test_zemzev.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_monte_carlo SOURCES test_monte_carlo.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_results_io SOURCES test_results_io.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_csv SOURCES test_csv.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_record_wire SOURCES test_record_wire.cpp LIBS pinpoint_sim)
 pinpoint_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS pinpoint_sim)
 
 add_subdirectory(terrain)

@@ -1,16 +1,23 @@
 // pinpoint eval: a Monte Carlo batch of landings flown by one guidance law.
+// Under `mpirun -np N` each rank flies (and, with --optimal compute, solves) the
+// contiguous share rank_share() of the scenarios; the records are gathered in rank order,
+// which is episode order, and rank 0 alone writes the run and prints: the same files, bit
+// for bit, as one process (every episode draws from streams keyed by its index).
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include "commands.hpp"
 #include "bridge/flight_policy.hpp"
 #include "progress.hpp"
 #include "run_context.hpp"
+#include "run_processes.hpp"
 #include "sim/camera/frame_recorder.hpp"
 #include "sim/camera/image_io.hpp"
 #include "common/error.hpp"
 #include "sim/optimal/optimal_io.hpp"
+#include "sim/record_wire.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint {
@@ -53,24 +60,34 @@ void run_eval(const EvalOptions& o) {
   }
   // Before the world is built: a bad folder fails in milliseconds. The run is written in
   // a staging folder and moved into place at the end, replacing an earlier run whole.
-  StagedOutputDir staged(o.out);
-  const std::string& out = staged.path();
+  // Rank 0 alone writes (the other ranks only fly their share).
+  Processes& procs = processes();
+  std::unique_ptr<StagedOutputDir> staged;
+  if (procs.writer()) staged = std::make_unique<StagedOutputDir>(o.out);
+  const std::string out = staged ? staged->path() : std::string();
   const EnvironmentFactory make_env = environment_factory(config);
-  record_run(out, config, o.seed, label);
+  if (staged) record_run(out, config, o.seed, label);
 
-  ProgressLine progress("eval " + label, "episodes");
+  const auto [first, last] = rank_share(scenarios.size(), procs.rank(), procs.size());
+  const std::vector<Scenario> share(scenarios.begin() + static_cast<long>(first), scenarios.begin() + static_cast<long>(last));
+  const std::string of_rank0 = procs.size() > 1 ? " (rank 0's share of " + std::to_string(procs.size()) + ")" : "";
+  ProgressLine progress("eval " + label + of_rank0, "episodes");
   BatchOptions bo;
   bo.threads = o.threads;
-  bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
-  std::vector<EpisodeRecord> records = run_batch(scenarios, o.seed, make_env, make_guidance, bo);
-  progress.finish();
+  if (procs.writer()) bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
+  std::vector<EpisodeRecord> records = run_batch(share, o.seed, make_env, make_guidance, bo);
+  if (procs.writer()) progress.finish();
   if (o.optimal == "compute") {
-    ProgressLine opt_progress("fuel optimum", "scenarios");
-    const auto optima = solve_scenarios(config, scenarios, OptimalOptions{}, o.threads,
-                                        [&opt_progress](size_t done, size_t total) { opt_progress.update(done, total); });
-    opt_progress.finish();
+    ProgressLine opt_progress("fuel optimum" + of_rank0, "scenarios");
+    std::function<void(size_t, size_t)> on_solved;
+    if (procs.writer()) on_solved = [&opt_progress](size_t done, size_t total) { opt_progress.update(done, total); };
+    const auto optima = solve_scenarios(config, share, OptimalOptions{}, o.threads, on_solved);
+    if (procs.writer()) opt_progress.finish();
     attach_optimum(records, optima);
-  } else if (o.optimal != "none") {
+  }
+  records = gather_records(procs, records);
+  if (!procs.writer()) return;
+  if (o.optimal != "compute" && o.optimal != "none") {
     attach_optimum(records, optimum_rows, o.optimal);
   }
 
@@ -105,7 +122,7 @@ void run_eval(const EvalOptions& o) {
   const Summary summary = summarize(records);
   write_file_atomic((std::filesystem::path(out) / "episodes.csv").string(), episodes_csv(records));
   write_file_atomic((std::filesystem::path(out) / "summary.json").string(), summary_json(summary, label, o.seed));
-  staged.commit();
+  staged->commit();
   std::printf("%s", summary_table(summary, label).c_str());
   std::printf("crossed z=0: %zu/%zu, with constraint violations: %zu; results in %s\n", summary.crossed, summary.episodes,
               summary.with_violations, o.out.c_str());
