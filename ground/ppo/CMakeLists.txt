@@ -18,4 +18,5 @@ pinpoint_add_test(NAME test_ppo_normaliser SOURCES test_ppo_normaliser.cpp LIBS 
 pinpoint_add_test(NAME test_ppo_adam SOURCES test_ppo_adam.cpp LIBS pinpoint_ppo)
 pinpoint_add_test(NAME test_ppo_rollout SOURCES test_ppo_rollout.cpp LIBS pinpoint_ppo)
 pinpoint_add_test(NAME test_ppo_update SOURCES test_ppo_update.cpp LIBS pinpoint_ppo)
+pinpoint_add_test(NAME test_ppo_shard_exchange SOURCES test_ppo_shard_exchange.cpp LIBS pinpoint_ppo)
 pinpoint_add_benchmark(NAME bench_ppo SOURCES bench_ppo.cpp LIBS pinpoint_ppo)

@@ -20,7 +20,9 @@
 // losses are computed on replicas of the networks (on up to `threads` threads) and whose
 // gradients are added in shard order, then one Adam step. Each shard divides by the
 // whole minibatch's valid-step count, so the sum is the minibatch's gradient; the result
-// depends on `shards` (float addition order), never on `threads`.
+// depends on `shards` (float addition order), never on `threads`. With processes
+// (set_processes, shard_exchange.hpp) each process computes its share of the shards and
+// they are exchanged before the same sum: the result depends on `shards` only.
 #pragma once
 
 #include <thread>
@@ -38,6 +40,7 @@
 #include "ground/ppo/ppo_loss.hpp"
 #include "ground/ppo/returns.hpp"
 #include "ground/ppo/rollout.hpp"
+#include "ground/ppo/shard_exchange.hpp"
 #include "common/rng.hpp"
 
 namespace pinpoint::ppo {
@@ -202,6 +205,11 @@ class PpoUpdaterOf {
   const nn::ParamList<float>& params() const { return params_; }
   Adam& optimiser() { return adam_; }
   Rng& rng() { return rng_; }
+  // Data parallel over processes (null: this one alone); needs shards >= processes.
+  void set_processes(Processes* p) {
+    if (p != nullptr && p->size() > c_.shards) throw std::invalid_argument("PpoUpdater: fewer shards than processes");
+    procs_ = p;
+  }
 
  private:
   // A copy of the networks for one shard, with its own gradients and buffers.
@@ -240,6 +248,7 @@ class PpoUpdaterOf {
     };
     LossStats st0;
     auto run = [&](std::size_t k) {
+      if (!owns_shard(procs_, k, S)) return;
       if (k == 0) {
         fill_batch(r, piece(0), c_.window, b0);
         st0 = ppo_loss(policy_, head_, critic_, aux_, b0, c, true, work_);
@@ -265,6 +274,11 @@ class PpoUpdaterOf {
     }
     for (std::size_t k = 0; k < S; k += T) run(k);
     for (auto& th : pool) th.join();
+    if (procs_ != nullptr && procs_->size() > 1) {  // every shard's gradient from its process
+      std::vector<ShardSlot> slots{{&params_, &st0}};
+      for (auto& rep : replicas_) slots.push_back({&rep->params, &rep->st});
+      exchange_shards(*procs_, slots);
+    }
     LossStats st = st0;
     for (const auto& rep : replicas_) {
       for (std::size_t i = 0; i < params_.size(); ++i) {
@@ -296,6 +310,7 @@ class PpoUpdaterOf {
   std::vector<WindowBatch<float>> batches_;
   PpoLossWork<float> work_;
   std::vector<std::unique_ptr<Replica>> replicas_;
+  Processes* procs_ = nullptr;
 };
 
 using PpoUpdater = PpoUpdaterOf<nn::PolicyNet<float>>;
