@@ -7,6 +7,8 @@
 // --config, --seed or --episodes-per-update that differs from the checkpoint's is
 // refused). Without --resume, a folder that already holds a run is refused unless
 // --overwrite is given (which removes that run's checkpoint, best.bin and logs first).
+// Under `mpirun -np N` every rank trains (the Trainer splits the work, trainer.hpp) and
+// rank 0 alone checks and replaces OUT, writes and prints.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -21,6 +23,7 @@
 #include "ground/train/trainer.hpp"
 #include "progress.hpp"
 #include "run_context.hpp"
+#include "run_processes.hpp"
 #include "common/error.hpp"
 
 namespace pinpoint {
@@ -126,6 +129,7 @@ void add_train_command(CLI::App& app) {
     }
     if (o.resume && o.overwrite) throw InputError("train: --resume continues the run in OUT, --overwrite replaces it: give one");
     std::unique_ptr<train::Trainer> trainer;
+    Processes& procs = processes();
     if (o.resume) {
       const std::string ck_path = (std::filesystem::path(o.out) / "checkpoint.bin").string();
       const train::Checkpoint ck = train::read_checkpoint(ck_path);
@@ -133,9 +137,9 @@ void add_train_command(CLI::App& app) {
       // The factory needs the checkpoint's mode (state mode does not render).
       const train::Mode mode = train::parse_mode(ck.mode, "checkpoint mode");
       trainer = train::Trainer::resume(
-          o.out, [mode](const Config& c) { return train::training_environment_factory(c, mode); }, o.threads);
+          o.out, [mode](const Config& c) { return train::training_environment_factory(c, mode); }, o.threads, &procs);
     } else {
-      refuse_existing_run(o.out, o.overwrite);
+      if (procs.writer()) refuse_existing_run(o.out, o.overwrite);
       const Config config = load_run_config(o.config);
       train::TrainConfig tc = o.config.empty() ? train::TrainConfig{} : train::load_train_config(o.config);
       if (!o.mode.empty()) tc.mode = train::parse_mode(o.mode, "--mode");
@@ -143,13 +147,15 @@ void add_train_command(CLI::App& app) {
       if (o.threads > 0) tc.threads = o.threads;
       // The state policy never looks at the camera: the factory does not render for it.
       trainer = std::make_unique<train::Trainer>(config, tc, o.seed, o.out,
-                                                 train::training_environment_factory(config, tc.mode));
+                                                 train::training_environment_factory(config, tc.mode), &procs);
     }
     const train::TrainConfig& tc = trainer->train_config();
-    std::fprintf(stderr, "train: mode %s, %d episodes/update, %d thread(s), seed %llu, from update %lld -> %s\n",
-                 train::mode_name(tc.mode), tc.episodes_per_update, tc.threads,
-                 static_cast<unsigned long long>(trainer->seed()), static_cast<long long>(trainer->updates()),
-                 o.out.c_str());
+    if (procs.writer()) {
+      std::fprintf(stderr, "train: mode %s, %d episodes/update, %d process(es) x %d thread(s), seed %llu, from update %lld -> %s\n",
+                   train::mode_name(tc.mode), tc.episodes_per_update, procs.size(), tc.threads,
+                   static_cast<unsigned long long>(trainer->seed()), static_cast<long long>(trainer->updates()),
+                   o.out.c_str());
+    }
     const std::int64_t start = trainer->updates();
     const bool by_updates = o.updates >= 0 && (o.minutes < 0);
     ProgressLine progress("train", by_updates ? "upd" : "s", by_updates);
@@ -174,6 +180,7 @@ void add_train_command(CLI::App& app) {
                     100.0 * e.success, e.best ? "  best -> best.bin" : "");
       progress.note(line);
     });
+    if (!procs.writer()) return;
     progress.finish();
     std::printf("train: %lld updates done; %s, %s\n", static_cast<long long>(trainer->updates()),
                 trainer->csv_path().c_str(), trainer->checkpoint_path().c_str());

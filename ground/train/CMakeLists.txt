@@ -9,6 +9,7 @@ add_library(pinpoint_train STATIC
   agent.cpp
   policy_inputs.cpp
   collector.cpp
+  collection_wire.cpp
   checkpoint.cpp
   trainer.cpp
   export_policy.cpp
@@ -25,6 +26,7 @@ pinpoint_add_test(NAME test_train_config SOURCES test_train_config.cpp LIBS pinp
 pinpoint_add_test(NAME test_train_obs SOURCES test_train_obs.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_state_policy SOURCES test_train_state_policy.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_collector SOURCES test_train_collector.cpp LIBS pinpoint_train)
+pinpoint_add_test(NAME test_train_collection_wire SOURCES test_train_collection_wire.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_resume SOURCES test_train_resume.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_export SOURCES test_train_export.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_agent_guidance SOURCES test_train_agent_guidance.cpp LIBS pinpoint_train)

@@ -76,6 +76,14 @@ void Agent::set_lr(double lr) {
   }
 }
 
+void Agent::set_processes(Processes* processes) {
+  if (image_updater_) {
+    image_updater_->set_processes(processes);
+  } else {
+    state_updater_->set_processes(processes);
+  }
+}
+
 void Agent::restore_adam_steps(std::int64_t steps) { optimiser().set_steps(steps); }
 
 FrozenNormalisation Agent::frozen() const {

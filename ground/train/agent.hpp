@@ -58,6 +58,8 @@ class Agent {
   void set_lr(double lr);
   // Sets the Adam step count (checkpoint restore); the caller then writes the moments.
   void restore_adam_steps(std::int64_t steps);
+  // Data-parallel update over processes (ppo::PpoUpdaterOf::set_processes).
+  void set_processes(Processes* processes);
 
   FrozenNormalisation frozen() const;
   // Adds one rollout's raw inputs to the running statistics (episode order).

@@ -17,6 +17,7 @@
 #include "sim/results_io.hpp"
 #include "sim/zemzev.hpp"
 #include "ground/train/agent_guidance.hpp"
+#include "ground/train/collection_wire.hpp"
 
 namespace pinpoint::train {
 
@@ -228,14 +229,21 @@ void check_rows_complete(const std::string& csv, std::int64_t updates, const std
 }  // namespace
 
 Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
-                 const EnvironmentFactory& make_env)
-    : Trainer(config, tc, seed, std::move(out_dir), make_env, true) {}
+                 const EnvironmentFactory& make_env, Processes* processes)
+    : Trainer(config, tc, seed, std::move(out_dir), make_env, true, processes) {}
 
 Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
-                 const EnvironmentFactory& make_env, bool fresh)
-    : config_(config), tc_(tc), seed_(seed), dir_(std::move(out_dir)) {
-  prepare_output_dir(dir_);
+                 const EnvironmentFactory& make_env, bool fresh, Processes* processes)
+    : config_(config), tc_(tc), seed_(seed), dir_(std::move(out_dir)), procs_(processes ? processes : &alone_) {
+  if (procs_->size() > tc_.ppo.shards) {
+    throw InputError("[train] update_shards = " + std::to_string(tc_.ppo.shards) + " with " +
+                     std::to_string(procs_->size()) + " processes: every process computes at least one shard of " +
+                     "each minibatch, so update_shards must be >= the process count (a multiple of it balances "
+                     "the work; results depend on update_shards, not on the process count)");
+  }
+  if (procs_->writer()) prepare_output_dir(dir_);
   agent_ = std::make_unique<Agent>(tc_, seed_);
+  if (procs_->size() > 1) agent_->set_processes(procs_);
   collector_ = std::make_unique<Collector>(config_, make_env, tc_.mode, tc_.threads, tc_.reward_scale);
   collector_->set_teacher(make_teacher(tc_, config_));
   // The image policy is the flight network: a world it cannot fly is refused before training.
@@ -245,7 +253,7 @@ Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed
                  "train: WARNING: image mode without a camera (camera.enabled = false): the policy sees an all-zero "
                  "image\n");
   }
-  if (fresh) {
+  if (fresh && procs_->writer()) {
     write_file_atomic(path_in(dir_, "config.toml"), to_toml(config_));
     write_file_atomic(path_in(dir_, "train.toml"), train_config_toml(tc_));
     csv_ = train_csv_header() + "\n";
@@ -255,13 +263,14 @@ Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed
   }
 }
 
-std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const FactoryMaker& make_factory, int threads) {
+std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const FactoryMaker& make_factory, int threads,
+                                         Processes* processes) {
   const std::string path = path_in(out_dir, "checkpoint.bin");
   const Checkpoint ck = read_checkpoint(path);
   const Config config = parse_config(ck.config_toml, path + " (config)");
   TrainConfig tc = parse_train_config(ck.train_toml, path + " (train)");
   if (threads > 0) tc.threads = threads;
-  std::unique_ptr<Trainer> t(new Trainer(config, tc, ck.seed, out_dir, make_factory(config), false));
+  std::unique_ptr<Trainer> t(new Trainer(config, tc, ck.seed, out_dir, make_factory(config), false, processes));
   restore(ck, *t->agent_, path);
   t->updates_ = ck.updates;
   t->episodes_ = ck.episodes;
@@ -285,8 +294,10 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const Facto
     while (std::getline(in, cell, ',') && v.size() < cells) v.push_back(std::stod(cell));
     if (v.size() == cells) tp->best_score_ = std::min(tp->best_score_, eval_score(v[pos], v[vel], v[success]));
   });
-  if (tc.eval_every > 0) write_file_atomic(t->eval_csv_path(), t->eval_csv_);
-  write_file_atomic(t->csv_path(), t->csv_);
+  if (t->procs_->writer()) {
+    if (tc.eval_every > 0) write_file_atomic(t->eval_csv_path(), t->eval_csv_);
+    write_file_atomic(t->csv_path(), t->csv_);
+  }
   return t;
 }
 
@@ -310,8 +321,19 @@ std::string Trainer::csv_path() const { return path_in(dir_, "train.csv"); }
 std::string Trainer::eval_csv_path() const { return path_in(dir_, "eval.csv"); }
 std::string Trainer::best_path() const { return path_in(dir_, "best.bin"); }
 
+Collection Trainer::collect(std::uint64_t family, std::int64_t first, int count, const CollectOptions& options) {
+  return collect_shared(*procs_, *collector_, *agent_, seed_, family, first, count, options);
+}
+
+bool Trainer::agreed(bool rank0_says) {
+  if (procs_->size() == 1) return rank0_says;
+  return procs_->all_gather(rank0_says ? "1" : "0").front() == "1";
+}
+
 EvalRow Trainer::evaluate() {
-  const Collection c = collector_->collect(*agent_, seed_, kEvalFamily, 0, tc_.eval_episodes, true);
+  CollectOptions deterministic;
+  deterministic.deterministic = true;
+  const Collection c = collect(kEvalFamily, 0, tc_.eval_episodes, deterministic);
   EvalRow row;
   row.update = updates_;
   row.episodes = episodes_;
@@ -347,7 +369,7 @@ Checkpoint Trainer::checkpoint() {
 void Trainer::warm_up() {
   if (warmed_up_) return;
   if (tc_.normaliser_warmup_episodes > 0) {
-    const Collection c = collector_->collect(*agent_, seed_, kWarmupFamily, 0, tc_.normaliser_warmup_episodes);
+    const Collection c = collect(kWarmupFamily, 0, tc_.normaliser_warmup_episodes, CollectOptions{});
     agent_->update_statistics(c.raw_pixels, c.raw_vec, c.raw_state, c.raw_critic);
   }
   warmed_up_ = true;
@@ -363,7 +385,8 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
   const int E = tc_.episodes_per_update;
   for (;;) {
     if (budget.updates >= 0 && updates_ >= budget.updates) break;
-    if (budget.minutes >= 0.0 && since(session0) + last_update_s > 60.0 * budget.minutes) break;
+    // Each rank's clock differs: rank 0's says when the time is up, for all.
+    if (budget.minutes >= 0.0 && agreed(since(session0) + last_update_s > 60.0 * budget.minutes)) break;
     const auto t0 = Clock::now();
     const UpdateSchedule sched = update_schedule(tc_, updates_);
     CollectOptions opt;
@@ -371,7 +394,7 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
     opt.teacher_share = sched.teacher_share;
     opt.imitation_noise = tc_.imitation_noise;
     opt.hard_failure_share = tc_.hard_failure_share;
-    Collection col = collector_->collect(*agent_, seed_, kTrainFamily, updates_ * E, E, opt);
+    Collection col = collect(kTrainFamily, updates_ * E, E, opt);
     agent_->update_statistics(col.raw_pixels, col.raw_vec, col.raw_state, col.raw_critic);
     const double lr = learning_rate(tc_, updates_);
     agent_->set_lr(lr);
@@ -411,24 +434,26 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
     row.update_s = update_s;
 
     // Evaluation before the checkpoint: a run killed in between repeats the evaluation.
+    const bool writer = procs_->writer();
     if (tc_.eval_every > 0 && updates_ % tc_.eval_every == 0) {
-      const Checkpoint ck = checkpoint();
+      const Checkpoint ck = writer ? checkpoint() : Checkpoint{};
       const auto te = Clock::now();
       EvalRow ev = evaluate();
       wall_s_ += since(te);
       ev.best = ev.score < best_score_;
       if (ev.best) {
         best_score_ = ev.score;
-        write_checkpoint(best_path(), ck);
+        if (writer) write_checkpoint(best_path(), ck);
       }
       eval_csv_ += ev.csv() + "\n";
-      write_file_atomic(eval_csv_path(), eval_csv_);
-      if (on_eval) on_eval(ev);
+      if (writer) write_file_atomic(eval_csv_path(), eval_csv_);
+      if (on_eval && writer) on_eval(ev);
     }
     // The log row before the checkpoint: the checkpoint is the commit. A kill in between
     // leaves a row past the checkpoint, which resume drops and the repeated update writes
     // again; the other order would lose the row for good.
     csv_ += row.csv() + "\n";
+    if (!writer) continue;
     write_file_atomic(csv_path(), csv_);
     write_checkpoint(checkpoint_path(), checkpoint());
     if (on_update) on_update(row);

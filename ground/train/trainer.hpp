@@ -16,6 +16,14 @@
 // without steps in the band), and last the time split (steps_per_s, wall_s, rollout_s,
 // render_s, inference_s, update_s); eval.csv the evaluation's outcomes, the same band
 // errors, score and best.
+//
+// Processes (common/processes.hpp; `mpirun -np N pinpoint train`): every rank runs this
+// loop on the same state. Each collection (warm-up, rollouts, evaluations) is split over
+// the ranks by episode and joined (collection_wire.hpp), every minibatch's shards over the
+// ranks (ppo/shard_exchange.hpp), so every rank holds the same parameters after each
+// update, and they are those of one process with the same update_shards (>= N). Rank 0
+// alone writes the files and calls on_update / on_eval; it also decides when the budget
+// is spent, for every rank.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +31,7 @@
 #include <memory>
 #include <string>
 
+#include "common/processes.hpp"
 #include "ground/train/agent.hpp"
 #include "ground/train/checkpoint.hpp"
 #include "ground/train/collector.hpp"
@@ -82,15 +91,16 @@ using FactoryMaker = std::function<EnvironmentFactory(const Config&)>;
 class Trainer {
  public:
   // A fresh run into out_dir (created): writes config.toml, train.toml and the CSV header.
+  // processes: null for this process alone.
   Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
-          const EnvironmentFactory& make_env);
+          const EnvironmentFactory& make_env, Processes* processes = nullptr);
   // Continues the run in out_dir from out_dir/checkpoint.bin (its configuration and seed).
   // threads > 0 overrides the worker count (results do not depend on it).
   // The teacher named by tc.teacher ("zemzev" or a state-mode checkpoint path; empty
   // factory for "none"); InputError naming the file for a checkpoint that is not state mode.
   static GuidanceFactory make_teacher(const TrainConfig& tc, const Config& config);
   static std::unique_ptr<Trainer> resume(const std::string& out_dir, const FactoryMaker& make_factory,
-                                         int threads = 0);
+                                         int threads = 0, Processes* processes = nullptr);
 
   void run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update = {},
            const std::function<void(const EvalRow&)>& on_eval = {});
@@ -111,8 +121,11 @@ class Trainer {
 
  private:
   Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
-          const EnvironmentFactory& make_env, bool fresh);
+          const EnvironmentFactory& make_env, bool fresh, Processes* processes);
   void warm_up();
+  Collection collect(std::uint64_t family, std::int64_t first, int count, const CollectOptions& options);
+  // Rank 0's decision, the same on every rank.
+  bool agreed(bool rank0_says);
 
   Config config_;
   TrainConfig tc_;
@@ -125,6 +138,8 @@ class Trainer {
   bool warmed_up_ = false;
   std::string csv_, eval_csv_;
   double best_score_ = 1e300;
+  SingleProcess alone_;
+  Processes* procs_;
 };
 
 }  // namespace pinpoint::train
