@@ -32,6 +32,7 @@ target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_guidance pinpoint
 pinpoint_warnings(pinpoint)
 set_target_properties(pinpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 include(${PROJECT_SOURCE_DIR}/tests/test_cli.cmake)
+include(${PROJECT_SOURCE_DIR}/tests/test_mpi.cmake)
 
 
 # The rig with the aarch64 flight computer under qemu matches the host rig bit for bit.
