@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 
 #include "common/error.hpp"
 #include "ground/train/collection_wire.hpp"
@@ -27,23 +26,8 @@ std::string bits(const Collection& c) {
 // The summed aux bands (step counts and squared errors per bin) by their bits.
 std::string aux_bits(const AuxBands& a) { return std::string(reinterpret_cast<const char*>(&a), sizeof a); }
 
-std::string tmpdir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("pinpoint_test_wire_" + name);
-  std::filesystem::remove_all(d);
-  return d.string();
-}
-
-std::vector<std::string> rows_without_timing(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<std::string> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::size_t cut = line.size();
-    for (int k = 0; k < kTimingColumns; ++k) cut = line.rfind(',', cut - 1);
-    rows.push_back(line.substr(0, cut));
-  }
-  return rows;
-}
+using train::test::rows_without_timing;
+using train::test::tmpdir;
 
 TrainConfig privileged_tiny() {
   TrainConfig tc = train::test::tiny_train(Mode::kState);
@@ -109,7 +93,7 @@ TEST(CollectionWire, TrainerOverTwoRanksMatchesOneProcessWithTheSameShards) {
   tc.ppo.shards = 2;
   tc.eval_every = 1;
   tc.eval_episodes = 3;
-  const std::string a = tmpdir("one"), b = tmpdir("two");
+  const std::string a = tmpdir("wire_one"), b = tmpdir("wire_two");
   std::vector<float> one_params;
   {
     Trainer t(world, tc, 5, a, flat_environment_factory(world));
@@ -132,7 +116,7 @@ TEST(CollectionWire, TrainerOverTwoRanksMatchesOneProcessWithTheSameShards) {
   // More processes than shards is refused, naming the key.
   tc.ppo.shards = 1;
   try {
-    pinpoint::test::run_ranks(2, [&](Processes& p) { Trainer t(world, tc, 5, tmpdir("refused"), flat_environment_factory(world), &p); });
+    pinpoint::test::run_ranks(2, [&](Processes& p) { Trainer t(world, tc, 5, tmpdir("wire_refused"), flat_environment_factory(world), &p); });
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("update_shards = 1 with 2 processes"), std::string::npos) << e.what();

@@ -19,23 +19,8 @@ using namespace pinpoint;
 using namespace pinpoint::train;
 
 namespace {
-std::string tmpdir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("pinpoint_test_train_" + name);
-  std::filesystem::remove_all(d);
-  return d.string();
-}
-
-std::vector<std::string> rows_without_timing(const std::string& csv_path) {
-  std::ifstream in(csv_path);
-  std::vector<std::string> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::size_t cut = line.size();
-    for (int k = 0; k < kTimingColumns; ++k) cut = line.rfind(',', cut - 1);
-    rows.push_back(line.substr(0, cut));
-  }
-  return rows;
-}
+using test::rows_without_timing;
+using test::tmpdir;
 
 // eval.csv rows without the wall_s column (the 4th).
 std::vector<std::string> eval_rows(const std::string& csv_path) {

@@ -2,7 +2,13 @@
 // a few episodes per update, short windows (seconds per test on a shared machine).
 #pragma once
 
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
 #include "ground/train/train_config.hpp"
+#include "ground/train/trainer.hpp"
 #include "sim/config.hpp"
 
 namespace pinpoint::train::test {
@@ -25,6 +31,26 @@ inline TrainConfig tiny_train(Mode mode) {
   t.ppo.window = 6;
   t.ppo.lr = 1e-3;
   return t;
+}
+
+// A fresh folder for one test's run (removed if it exists).
+inline std::string tmpdir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("pinpoint_test_train_" + name);
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+// The lines of a train.csv without its wall-time columns (the last kTimingColumns).
+inline std::vector<std::string> rows_without_timing(const std::string& csv_path) {
+  std::ifstream in(csv_path);
+  std::vector<std::string> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::size_t cut = line.size();
+    for (int k = 0; k < kTimingColumns; ++k) cut = line.rfind(',', cut - 1);
+    rows.push_back(line.substr(0, cut));
+  }
+  return rows;
 }
 
 }  // namespace pinpoint::train::test
