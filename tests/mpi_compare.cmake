@@ -78,6 +78,13 @@ if(WHAT STREQUAL "eval")
   foreach(f episodes.csv summary.json)
     same(${OUT}/np1_opt/${f} ${OUT}/np2_opt/${f})
   endforeach()
+  # A folder only rank 0 checks (it alone writes): exit 2, the message names the rank,
+  # and the other rank, flying its share, is ended too.
+  execute_process(COMMAND ${MPIRUN} -np 2 ${PINPOINT} ${batch} --out /proc/pinpoint-out
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT "${out}${err}" MATCHES "error \\(rank 0 of 2\\): /proc/pinpoint-out: cannot create")
+    message(FATAL_ERROR "eval over 2 ranks into /proc: exit ${rc}, expected 2 and rank 0's message\n${out}${err}")
+  endif()
   # Another subcommand under a launcher is refused, naming the ones that split.
   execute_process(COMMAND ${MPIRUN} -np 2 ${PINPOINT} config RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(rc EQUAL 0 OR NOT "${out}${err}" MATCHES "only eval and train split their work")
