@@ -16,3 +16,11 @@ if(PINPOINT_BUILD_TESTS)
     set_tests_properties(mpi.processes_np${n} PROPERTIES TIMEOUT 120 PROCESSORS ${n})
   endforeach()
 endif()
+
+# The communication term of the scaling model: run under mpirun (never by ctest).
+if(PINPOINT_BUILD_BENCHMARKS)
+  add_executable(bench_mpi ${PROJECT_SOURCE_DIR}/tests/bench_mpi.cpp)
+  target_link_libraries(bench_mpi PRIVATE pinpoint_dist)
+  pinpoint_warnings(bench_mpi)
+  set_target_properties(bench_mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()
