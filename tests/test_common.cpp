@@ -1,13 +1,16 @@
-// common/: reading whole files, number formatting.
+// common/: reading whole files, number formatting, the processes of a run (one process; the
+// ranks are tested with threads in test_ppo_shard_exchange and under MPI in test_mpi_processes).
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "common/error.hpp"
 #include "common/file.hpp"
 #include "common/format.hpp"
+#include "common/processes.hpp"
 
 using namespace pinpoint;
 
@@ -32,4 +35,27 @@ TEST(Common, FormatDoubleRoundTrips) {
     EXPECT_EQ(std::stod(format_double(v)), v);
   }
   EXPECT_EQ(format_double(2430.0), "2430");
+}
+
+TEST(Common, RankSharesAreContiguousAndCoverEveryItem) {
+  for (int size = 1; size <= 5; ++size) {
+    for (size_t n : {0u, 1u, 2u, 7u, 100u}) {
+      size_t next = 0;
+      for (int r = 0; r < size; ++r) {
+        const auto [lo, hi] = rank_share(n, r, size);
+        EXPECT_EQ(lo, next);
+        EXPECT_LE(hi - lo, n / static_cast<size_t>(size) + 1);
+        next = hi;
+      }
+      EXPECT_EQ(next, n);
+    }
+  }
+}
+
+TEST(Common, SingleProcessGathersItsOwnPiece) {
+  SingleProcess one;
+  EXPECT_EQ(one.size(), 1);
+  EXPECT_TRUE(one.writer());
+  EXPECT_EQ(one.all_gather("abc"), std::vector<std::string>{"abc"});
+  one.barrier();
 }

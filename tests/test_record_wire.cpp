@@ -69,20 +69,5 @@ TEST(RecordWire, GatherOverOneProcessIsTheIdentity) {
   EXPECT_EQ(episodes_csv(gather_records(one, in)), episodes_csv(in));
 }
 
-TEST(RecordWire, RankSharesAreContiguousAndCoverEveryItem) {
-  for (int size = 1; size <= 5; ++size) {
-    for (size_t n : {0u, 1u, 2u, 7u, 100u}) {
-      size_t next = 0;
-      for (int r = 0; r < size; ++r) {
-        const auto [lo, hi] = rank_share(n, r, size);
-        EXPECT_EQ(lo, next);
-        EXPECT_LE(hi - lo, n / static_cast<size_t>(size) + 1);
-        next = hi;
-      }
-      EXPECT_EQ(next, n);
-    }
-  }
-}
-
 }  // namespace
 }  // namespace pinpoint
