@@ -3,6 +3,7 @@
 add_library(pinpoint_tools STATIC
   progress.cpp
   run_context.cpp
+  run_processes.cpp
 )
 target_include_directories(pinpoint_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pinpoint_tools PUBLIC pinpoint_guidance pinpoint_world
@@ -10,6 +11,9 @@ target_link_libraries(pinpoint_tools PUBLIC pinpoint_guidance pinpoint_world
 pinpoint_warnings(pinpoint_tools)
 # run.json records the host instruction set (cmake/PinpointSimd.cmake): bits depend on it.
 target_compile_definitions(pinpoint_tools PRIVATE PINPOINT_SIMD_NAME="${PINPOINT_SIMD_EFFECTIVE}")
+if(TARGET pinpoint_dist)
+  target_link_libraries(pinpoint_tools PRIVATE pinpoint_dist)  # run_processes: MPI ranks
+endif()
 
 # The one `pinpoint` executable: thin subcommands over the libraries.
 add_executable(pinpoint
@@ -30,6 +34,7 @@ target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_guidance pinpoint
 pinpoint_warnings(pinpoint)
 set_target_properties(pinpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 include(${PROJECT_SOURCE_DIR}/tests/test_cli.cmake)
+include(${PROJECT_SOURCE_DIR}/tests/test_mpi.cmake)
 
 
 # The rig with the aarch64 flight computer under qemu matches the host rig bit for bit.
