@@ -24,11 +24,19 @@ int footprint_level(const ReferenceMap& map, const PinholeCamera& cam, double he
 }
 
 Localiser::Localiser(std::shared_ptr<const ReferenceMap> map, const PinholeCamera& camera, const LocaliserParams& params)
-    : map_(std::move(map)), camera_(camera), p_(params) {}
+    : map_(std::move(map)), camera_(camera), p_(params) {
+  // One core per localisation: the callers run one episode per worker thread, and
+  // OpenCV's own pool would oversubscribe them (and hide its threads' time from the
+  // per-frame benchmark). Process-wide, idempotent.
+  cv::setNumThreads(0);
+}
 
 namespace {
 // Map level: floor(log2(frame pixel / post) + bias); 0: the finest level not finer than the frame.
-constexpr double kMaxTemplate = 128.0;
+// Template side cap [map pixels]: 64 gives one map pixel per frame pixel at 64 px, where
+// the Gauss-Newton refinement (not the parabola) removes the pixel locking; 128 cost 4x
+// in the NCC, the remap and the refinement for no measured gain in accuracy.
+constexpr double kMaxTemplate = 64.0;
 constexpr int kRefineIterations = 4;
 Fix no_fix(const char* reason, int level, double res) {
   Fix f;
@@ -56,19 +64,28 @@ void Localiser::refine(const cv::Mat& search, int ix, int iy, double& dx, double
     const double fx = px - std::floor(px), fy = py - std::floor(py);
     if (ox < 1 || oy < 1 || ox + tm + 1 >= search.cols || oy + tm + 1 >= search.rows) return;
     const double w00 = (1 - fx) * (1 - fy), w01 = fx * (1 - fy), w10 = (1 - fx) * fy, w11 = fx * fy;
+    // The map bilinearly interpolated at the fractional offset, one pixel of border: its
+    // central differences are the interpolated gradients (interpolation is linear), so
+    // each pixel costs one interpolation instead of five.
+    const int ps = tm + 2;
+    patch_.resize(static_cast<size_t>(ps) * ps);
+    for (int j = 0; j < ps; ++j) {
+      const float* q0 = search.ptr<float>(oy + j - 1) + ox - 1;
+      const float* q1 = search.ptr<float>(oy + j) + ox - 1;
+      double* out = patch_.data() + static_cast<size_t>(j) * ps;
+      for (int i = 0; i < ps; ++i) out[i] = w00 * q0[i] + w01 * q0[i + 1] + w10 * q1[i] + w11 * q1[i + 1];
+    }
     // Sums for the least squares of t~ = M~ + g~ . d: first the map's moments.
     double sm = 0, smm = 0, sgx = 0, sgy = 0, sxx = 0, sxy = 0, syy = 0, stm = 0, stgx = 0, stgy = 0, smgx = 0, smgy = 0, st = 0;
     for (int v = 0; v < tm; ++v) {
       const float* t = templ_.ptr<float>(v);
-      const float* rm = search.ptr<float>(oy + v - 1) + ox;
-      const float* r0 = search.ptr<float>(oy + v) + ox;
-      const float* r1 = search.ptr<float>(oy + v + 1) + ox;
-      const float* r2 = search.ptr<float>(oy + v + 2) + ox;
+      const double* pm = patch_.data() + static_cast<size_t>(v) * ps + 1;
+      const double* p0 = pm + ps;
+      const double* p1 = p0 + ps;
       for (int u = 0; u < tm; ++u) {
-        const double m = w00 * r0[u] + w01 * r0[u + 1] + w10 * r1[u] + w11 * r1[u + 1];
-        const double gx = 0.5 * (w00 * (r0[u + 1] - r0[u - 1]) + w01 * (r0[u + 2] - r0[u]) + w10 * (r1[u + 1] - r1[u - 1]) +
-                                 w11 * (r1[u + 2] - r1[u]));
-        const double gy = 0.5 * (w00 * (r1[u] - rm[u]) + w01 * (r1[u + 1] - rm[u + 1]) + w10 * (r2[u] - r0[u]) + w11 * (r2[u + 1] - r0[u + 1]));
+        const double m = p0[u];
+        const double gx = 0.5 * (p0[u + 1] - p0[u - 1]);
+        const double gy = 0.5 * (p1[u] - pm[u]);
         const double tv = t[u];
         sm += m;
         smm += m * m;

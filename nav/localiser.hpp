@@ -17,6 +17,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <vector>
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <opencv2/core.hpp>
@@ -67,6 +68,7 @@ class Localiser {
   PinholeCamera camera_;
   LocaliserParams p_;
   cv::Mat templ_, result_, map_x_, map_y_, search_blur_;  // reused: no allocation per frame once grown
+  std::vector<double> patch_;  // refine(): the interpolated map around the placement
 };
 
 // Height-pyramid level whose cells are about a quarter of the camera footprint at height
