@@ -11,6 +11,7 @@ LocaliserParams LocaliserParams::from(const NavParams& n) {
   LocaliserParams p;
   p.search_sigmas = n.search_sigmas;
   p.max_search_px = n.max_search_px;
+  p.max_template_px = n.max_template_px;
   p.min_peak = n.min_peak;
   p.min_contrast = n.min_contrast;
   p.fix_sigma_floor_px = n.fix_sigma_floor_px;
@@ -33,10 +34,6 @@ Localiser::Localiser(std::shared_ptr<const ReferenceMap> map, const PinholeCamer
 
 namespace {
 // Map level: floor(log2(frame pixel / post) + bias); 0: the finest level not finer than the frame.
-// Template side cap [map pixels]: 64 gives one map pixel per frame pixel at 64 px, where
-// the Gauss-Newton refinement (not the parabola) removes the pixel locking; 128 cost 4x
-// in the NCC, the remap and the refinement for no measured gain in accuracy.
-constexpr double kMaxTemplate = 64.0;
 constexpr int kRefineIterations = 4;
 Fix no_fix(const char* reason, int level, double res) {
   Fix f;
@@ -134,10 +131,11 @@ Fix Localiser::locate(const CameraFrame& frame, const Vec2& pred, const Mat2& pr
   const double sigma_pred = std::sqrt(std::max(0.0, 0.5 * (ca + cd) + std::hypot(0.5 * (ca - cd), cb)));  // largest axis
   const double radius_m = p_.search_sigmas * sigma_pred;
   const double post = map_->level(0).res_m;
-  // The finest level whose template (the frame on map pixels) has at most kMaxTemplate
-  // pixels a side: 2-4 map pixels per frame pixel for 16-64 px frames, which keeps the
-  // sub-pixel fit's bias (pixel locking) small in frame pixels; the cost is bounded.
-  int l = std::clamp(static_cast<int>(std::floor(std::log2(std::max(n * s_f / (kMaxTemplate * post), 1e-9)))) + 1, 0, map_->levels() - 1);
+  // The finest level whose template (the frame on map pixels) has at most
+  // max_template_px pixels a side: the cost (NCC, remap, refinement) grows with its area;
+  // the Gauss-Newton refinement keeps the sub-pixel fit unbiased down to about one map
+  // pixel per frame pixel.
+  int l = std::clamp(static_cast<int>(std::floor(std::log2(std::max(n * s_f / (p_.max_template_px * post), 1e-9)))) + 1, 0, map_->levels() - 1);
   while (l + 1 < map_->levels() && radius_m / map_->level(l).res_m > p_.max_search_px) ++l;
   const MapLevel& m = map_->level(l);
   const double res = m.res_m;

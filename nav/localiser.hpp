@@ -37,6 +37,7 @@ constexpr double kNoFixVariance = 1e12;  // m^2: "no information"
 struct LocaliserParams {
   double search_sigmas = 3.0;
   int max_search_px = 24;
+  int max_template_px = 64;
   double min_peak = 0.5;
   double min_contrast = 2e-3;
   double fix_sigma_floor_px = 0.1;

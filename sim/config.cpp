@@ -110,6 +110,7 @@ TomlTable<Config> make_table() {
   integer("nav", "map_levels", [](Config& c) -> int& { return c.nav.map_levels; }, {1, 12}, "reference-map pyramid levels (2^l posts per pixel)");
   real("nav", "search_sigmas", [](Config& c) -> double& { return c.nav.search_sigmas; }, {0.5, 10}, "TRN search half-width in sigmas of the predicted position");
   integer("nav", "max_search_px", [](Config& c) -> int& { return c.nav.max_search_px; }, {2, 256}, "TRN search half-width limit [map pixels]; wider moves to a coarser level");
+  integer("nav", "max_template_px", [](Config& c) -> int& { return c.nav.max_template_px; }, {8, 1024}, "TRN: the finest map level whose template (the frame on map pixels) has at most this many pixels a side");
   real("nav", "min_peak", [](Config& c) -> double& { return c.nav.min_peak; }, {0, 1}, "TRN: NCC peak below this gives no fix");
   real("nav", "min_contrast", [](Config& c) -> double& { return c.nav.min_contrast; }, {0, 1}, "TRN: map window standard deviation below this gives no fix");
   real("nav", "fix_sigma_floor_px", [](Config& c) -> double& { return c.nav.fix_sigma_floor_px; }, {0, 100}, "TRN fix 1-sigma floor [map pixels]");
@@ -119,6 +120,7 @@ TomlTable<Config> make_table() {
   real("nav", "vz_sigma_mps", [](Config& c) -> double& { return c.nav.vz_sigma_mps; }, {1e-4, 100}, "altimeter vertical-speed 1-sigma assumed by the filter [m/s]");
   real("nav", "gate_chi2", [](Config& c) -> double& { return c.nav.gate_chi2; }, {0, 1e6}, "TRN fix gate on the squared Mahalanobis distance");
   real("nav", "terminal_descent_m", [](Config& c) -> double& { return c.nav.terminal_descent_m; }, {0, 1e3}, "trn-zemzev: below this estimated z hold the target velocity to the crossing [m]");
+  real("nav", "terminal_xy_m", [](Config& c) -> double& { return c.nav.terminal_xy_m; }, {0, 1e3}, "trn guidance: below this estimated z only null the horizontal velocity, no longer chase the position [m]");
   // clang-format on
   return t;
 }

@@ -130,15 +130,17 @@ struct NavParams {
   int map_levels = 7;                // reference-map pyramid: 2^l posts per pixel, l = 0..levels-1
   double search_sigmas = 3.0;        // search window half-width, in sigmas of the predicted position
   int max_search_px = 24;            // a wider window moves to a coarser map level
+  int max_template_px = 64;          // the finest map level whose template (the frame on map pixels) fits this side
   double min_peak = 0.5;             // NCC peak below this: no fix
   double min_contrast = 2e-3;        // map window standard deviation below this: no fix (texture-less)
   double fix_sigma_floor_px = 0.1;   // fix 1-sigma never below this many map pixels
-  double fix_sigma_scale = 1.0;      // multiplies the sigma derived from the correlation peak
+  double fix_sigma_scale = 4.0;      // multiplies the sigma derived from the correlation peak (4: measured at 16 px, the default camera)
   double accel_sigma_mps2 = 0.3;     // filter process noise: white acceleration (thrust, mass, gravity errors)
   double alt_sigma_m = 1.0;          // altimeter altitude 1-sigma the filter assumes (added to the map's height error)
   double vz_sigma_mps = 0.1;         // altimeter vertical-speed 1-sigma the filter assumes
   double gate_chi2 = 13.8;           // fixes whose Mahalanobis distance^2 exceeds this are rejected (99.9 %, 2 dof)
   double terminal_descent_m = 0.0;   // trn-zemzev: below this estimated z, hold the target velocity to the crossing
+  double terminal_xy_m = 3.0;        // trn guidance: below this estimated z, null the horizontal velocity only (no position chase)
 };
 
 struct Config {

@@ -35,30 +35,33 @@ double footprint_height(const nav_test::SmallWorld& w, const Vec3& r, int n) {
 
 // A frame rendered at a known pose, searched from a prior 20-40 m off: the fix recovers
 // the camera position to a tenth of a frame pixel (64 x 64 and 16 x 16 frames, several
-// poses and heights).
+// poses and heights), with the default template cap and a finer level.
 TEST(Localiser, KnownPoseRecoveredToATenthOfAPixel) {
   const auto& w = textured();
-  const nav::LocaliserParams p;
-  struct Case {
-    int n;
-    Vec3 r;
-  };
-  const Case cases[] = {{64, Vec3(13.7, -41.2, 200.0)},  {64, Vec3(-120.3, 88.9, 0.0)}, {64, Vec3(60.1, 20.6, -300.0)},
-                        {16, Vec3(-30.4, 57.3, 200.0)},  {16, Vec3(5.5, -9.8, 0.0)}};
-  for (const Case& c : cases) {
-    nav::Localiser loc(w.map, PinholeCamera{c.n, 50.0, 36.0}, p);
-    const CameraFrame f = render(w, c.r, c.n);
-    const double h = footprint_height(w, c.r, c.n);
-    const double px = 0.72 * h / c.n;
-    const Vec2 prior = c.r.head<2>() + Vec2(23.0, -31.0);
-    const nav::Fix fix = loc.locate(f, prior, Mat2::Identity() * 40.0 * 40.0, c.r.z());
-    ASSERT_TRUE(fix.valid) << fix.reason << " n=" << c.n << " r=" << c.r.transpose();
-    const double err_px = (fix.xy_m - c.r.head<2>()).norm() / px;
-    std::printf("n = %d, camera %.0f m above the footprint: error %.3f px, level %d, peak %.3f\n", c.n, h, err_px, fix.level, fix.peak);
-    EXPECT_LT(err_px, 0.1) << "n=" << c.n << " r=" << c.r.transpose() << " level " << fix.level;
-    // The reported 1-sigma is finite and covers the error within a few sigmas.
-    const double sigma = std::sqrt(0.5 * fix.cov_m2.trace());
-    EXPECT_LT(sigma, px) << c.n;
+  for (const int cap : {64, 128}) {  // the default template cap and a finer level
+    nav::LocaliserParams p;
+    p.max_template_px = cap;
+    struct Case {
+      int n;
+      Vec3 r;
+    };
+    const Case cases[] = {{64, Vec3(13.7, -41.2, 200.0)},  {64, Vec3(-120.3, 88.9, 0.0)}, {64, Vec3(60.1, 20.6, -300.0)},
+                          {16, Vec3(-30.4, 57.3, 200.0)},  {16, Vec3(5.5, -9.8, 0.0)}};
+    for (const Case& c : cases) {
+      nav::Localiser loc(w.map, PinholeCamera{c.n, 50.0, 36.0}, p);
+      const CameraFrame f = render(w, c.r, c.n);
+      const double h = footprint_height(w, c.r, c.n);
+      const double px = 0.72 * h / c.n;
+      const Vec2 prior = c.r.head<2>() + Vec2(23.0, -31.0);
+      const nav::Fix fix = loc.locate(f, prior, Mat2::Identity() * 40.0 * 40.0, c.r.z());
+      ASSERT_TRUE(fix.valid) << fix.reason << " n=" << c.n << " r=" << c.r.transpose();
+      const double err_px = (fix.xy_m - c.r.head<2>()).norm() / px;
+      std::printf("cap %d, n = %d, camera %.0f m above the footprint: error %.3f px, level %d, peak %.3f\n", cap, c.n, h, err_px, fix.level, fix.peak);
+      EXPECT_LT(err_px, 0.1) << "n=" << c.n << " r=" << c.r.transpose() << " level " << fix.level;
+      // The reported 1-sigma is finite and covers the error within a few sigmas.
+      const double sigma = std::sqrt(0.5 * fix.cov_m2.trace());
+      EXPECT_LT(sigma, px) << c.n;
+    }
   }
 }
 
