@@ -71,17 +71,22 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     g.label = name;
     return g;
   }
-  if (name == "trn-zemzev") {
-    if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance trn-zemzev)");
-    if (!config.camera.enabled) throw InputError("--guidance trn-zemzev: needs camera frames, but camera.enabled = false");
-    // ZEM/ZEV on the terrain-relative navigation estimate; the map is built once per run.
+  if (name == "trn-zemzev" || name == "trn-adaptive") {
+    if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
+    if (!config.camera.enabled) throw InputError("--guidance " + name + ": needs camera frames, but camera.enabled = false");
+    // ZEM/ZEV or the adaptive guidance on the terrain-relative navigation estimate; the
+    // map is built once per run.
     const auto map = nav::reference_map_for(*shared_world(config));
-    g.make = [map, config]() { return std::make_unique<nav::TrnZemZevGuidance>(map, config); };
+    if (name == "trn-zemzev") {
+      g.make = [map, config]() { return std::make_unique<nav::TrnZemZevGuidance>(map, config); };
+    } else {
+      g.make = [map, config]() { return std::make_unique<nav::TrnAdaptiveGuidance>(map, config); };
+    }
     g.label = name;
     g.needs_camera = true;
     return g;
   }
-  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, adaptive, trn-zemzev, policy)");
+  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, adaptive, trn-zemzev, trn-adaptive, policy)");
   g.needs_camera = true;
   if (weights.empty()) {
     g.make = flight_policy(a, nullptr, config);

@@ -1,7 +1,7 @@
 # nav/: terrain-relative navigation, the classical image-based baseline. The reference
 # map (orthographic, the camera's photometry), map-relative localisation of frames on
 # OpenCV, the Kalman filter (Eigen) and the guidance flying its estimate. Depends on
-# sim/; flight/ never depends on it.
+# sim/ (and sim/optimal/ for the adaptive law); flight/ never depends on it.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(pinpoint_nav STATIC
   reference_map.cpp
@@ -12,7 +12,7 @@ add_library(pinpoint_nav STATIC
 )
 target_include_directories(pinpoint_nav PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(pinpoint_nav SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(pinpoint_nav PUBLIC pinpoint_world ${OpenCV_LIBS})
+target_link_libraries(pinpoint_nav PUBLIC pinpoint_world pinpoint_optimal ${OpenCV_LIBS})
 pinpoint_warnings(pinpoint_nav)
 
 pinpoint_add_test(NAME test_reference_map SOURCES test_reference_map.cpp LIBS pinpoint_nav)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pinpoint::nav {
 
@@ -16,30 +17,31 @@ void initial_estimate(const Config& c, Vec6& x, Mat6& P) {
   }
 }
 
-TrnZemZevGuidance::TrnZemZevGuidance(std::shared_ptr<const ReferenceMap> map, const Config& config)
+Eigen::Vector2d terminal_xy_accel(const Vec3& v_est_mps, const Vec3& v_f_mps) {
+  return (v_f_mps.head<2>() - v_est_mps.head<2>()) / kTerminalXyTauS;
+}
+
+TrnNavigator::TrnNavigator(std::shared_ptr<const ReferenceMap> map, const Config& config)
     : map_(std::move(map)),
       config_(config),
       localiser_(map_, PinholeCamera::from(config.camera), LocaliserParams::from(config.nav)),
-      filter_(NavFilterParams::from(config)),
-      zz_(zemzev_params(config)) {}
+      filter_(NavFilterParams::from(config)) {}
 
-void TrnZemZevGuidance::reset(const Scenario&) {
+void TrnNavigator::reset() {
   Vec6 x;
   Mat6 P;
   initial_estimate(config_, x, P);
   filter_.reset(x, P, config_.vehicle.wet_mass_kg);
-  last_cmd_n_.setZero();
   started_ = false;
   last_error_ = {};
 }
 
-Vec3 TrnZemZevGuidance::command_n(const Observation& obs) {
-  if (started_) filter_.propagate(last_cmd_n_, obs.t_s - last_t_s_);
+void TrnNavigator::update(const Observation& obs, const Vec3& last_cmd_n) {
+  if (started_) filter_.propagate(last_cmd_n, obs.t_s - last_t_s_);
   started_ = true;
   last_t_s_ = obs.t_s;
   const NavParams& np = config_.nav;
   const PinholeCamera cam = PinholeCamera::from(config_.camera);
-
   // Altimeter: z = ground under the estimate + altitude; the ground's uncertainty there is
   // its slope (at the beam's neighbourhood scale) times the horizontal uncertainty.
   const Vec3 r0 = filter_.r_m();
@@ -68,7 +70,6 @@ Vec3 TrnZemZevGuidance::command_n(const Observation& obs) {
   }
 
   const Vec3 r = filter_.r_m(), v = filter_.v_mps();
-  const Vec3& g = filter_.params().gravity_mps2;
   last_error_.valid = true;
   last_error_.pos_m = (r - obs.truth.r_m).norm();
   last_error_.vel_mps = (v - obs.truth.v_mps).norm();
@@ -84,15 +85,76 @@ Vec3 TrnZemZevGuidance::command_n(const Observation& obs) {
     step.P = filter_.P();
     on_step(step);
   }
+}
+
+TrnZemZevGuidance::TrnZemZevGuidance(std::shared_ptr<const ReferenceMap> map, const Config& config)
+    : nav_(std::move(map), config), np_(config.nav), zz_(zemzev_params(config)) {}
+
+void TrnZemZevGuidance::reset(const Scenario&) {
+  nav_.reset();
+  last_cmd_n_.setZero();
+}
+
+Vec3 TrnZemZevGuidance::command_n(const Observation& obs) {
+  nav_.update(obs, last_cmd_n_);
+  const NavFilter& f = nav_.filter();
+  const Vec3 r = f.r_m(), v = f.v_mps();
+  const Vec3& g = f.params().gravity_mps2;
+  const NavParams& np = np_;
   if (r.z() < np.terminal_descent_m) {
     // Terminal descent: ZEM/ZEV on an estimate that sits below the truth would pass the
     // target, turn back up and hover above the ground (its target is z = 0 crossed at
     // v_f); hold v_f instead until the crossing.
-    last_cmd_n_ = filter_.m_kg() * ((zz_.v_f_mps - v) / 1.0 - g);
+    last_cmd_n_ = f.m_kg() * ((zz_.v_f_mps - v) / 1.0 - g);
+    return last_cmd_n_;
+  }
+  if (r.z() < np.terminal_xy_m) {
+    // Horizontal: null the velocity only; vertical: ZEM/ZEV on the vertical alone (its
+    // time-to-go from the full offset would grow with the horizontal offset left and
+    // make it hover).
+    const Vec3 rz(0.0, 0.0, r.z()), vz(0.0, 0.0, v.z());
+    const double tgo_z = std::max(zz_.tgo_min_s, zemzev_time_to_go(rz, vz, g, zz_));
+    Vec3 a = zemzev_acceleration(rz, vz, g, tgo_z, zz_);
+    a.head<2>() = terminal_xy_accel(v, zz_.v_f_mps);
+    last_cmd_n_ = f.m_kg() * a;
     return last_cmd_n_;
   }
   const double tgo = std::max(zz_.tgo_min_s, zemzev_time_to_go(r, v, g, zz_));
-  last_cmd_n_ = filter_.m_kg() * zemzev_acceleration(r, v, g, tgo, zz_);
+  last_cmd_n_ = f.m_kg() * zemzev_acceleration(r, v, g, tgo, zz_);
+  return last_cmd_n_;
+}
+
+Observation estimated_observation(const Observation& obs, const NavFilter& f) {
+  Observation e;  // no frame: the law reads the time and the state only
+  e.t_s = obs.t_s;
+  e.altimeter = obs.altimeter;
+  e.truth.r_m = f.r_m();
+  e.truth.v_mps = f.v_mps();
+  e.truth.m_kg = f.m_kg();
+  e.truth.gravity_mps2 = f.params().gravity_mps2;
+  return e;
+}
+
+namespace {
+AdaptiveParams adaptive_trn_params(const Config& config) {
+  AdaptiveParams p = adaptive_params(config);
+  p.identify_tol_frac = std::numeric_limits<double>::infinity();  // identification off (header)
+  return p;
+}
+}  // namespace
+
+TrnAdaptiveGuidance::TrnAdaptiveGuidance(std::shared_ptr<const ReferenceMap> map, const Config& config)
+    : nav_(std::move(map), config), law_(adaptive_trn_params(config)) {}
+
+void TrnAdaptiveGuidance::reset(const Scenario& scenario) {
+  nav_.reset();
+  law_.reset(scenario);
+  last_cmd_n_.setZero();
+}
+
+Vec3 TrnAdaptiveGuidance::command_n(const Observation& obs) {
+  nav_.update(obs, last_cmd_n_);
+  last_cmd_n_ = law_.command_n(estimated_observation(obs, nav_.filter()));
   return last_cmd_n_;
 }
 

@@ -14,10 +14,12 @@ pinpoint_cli_test(eval_small ARGS eval --episodes 4 --seed 3 --threads 2 --out $
   EXIT 0 REGEX "pos mean.*zemzev" FILE ${_out}/small/summary.json)
 pinpoint_cli_test(eval_scenarios ARGS eval --scenarios ${_data}/scenarios_ok.csv --out ${_out}/scn
   EXIT 0 REGEX "\\| +2 \\|" FILE ${_out}/scn/episodes.csv)
-# Terrain-relative navigation: ZEM/ZEV on the filter's estimate adds the navigation error
+# Terrain-relative navigation: ZEM/ZEV or the adaptive guidance on the filter's estimate adds the navigation error
 # at touchdown to episodes.csv; nav-profile writes the error against altitude.
 pinpoint_cli_test(eval_trn_zemzev ARGS eval --guidance trn-zemzev --episodes 2 --threads 1 --out ${_out}/trn
   EXIT 0 REGEX "pos mean.*trn-zemzev" FILE ${_out}/trn/episodes.csv)
+pinpoint_cli_test(eval_trn_adaptive ARGS eval --guidance trn-adaptive --episodes 1 --threads 1 --optimal none --out ${_out}/trn_adaptive
+  EXIT 0 REGEX "pos mean.*trn-adaptive" FILE ${_out}/trn_adaptive/episodes.csv)
 pinpoint_cli_test(nav_profile_small ARGS nav-profile --sizes 16 --episodes 1 --threads 1 --out ${_out}/nav_profile
   EXIT 0 REGEX "\\| 16 px \\| 3[0-9]+-3[0-9]+ \\|" FILE ${_out}/nav_profile/nav_profile.png)
 pinpoint_cli_test(trn_with_weights ARGS eval --guidance trn-zemzev --weights x.bin --episodes 2 --out ${_out}/bad_trn

@@ -13,7 +13,8 @@
 # (docs/results/runs/state_adapt/) and the meta-learning ablation over three seeds per
 # arm (tools/report/seeds.py), and the terrain-relative navigation rows. Measured in
 # parts on 2 cores: the optimum of the 200 scenarios about 5 min, the other evaluations
-# about 5 min, plus the two TRN evaluations and the navigation profile.
+# about 5 min, plus the TRN evaluations (trn-zemzev about 2 min each, trn-adaptive about
+# 13 min each on 2 threads under load) and the navigation profile.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/build_pinpoint.sh
@@ -38,9 +39,12 @@ $pp eval --guidance policy --weights $runs/image_privileged/dagger_upd1800.bin "
 $pp eval --guidance policy --weights $runs/image_privileged/ppo_upd1825.bin "${common[@]}" --out $out/image-ppo1825
 $pp eval --guidance policy --arith float "${common[@]}" --trajectories --out $out/image-float
 $pp eval --guidance policy --arith fixed "${common[@]}" --out $out/image-fixed
-# The classical image-based baseline: terrain-relative navigation + ZEM/ZEV on its estimate.
+# The classical image-based baseline: terrain-relative navigation + ZEM/ZEV or the
+# adaptive guidance on its estimate.
 $pp eval --guidance trn-zemzev "${common[@]}" --out $out/trn-zemzev-16
 $pp eval --guidance trn-zemzev --config configs/camera_64px.toml "${common[@]}" --out $out/trn-zemzev-64
+$pp eval --guidance trn-adaptive "${common[@]}" --out $out/trn-adaptive-16
+$pp eval --guidance trn-adaptive --config configs/camera_64px.toml "${common[@]}" --out $out/trn-adaptive-64
 $pp nav-profile --sizes 16,64,256 --episodes 20 --seed 1 --out $out/nav-profile
 /usr/bin/python3 tools/report/report.py --out $out --title "pinpoint results (200 test episodes, seed 1)" \
   --optimal $out/optimal/optimal.csv \
@@ -57,6 +61,8 @@ $pp nav-profile --sizes 16,64,256 --episodes 20 --seed 1 --out $out/nav-profile
   --run "image mode, privileged (shipped), fixed=$out/image-fixed" \
   --run "TRN + ZEM/ZEV, 16 x 16 frames=$out/trn-zemzev-16" \
   --run "TRN + ZEM/ZEV, 64 x 64 frames=$out/trn-zemzev-64" \
+  --run "TRN + adaptive, 16 x 16 frames=$out/trn-adaptive-16" \
+  --run "TRN + adaptive, 64 x 64 frames=$out/trn-adaptive-64" \
   --train "state GRU=$runs/state_gru/train.csv" \
   --train "state feed-forward=$runs/state_ff/train.csv" \
   --train "image, reward-only PPO=$runs/image/train.csv" \

@@ -38,7 +38,7 @@ void AdaptiveGuidance::identify(const Observation& obs) {
   const double m_mid = 0.5 * (last_m_ + obs.truth.m_kg);
   const Vec3 delivered = m_mid * ((obs.truth.v_mps - last_v_) / dt - obs.truth.gravity_mps2);
   const double tmax = p_.vehicle.tmax_n;
-  const double tol = 0.005 * tmax;  // far above the estimate's error, far below a failure's effect
+  const double tol = p_.identify_tol_frac * tmax;  // true state: far above the estimate's error, far below a failure's effect
   for (int i = 0; i < 3; ++i) {
     const auto a = static_cast<size_t>(i);
     const double c = std::abs(last_cmd_n_[i]), d = std::abs(delivered[i]);

@@ -33,6 +33,7 @@ struct AdaptiveParams {
   double failure_factor_min = 0.5;
   double failure_factor_max = 0.9;
   double probe_factor = 0.95;    // probe command on an axis, x Tmax (> failure_factor_max)
+  double identify_tol_frac = 0.005;  // commanded - delivered above this x Tmax: failed (an estimated state needs more)
   double plan_dt_s = 3.0;        // interval of the plan (about)
   double replan_period_s = 10.0;
   double min_replan_tgo_s = 8.0; // below this the last plan is flown to its end
