@@ -22,9 +22,9 @@
 // identification is off: every axis stays planned within failure_factor_min x Tmax (what
 // any failure leaves). Identification reads the velocity change over a step; the
 // filter's corrections move its estimate by more than a failure does (with a tolerance
-// of 3 % of Tmax instead of the true state's 0.5 %, 8 of 40 episodes landed: false
-// failures with caps near zero), and the unknown mass (+-5 %) alone hides most of the
-// smallest failure's 5 % deficit at the probe.
+// of 3 % of Tmax instead of the true state's 0.5 %, 8 of 40 episodes landed; the others
+// crashed as after false failures), and the unknown mass (+-5 %) alone changes the thrust
+// inferred at the probe about as much as the smallest failure's 5 % deficit.
 #pragma once
 #include <functional>
 #include <memory>
