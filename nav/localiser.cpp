@@ -11,6 +11,7 @@ LocaliserParams LocaliserParams::from(const NavParams& n) {
   LocaliserParams p;
   p.search_sigmas = n.search_sigmas;
   p.max_search_px = n.max_search_px;
+  p.max_template_px = n.max_template_px;
   p.min_peak = n.min_peak;
   p.min_contrast = n.min_contrast;
   p.fix_sigma_floor_px = n.fix_sigma_floor_px;
@@ -24,11 +25,15 @@ int footprint_level(const ReferenceMap& map, const PinholeCamera& cam, double he
 }
 
 Localiser::Localiser(std::shared_ptr<const ReferenceMap> map, const PinholeCamera& camera, const LocaliserParams& params)
-    : map_(std::move(map)), camera_(camera), p_(params) {}
+    : map_(std::move(map)), camera_(camera), p_(params) {
+  // One core per localisation: the callers run one episode per worker thread, and
+  // OpenCV's own pool would oversubscribe them (and hide its threads' time from the
+  // per-frame benchmark). Process-wide, idempotent.
+  cv::setNumThreads(0);
+}
 
 namespace {
 // Map level: floor(log2(frame pixel / post) + bias); 0: the finest level not finer than the frame.
-constexpr double kMaxTemplate = 128.0;
 constexpr int kRefineIterations = 4;
 Fix no_fix(const char* reason, int level, double res) {
   Fix f;
@@ -56,19 +61,28 @@ void Localiser::refine(const cv::Mat& search, int ix, int iy, double& dx, double
     const double fx = px - std::floor(px), fy = py - std::floor(py);
     if (ox < 1 || oy < 1 || ox + tm + 1 >= search.cols || oy + tm + 1 >= search.rows) return;
     const double w00 = (1 - fx) * (1 - fy), w01 = fx * (1 - fy), w10 = (1 - fx) * fy, w11 = fx * fy;
+    // The map bilinearly interpolated at the fractional offset, one pixel of border: its
+    // central differences are the interpolated gradients (interpolation is linear), so
+    // each pixel costs one interpolation instead of five.
+    const int ps = tm + 2;
+    patch_.resize(static_cast<size_t>(ps) * ps);
+    for (int j = 0; j < ps; ++j) {
+      const float* q0 = search.ptr<float>(oy + j - 1) + ox - 1;
+      const float* q1 = search.ptr<float>(oy + j) + ox - 1;
+      double* out = patch_.data() + static_cast<size_t>(j) * ps;
+      for (int i = 0; i < ps; ++i) out[i] = w00 * q0[i] + w01 * q0[i + 1] + w10 * q1[i] + w11 * q1[i + 1];
+    }
     // Sums for the least squares of t~ = M~ + g~ . d: first the map's moments.
     double sm = 0, smm = 0, sgx = 0, sgy = 0, sxx = 0, sxy = 0, syy = 0, stm = 0, stgx = 0, stgy = 0, smgx = 0, smgy = 0, st = 0;
     for (int v = 0; v < tm; ++v) {
       const float* t = templ_.ptr<float>(v);
-      const float* rm = search.ptr<float>(oy + v - 1) + ox;
-      const float* r0 = search.ptr<float>(oy + v) + ox;
-      const float* r1 = search.ptr<float>(oy + v + 1) + ox;
-      const float* r2 = search.ptr<float>(oy + v + 2) + ox;
+      const double* pm = patch_.data() + static_cast<size_t>(v) * ps + 1;
+      const double* p0 = pm + ps;
+      const double* p1 = p0 + ps;
       for (int u = 0; u < tm; ++u) {
-        const double m = w00 * r0[u] + w01 * r0[u + 1] + w10 * r1[u] + w11 * r1[u + 1];
-        const double gx = 0.5 * (w00 * (r0[u + 1] - r0[u - 1]) + w01 * (r0[u + 2] - r0[u]) + w10 * (r1[u + 1] - r1[u - 1]) +
-                                 w11 * (r1[u + 2] - r1[u]));
-        const double gy = 0.5 * (w00 * (r1[u] - rm[u]) + w01 * (r1[u + 1] - rm[u + 1]) + w10 * (r2[u] - r0[u]) + w11 * (r2[u + 1] - r0[u + 1]));
+        const double m = p0[u];
+        const double gx = 0.5 * (p0[u + 1] - p0[u - 1]);
+        const double gy = 0.5 * (p1[u] - pm[u]);
         const double tv = t[u];
         sm += m;
         smm += m * m;
@@ -117,10 +131,11 @@ Fix Localiser::locate(const CameraFrame& frame, const Vec2& pred, const Mat2& pr
   const double sigma_pred = std::sqrt(std::max(0.0, 0.5 * (ca + cd) + std::hypot(0.5 * (ca - cd), cb)));  // largest axis
   const double radius_m = p_.search_sigmas * sigma_pred;
   const double post = map_->level(0).res_m;
-  // The finest level whose template (the frame on map pixels) has at most kMaxTemplate
-  // pixels a side: 2-4 map pixels per frame pixel for 16-64 px frames, which keeps the
-  // sub-pixel fit's bias (pixel locking) small in frame pixels; the cost is bounded.
-  int l = std::clamp(static_cast<int>(std::floor(std::log2(std::max(n * s_f / (kMaxTemplate * post), 1e-9)))) + 1, 0, map_->levels() - 1);
+  // The finest level whose template (the frame on map pixels) has at most
+  // max_template_px pixels a side: the cost (NCC, remap, refinement) grows with its area;
+  // the Gauss-Newton refinement keeps the sub-pixel fit unbiased down to about one map
+  // pixel per frame pixel.
+  int l = std::clamp(static_cast<int>(std::floor(std::log2(std::max(n * s_f / (p_.max_template_px * post), 1e-9)))) + 1, 0, map_->levels() - 1);
   while (l + 1 < map_->levels() && radius_m / map_->level(l).res_m > p_.max_search_px) ++l;
   const MapLevel& m = map_->level(l);
   const double res = m.res_m;

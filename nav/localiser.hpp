@@ -17,6 +17,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <vector>
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <opencv2/core.hpp>
@@ -36,6 +37,7 @@ constexpr double kNoFixVariance = 1e12;  // m^2: "no information"
 struct LocaliserParams {
   double search_sigmas = 3.0;
   int max_search_px = 24;
+  int max_template_px = 64;
   double min_peak = 0.5;
   double min_contrast = 2e-3;
   double fix_sigma_floor_px = 0.1;
@@ -67,6 +69,7 @@ class Localiser {
   PinholeCamera camera_;
   LocaliserParams p_;
   cv::Mat templ_, result_, map_x_, map_y_, search_blur_;  // reused: no allocation per frame once grown
+  std::vector<double> patch_;  // refine(): the interpolated map around the placement
 };
 
 // Height-pyramid level whose cells are about a quarter of the camera footprint at height
