@@ -45,7 +45,9 @@ $pp eval --guidance trn-zemzev "${common[@]}" --out $out/trn-zemzev-16
 $pp eval --guidance trn-zemzev --config configs/camera_64px.toml "${common[@]}" --out $out/trn-zemzev-64
 $pp eval --guidance trn-adaptive "${common[@]}" --out $out/trn-adaptive-16
 $pp eval --guidance trn-adaptive --config configs/camera_64px.toml "${common[@]}" --out $out/trn-adaptive-64
-$pp nav-profile --sizes 16,64,256 --episodes 20 --seed 1 --out $out/nav-profile
+# 16 px on the defaults (fix_sigma_scale 4), 64 and 256 px with the 64 px camera's settings (1).
+$pp nav-profile --sizes 16 --episodes 20 --seed 1 --out $out/nav-profile-16
+$pp nav-profile --sizes 64,256 --episodes 20 --seed 1 --config configs/camera_64px.toml --out $out/nav-profile-64-256
 /usr/bin/python3 tools/report/report.py --out $out --title "pinpoint results (200 test episodes, seed 1)" \
   --optimal $out/optimal/optimal.csv \
   --run "ZEM/ZEV (true state)=$out/zemzev" \
