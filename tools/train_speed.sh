@@ -24,7 +24,7 @@ PY
 }
 for t in 1 2; do
   cfg=$out/train_t$t.toml
-  { cat configs/train_image.toml; } | sed "s/^threads = .*/threads = $t\nupdate_shards = $t/" > "$cfg"
+  sed "s/^threads = .*/threads = $t\nupdate_shards = $t/" configs/train_image.toml > "$cfg"
   $pp train --config "$cfg" --out $out/t$t --overwrite --updates $((updates + 1)) --seed 1 > $out/t$t.log 2>&1
 done
 read -r r1 u1 < <(rate $out/t1/train.csv)

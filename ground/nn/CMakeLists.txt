@@ -28,6 +28,12 @@ endif()
 pinpoint_add_benchmark(NAME bench_nn SOURCES bench_nn.cpp LIBS pinpoint_nn pinpoint_sim)
 # Optional: Eigen against libxsmm on the trainer's GEMM shapes (only if libxsmm-dev is
 # installed; the project does not depend on it).
+# A cached path whose package was removed since is searched again, not trusted.
+foreach(_v PINPOINT_LIBXSMM_INCLUDE PINPOINT_LIBXSMM_LIB PINPOINT_LIBXSMM_NOBLAS_LIB)
+  if(${_v} AND NOT EXISTS "${${_v}}")
+    unset(${_v} CACHE)
+  endif()
+endforeach()
 find_path(PINPOINT_LIBXSMM_INCLUDE libxsmm.h)
 find_library(PINPOINT_LIBXSMM_LIB xsmm)
 find_library(PINPOINT_LIBXSMM_NOBLAS_LIB xsmmnoblas)

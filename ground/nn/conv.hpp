@@ -194,32 +194,42 @@ struct Conv3x3 {
   }
   const S* weight_lane(Eigen::Index k, int co) const { return wl_.data() + (k * out_cp() + co) * kConvBlock; }
 
+  // Calls f(k, q) for every tap k = (ci * 3 + ky) * 3 + kx of output pixel (oy, ox) whose
+  // input pixel q = ci * in_h * in_w + iy * in_w + ix lies inside the image (the zero
+  // padding adds nothing), in the order of k.
+  template <class F>
+  void for_each_tap(int oy, int ox, F&& f) const {
+    const int inP = in_h * in_w;
+    for (int ci = 0; ci < in_c; ++ci) {
+      for (int ky = 0; ky < 3; ++ky) {
+        const int iy = oy * stride + ky - 1;
+        if (iy < 0 || iy >= in_h) continue;
+        for (int kx = 0; kx < 3; ++kx) {
+          const int ix = ox * stride + kx - 1;
+          if (ix < 0 || ix >= in_w) continue;
+          f((ci * 3 + ky) * 3 + kx, ci * inP + iy * in_w + ix);
+        }
+      }
+    }
+  }
+
   // One block. acc holds kConvOutGroup channels x kConvBlock lanes in registers
   // (fixed-size Eigen arrays: explicit SIMD packets, whatever the compiler's vectoriser does).
   void forward_block(const S* x, S* y) const {
     const int P = out_plane();
-    const int inP = in_h * in_w;
     for (int g0 = 0; g0 < out_c; g0 += kConvOutGroup) {
       for (int oy = 0; oy < out_h; ++oy) {
         for (int ox = 0; ox < out_w; ++ox) {
           // Four named accumulators (not an array): GCC keeps them in registers.
           Lane a0 = Lane::Zero(), a1 = Lane::Zero(), a2 = Lane::Zero(), a3 = Lane::Zero();
-          for (int ci = 0; ci < in_c; ++ci) {
-            for (int ky = 0; ky < 3; ++ky) {
-              const int iy = oy * stride + ky - 1;
-              if (iy < 0 || iy >= in_h) continue;
-              for (int kx = 0; kx < 3; ++kx) {
-                const int ix = ox * stride + kx - 1;
-                if (ix < 0 || ix >= in_w) continue;
-                const CLaneMap v(x + (ci * inP + iy * in_w + ix) * kConvBlock);
-                const S* w = weight_lane((ci * 3 + ky) * 3 + kx, g0);
-                a0 += CLaneMap(w) * v;
-                a1 += CLaneMap(w + kConvBlock) * v;
-                a2 += CLaneMap(w + 2 * kConvBlock) * v;
-                a3 += CLaneMap(w + 3 * kConvBlock) * v;
-              }
-            }
-          }
+          for_each_tap(oy, ox, [&](int k, int q) {
+            const CLaneMap v(x + q * kConvBlock);
+            const S* w = weight_lane(k, g0);
+            a0 += CLaneMap(w) * v;
+            a1 += CLaneMap(w + kConvBlock) * v;
+            a2 += CLaneMap(w + 2 * kConvBlock) * v;
+            a3 += CLaneMap(w + 3 * kConvBlock) * v;
+          });
           const int p = oy * out_w + ox;
           const Lane* acc[kConvOutGroup] = {&a0, &a1, &a2, &a3};
           const int nc = std::min(kConvOutGroup, out_c - g0);
@@ -284,20 +294,11 @@ struct Conv3x3 {
           const S* d = dg + (oy * out_w + ox) * kConvBlock;
           const Lane d0 = CLaneMap(d), d1 = CLaneMap(d + P * kConvBlock), d2 = CLaneMap(d + 2 * P * kConvBlock),
                      d3 = CLaneMap(d + 3 * P * kConvBlock);
-          for (int ci = 0; ci < in_c; ++ci) {
-            for (int ky = 0; ky < 3; ++ky) {
-              const int iy = oy * stride + ky - 1;
-              if (iy < 0 || iy >= in_h) continue;
-              for (int kx = 0; kx < 3; ++kx) {
-                const int ix = ox * stride + kx - 1;
-                if (ix < 0 || ix >= in_w) continue;
-                const S* w = weight_lane((ci * 3 + ky) * 3 + kx, g0);
-                LaneMap(dx + (ci * inP + iy * in_w + ix) * kConvBlock) +=
-                    CLaneMap(w) * d0 + CLaneMap(w + kConvBlock) * d1 + CLaneMap(w + 2 * kConvBlock) * d2 +
-                    CLaneMap(w + 3 * kConvBlock) * d3;
-              }
-            }
-          }
+          for_each_tap(oy, ox, [&](int k, int q) {
+            const S* w = weight_lane(k, g0);
+            LaneMap(dx + q * kConvBlock) += CLaneMap(w) * d0 + CLaneMap(w + kConvBlock) * d1 +
+                                            CLaneMap(w + 2 * kConvBlock) * d2 + CLaneMap(w + 3 * kConvBlock) * d3;
+          });
         }
       }
     }
