@@ -48,6 +48,15 @@ ReferenceMap::ReferenceMap(std::shared_ptr<const RadianceMap> radiance, int leve
 
 std::shared_ptr<const ReferenceMap> reference_map_for(const World& world) {
   std::shared_ptr<const RadianceMap> radiance;
+  const NavParams& nav = world.config.nav;
+  if (nav.map_sun_elevation_deg > 0.0) {
+    // Shaded for the planned sun, not the flight's.
+    CameraParams planned = world.config.camera;
+    planned.sun_elevation_deg = nav.map_sun_elevation_deg;
+    planned.sun_azimuth_deg = nav.map_sun_azimuth_deg;
+    return std::make_shared<const ReferenceMap>(std::make_shared<const RadianceMap>(world.terrain, Photometry::from(planned)),
+                                                nav.map_levels);
+  }
   if (const auto* fast = dynamic_cast<const FastRenderer*>(world.renderer.get())) radiance = fast->shared_map();
   if (!radiance) radiance = std::make_shared<const RadianceMap>(world.terrain, Photometry::from(world.config.camera));
   return std::make_shared<const ReferenceMap>(std::move(radiance), world.config.nav.map_levels);

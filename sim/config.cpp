@@ -84,6 +84,7 @@ TomlTable<Config> make_table() {
   real("altimeter", "alt_sigma_frac", [](Config& c) -> double& { return c.altimeter.alt_sigma_frac; }, {0, 1}, "altitude noise proportional to altitude, 1-sigma");
   real("altimeter", "vz_sigma_mps", [](Config& c) -> double& { return c.altimeter.vz_sigma_mps; }, {0, 1e3}, "vertical velocity noise, 1-sigma [m/s]");
   real("altimeter", "max_range_m", [](Config& c) -> double& { return c.altimeter.max_range_m; }, {1, 1e6}, "largest valid altitude [m]");
+  real("altimeter", "bias_frac", [](Config& c) -> double& { return c.altimeter.bias_frac; }, {-0.5, 0.5}, "constant altitude scale-factor error (altitude x (1 + this))");
   text("terrain", "source", [](Config& c) -> std::string& { return c.terrain.source; }, "\"procedural\" or \"dtm\"");
   text("terrain", "dtm_path", [](Config& c) -> std::string& { return c.terrain.dtm_path; }, "GDAL-readable DTM (source = \"dtm\")");
   integer("terrain", "seed", [](Config& c) -> int& { return c.terrain.seed; }, {0, 2147483647}, "procedural terrain seed");
@@ -121,6 +122,20 @@ TomlTable<Config> make_table() {
   real("nav", "gate_chi2", [](Config& c) -> double& { return c.nav.gate_chi2; }, {0, 1e6}, "TRN fix gate on the squared Mahalanobis distance");
   real("nav", "terminal_descent_m", [](Config& c) -> double& { return c.nav.terminal_descent_m; }, {0, 1e3}, "trn-zemzev: below this estimated z hold the target velocity to the crossing [m]");
   real("nav", "terminal_xy_m", [](Config& c) -> double& { return c.nav.terminal_xy_m; }, {0, 1e3}, "trn guidance: below this estimated z only null the horizontal velocity, no longer chase the position [m]");
+  real("nav", "map_sun_elevation_deg", [](Config& c) -> double& { return c.nav.map_sun_elevation_deg; }, {0, 90}, "TRN reference map shaded for this sun elevation [deg]; 0 = the flight's (camera.sun_*)");
+  real("nav", "map_sun_azimuth_deg", [](Config& c) -> double& { return c.nav.map_sun_azimuth_deg; }, {-360, 360}, "TRN reference map sun azimuth [deg] (with map_sun_elevation_deg > 0)");
+  real("envelope", "sun_elevation_below_deg", [](Config& c) -> double& { return c.envelope.sun_elevation_below_deg; }, {0, 89}, "per episode: sun elevation down to nominal - this [deg]");
+  real("envelope", "sun_elevation_above_deg", [](Config& c) -> double& { return c.envelope.sun_elevation_above_deg; }, {0, 89}, "per episode: sun elevation up to nominal + this [deg]");
+  real("envelope", "sun_azimuth_spread_deg", [](Config& c) -> double& { return c.envelope.sun_azimuth_spread_deg; }, {0, 180}, "per episode: sun azimuth within nominal +/- this [deg]");
+  integer("envelope", "sun_elevation_steps", [](Config& c) -> int& { return c.envelope.sun_elevation_steps; }, {1, 64}, "fast renderer: suns (radiance maps) across the elevation range");
+  integer("envelope", "sun_azimuth_steps", [](Config& c) -> int& { return c.envelope.sun_azimuth_steps; }, {1, 64}, "fast renderer: suns (radiance maps) across the azimuth range");
+  real("envelope", "gain_spread", [](Config& c) -> double& { return c.envelope.gain_spread; }, {0, 0.9}, "per episode: camera gain uniform in 1 +/- this");
+  real("envelope", "noise_sigma_max", [](Config& c) -> double& { return c.envelope.noise_sigma_max; }, {0, 0.5}, "per episode: extra pixel noise 1-sigma uniform in [0, this]");
+  real("envelope", "boresight_sigma_deg", [](Config& c) -> double& { return c.envelope.boresight_sigma_deg; }, {0, 10}, "per episode: camera misalignment per axis, 1-sigma [deg]");
+  real("envelope", "boresight_jitter_deg", [](Config& c) -> double& { return c.envelope.boresight_jitter_deg; }, {0, 10}, "camera pointing jitter (Gauss-Markov) per axis, 1-sigma [deg]");
+  real("envelope", "boresight_jitter_tau_s", [](Config& c) -> double& { return c.envelope.boresight_jitter_tau_s; }, {0.01, 1e4}, "correlation time of the pointing jitter [s]");
+  real("envelope", "altimeter_bias_frac_sigma", [](Config& c) -> double& { return c.envelope.altimeter_bias_frac_sigma; }, {0, 0.2}, "per episode: altimeter scale-factor error, 1-sigma");
+  real("envelope", "altimeter_bias_m_sigma", [](Config& c) -> double& { return c.envelope.altimeter_bias_m_sigma; }, {0, 1e3}, "per episode: altimeter offset, 1-sigma [m]");
   // clang-format on
   return t;
 }
@@ -152,6 +167,19 @@ Config load_config(const std::string& path) {
   return parse_config(read_file(path, "configuration file"), path);
 }
 
+Config with_config_value(const Config& base, const std::string& key, const std::string& value, const std::string& source) {
+  const size_t dot = key.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() || key.find_first_of(" =[]\n\"") != std::string::npos ||
+      value.find('\n') != std::string::npos) {
+    throw InputError(source + ": '" + key + " = " + value + "' is not SECTION.KEY = VALUE (e.g. camera.sun_elevation_deg = 20)");
+  }
+  Config c = base;
+  const std::string text = "[" + key.substr(0, dot) + "]\n" + key.substr(dot + 1) + " = " + value + "\n";
+  table().parse(text, source + " (" + key + " = " + value + ")", c, is_foreign_config_section);
+  validate_config(c, source + " (" + key + " = " + value + ")");
+  return c;
+}
+
 void validate_config(const Config& c, const std::string& source) {
   table().check_ranges(c, source);
   // Consistency between fields.
@@ -181,6 +209,12 @@ void validate_config(const Config& c, const std::string& source) {
   if (c.camera.photometry != "lommel-seeliger" && c.camera.photometry != "lambert" && c.camera.photometry != "lunar-lambert") {
     fail_field(source, "camera.photometry",
                "= \"" + c.camera.photometry + "\" is not one of \"lommel-seeliger\", \"lambert\", \"lunar-lambert\"");
+  }
+  const double el = c.camera.sun_elevation_deg;
+  if (el - c.envelope.sun_elevation_below_deg < 0.5 || el + c.envelope.sun_elevation_above_deg > 90.0) {
+    fail_field(source, "envelope.sun_elevation_below_deg",
+               "/ sun_elevation_above_deg take the sun to [" + fmt_real(el - c.envelope.sun_elevation_below_deg) + ", " +
+                   fmt_real(el + c.envelope.sun_elevation_above_deg) + "] deg, outside [0.5, 90] around camera.sun_elevation_deg = " + fmt_real(el));
   }
   if (c.initial.r_min_m.z() <= 0.0) {
     fail_field(source, "initial.r_min_m", "z = " + fmt_real(c.initial.r_min_m.z()) + " must be above the target (z > 0)");

@@ -83,6 +83,7 @@ struct AltimeterParams {
   double alt_sigma_frac = 0.0;     // plus this fraction of the altitude (1-sigma)
   double vz_sigma_mps = 0.0;       // white Gaussian noise on vertical velocity
   double max_range_m = 10000.0;    // beyond this the sample is flagged invalid
+  double bias_frac = 0.0;          // constant scale-factor error: altitude x (1 + bias_frac)
 };
 
 // The ground under the descent (sim/terrain/). "procedural": the seeded lunar terrain,
@@ -141,6 +142,38 @@ struct NavParams {
   double gate_chi2 = 13.8;           // fixes whose Mahalanobis distance^2 exceeds this are rejected (99.9 %, 2 dof)
   double terminal_descent_m = 0.0;   // trn-zemzev: below this estimated z, hold the target velocity to the crossing
   double terminal_xy_m = 3.0;        // trn guidance: below this estimated z, null the horizontal velocity only (no position chase)
+  // The sun the reference map is shaded for: 0 = the flight's own (camera.sun_*, the map
+  // a mission plans for the landing time); > 0 = this elevation with map_sun_azimuth_deg
+  // (e.g. the nominal sun, when the flight's differs from the plan).
+  double map_sun_elevation_deg = 0.0;
+  double map_sun_azimuth_deg = 150.0;
+};
+
+// The operating envelope (docs/specification.md §9): conditions drawn once per episode
+// from the episode's noise stream, around the nominal camera and altimeter above. The
+// defaults are all zero: every episode flies the nominal conditions and no value is
+// drawn, so the noise stream (and every result) is that of a configuration without
+// this table. Training randomises them; evaluation and `pinpoint sweep` fix them.
+struct EnvelopeParams {
+  // Sun elevation uniform in [nominal - below, nominal + above], azimuth in nominal +/-
+  // spread. The fast renderer shades the terrain once per sun (a radiance map, ~4 s and
+  // ~80 MB each), so the drawn sun is the nearest node of a grid of sun_elevation_steps x
+  // sun_azimuth_steps suns spanning the range (the reference renderer takes it exactly).
+  double sun_elevation_below_deg = 0.0;
+  double sun_elevation_above_deg = 0.0;
+  double sun_azimuth_spread_deg = 0.0;
+  int sun_elevation_steps = 8;
+  int sun_azimuth_steps = 7;
+  double gain_spread = 0.0;            // camera gain uniform in 1 +/- this (multiplies the exposure)
+  double noise_sigma_max = 0.0;        // extra pixel noise, 1-sigma uniform in [0, this]
+  double boresight_sigma_deg = 0.0;    // camera misalignment, per axis N(0, this), constant per episode
+  double boresight_jitter_deg = 0.0;   // plus a first-order Gauss-Markov jitter of this 1-sigma per axis
+  double boresight_jitter_tau_s = 10.0;
+  double altimeter_bias_frac_sigma = 0.0;  // altimeter scale-factor error N(0, this) per episode
+  double altimeter_bias_m_sigma = 0.0;     // altimeter offset N(0, this) [m] per episode
+  bool sun_varies() const { return sun_elevation_below_deg > 0.0 || sun_elevation_above_deg > 0.0 || sun_azimuth_spread_deg > 0.0; }
+  bool camera_varies() const { return sun_varies() || gain_spread > 0.0 || noise_sigma_max > 0.0 || boresight_sigma_deg > 0.0 || boresight_jitter_deg > 0.0; }
+  bool altimeter_varies() const { return altimeter_bias_frac_sigma > 0.0 || altimeter_bias_m_sigma > 0.0; }
 };
 
 struct Config {
@@ -155,6 +188,7 @@ struct Config {
   TerrainParams terrain;
   CameraParams camera;
   NavParams nav;
+  EnvelopeParams envelope;
 };
 
 // Parses TOML text (`source` names it in errors) over the defaults. Unknown sections
@@ -165,6 +199,9 @@ Config parse_config(const std::string& toml_text, const std::string& source);
 // parse_config() passes over them.
 bool is_foreign_config_section(const std::string& section);
 Config load_config(const std::string& path);
+// `base` with one key set: key "section.name", value as TOML text (1.5, true, "fast");
+// InputError naming `source`, the key and the value when either is not the table's.
+Config with_config_value(const Config& base, const std::string& key, const std::string& value, const std::string& source);
 // Checks ranges and consistency; throws InputError naming `source` and the field.
 void validate_config(const Config& config, const std::string& source);
 // The complete configuration as TOML; parse_config(to_toml(c)) reproduces c exactly.

@@ -43,7 +43,7 @@ const Observation& Environment::reset(const Scenario& scenario, uint64_t noise_s
   info_ = StepInfo{};
   record_ = EpisodeRecord{};
   record_.scenario = scenario;
-  for (auto& s : sensors_) s->reset();
+  for (auto& s : sensors_) s->reset(rng_);
   observe();
   return obs_;
 }
@@ -156,7 +156,7 @@ StepResult Environment::step(const Vec3& thrust_command_n) {
 
 std::vector<std::unique_ptr<Sensor>> default_sensors(const Config& config) {
   std::vector<std::unique_ptr<Sensor>> s;
-  s.push_back(std::make_unique<RadarAltimeter>(config.altimeter));
+  s.push_back(std::make_unique<RadarAltimeter>(config.altimeter, config.envelope));
   return s;
 }
 

@@ -17,8 +17,9 @@ struct SensorContext {
 class Sensor {
  public:
   virtual ~Sensor() = default;
-  // Start of an episode (clear any internal state).
-  virtual void reset() {}
+  // Start of an episode: clear any internal state and draw the episode's conditions
+  // (the operating envelope) from the episode's Rng, before the first measure().
+  virtual void reset(Rng& /*rng*/) {}
   virtual void measure(const SensorContext& ctx, Rng& rng, Observation& obs) = 0;
 };
 

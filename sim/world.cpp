@@ -1,6 +1,7 @@
 #include "sim/world.hpp"
 
 #include <cstdio>
+#include <cstring>
 
 #include "sim/altimeter.hpp"
 #include "sim/camera/camera_sensor.hpp"
@@ -14,6 +15,10 @@ std::string World::describe() const {
   if (renderer && n > 0 && static_cast<size_t>(n) < sizeof buf) {
     std::snprintf(buf + n, sizeof buf - static_cast<size_t>(n), "; camera %s %dx%d, radiance map %.2f s", renderer->name(),
                   config.camera.size, config.camera.size, render_setup.radiance_map_s);
+    if (suns.size() > 1 && n > 0 && static_cast<size_t>(n) < sizeof buf) {
+      const size_t used = std::strlen(buf);
+      std::snprintf(buf + used, sizeof buf - used, " (%zu suns of the envelope)", suns.size());
+    }
   }
   return buf;
 }
@@ -24,6 +29,23 @@ std::shared_ptr<const World> make_world(const Config& config) {
   w->terrain = make_terrain(config, &w->terrain_setup);
   if (config.camera.enabled) {
     w->renderer = make_renderer(config.camera.renderer, w->terrain, config.camera, &w->render_setup);
+    const SunGrid grid = sun_grid(config.camera, config.envelope);
+    for (int i = 0; i < grid.el_steps; ++i) {
+      for (int j = 0; j < grid.az_steps; ++j) {
+        SunNode node{grid.elevation(i), grid.azimuth(j), nullptr};
+        if (grid.size() == 1) {
+          node.renderer = w->renderer;
+        } else {
+          CameraParams cp = config.camera;
+          cp.sun_elevation_deg = node.elevation_deg;
+          cp.sun_azimuth_deg = node.azimuth_deg;
+          RenderSetup rs;
+          node.renderer = make_renderer(cp.renderer, w->terrain, cp, &rs);
+          w->render_setup.radiance_map_s += rs.radiance_map_s;
+        }
+        w->suns.push_back(std::move(node));
+      }
+    }
   }
   return w;
 }
@@ -34,8 +56,8 @@ EnvironmentFactory environment_factory(std::shared_ptr<const World> world, Senso
       v.push_back(wrap ? wrap(std::move(s)) : std::move(s));
     };
     std::vector<std::unique_ptr<Sensor>> sensors;
-    add(sensors, std::make_unique<RadarAltimeter>(world->config.altimeter));
-    if (world->renderer) add(sensors, std::make_unique<CameraSensor>(world->renderer, world->config.camera));
+    add(sensors, std::make_unique<RadarAltimeter>(world->config.altimeter, world->config.envelope));
+    if (world->renderer) add(sensors, std::make_unique<CameraSensor>(world->suns, world->config.camera, world->config.envelope));
     return std::make_unique<Environment>(world->config, world->terrain, std::move(sensors));
   };
 }

@@ -7,7 +7,9 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "sim/camera/camera_sensor.hpp"
 #include "sim/camera/renderer.hpp"
 #include "sim/config.hpp"
 #include "sim/monte_carlo.hpp"
@@ -18,7 +20,10 @@ namespace pinpoint {
 struct World {
   Config config;
   std::shared_ptr<const Terrain> terrain;
-  std::shared_ptr<const Renderer> renderer;  // null when the camera is disabled
+  std::shared_ptr<const Renderer> renderer;  // null when the camera is disabled; the nominal sun
+  // The suns of the operating envelope (sun_grid(): one node, `renderer`, when the sun is
+  // fixed); every camera of the world draws its episode's sun from these.
+  std::vector<SunNode> suns;
   TerrainSetup terrain_setup;
   RenderSetup render_setup;
   // "terrain: ...; 0.9 s + BVH 0.8 s; camera fast 16x16, radiance map 3.9 s"

@@ -221,3 +221,133 @@ TEST(CameraSensor, EpisodesCarryDeterministicFramesWithoutReallocation) {
   }
   EXPECT_EQ(steps, 60);
 }
+
+// ---- the operating envelope ---------------------------------------------------------
+
+namespace {
+// Frames of the first `steps` guidance steps of one episode under `c`, the camera made
+// from `suns` (one node: the fast renderer at the nominal sun).
+std::vector<std::vector<float>> envelope_frames(const Config& c, std::vector<SunNode> suns, uint64_t noise_seed, int steps,
+                                                CameraConditions* cond = nullptr) {
+  const World& w = world();
+  std::vector<std::unique_ptr<Sensor>> s;
+  s.push_back(std::make_unique<RadarAltimeter>(c.altimeter, c.envelope));
+  auto cam = std::make_unique<CameraSensor>(std::move(suns), c.camera, c.envelope);
+  const CameraSensor* cam_ptr = cam.get();
+  s.push_back(std::move(cam));
+  Environment env(c, w.terrain, std::move(s));
+  env.reset(sample_scenarios(c, 3, 1)[0], noise_seed);
+  if (cond) *cond = cam_ptr->conditions();
+  ZemZevGuidance g(zemzev_params(c));
+  std::vector<std::vector<float>> out;
+  for (int k = 0; k < steps && !env.done(); ++k) {
+    out.push_back(env.observation().camera.pixels);
+    env.step(g.command_n(env.observation()));
+  }
+  return out;
+}
+std::vector<SunNode> nominal_sun(const Config& c) {
+  return {SunNode{c.camera.sun_elevation_deg, c.camera.sun_azimuth_deg, world().fast}};
+}
+}  // namespace
+
+TEST(CameraEnvelope, NominalEnvelopeDrawsNothingAndGivesTheSameFrames) {
+  // The default envelope is off: the frames (and the noise stream behind them) are those
+  // of the plain sensor, bit for bit.
+  Config c = world().config;
+  c.camera.noise_sigma = 0.01;
+  const auto plain = [&] {
+    std::vector<std::unique_ptr<Sensor>> s;
+    s.push_back(std::make_unique<RadarAltimeter>(c.altimeter));
+    s.push_back(std::make_unique<CameraSensor>(world().fast, c.camera));
+    Environment env(c, world().terrain, std::move(s));
+    env.reset(sample_scenarios(c, 3, 1)[0], 5);
+    return env.observation().camera.pixels;
+  }();
+  const auto frames = envelope_frames(c, nominal_sun(c), 5, 1);
+  EXPECT_EQ(frames.at(0), plain);
+}
+
+TEST(CameraEnvelope, GainScalesEveryPixelAndIsDrawnPerEpisode) {
+  Config c = world().config;
+  c.envelope.gain_spread = 0.2;
+  CameraConditions cond;
+  const auto frames = envelope_frames(c, nominal_sun(c), 9, 1, &cond);
+  Config nominal = world().config;
+  const auto ref = envelope_frames(nominal, nominal_sun(nominal), 9, 1);
+  EXPECT_GE(cond.gain, 0.8);
+  EXPECT_LE(cond.gain, 1.2);
+  EXPECT_NE(cond.gain, 1.0);
+  for (size_t i = 0; i < ref[0].size(); ++i) {
+    EXPECT_FLOAT_EQ(frames[0][i], static_cast<float>(std::min(1.0, ref[0][i] * cond.gain))) << i;
+  }
+  // Another episode seed draws another gain; the same seed the same one.
+  CameraConditions other, again;
+  envelope_frames(c, nominal_sun(c), 10, 1, &other);
+  envelope_frames(c, nominal_sun(c), 9, 1, &again);
+  EXPECT_NE(other.gain, cond.gain);
+  EXPECT_EQ(again.gain, cond.gain);
+}
+
+TEST(CameraEnvelope, BoresightShiftsTheFootprintByHeightTimesTangent) {
+  // A misalignment of theta renders the frame the nadir camera sees from h tan(theta)
+  // away: compare with the nominal camera moved by that much.
+  Config c = world().config;
+  c.envelope.boresight_sigma_deg = 0.3;
+  CameraConditions cond;
+  const auto frames = envelope_frames(c, nominal_sun(c), 21, 1, &cond);
+  ASSERT_NE(cond.boresight_x_deg, 0.0);
+  const Scenario s = sample_scenarios(c, 3, 1)[0];
+  const double h = s.r0_m.z() - world().terrain->ground_z_m(s.r0_m.x(), s.r0_m.y());
+  const double rad = 3.14159265358979323846 / 180.0;
+  const Vec3 moved(s.r0_m.x() + h * std::tan(cond.boresight_x_deg * rad), s.r0_m.y() + h * std::tan(cond.boresight_y_deg * rad),
+                   s.r0_m.z());
+  std::vector<float> expect;
+  world().fast->render(moved, PinholeCamera::from(c.camera), expect);
+  EXPECT_EQ(frames[0], expect);
+  std::vector<float> nadir;
+  world().fast->render(s.r0_m, PinholeCamera::from(c.camera), nadir);
+  EXPECT_NE(frames[0], nadir);
+}
+
+TEST(CameraEnvelope, SunGridPicksTheNearestNode) {
+  Config c;
+  c.envelope.sun_elevation_below_deg = 20.0;  // 10 .. 45 deg in 8 nodes: 5 deg apart
+  c.envelope.sun_elevation_above_deg = 15.0;
+  c.envelope.sun_azimuth_spread_deg = 30.0;   // 120 .. 180 deg in 7 nodes: 10 deg apart
+  const SunGrid g = sun_grid(c.camera, c.envelope);
+  ASSERT_EQ(g.size(), 56);
+  EXPECT_DOUBLE_EQ(g.elevation(0), 10.0);
+  EXPECT_DOUBLE_EQ(g.elevation(7), 45.0);
+  EXPECT_DOUBLE_EQ(g.azimuth(3), 150.0);
+  EXPECT_EQ(g.nearest(12.4, 124.9), 0);
+  EXPECT_EQ(g.nearest(12.6, 125.1), 1 * 7 + 1);
+  EXPECT_EQ(g.nearest(80.0, 400.0), 7 * 7 + 6);  // clamped to the grid
+  EXPECT_EQ(sun_grid(Config{}.camera, Config{}.envelope).size(), 1);
+}
+
+TEST(CameraEnvelope, EpisodesDrawTheirSunFromTheBank) {
+  // Two nodes, the second a renderer at another sun: episodes land on both, and an
+  // episode's frames are those of its node's renderer.
+  Config c = world().config;
+  c.envelope.sun_elevation_above_deg = 15.0;
+  c.envelope.sun_elevation_steps = 2;
+  c.envelope.sun_azimuth_steps = 1;
+  CameraParams high = c.camera;
+  high.sun_elevation_deg = 45.0;
+  const auto high_renderer = make_renderer("fast", world().terrain, high);
+  const std::vector<SunNode> suns = {SunNode{30.0, 150.0, world().fast}, SunNode{45.0, 150.0, high_renderer}};
+  int seen[2] = {0, 0};
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    CameraConditions cond;
+    const auto frames = envelope_frames(c, suns, seed, 1, &cond);
+    const int node = cond.sun_elevation_deg == 45.0 ? 1 : 0;
+    ++seen[node];
+    const Scenario s = sample_scenarios(c, 3, 1)[0];
+    std::vector<float> expect;
+    suns[static_cast<size_t>(node)].renderer->render(s.r0_m, PinholeCamera::from(c.camera), expect);
+    EXPECT_EQ(frames[0], expect) << "seed " << seed;
+  }
+  EXPECT_GT(seen[0], 0);
+  EXPECT_GT(seen[1], 0);
+}

@@ -118,9 +118,44 @@ TEST(Config, RecordedRunConfigIsWrittenBackByteForByte) {
   const size_t nav = out.find("\n[nav]\n");
   ASSERT_NE(nav, std::string::npos);
   out.erase(nav);
+  // Keys added since the run was recorded: the altimeter's constant bias.
+  const size_t bias = out.find("\nbias_frac = 0.0");
+  ASSERT_NE(bias, std::string::npos);
+  out.erase(bias + 1, out.find('\n', bias + 1) - bias);
   const size_t ph = out.find("photometry = 'lommel-seeliger'");
   ASSERT_NE(ph, std::string::npos);
   out.erase(ph, out.find('\n', ph) + 1 - ph);
   if (!out.empty() && out.back() != '\n') out += '\n';
   EXPECT_EQ(out, text);
+}
+
+TEST(Config, EnvelopeDefaultsAreOffAndItsSunStaysAboveTheHorizon) {
+  const Config c;
+  EXPECT_FALSE(c.envelope.camera_varies());
+  EXPECT_FALSE(c.envelope.altimeter_varies());
+  EXPECT_TRUE(parse_config("[envelope]\nsun_elevation_below_deg = 20\n", "e.toml").envelope.sun_varies());
+  const std::string e = error_of("[envelope]\nsun_elevation_below_deg = 29.75\n");
+  EXPECT_NE(e.find("envelope.sun_elevation_below_deg"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0.25, 30.0]"), std::string::npos) << e;
+}
+
+TEST(Config, OneValueSetByKey) {
+  const Config c = with_config_value(Config{}, "camera.sun_elevation_deg", "20", "--param");
+  EXPECT_DOUBLE_EQ(c.camera.sun_elevation_deg, 20.0);
+  EXPECT_DOUBLE_EQ(c.camera.sun_azimuth_deg, Config{}.camera.sun_azimuth_deg);
+  const Config d = with_config_value(c, "camera.renderer", "\"reference\"", "--param");
+  EXPECT_EQ(d.camera.renderer, "reference");
+  EXPECT_DOUBLE_EQ(d.camera.sun_elevation_deg, 20.0);
+  auto fails = [](const std::string& key, const std::string& value) {
+    try {
+      with_config_value(Config{}, key, value, "--param");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(fails("camera.sun_elevation_dg", "20").find("sun_elevation_dg"), std::string::npos);
+  EXPECT_NE(fails("camera.sun_elevation_deg", "95").find("camera.sun_elevation_deg"), std::string::npos);
+  EXPECT_NE(fails("sun_elevation_deg", "20").find("SECTION.KEY"), std::string::npos);
+  EXPECT_NE(fails("camera.exposure", "0.5\n[vehicle]").find("SECTION.KEY"), std::string::npos);
 }

@@ -23,7 +23,7 @@ double& sensor_seconds_this_thread();
 class TimedSensor final : public Sensor {
  public:
   explicit TimedSensor(std::unique_ptr<Sensor> inner) : inner_(std::move(inner)) {}
-  void reset() override { inner_->reset(); }
+  void reset(Rng& rng) override { inner_->reset(rng); }
   void measure(const SensorContext& ctx, Rng& rng, Observation& obs) override;
 
  private:
