@@ -16,6 +16,7 @@
 
 #include "pinpoint/flight/activations_q15.hpp"
 #include "pinpoint/flight/fixed_point.hpp"
+#include "pinpoint/flight/policy.hpp"
 #include "pinpoint/flight/shapes.hpp"
 #include "pinpoint/flight/weights.hpp"
 
@@ -49,7 +50,7 @@ class Rng {
 inline std::unique_ptr<fl::WeightBlobF32> random_blob(std::uint64_t seed, double gain = 1.0) {
   auto b = std::make_unique<fl::WeightBlobF32>();
   Rng rng(seed);
-  b->norm = fl::Normalisation{0.5f, 4.0f, 2000.0f, 0.001f, -25.0f, 0.05f};
+  b->norm = fl::Normalisation{0.5f, 4.0f, 2000.0f, 0.001f, -25.0f, 0.05f, 0u};
   auto fill = [&rng, gain](auto& layer, int fan_in) {
     const double bound = gain / std::sqrt(static_cast<double>(fan_in));
     for (int i = 0; i < layer.kWeights; ++i) {
@@ -181,9 +182,18 @@ inline std::array<double, 3> policy(const fl::WeightBlobF32& w, const float* pix
                                     float vz, std::vector<double>& h) {
   const int n = fl::kImageSize;
   std::vector<double> img(static_cast<std::size_t>(n * n));
+  // Frame standardisation in plain double (mean, variance, sqrt).
+  double mean = 0.0, gain = 1.0;
+  if (w.norm.frame_norm == static_cast<std::uint32_t>(fl::FrameNorm::kStandardise)) {
+    for (int i = 0; i < n * n; ++i) mean += pixels[i];
+    mean /= n * n;
+    double var = 0.0;
+    for (int i = 0; i < n * n; ++i) var += (pixels[i] - mean) * (pixels[i] - mean);
+    gain = 1.0 / std::sqrt(var / (n * n) + 1.0 / 65536.0);
+  }
   for (int i = 0; i < n * n; ++i) {
     img[static_cast<std::size_t>(i)] =
-        (double{pixels[i]} - w.norm.image_offset) * w.norm.image_scale;
+        ((double{pixels[i]} - mean) * gain - w.norm.image_offset) * w.norm.image_scale;
   }
   std::vector<double> a = conv3x3_tanh(w.conv1, img, 1, n, n, 4, 1);
   a = conv3x3_tanh(w.conv2, a, 4, n, n, 4, 2);
@@ -289,9 +299,13 @@ inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const floa
                                           float alt, float vz, std::vector<std::int16_t>& h) {
   const int n = fl::kImageSize;
   std::vector<std::int16_t> img(static_cast<std::size_t>(n * n));
+  // The float stage before quantisation is the flight module's own (its frame
+  // normalisation is checked against the double one in test_flight_policy).
+  std::vector<float> frame(static_cast<std::size_t>(n * n));
+  fl::normalise_frame(w.norm, pixels, frame.data());
   for (int i = 0; i < n * n; ++i) {
     img[static_cast<std::size_t>(i)] =
-        fx::quantise_input((pixels[i] - w.norm.image_offset) * w.norm.image_scale);
+        fx::quantise_input((frame[static_cast<std::size_t>(i)] - w.norm.image_offset) * w.norm.image_scale);
   }
   std::vector<std::int16_t> a = conv3x3_tanh(w.conv1, fx::kInputFrac, img, 1, n, n, 4, 1);
   a = conv3x3_tanh(w.conv2, fx::kActFrac, a, 4, n, n, 4, 2);

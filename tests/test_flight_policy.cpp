@@ -130,3 +130,98 @@ TEST(FlightThrust, ClampsPerAxisThenLimitsTheNorm) {
 }
 
 }  // namespace
+
+// ---- per-frame standardisation (FrameNorm::kStandardise) -------------------------------
+
+namespace {
+std::unique_ptr<fl::WeightBlobF32> standardising_blob(std::uint64_t seed) {
+  auto w = flight_test::random_blob(seed);
+  w->norm.frame_norm = static_cast<std::uint32_t>(fl::FrameNorm::kStandardise);
+  w->norm.image_offset = 0.0f;
+  w->norm.image_scale = 1.0f;
+  w->content_hash = fl::blob_hash(*w);
+  return w;
+}
+}  // namespace
+
+TEST(FrameNorm, RsqrtNewtonIsFloatAccurate) {
+  double worst = 0.0;
+  for (double x = 1.0 / 65536.0; x < 1.0e6; x *= 1.0137) {
+    const double y = fl::rsqrt_newton(static_cast<float>(x));
+    const double exact = 1.0 / std::sqrt(static_cast<double>(static_cast<float>(x)));
+    worst = std::fmax(worst, std::fabs(y - exact) / exact);
+  }
+  std::printf("rsqrt_newton: max relative error %.3g\n", worst);
+  EXPECT_LE(worst, 1.0e-6);
+}
+
+TEST(FrameNorm, StandardisedFrameHasZeroMeanUnitSpreadAndIgnoresGainAndOffset) {
+  Rng rng(5);
+  Obs o;
+  random_obs(rng, o);
+  fl::Normalisation n{};
+  n.frame_norm = static_cast<std::uint32_t>(fl::FrameNorm::kStandardise);
+  float z[fl::kImagePixels], zg[fl::kImagePixels];
+  fl::normalise_frame(n, o.pixels, z);
+  // Against the formula in double: (p - m) / sqrt(v + 2^-16).
+  double m = 0.0, v = 0.0;
+  for (float p : o.pixels) m += p;
+  m /= fl::kImagePixels;
+  for (float p : o.pixels) v += (p - m) * (p - m);
+  v /= fl::kImagePixels;
+  double worst_formula = 0.0, mean = 0.0;
+  for (int i = 0; i < fl::kImagePixels; ++i) {
+    worst_formula = std::fmax(worst_formula, std::fabs(z[i] - (o.pixels[i] - m) / std::sqrt(v + 1.0 / 65536.0)));
+    mean += z[i];
+  }
+  EXPECT_LE(worst_formula, 1e-5);
+  EXPECT_NEAR(mean / fl::kImagePixels, 0.0, 1e-6);
+  // A camera with 0.7 x the gain and a dark offset: the same frame but for eps's share
+  // (2^-16 against a pixel variance near 0.01: ~0.1 % of z).
+  float dim[fl::kImagePixels];
+  for (int i = 0; i < fl::kImagePixels; ++i) dim[i] = 0.02f + 0.7f * o.pixels[i];
+  fl::normalise_frame(n, dim, zg);
+  double worst = 0.0, zmax = 0.0;
+  for (int i = 0; i < fl::kImagePixels; ++i) {
+    worst = std::fmax(worst, std::fabs(zg[i] - z[i]));
+    zmax = std::fmax(zmax, std::fabs(z[i]));
+  }
+  std::printf("frame variance %.4g: gain 0.7 + offset moves the standardised frame by %.3g (max |z| %.3g)\n", v, worst, zmax);
+  EXPECT_LE(worst, 0.5 * (1.0 / 0.49 - 1.0) / 65536.0 / v * zmax + 1e-5);
+  // Off: the pixels unchanged.
+  fl::Normalisation off{};
+  fl::normalise_frame(off, o.pixels, z);
+  for (int i = 0; i < fl::kImagePixels; ++i) ASSERT_EQ(z[i], o.pixels[i]);
+}
+
+TEST(FrameNorm, FloatMatchesDoubleReferenceAndFixedIsBitExact) {
+  auto w = standardising_blob(31);
+  auto q = flight_test::quantised(*w);
+  ASSERT_EQ(fl::validate_blob(*w), fl::InitStatus::kOk);
+  ASSERT_EQ(fl::validate_blob(*q), fl::InitStatus::kOk);
+  auto net = std::make_unique<Net<fl::ArithF32>>();
+  auto netq = std::make_unique<Net<fl::ArithQ15>>();
+  std::vector<double> h(fl::kGruHidden, 0.0);
+  std::vector<std::int16_t> hq(fl::kGruHidden, 0);
+  Rng rng(32);
+  Obs o;
+  double worst = 0.0;
+  for (int step = 0; step < 200; ++step) {
+    random_obs(rng, o);
+    float a[3], aq[3];
+    fl::policy_step<fl::ArithF32>(*w, o.pixels, o.alt, o.vz, net->state, net->scratch, a);
+    const std::array<double, 3> r = flight_test::ref::policy(*w, o.pixels, o.alt, o.vz, h);
+    for (std::size_t i = 0; i < 3; ++i) worst = std::fmax(worst, std::fabs(a[i] - r[i]) / std::fmax(std::fabs(r[i]), 1.0));
+    fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, netq->state, netq->scratch, aq);
+    const std::array<std::int32_t, 3> rq = flight_test::refq::policy(*q, o.pixels, o.alt, o.vz, hq);
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(netq->scratch.out[i], rq[static_cast<std::size_t>(i)]) << "step " << step;
+  }
+  EXPECT_LE(worst, 1.0e-5);
+}
+
+TEST(FrameNorm, BlobWithUnknownFrameNormIsRefused) {
+  auto w = standardising_blob(33);
+  w->norm.frame_norm = 7;
+  w->content_hash = fl::blob_hash(*w);
+  EXPECT_EQ(fl::validate_blob(*w), fl::InitStatus::kBlobNormalisation);
+}

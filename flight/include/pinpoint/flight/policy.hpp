@@ -3,7 +3,9 @@
 // head, from a camera frame and an altimeter sample to the network action a (3 floats).
 //
 // Preprocessing (u = (raw - offset) * scale, offsets/scales from the blob):
-//   pixel u = (p - image_offset) * image_scale  (fixed: then Q4.11)
+//   frame   p' = p, or with frame_norm = standardise (p - mean) / sqrt(var + eps) over
+//           the frame (float, fixed order: the same bits on every target)
+//   pixel u = (p' - image_offset) * image_scale  (fixed: then Q4.11)
 //   altitude u = (alt_m - altitude_offset) * altitude_scale; vz likewise (Q4.11)
 // Image branch conv1..conv4 (tanh), flattened c * 16 + y * 4 + x -> x[0..127];
 // vector branch vec: 2 -> 16, tanh -> x[128..143]; GRU 144 -> 73; fc1 30 tanh, fc2 30
@@ -11,6 +13,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 #include "pinpoint/flight/arith.hpp"
 #include "pinpoint/flight/kernels.hpp"
@@ -68,6 +72,60 @@ void policy_clear_scratch(PolicyScratch<A>& s) {
   for (auto& v : s.acc) v = typename A::acc_t{0};
 }
 
+// 1 / sqrt(x) for x in [2^-60, 2^60]: the classic bit-level first guess, then Newton
+// steps y (3 - x y^2) / 2 in float; only IEEE multiplies and adds (with
+// -ffp-contract=off), so every target gives the same bits. Relative error < 1e-6.
+inline float rsqrt_newton(float x) {
+  std::uint32_t i = 0;
+  static_assert(sizeof(i) == sizeof(x), "float32");
+  std::memcpy(&i, &x, sizeof(i));
+  i = 0x5f3759dfu - (i >> 1);
+  float y = 0.0f;
+  std::memcpy(&y, &i, sizeof(y));
+  for (int k = 0; k < 4; ++k) {
+    y = y * (1.5f - 0.5f * x * y * y);
+  }
+  return y;
+}
+
+// A frame's standardisation p' = (p - mean) * gain: mean and 1 / sqrt(var + eps) of the
+// kImagePixels values, summed in index order. eps = 2^-16 bounds the gain of a blank
+// frame (the executive faults those) at 256. Why: a camera's gain and the sun's
+// brightness change every pixel by one factor and offset that no flight camera knows to
+// 10 %; the standardised frame does not change with them.
+struct FrameStats {
+  float mean;
+  float gain;
+};
+inline FrameStats frame_stats(const float* pixels) {
+  float sum = 0.0f;
+  for (int i = 0; i < kImagePixels; ++i) {
+    sum += pixels[i];
+  }
+  const float mean = sum * (1.0f / static_cast<float>(kImagePixels));
+  float ss = 0.0f;
+  for (int i = 0; i < kImagePixels; ++i) {
+    const float d = pixels[i] - mean;
+    ss += d * d;
+  }
+  const float var = ss * (1.0f / static_cast<float>(kImagePixels));
+  return FrameStats{mean, rsqrt_newton(var + 1.0f / 65536.0f)};
+}
+
+// The frame as the offsets and scales see it (frame_norm applied), into kImagePixels floats.
+inline void normalise_frame(const Normalisation& n, const float* pixels, float* out) {
+  if (n.frame_norm == static_cast<std::uint32_t>(FrameNorm::kStandardise)) {
+    const FrameStats st = frame_stats(pixels);
+    for (int i = 0; i < kImagePixels; ++i) {
+      out[i] = (pixels[i] - st.mean) * st.gain;
+    }
+  } else {
+    for (int i = 0; i < kImagePixels; ++i) {
+      out[i] = pixels[i];
+    }
+  }
+}
+
 // The input normalisation u = (raw - offset) * scale, in float, of the blob's
 // Normalisation: the one definition, called by policy_step and by the trainer, so both
 // sides give the network the same bits. pixel_out(i, u) receives pixel i (row-major) in
@@ -75,8 +133,11 @@ void policy_clear_scratch(PolicyScratch<A>& s) {
 template <class PixelOut>
 void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
                       float vz_mps, PixelOut&& pixel_out, float vec_u[kVectorInputs]) {
+  const bool standardise = n.frame_norm == static_cast<std::uint32_t>(FrameNorm::kStandardise);
+  const FrameStats st = standardise ? frame_stats(pixels) : FrameStats{0.0f, 1.0f};
   for (int i = 0; i < kImagePixels; ++i) {
-    pixel_out(i, (pixels[i] - n.image_offset) * n.image_scale);
+    const float p = standardise ? (pixels[i] - st.mean) * st.gain : pixels[i];
+    pixel_out(i, (p - n.image_offset) * n.image_scale);
   }
   vec_u[0] = (altitude_m - n.altitude_offset) * n.altitude_scale;
   vec_u[1] = (vz_mps - n.vz_offset) * n.vz_scale;

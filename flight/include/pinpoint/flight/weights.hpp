@@ -27,14 +27,22 @@
 
 namespace pinpoint::flight {
 
-// 2: network inputs in Q4.11 (1: Q3.12); a fixed blob quantised for another input format
-// would compute something else, so init() refuses it.
-inline constexpr std::uint32_t kWeightFormatVersion = 2;
+// 3: Normalisation carries the per-frame image normalisation (frame_norm); 2: network
+// inputs in Q4.11 (1: Q3.12). A blob of another version would compute something else,
+// so init() refuses it.
+inline constexpr std::uint32_t kWeightFormatVersion = 3;
+
+// Per-frame image normalisation, before the offsets and scales below.
+enum class FrameNorm : std::uint32_t {
+  kNone = 0,         // the pixels as they come
+  kStandardise = 1,  // each frame to zero mean and unit standard deviation (policy.hpp)
+};
 
 enum class Arithmetic : std::uint32_t { kF32 = 1, kQ15 = 2 };
 
-// Network inputs: u = (raw - offset) * scale, per input. The trainer freezes its running
-// observation statistics into these (offset = mean, scale = 1 / std).
+// Network inputs: u = (raw - offset) * scale, per input, the pixels after the frame's own
+// normalisation (frame_norm). The trainer freezes its running observation statistics
+// into these (offset = mean, scale = 1 / std).
 struct Normalisation {
   float image_offset;     // pixel units ([0, 1] raw)
   float image_scale;
@@ -42,6 +50,7 @@ struct Normalisation {
   float altitude_scale;   // 1/m
   float vz_offset;        // m/s
   float vz_scale;         // s/m
+  std::uint32_t frame_norm;  // FrameNorm
 };
 
 struct TensorExponents {
@@ -173,6 +182,7 @@ std::uint64_t blob_hash(const Blob& b) {
   for (float v : norm) {
     h.add(v);
   }
+  h.add(b.norm.frame_norm);
   for_each_layer(b, [&h](const char*, const auto& layer, int) {
     for (int i = 0; i < layer.kWeights; ++i) {
       h.add(layer.weight[i]);
@@ -215,7 +225,9 @@ InitStatus validate_blob(const Blob& b) {
   const Normalisation& n = b.norm;
   if (!offset_ok(n.image_offset) || !scale_ok(n.image_scale) ||
       !offset_ok(n.altitude_offset) || !scale_ok(n.altitude_scale) ||
-      !offset_ok(n.vz_offset) || !scale_ok(n.vz_scale)) {
+      !offset_ok(n.vz_offset) || !scale_ok(n.vz_scale) ||
+      (n.frame_norm != static_cast<std::uint32_t>(FrameNorm::kNone) &&
+       n.frame_norm != static_cast<std::uint32_t>(FrameNorm::kStandardise))) {
     return InitStatus::kBlobNormalisation;
   }
   InitStatus err = InitStatus::kOk;
