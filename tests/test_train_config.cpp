@@ -132,5 +132,10 @@ TEST(TrainConfig, RecordedRunTrainTomlIsWrittenBackByteForByte) {
   const std::string before = "critic = \"privileged\"\n";
   ASSERT_NE(expected.find(before), std::string::npos);
   expected.insert(expected.find(before), "aux_failure = false\nhard_failure_share = 0.0\n");
+  // Keys added since the run was recorded, at their defaults.
+  expected.insert(expected.find(before) + before.size(), "frame_norm = \"none\"\n");
+  const std::string teacher = "teacher = \"zemzev\"\n";
+  ASSERT_NE(expected.find(teacher), std::string::npos);
+  expected.insert(expected.find(teacher) + teacher.size(), "teacher_checksum = \"\"\n");
   EXPECT_EQ(train_config_toml(parse_train_config(text, path)), expected);
 }

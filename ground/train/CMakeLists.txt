@@ -17,7 +17,7 @@ add_library(pinpoint_train STATIC
   diagnose.cpp
 )
 target_include_directories(pinpoint_train PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pinpoint_train PUBLIC pinpoint_bridge pinpoint_ppo pinpoint_nn pinpoint_export pinpoint_flight pinpoint_world
+target_link_libraries(pinpoint_train PUBLIC pinpoint_bridge pinpoint_ppo pinpoint_nn pinpoint_export pinpoint_flight pinpoint_world pinpoint_optimal
   Threads::Threads)
 target_compile_definitions(pinpoint_train PRIVATE PINPOINT_TRAIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PINPOINT_SIMD_NAME="${PINPOINT_SIMD_EFFECTIVE}")

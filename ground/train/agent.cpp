@@ -19,6 +19,8 @@ Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
       mode_(tc.mode),
       critic_inputs_(critic_input_count(tc)),
       has_aux_(tc.aux_coef > 0.0),
+      frame_norm_(static_cast<std::uint32_t>(tc.frame_norm == "standardise" ? pinpoint::flight::FrameNorm::kStandardise
+                                                                           : pinpoint::flight::FrameNorm::kNone)),
       seed_(seed),
       ppo_config_(tc.ppo) {
   ppo_config_.threads = tc.threads;
@@ -94,6 +96,7 @@ FrozenNormalisation Agent::frozen() const {
   f.image.altitude_scale = static_cast<float>(vec_stats.scale(0));
   f.image.vz_offset = static_cast<float>(vec_stats.mean(1));
   f.image.vz_scale = static_cast<float>(vec_stats.scale(1));
+  f.image.frame_norm = frame_norm_;
   for (int i = 0; i < kStateInputs; ++i) {
     f.state_offset[i] = static_cast<float>(state_stats.mean(i));
     f.state_scale[i] = static_cast<float>(state_stats.scale(i));

@@ -81,6 +81,7 @@ class Agent {
   Mode mode_;
   int critic_inputs_;
   bool has_aux_;
+  std::uint32_t frame_norm_;
   std::uint64_t seed_;
   ppo::PpoConfig ppo_config_;
   std::unique_ptr<ppo::PpoUpdater> image_updater_;

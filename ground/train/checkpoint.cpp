@@ -1,6 +1,7 @@
 #include "ground/train/checkpoint.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include "ground/train/serial.hpp"
 #include "common/error.hpp"
 #include "common/file.hpp"
+#include "sim/csv.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint::train {
@@ -81,7 +83,25 @@ void capture(Agent& agent, Checkpoint& ck) {
   ck.critic_stats = stats_state(agent.critic_stats);
 }
 
+std::string non_finite_field(const Checkpoint& ck) {
+  auto bad = [](const auto& v) {
+    for (const auto x : v) {
+      if (!std::isfinite(x)) return true;
+    }
+    return false;
+  };
+  if (bad(ck.params)) return "params";
+  if (bad(ck.adam_m)) return "adam_m";
+  if (bad(ck.adam_v)) return "adam_v";
+  if (bad(ck.image_stats) || bad(ck.vec_stats) || bad(ck.state_stats) || bad(ck.critic_stats)) return "input statistics";
+  if (!std::isfinite(ck.clip)) return "clip";
+  return "";
+}
+
 void restore(const Checkpoint& ck, Agent& agent, const std::string& source) {
+  // A diverged or forged checkpoint would fly, resume or teach NaN.
+  const std::string bad = non_finite_field(ck);
+  if (!bad.empty()) throw InputError(source + ": the checkpoint's " + bad + " hold a non-finite value (a diverged run?)");
   const auto n = static_cast<std::size_t>(nn::param_count(agent.params()));
   if (ck.params.size() != n || ck.adam_m.size() != n || ck.adam_v.size() != n) {
     throw InputError(source + ": checkpoint holds " + std::to_string(ck.params.size()) +
@@ -171,6 +191,17 @@ Checkpoint parse_checkpoint(const std::string& file, const std::string& source) 
                        hex64(computed) + "): the file is corrupt or was edited; refused");
     }
   }
+  // A file without the trailer is either from a build before checksums or one whose
+  // trailer was cut off: nothing tells them apart, so it is read only when asked for.
+  if (!summed) {
+    const char* allow = std::getenv("PINPOINT_UNVERIFIED_CHECKPOINTS");
+    if (allow == nullptr || std::string(allow) != "1") {
+      throw InputError(source + ": checkpoint without a checksum trailer (cut off, or written before checksums): "
+                       "refused; to read it unverified anyway, set PINPOINT_UNVERIFIED_CHECKPOINTS=1");
+    }
+    std::fprintf(stderr, "%s: note: checkpoint without a checksum, read unverified (PINPOINT_UNVERIFIED_CHECKPOINTS=1)\n",
+                 source.c_str());
+  }
   const std::string bytes = summed ? file.substr(0, file.size() - kTrailerBytes) : file;
   ByteReader r(bytes, source);
   if (bytes.size() < 8 || r.str() != kMagic) throw InputError(source + ": not a pinpoint training checkpoint");
@@ -206,18 +237,18 @@ Checkpoint parse_checkpoint(const std::string& file, const std::string& source) 
     check_finite(*st, "input statistic", source);
   }
   check_finite(std::vector<double>{ck.clip, ck.wall_s}, "scalar (clip, wall time)", source);
-  if (!summed) {
-    std::fprintf(stderr, "%s: note: checkpoint without a checksum (written before checksums); not verified\n",
-                 source.c_str());
-  }
   return ck;
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
+  check_readable_file(path, "a training checkpoint");  // not a folder, FIFO or device (/dev/zero never ends)
   return parse_checkpoint(read_file(path, "checkpoint"), path);
 }
 
 void write_checkpoint(const std::string& path, const Checkpoint& ck) {
+  // Never over a good one: the caller stops the run first (Trainer), this is the last guard.
+  const std::string bad = non_finite_field(ck);
+  if (!bad.empty()) throw InputError(path + ": not written: the " + bad + " hold a non-finite value (the run diverged)");
   write_file_atomic(path, serialise_checkpoint(ck));
 }
 

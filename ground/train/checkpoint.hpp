@@ -41,10 +41,12 @@ struct Checkpoint {
   std::vector<double> image_stats, vec_stats, state_stats, critic_stats;
 };
 
+// The name of the first field holding a NaN or an infinity ("params", "adam_m", ...), or "".
+std::string non_finite_field(const Checkpoint& ck);
 // The learnable state of `agent` (counters and text fields are left to the caller).
 void capture(Agent& agent, Checkpoint& ck);
 // Writes it back into an agent built from the same configuration; throws InputError
-// (naming `source`) on a size mismatch.
+// (naming `source`) on a size mismatch or a non-finite value.
 void restore(const Checkpoint& ck, Agent& agent, const std::string& source);
 
 // A new agent from the checkpoint's [train] configuration and seed, restored from it
@@ -57,6 +59,7 @@ bool looks_like_checkpoint(const std::string& bytes);
 std::string serialise_checkpoint(const Checkpoint& ck);
 Checkpoint parse_checkpoint(const std::string& bytes, const std::string& source);
 Checkpoint read_checkpoint(const std::string& path);
+// Refuses (InputError) a checkpoint with a non-finite value: the file keeps its last good one.
 void write_checkpoint(const std::string& path, const Checkpoint& ck);
 
 }  // namespace pinpoint::train

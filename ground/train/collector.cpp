@@ -1,5 +1,7 @@
 #include "ground/train/collector.hpp"
 
+#include "pinpoint/flight/policy.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -199,7 +201,10 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
       rec->push_back(rs);
     }
     if (mode == Mode::kImage) {
-      out.raw_pixels.insert(out.raw_pixels.end(), fi.pixels, fi.pixels + kImagePixels);
+      // The statistics see the frame as the offsets and scales will (frame_norm applied).
+      float frame[kImagePixels];
+      pinpoint::flight::normalise_frame(fz.image, fi.pixels, frame);
+      out.raw_pixels.insert(out.raw_pixels.end(), frame, frame + kImagePixels);
       out.raw_vec.push_back(fi.altitude_m);
       out.raw_vec.push_back(fi.vz_mps);
     } else {

@@ -50,7 +50,7 @@ const TomlTable<TrainConfig>& table() {
     integer("normaliser_warmup_episodes", [](TrainConfig& c) -> int& { return c.normaliser_warmup_episodes; }, 0, 100000, "episodes that only seed the observation statistics");
     integer("state_encoder_width", [](TrainConfig& c) -> int& { return c.state_encoder_width; }, 1, 4096, "state mode: encoder width before the GRU");
     boolean("recurrent", [](TrainConfig& c) -> bool& { return c.recurrent; }, "state mode: GRU (true) or a feed-forward layer of equal width (false)");
-    real("reward_scale", [](TrainConfig& c) -> double& { return c.reward_scale; }, 1e-9, 1e9, "rewards are multiplied by this for the returns and the critic");
+    real("reward_scale", [](TrainConfig& c) -> double& { return c.reward_scale; }, 1e-6, 100, "rewards are multiplied by this for the returns and the critic");
     real("init_log_std", [](TrainConfig& c) -> double& { return c.init_log_std; }, -10, 2, "initial log-std of the Gaussian head");
     real("critic_hidden_gain", [](TrainConfig& c) -> double& { return c.critic_hidden_gain; }, 1e-6, 10, "orthogonal-init gain of the critic's hidden layers");
     real("lr_final", [](TrainConfig& c) -> double& { return c.lr_final; }, -1, 1, "learning rate at the end of the decay (< 0: constant lr)");
@@ -64,17 +64,17 @@ const TomlTable<TrainConfig>& table() {
     real("adam_beta1", [](TrainConfig& c) -> double& { return c.ppo.adam.beta1; }, 0, 0.999999, "Adam beta1");
     real("adam_beta2", [](TrainConfig& c) -> double& { return c.ppo.adam.beta2; }, 0, 0.999999999, "Adam beta2");
     real("adam_eps", [](TrainConfig& c) -> double& { return c.ppo.adam.eps; }, 1e-20, 1, "Adam epsilon");
-    real("max_grad_norm", [](TrainConfig& c) -> double& { return c.ppo.max_grad_norm; }, 0, kInf, "gradient-norm clip (0: none)");
+    real("max_grad_norm", [](TrainConfig& c) -> double& { return c.ppo.max_grad_norm; }, 0, 1e6, "gradient-norm clip (0: none)");
     real("clip_init", [](TrainConfig& c) -> double& { return c.ppo.clip_init; }, 1e-6, 0.999, "initial PPO clip parameter");
     boolean("adaptive_clip", [](TrainConfig& c) -> bool& { return c.ppo.adaptive_clip; }, "adapt the clip towards kl_target");
-    real("kl_target", [](TrainConfig& c) -> double& { return c.ppo.kl_target; }, 0, kInf, "KL target of the adaptive clip");
+    real("kl_target", [](TrainConfig& c) -> double& { return c.ppo.kl_target; }, 0, 10, "KL target of the adaptive clip");
     real("clip_min", [](TrainConfig& c) -> double& { return c.ppo.clip_min; }, 1e-6, 0.999, "lowest adapted clip");
     real("clip_max", [](TrainConfig& c) -> double& { return c.ppo.clip_max; }, 1e-6, 0.999, "highest adapted clip");
-    real("clip_adapt_above", [](TrainConfig& c) -> double& { return c.ppo.clip_adapt_above; }, 1, kInf, "KL band factor of the clip adaptation");
-    real("clip_adapt_factor", [](TrainConfig& c) -> double& { return c.ppo.clip_adapt_factor; }, 1, kInf, "clip multiplier per adaptation");
-    real("kl_stop_factor", [](TrainConfig& c) -> double& { return c.ppo.kl_stop_factor; }, 0, kInf, "early stop at this multiple of kl_target (0: never)");
-    real("value_coef", [](TrainConfig& c) -> double& { return c.ppo.value_coef; }, 0, kInf, "weight of the value loss");
-    real("entropy_coef", [](TrainConfig& c) -> double& { return c.ppo.entropy_coef; }, 0, kInf, "weight of the entropy bonus");
+    real("clip_adapt_above", [](TrainConfig& c) -> double& { return c.ppo.clip_adapt_above; }, 1, 100, "KL band factor of the clip adaptation");
+    real("clip_adapt_factor", [](TrainConfig& c) -> double& { return c.ppo.clip_adapt_factor; }, 1, 100, "clip multiplier per adaptation");
+    real("kl_stop_factor", [](TrainConfig& c) -> double& { return c.ppo.kl_stop_factor; }, 0, 1000, "early stop at this multiple of kl_target (0: never)");
+    real("value_coef", [](TrainConfig& c) -> double& { return c.ppo.value_coef; }, 0, 100, "weight of the value loss");
+    real("entropy_coef", [](TrainConfig& c) -> double& { return c.ppo.entropy_coef; }, 0, 10, "weight of the entropy bonus");
     integer("update_shards", [](TrainConfig& c) -> int& { return c.ppo.shards; }, 1, 64, "pieces of each minibatch computed in parallel on the worker threads (results depend on it, not on threads)");
     boolean("normalise_advantages", [](TrainConfig& c) -> bool& { return c.ppo.normalise_advantages; }, "advantage normalisation");
     real("gamma", [](TrainConfig& c) -> double& { return c.ppo.returns.gamma; }, 0, 1, "discount of the shaping reward");
@@ -84,16 +84,20 @@ const TomlTable<TrainConfig>& table() {
     e.choice(
         "train", "teacher",
         [](TrainConfig& c, const std::string& v, const std::string& at) {
-          if (v.empty()) throw InputError(at + ": field 'train.teacher' is empty (none, zemzev or a checkpoint path)");
+          if (v.empty()) throw InputError(at + ": field 'train.teacher' is empty (none, zemzev, adaptive or a checkpoint path)");
           c.teacher = v;
         },
-        [](const TrainConfig& c) { return c.teacher; }, "privileged teacher: none, zemzev or the path of a state-mode checkpoint");
+        [](const TrainConfig& c) { return c.teacher; }, "privileged teacher: none, zemzev, adaptive or the path of a state-mode checkpoint");
+    e.choice(
+        "train", "teacher_checksum",
+        [](TrainConfig& c, const std::string& v, const std::string&) { c.teacher_checksum = v; },
+        [](const TrainConfig& c) { return c.teacher_checksum; }, "recorded by the run: the teacher checkpoint's checksum (a resume refuses another file)");
     integer("imitation_updates", [](TrainConfig& c) -> int& { return c.imitation_updates; }, 0, 100000000, "updates of pure imitation (DAgger) before PPO");
-    real("teacher_share_halflife", [](TrainConfig& c) -> double& { return c.teacher_share_halflife; }, 1e-9, kInf, "updates in which the teacher's share of episodes halves");
-    real("imitation_coef", [](TrainConfig& c) -> double& { return c.imitation_coef; }, 0, kInf, "weight of the imitation loss");
+    real("teacher_share_halflife", [](TrainConfig& c) -> double& { return c.teacher_share_halflife; }, 1e-9, 1e9, "updates in which the teacher's share of episodes halves");
+    real("imitation_coef", [](TrainConfig& c) -> double& { return c.imitation_coef; }, 0, 100, "weight of the imitation loss");
     integer("imitation_anneal_updates", [](TrainConfig& c) -> int& { return c.imitation_anneal_updates; }, 0, 100000000, "PPO updates over which the imitation weight falls to 0");
     real("imitation_noise", [](TrainConfig& c) -> double& { return c.imitation_noise; }, 0, 10, "std of the noise on executed actions during imitation");
-    real("aux_coef", [](TrainConfig& c) -> double& { return c.aux_coef; }, 0, kInf, "weight of the auxiliary r, v regression from the GRU state (0: no head)");
+    real("aux_coef", [](TrainConfig& c) -> double& { return c.aux_coef; }, 0, 100, "weight of the auxiliary r, v regression from the GRU state (0: no head)");
     boolean("aux_failure", [](TrainConfig& c) -> bool& { return c.aux_failure; }, "the auxiliary head also regresses the engine failure axis and factor");
     real("hard_failure_share", [](TrainConfig& c) -> double& { return c.hard_failure_share; }, 0, 1, "share of training episodes whose failure is moved onto the vertical axis");
     e.choice(
@@ -105,6 +109,15 @@ const TomlTable<TrainConfig>& table() {
           c.critic = v;
         },
         [](const TrainConfig& c) { return c.critic; }, "critic inputs: paper or privileged");
+    e.choice(
+        "train", "frame_norm",
+        [](TrainConfig& c, const std::string& v, const std::string& at) {
+          if (v != "none" && v != "standardise") {
+            throw InputError(at + ": field 'train.frame_norm' = '" + v + "' is not one of none, standardise");
+          }
+          c.frame_norm = v;
+        },
+        [](const TrainConfig& c) { return c.frame_norm; }, "image mode: per-frame normalisation in the flight module: none or standardise");
     // clang-format on
     return e;
   }();

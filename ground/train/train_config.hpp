@@ -54,8 +54,13 @@ struct TrainConfig {
   //   then PPO (student only, sampled actions) with the imitation weight falling linearly
   //     from imitation_coef to 0 over imitation_anneal_updates updates.
   // teacher: "none", "zemzev" (ZEM/ZEV on the true state, the episode's true gravity and
-  // mass) or the path of a state-mode training checkpoint (its mean action).
+  // mass), "adaptive" (the failure-adaptive guidance on the true state, which identifies
+  // the failure and re-plans near the fuel optimum: ~1.4 s of CPU per episode) or the
+  // path of a state-mode training checkpoint (its mean action).
   std::string teacher = "none";
+  // Recorded by a run with a checkpoint teacher: its checksum (the file's trailer), so a
+  // resume refuses a teacher file that was replaced. Empty: not recorded yet.
+  std::string teacher_checksum;
   int imitation_updates = 0;
   double teacher_share_halflife = 50.0;
   double imitation_coef = 1.0;
@@ -74,6 +79,9 @@ struct TrainConfig {
   // Critic inputs: "paper" (v - v_targ, tgo, z: spec section 5) or "privileged" (those and
   // the true r, v, m, gravity and mass scales, failure axis one-hot and factor, time).
   std::string critic = "paper";
+  // Image mode: the flight module's per-frame normalisation of the camera frame
+  // (flight::FrameNorm, exported with the weights): "none" or "standardise".
+  std::string frame_norm = "none";
   ppo::PpoConfig ppo{};
 
   bool privileged_critic() const { return critic == "privileged"; }

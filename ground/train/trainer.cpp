@@ -1,6 +1,8 @@
 #include "ground/train/trainer.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cstdlib>
 #include <functional>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include "bridge/flight_config.hpp"
 #include "common/format.hpp"
 #include "sim/results_io.hpp"
+#include "sim/optimal/adaptive_guidance.hpp"
 #include "sim/zemzev.hpp"
 #include "ground/train/agent_guidance.hpp"
 #include "ground/train/collection_wire.hpp"
@@ -189,20 +192,30 @@ EpisodeStats episode_stats(const std::vector<EpisodeOutcome>& episodes) {
   return s;
 }
 
+// The update index that starts a log row, checked: the row has the header's column
+// count and a whole number first (a cut or edited row is refused, never resumed from).
+std::int64_t row_update(const std::string& line, std::size_t columns, const std::string& source, std::size_t line_no) {
+  const std::size_t cells = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+  const std::string first = line.substr(0, line.find(','));
+  std::int64_t u = 0;
+  const auto [end, err] = std::from_chars(first.data(), first.data() + first.size(), u);
+  if (cells != columns || err != std::errc() || end != first.data() + first.size() || u < 1) {
+    throw InputError(source + ":" + std::to_string(line_no) + ": not a row of this log (" + std::to_string(cells) + " of " +
+                     std::to_string(columns) + " columns, update '" + first + "'): the file was cut or edited; not resumed");
+  }
+  return u;
+}
+
 // Rows of a CSV whose first column is an update index <= `last` (resume drops later ones).
-std::string rows_up_to(const std::string& text, const std::string& header, std::int64_t last,
+std::string rows_up_to(const std::string& text, const std::string& header, std::int64_t last, const std::string& source,
                        const std::function<void(const std::string&)>& each = {}) {
   std::istringstream in(text);
   std::string line, out = header + "\n";
-  bool first = true;
+  const std::size_t columns = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1;
+  std::size_t line_no = 0;
   while (std::getline(in, line)) {
-    if (first) {
-      first = false;
-      continue;
-    }
-    if (line.empty()) continue;
-    const long u = std::stol(line.substr(0, line.find(',')));
-    if (u > last) continue;
+    if (++line_no == 1 || line.empty()) continue;
+    if (row_update(line, columns, source, line_no) > last) continue;
     out += line + "\n";
     if (each) each(line);
   }
@@ -217,7 +230,7 @@ void check_rows_complete(const std::string& csv, std::int64_t updates, const std
   std::int64_t expect = 1;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    if (std::stoll(line.substr(0, line.find(','))) != expect) break;
+    if (std::atoll(line.substr(0, line.find(',')).c_str()) != expect) break;  // rows_up_to checked them
     ++expect;
   }
   if (expect != updates + 1) {
@@ -241,10 +254,11 @@ Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed
                      "each minibatch, so update_shards must be >= the process count (a multiple of it balances "
                      "the work; results depend on update_shards, not on the process count)");
   }
-  if (procs_->writer()) prepare_output_dir(dir_);
+  if (procs_->writer()) prepare_output_dir(dir_, {"checkpoint.bin", "best.bin", "train.csv", "eval.csv", "config.toml", "train.toml"});
   agent_ = std::make_unique<Agent>(tc_, seed_);
   if (procs_->size() > 1) agent_->set_processes(procs_);
   collector_ = std::make_unique<Collector>(config_, make_env, tc_.mode, tc_.threads, tc_.reward_scale);
+  check_teacher_file(fresh);
   collector_->set_teacher(make_teacher(tc_, config_));
   // The image policy is the flight network: a world it cannot fly is refused before training.
   if (tc_.mode == Mode::kImage) (void)flight_config(config_, "train (world configuration)");
@@ -279,13 +293,13 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const Facto
   t->warmed_up_ = ck.warmed_up;
   // Keep the rows of updates 1 .. ck.updates (a later row belongs to an update whose
   // checkpoint was never written); the best evaluation score comes back from eval.csv.
-  t->csv_ = rows_up_to(read_text(t->csv_path()), train_csv_header(), ck.updates);
+  t->csv_ = rows_up_to(read_text(t->csv_path()), train_csv_header(), ck.updates, t->csv_path());
   check_rows_complete(t->csv_, ck.updates, t->csv_path());
   Trainer* tp = t.get();
   const std::size_t pos = eval_csv().index("pos_err_mean_m"), vel = eval_csv().index("vel_err_mean_mps"),
                     success = eval_csv().index("success_rate");
   const std::size_t cells = std::max({pos, vel, success}) + 1;
-  t->eval_csv_ = rows_up_to(read_text(t->eval_csv_path()), eval_csv_header(), ck.updates, [&](const std::string& line) {
+  t->eval_csv_ = rows_up_to(read_text(t->eval_csv_path()), eval_csv_header(), ck.updates, t->eval_csv_path(), [&](const std::string& line) {
     // The score of each row under today's rule (eval_score) from its pos, vel and success
     // columns, not its score column: a rule changed since keeps one scale.
     std::vector<double> v;
@@ -306,6 +320,10 @@ GuidanceFactory Trainer::make_teacher(const TrainConfig& tc, const Config& confi
   if (tc.teacher == "zemzev") {
     const ZemZevParams p = zemzev_params(config);
     return [p] { return std::make_unique<ZemZevGuidance>(p); };
+  }
+  if (tc.teacher == "adaptive") {
+    const AdaptiveParams p = adaptive_params(config);
+    return [p] { return std::make_unique<AdaptiveGuidance>(p); };
   }
   const Checkpoint ck = read_checkpoint(tc.teacher);
   if (ck.mode != mode_name(Mode::kState)) {
@@ -375,6 +393,49 @@ void Trainer::warm_up() {
   warmed_up_ = true;
 }
 
+namespace {
+std::string non_finite_diagnostic(const ppo::UpdateDiagnostics& d) {
+  const std::pair<const char*, double> terms[] = {{"policy loss", d.policy_loss}, {"value loss", d.value_loss},
+                                                  {"imitation loss", d.imitation_loss}, {"auxiliary loss", d.aux_loss},
+                                                  {"KL", d.kl}, {"gradient norm", d.grad_norm}};
+  for (const auto& [name, v] : terms) {
+    if (!std::isfinite(v)) return std::string(name) + " = " + format_double(v);
+  }
+  return "";
+}
+}  // namespace
+
+void Trainer::check_teacher_file(bool fresh) {
+  if (!tc_.has_teacher() || tc_.teacher == "zemzev" || tc_.teacher == "adaptive") return;
+  (void)read_checkpoint(tc_.teacher);  // verified: its trailer is the checksum of its bytes
+  const std::string bytes = read_file(tc_.teacher, "the teacher checkpoint");
+  std::string sum;
+  for (std::size_t i = bytes.size() - 8; i < bytes.size(); ++i) {
+    char b[3];
+    std::snprintf(b, sizeof b, "%02x", static_cast<unsigned char>(bytes[i]));
+    sum += b;
+  }
+  if (fresh && tc_.teacher_checksum.empty()) {
+    tc_.teacher_checksum = sum;
+  } else if (tc_.teacher_checksum != sum) {
+    throw InputError(tc_.teacher + ": field 'train.teacher': the teacher checkpoint changed since the run started (checksum " +
+                     sum + ", recorded " + tc_.teacher_checksum + "); restore it, or start a new run");
+  }
+}
+
+void Trainer::check_finite(const ppo::UpdateDiagnostics& d, std::int64_t update) const {
+  std::string what = non_finite_diagnostic(d);
+  for (const auto& p : agent_->params()) {
+    for (Eigen::Index i = 0; i < p.size && what.empty(); ++i) {
+      if (!std::isfinite(p.value[i])) what = std::string("parameter ") + p.name + "[" + std::to_string(i) + "]";
+    }
+  }
+  if (what.empty()) return;
+  throw InputError(dir_ + ": update " + std::to_string(update) + " diverged (" + what + " is not finite); the run stops and " +
+                   "checkpoint.bin keeps update " + std::to_string(update - 1) +
+                   ": lower [train] lr, the loss coefficients or reward_scale, or resume with other ones");
+}
+
 void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update,
                   const std::function<void(const EvalRow&)>& on_eval) {
   const auto session0 = Clock::now();
@@ -400,6 +461,7 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
     agent_->set_lr(lr);
     const auto tu = Clock::now();
     const ppo::UpdateDiagnostics d = agent_->update(col.storage, updates_, sched.terms);
+    check_finite(d, updates_ + 1);
     const double update_s = since(tu);
     ++updates_;
     episodes_ += E;

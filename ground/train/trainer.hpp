@@ -120,6 +120,10 @@ class Trainer {
   Checkpoint checkpoint();
 
  private:
+  // Throws InputError naming the update and the first non-finite loss or parameter.
+  void check_finite(const ppo::UpdateDiagnostics& d, std::int64_t update) const;
+  // Records (fresh) or checks (resume) the teacher checkpoint's checksum.
+  void check_teacher_file(bool fresh);
   Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed, std::string out_dir,
           const EnvironmentFactory& make_env, bool fresh, Processes* processes);
   void warm_up();
