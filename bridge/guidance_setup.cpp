@@ -13,6 +13,7 @@
 #include "common/error.hpp"
 #include "common/file.hpp"
 #include "nav/trn_guidance.hpp"
+#include "sim/csv.hpp"
 #include "sim/world.hpp"
 #include "sim/optimal/adaptive_guidance.hpp"
 #include "sim/zemzev.hpp"
@@ -44,6 +45,7 @@ std::string read_bytes(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path + ": is a folder, not a weights file (a training run's checkpoint is FOLDER/checkpoint.bin)");
   }
+  check_readable_file(path, "a weights file (--weights)");  // a FIFO or /dev/zero would never end
   return read_file(path, "the weights file (--weights)");
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -155,10 +156,26 @@ std::string toml_write(const std::vector<TomlField>& fields, void* object, bool 
         if (quotes == TomlQuotes::kToml) {
           os << toml::value<std::string>(v);
         } else {
+          // A basic string: quotes, backslashes and control characters escaped (a file
+          // name may hold a newline; the stored configuration must still parse).
           os << '"';
           for (char ch : v) {
-            if (ch == '"' || ch == '\\') os << '\\';
-            os << ch;
+            const auto u = static_cast<unsigned char>(ch);
+            if (ch == '"' || ch == '\\') {
+              os << '\\' << ch;
+            } else if (ch == '\n') {
+              os << "\\n";
+            } else if (ch == '\t') {
+              os << "\\t";
+            } else if (ch == '\r') {
+              os << "\\r";
+            } else if (u < 0x20 || u == 0x7f) {
+              char buf[8];
+              std::snprintf(buf, sizeof buf, "\\u%04x", u);
+              os << buf;
+            } else {
+              os << ch;
+            }
           }
           os << '"';
         }

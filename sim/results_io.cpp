@@ -55,36 +55,114 @@ pid_t pid_suffix(const std::string& name, const std::string& marker) {
 bool process_is_dead(pid_t pid) { return pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH; }
 }  // namespace
 
-void remove_stale_temp_files(const std::string& dir) {
+void remove_stale_temp_files(const std::string& dir, const std::vector<std::string>& names) {
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    const pid_t pid = std::max(pid_suffix(name, ".tmp."), pid_suffix(name, ".write-test."));
-    if (pid == 0 || !process_is_dead(pid) || fs::is_directory(it->path())) continue;
+    const auto at = name.rfind(".tmp.");
+    if (at == std::string::npos || std::find(names.begin(), names.end(), name.substr(0, at)) == names.end()) continue;
+    const pid_t pid = pid_suffix(name, ".tmp.");
+    if (pid == 0 || !process_is_dead(pid) || !fs::is_regular_file(it->path())) continue;
     std::error_code rm;
     fs::remove(it->path(), rm);
     if (!rm) std::fprintf(stderr, "%s: removed %s, left by a run that died (pid %d)\n", dir.c_str(), name.c_str(), pid);
   }
 }
 
-void prepare_output_dir(const std::string& dir) {
+void ensure_writable_dir(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
     throw InputError(dir + ": cannot create the output folder" + (ec ? ": " + ec.message() : std::string(" (a file is in the way)")));
   }
+  // The probe's name is unique to this process and removed at once: nothing of the
+  // user's can have it.
   const std::string probe = (fs::path(dir) / (".write-test." + std::to_string(::getpid()))).string();
   {
-    std::ofstream out(probe);
+    std::ofstream out(probe, std::ios::app);
     if (!out) throw InputError(dir + ": the output folder is not writable");
   }
   std::remove(probe.c_str());
-  remove_stale_temp_files(dir);
+}
+
+void prepare_output_dir(const std::string& dir, const std::vector<std::string>& names) {
+  ensure_writable_dir(dir);
+  remove_stale_temp_files(dir, names);
 }
 
 namespace {
-const char* const kRunEntries[] = {"episodes.csv", "summary.json", "config.toml", "run.json", "trajectories", "frames",
-                                   "link.json", "link_episodes.csv", "campaign.csv", "optimal.csv"};
+const char* const kRunFiles[] = {"episodes.csv", "summary.json", "config.toml", "run.json", "link.json", "link_episodes.csv",
+                                 "campaign.csv", "optimal.csv", "sweep.csv", "sweep.png"};
+
+bool digits_only(const std::string& s) { return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos; }
+
+// `name` is `base` or an atomic write's temporary `base.tmp.<pid>` of it.
+bool is_file_or_temp(const std::string& name, const std::string& base) {
+  if (name == base) return true;
+  return name.size() > base.size() + 5 && name.compare(0, base.size() + 5, base + ".tmp.") == 0 &&
+         digits_only(name.substr(base.size() + 5));
+}
+bool numbered(const std::string& name, const std::string& prefix, const std::string& suffix) {
+  if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0) return false;
+  const auto at = name.rfind(suffix);
+  return at != std::string::npos && at >= prefix.size() && digits_only(name.substr(prefix.size(), at - prefix.size())) &&
+         (name.size() == at + suffix.size() || is_file_or_temp(name.substr(at), suffix));
+}
+
+// What a folder of a run holds; only these are ever replaced with the folder: the run
+// files and their temporaries at the top, trajectories/episode_N.csv,
+// frames/episode_N/frame_K.png, cells/N/episodes.csv (a sweep) and the run folders of a
+// hil campaign (each a run folder itself).
+enum class RunPart { kRun, kTrajectories, kFrames, kFrameEpisode, kCells, kCell };
+
+bool run_file(RunPart part, const std::string& e) {
+  switch (part) {
+    case RunPart::kRun: {
+      bool ours = numbered(e, ".write-test.", "");
+      for (const char* k : kRunFiles) ours = ours || is_file_or_temp(e, k);
+      return ours;
+    }
+    case RunPart::kTrajectories: return numbered(e, "episode_", ".csv");
+    case RunPart::kFrameEpisode: return numbered(e, "frame_", ".png");
+    case RunPart::kCell: return is_file_or_temp(e, "episodes.csv");
+    default: return false;
+  }
+}
+
+// The sub-folder kind of entry `e` of a `part` folder, or false when runs write none.
+bool run_folder(RunPart part, const fs::path& p, const std::string& e, int depth, RunPart& sub) {
+  std::error_code ec;
+  if (part == RunPart::kRun) {
+    if (e == "trajectories") sub = RunPart::kTrajectories;
+    else if (e == "frames") sub = RunPart::kFrames;
+    else if (e == "cells") sub = RunPart::kCells;
+    else if (depth == 0 && fs::exists(p / "run.json", ec)) sub = RunPart::kRun;  // a campaign's run
+    else return false;
+    return true;
+  }
+  if (part == RunPart::kFrames && numbered(e, "episode_", "")) sub = RunPart::kFrameEpisode;
+  else if (part == RunPart::kCells && digits_only(e)) sub = RunPart::kCell;
+  else return false;
+  return true;
+}
+
+// The first entry under `dir` that no pinpoint run writes ("sub/entry"), or "".
+std::string foreign_entry(const fs::path& dir, RunPart part = RunPart::kRun, int depth = 0) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path& p = it->path();
+    const std::string e = p.filename().string();
+    const fs::file_status st = fs::symlink_status(p, ec);
+    RunPart sub = RunPart::kRun;
+    if (fs::is_directory(st) && run_folder(part, p, e, depth, sub)) {
+      const std::string bad = foreign_entry(p, sub, depth + 1);
+      if (!bad.empty()) return e + "/" + bad;
+    } else if (!fs::is_regular_file(st) || !run_file(part, e)) {
+      return e;
+    }
+  }
+  return "";
+}
 }  // namespace
 
 StagedOutputDir::StagedOutputDir(const std::string& dir) : final_(dir) {
@@ -100,19 +178,14 @@ StagedOutputDir::StagedOutputDir(const std::string& dir) : final_(dir) {
   if (fs::exists(p, ec)) {
     if (!fs::is_directory(p, ec)) throw InputError(final_ + ": cannot create the output folder (a file is in the way)");
     // A folder is replaced only when it holds nothing but an earlier run's results.
-    for (fs::directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec)) {
-      const std::string e = it->path().filename().string();
-      bool known = e.rfind('.', 0) == 0;  // temporary files
-      for (const char* k : kRunEntries) known = known || e == k;
-      known = known || (fs::is_directory(it->path()) && fs::exists(it->path() / "run.json"));  // a campaign's runs
-      if (!known) {
-        throw InputError(final_ + ": the folder holds '" + e + "', which is not a pinpoint run's result; give a new "
-                         "or empty folder (an earlier run's folder is replaced as a whole)");
-      }
+    const std::string bad = foreign_entry(p);
+    if (!bad.empty()) {
+      throw InputError(final_ + ": the folder holds '" + bad + "', which is not a pinpoint run's result; give a new "
+                       "or empty folder, or move it away (an earlier run's folder is replaced as a whole)");
     }
   }
   try {
-    prepare_output_dir(parent.string());
+    ensure_writable_dir(parent.string());  // the parent is the user's: nothing in it is swept
   } catch (const InputError& e) {
     throw InputError(final_ + ": cannot create the output folder (" + e.what() + ")");
   }
@@ -120,9 +193,13 @@ StagedOutputDir::StagedOutputDir(const std::string& dir) : final_(dir) {
   for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string e = it->path().filename().string();
     const std::string base = "." + name;
-    if (e.rfind(base + ".tmp.", 0) == 0 && process_is_dead(pid_suffix(e, ".tmp."))) {
+    const bool staging = e.rfind(base + ".tmp.", 0) == 0 && process_is_dead(pid_suffix(e, ".tmp."));
+    const bool old = e.rfind(base + ".old.", 0) == 0 && process_is_dead(pid_suffix(e, ".old."));
+    if ((staging || old) && !foreign_entry(it->path()).empty()) {
+      std::fprintf(stderr, "%s: left %s as it is: it holds files no run wrote\n", final_.c_str(), e.c_str());
+    } else if (staging) {
       fs::remove_all(it->path(), ec);
-    } else if (e.rfind(base + ".old.", 0) == 0 && process_is_dead(pid_suffix(e, ".old."))) {
+    } else if (old) {
       std::error_code e2;
       if (!fs::exists(p, e2)) fs::rename(it->path(), p, e2);
       else fs::remove_all(it->path(), e2);
@@ -135,7 +212,7 @@ StagedOutputDir::StagedOutputDir(const std::string& dir) : final_(dir) {
   fs::remove_all(staging_, ec);
   fs::create_directories(staging_, ec);
   if (ec) throw InputError(final_ + ": cannot create the output folder: " + ec.message() + " (staging " + staging_ + ")");
-  prepare_output_dir(staging_);
+  ensure_writable_dir(staging_);
 }
 
 StagedOutputDir::~StagedOutputDir() {

@@ -13,11 +13,14 @@ namespace pinpoint {
 // Writes `content` to `path` through `path.tmp.<pid>` + rename; throws InputError naming
 // the path when the folder cannot be written.
 void write_file_atomic(const std::string& path, const std::string& content);
-// Creates the output folder (and parents), checks it is writable and removes the
-// temporary files (`*.tmp.<pid>`) that runs which died left in it.
-void prepare_output_dir(const std::string& dir);
-// Removes `*.tmp.<pid>` files of processes that no longer exist from `dir`.
-void remove_stale_temp_files(const std::string& dir);
+// Creates the folder (and parents) and checks it is writable; touches nothing in it.
+void ensure_writable_dir(const std::string& dir);
+// Removes from `dir` the temporaries `NAME.tmp.<pid>` that runs which died left, for
+// the exact NAMEs given (the files the caller writes there) and only those: a user's
+// `notes.tmp.123` is never touched.
+void remove_stale_temp_files(const std::string& dir, const std::vector<std::string>& names);
+// Both.
+void prepare_output_dir(const std::string& dir, const std::vector<std::string>& names);
 
 // The output folder of an eval or hil run, written whole or not at all: the run writes
 // into path(), a staging folder beside the final one (".NAME.tmp.<pid>"), and commit()
@@ -25,7 +28,8 @@ void remove_stale_temp_files(const std::string& dir);
 // files, e.g. trajectories/, survive next to the new results). Without commit() (an
 // error, a refusal) the staging folder is removed and an earlier run stays untouched; a
 // kill leaves it behind, and the next run into the same folder removes it. A folder
-// that holds anything but a pinpoint run's results is refused (InputError).
+// that holds anything but a pinpoint run's results (hidden files, a user's notes in a
+// sub-folder, a symbolic link) is refused (InputError) and left as it is.
 class StagedOutputDir {
  public:
   explicit StagedOutputDir(const std::string& dir);

@@ -76,6 +76,46 @@ run parser_missing_out        $P eval --episodes 2
 run parser_unknown_option     $P eval --episodez 2 --out $B/p1
 run parser_bad_value          $P eval --episodes many --out $B/p2
 run parser_no_subcommand      $P
+# ---- second round: data loss, silent wrong results, special files -----------------------
+nofile() { [ ! -e "$1" ] || { echo "  but $1 exists"; other=$((other+1)); }; }
+mkdir -p $B/withgit/.git $B/withenv $B/withnote/trajectories $B/withrun/old
+touch $B/withgit/summary.json $B/withgit/.git/HEAD $B/withenv/summary.json $B/withenv/.env
+touch $B/withnote/summary.json $B/withnote/trajectories/notes.txt $B/withrun/old/run.json $B/withrun/old/my_notes.md
+run out_with_git              $P eval --episodes 1 --out $B/withgit
+run out_with_dotenv           $P eval --episodes 1 --out $B/withenv
+run out_note_in_trajectories  $P eval --episodes 1 --out $B/withnote
+run out_note_in_run_folder    $P eval --episodes 1 --out $B/withrun
+for f in withgit/.git/HEAD withenv/.env withnote/trajectories/notes.txt withrun/old/my_notes.md; do
+  [ -e $B/$f ] || { echo "  LOST $f"; other=$((other+1)); }
+done
+run seed_2_64                 $P eval --episodes 1 --seed 18446744073709551616 --out $B/q1
+run render_size_-1            $P render --at 0,0,2000 --size -1 --out $B/q2
+run render_companion_huge     $P render --at 0,0,2000 --companion 100000 --out $B/q3
+run hil_inject_every_-1       $P hil --flight-exe $FC --inject drop --inject-every -1 --episodes 1 --out $B/q4
+run optimal_nodes_huge        $P optimal --episodes 1 --nodes 100000000 --out $B/q5
+run train_threads_huge        $P train --mode state --config $T --out $B/q6 --updates 1 --threads 100000
+head -c -16 $B/image/checkpoint.bin > $B/bad/untrailed.bin
+run ckpt_trailer_cut          $P export --checkpoint $B/bad/untrailed.bin --out $B/q7.hpp --episodes 1
+nofile $B/q7.hpp
+run weights_dev_zero          $P eval --guidance policy --weights /dev/zero --episodes 1 --out $B/q8
+mkfifo $B/fifo
+run weights_fifo              $P eval --guidance policy --weights $B/fifo --episodes 1 --out $B/q9
+run checkpoint_fifo           $P export --checkpoint $B/fifo --out $B/q10.hpp
+printf '%s\n0,1750,0,2350,-90,0,-25,1,0.5,-1,1\n' "$H" > $B/wet_below_dry.csv
+run scn_wet_below_dry         $P eval --scenarios $B/wet_below_dry.csv --out $B/q11
+nice -n 15 $P optimal --scenarios $D/scenarios_ok.csv --out $B/opt >/dev/null 2>&1 || echo "setup optimal failed"
+awk 'NR==1 || NR==2 {print} NR==2 {print}' $B/opt/optimal.csv > $B/opt_dup.csv
+run optimal_duplicate_id      $P eval --scenarios $D/scenarios_ok.csv --optimal $B/opt_dup.csv --out $B/q12
+sed '2s/^0,1750,/0,1751,/' $B/opt/optimal.csv > $B/opt_other.csv
+run optimal_other_scenario    $P eval --scenarios $D/scenarios_ok.csv --optimal $B/opt_other.csv --out $B/q13
+touch $B/afile
+run diagnose_out_is_a_file    $P diagnose --checkpoint $B/image/checkpoint.bin --episodes 1 --out $B/afile
+printf '[train]\nmodee = "state"\n' > $B/misspelt.toml
+run config_misspelt_train_key $P config --config $B/misspelt.toml
+cp -r $B/state $B/garbage && printf 'garbage,row\n' >> $B/garbage/train.csv
+run resume_garbage_train_row  $P train --resume --out $B/garbage --updates 2
+cp -r $B/state $B/cut && head -c -40 $B/state/train.csv > $B/cut/train.csv
+run resume_cut_train_row      $P train --resume --out $B/cut --updates 2
 echo "bad inputs tried: $tried, refused cleanly: $refused, crashes: $crashes, hangs: $hangs, other: $other"
 rm -rf "$B"
 [ $((crashes + hangs + other)) -eq 0 ]

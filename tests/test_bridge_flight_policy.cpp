@@ -88,7 +88,7 @@ TEST(FlightBridge, BadWeightBlobsAreClearErrors) {
             std::string::npos);
   std::string version = good;
   version[0] = 7;
-  EXPECT_NE(error_of([&] { parse_weight_blob(version, "w.blob"); }).find("format version (7, expected 2)"), std::string::npos);
+  EXPECT_NE(error_of([&] { parse_weight_blob(version, "w.blob"); }).find("format version (7, expected " + std::to_string(flight::kWeightFormatVersion) + ")"), std::string::npos);
   EXPECT_NE(error_of([] { read_weight_blob("/nonexistent/w.blob"); }).find("/nonexistent/w.blob: cannot open"), std::string::npos);
 }
 
@@ -104,5 +104,35 @@ TEST(FlightBridge, FliesTheWorldsThrustLimit) {
     for (int k = 0; k < 30; ++k) largest = std::max(largest, g.command_n(observation(0.2 * k, true)).norm());
     EXPECT_LE(largest, 3000.0);
     EXPECT_GT(largest, 0.0);
+  }
+}
+
+// The flown policy sees only its sensors: everything privileged in the observation (the
+// true state, mass, gravity) and the scenario (dispersions, the engine failure) changed,
+// the commands stay the same bits.
+TEST(FlightBridge, FlownPolicyIgnoresEverythingPrivileged) {
+  for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
+    FlightPolicyGuidance plain(a), perturbed(a);
+    Scenario s;
+    Scenario other;
+    other.id = 77;
+    other.r0_m = Vec3(1234, -56, 2222);
+    other.v0_mps = Vec3(-90, 12, -25);
+    other.g_scale = 1.04;
+    other.m0_scale = 0.96;
+    other.failure_axis = 2;
+    other.failure_factor = 0.55;
+    plain.reset(s);
+    perturbed.reset(other);
+    for (int k = 0; k < 40; ++k) {
+      const Observation o = observation(0.2 * k, true);
+      Observation p = o;
+      p.truth.r_m = Vec3(-500.0 + k, 300.0, 1800.0 - 10.0 * k);
+      p.truth.v_mps = Vec3(7, -8, 9);
+      p.truth.m_kg = 1111.0;
+      p.truth.gravity_mps2 = Vec3(0, 0, -1.9);
+      EXPECT_EQ(plain.command_n(o), perturbed.command_n(p)) << "step " << k;
+      EXPECT_EQ(plain.last_status(), perturbed.last_status()) << "step " << k;
+    }
   }
 }

@@ -7,7 +7,7 @@ set(_data ${PROJECT_SOURCE_DIR}/tests/data)
 set(_out ${PROJECT_BINARY_DIR}/cli_test_out)
 
 
-foreach(sub eval sim config render hil train export weights nav-profile)
+foreach(sub eval sim config render hil train export weights nav-profile sweep)
   pinpoint_cli_test(help_${sub} ARGS ${sub} --help EXIT 0 REGEX "Usage|OPTIONS|Options")
 endforeach()
 pinpoint_cli_test(eval_small ARGS eval --episodes 4 --seed 3 --threads 2 --out ${_out}/small
@@ -26,6 +26,14 @@ pinpoint_cli_test(trn_with_weights ARGS eval --guidance trn-zemzev --weights x.b
   EXIT 2 REGEX "only --guidance policy flies weights \\(got --guidance trn-zemzev\\)")
 pinpoint_cli_test(bad_photometry ARGS eval --config ${_data}/config_bad_photometry.toml --episodes 2 --out ${_out}/bad_phot
   EXIT 2 REGEX "config_bad_photometry.toml: field 'camera.photometry' = \"phong\" is not one of")
+# The envelope sweep: one guidance over a grid of configuration values, sweep.csv with one
+# row per cell; a key that is not one, or a value out of range, refused before flying.
+pinpoint_cli_test(sweep_small ARGS sweep --guidance zemzev --param camera.exposure=0.4,0.5 --param altimeter.bias_frac=0,0.01
+  --episodes 2 --threads 1 --out ${_out}/sweep EXIT 0 REGEX "sweep: 4 cells x 2 episodes" FILE ${_out}/sweep/cells/3/episodes.csv)
+pinpoint_cli_test(sweep_bad_key ARGS sweep --guidance zemzev --param camera.exposur=0.4 --episodes 2 --out ${_out}/sweep_bad
+  EXIT 2 REGEX "camera.exposur" NO_FILE ${_out}/sweep_bad/sweep.csv)
+pinpoint_cli_test(sweep_out_of_range ARGS sweep --guidance zemzev --param camera.sun_elevation_deg=20,95 --episodes 2 --out ${_out}/sweep_bad2
+  EXIT 2 REGEX "camera.sun_elevation_deg" NO_FILE ${_out}/sweep_bad2/sweep.csv)
 pinpoint_cli_test(sim_trajectory ARGS sim --id 2 --out ${_out}/traj/episode2.csv
   EXIT 0 REGEX "episode 2: pos_err" FILE ${_out}/traj/episode2.csv)
 pinpoint_cli_test(config_dump ARGS config EXIT 0 REGEX "wet_mass_kg = 1500.0")
@@ -275,3 +283,11 @@ pinpoint_cli_test(hil_camera_size EXIT 2 REGEX "camera.size = 32"
   NO_FILE ${_out}/hcam32/summary.json)
 pinpoint_cli_test(eval_zemzev_any_camera_size EXIT 0 REGEX "pos mean"
   ARGS eval --guidance zemzev --config ${_data}/config_camera_32.toml --episodes 1 --out ${_out}/zcam32)
+
+# The bad-input suites: every case of the robustness audits (tests/bad_inputs.sh) and the
+# generated ones (tests/generated_bad_inputs.sh: every configuration key at and beyond
+# its range ends, every reader fed special files): 0 crashes, 0 hangs, 0 internal errors.
+add_test(NAME cli.bad_inputs_suite COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bad_inputs.sh ${PROJECT_BINARY_DIR})
+add_test(NAME cli.generated_bad_inputs COMMAND bash ${PROJECT_SOURCE_DIR}/tests/generated_bad_inputs.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(cli.bad_inputs_suite cli.generated_bad_inputs PROPERTIES TIMEOUT 1500
+  FAIL_REGULAR_EXPRESSION "crashes: [1-9]|hangs: [1-9]|other: [1-9]")

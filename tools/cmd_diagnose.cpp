@@ -34,7 +34,11 @@ void add_diagnose_command(CLI::App& app) {
     const train::AuxProfile p = train::aux_profile(
         ck, o.checkpoint, [mode](const Config& c) { return train::training_environment_factory(c, mode); }, o.episodes,
         o.threads);
-    std::filesystem::create_directories(o.out);
+    std::error_code ec;
+    if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec)) {
+      throw InputError(o.out + ": --out must be a folder, and a file is in the way");
+    }
+    ensure_writable_dir(o.out);
     const std::string path = (std::filesystem::path(o.out) / "aux_profile.csv").string();
     write_file_atomic(path, train::aux_profile_csv(p));
     std::printf("diagnose: %d episodes, terminal errors %.2f m, %.2f m/s\n", p.episodes, p.pos_mean_m, p.vel_mean_mps);

@@ -112,7 +112,7 @@ struct RunResult {
 
 RunResult run_one(const HilCliOptions& o, const Config& config, const EnvironmentFactory& make_env,
                   const std::vector<Scenario>& scenarios, const HilOptions& h, const std::string& out, const std::string& label) {
-  prepare_output_dir(out);  // inside the run's staging folder (run_hil)
+  ensure_writable_dir(out);  // inside the run's staging folder (run_hil)
   record_run(out, config, o.seed, "hil:" + label);
   auto sink = std::make_shared<LinkStatsSink>();
   const GuidanceFactory make_guidance = [h, sink]() { return std::make_unique<HilGuidance>(h, sink); };
@@ -184,6 +184,8 @@ void run_hil(const HilCliOptions& o) {
   else if (o.medium == "pty") h.process.medium = LinkMedium::kPty;
   else throw InputError("--link: unknown medium '" + o.medium + "' (known: pipe, pty)");
   h.deadline = std::chrono::milliseconds(o.deadline_ms);
+  if (o.inject_start < 0) throw InputError("--inject-start: must be >= 0, got " + std::to_string(o.inject_start));
+  if (o.inject_every < 0) throw InputError("--inject-every: must be >= 0 (0: once), got " + std::to_string(o.inject_every));
   h.fault = {parse_link_fault(o.inject), o.inject_start, o.inject_every, o.inject_param};
   const EnvironmentFactory make_env = environment_factory(config);  // the world, built once
 

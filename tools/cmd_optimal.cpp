@@ -28,7 +28,7 @@ struct OptimalCmdOptions {
 void run_optimal(const OptimalCmdOptions& o) {
   const Config config = load_run_config(o.config);
   const std::vector<Scenario> scenarios = batch_scenarios(config, o.scenarios, o.episodes, o.seed);
-  if (o.nodes < 4) throw InputError("--nodes: must be at least 4, got " + std::to_string(o.nodes));
+  if (o.nodes < 4 || o.nodes > 1000) throw InputError("--nodes: must be in [4, 1000], got " + std::to_string(o.nodes));
   StagedOutputDir staged(o.out);
   record_run(staged.path(), config, o.seed, "optimal");
   OptimalOptions opt;

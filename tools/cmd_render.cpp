@@ -36,6 +36,9 @@ struct RenderOptions {
 
 void run_render(const RenderOptions& o) {
   Config config = load_run_config(o.config);
+  if (o.size < 0 || o.size > 512) throw InputError("--size: must be in [1, 512] (0: camera.size), got " + std::to_string(o.size));
+  if (o.companion > 4096) throw InputError("--companion: at most 4096 px, got " + std::to_string(o.companion));
+  if (o.scale > 64) throw InputError("--scale: at most 64, got " + std::to_string(o.scale));
   if (o.size > 0) config.camera.size = o.size;
   if (!o.renderer.empty()) config.camera.renderer = o.renderer;
   validate_config(config, "render options");

@@ -37,7 +37,7 @@ void run_sim(const SimOptions& o) {
     if (!found) throw InputError(o.scenarios + ": no scenario with id " + std::to_string(o.id));
   }
   const auto parent = std::filesystem::path(o.out).parent_path();
-  if (!parent.empty()) prepare_output_dir(parent.string());
+  if (!parent.empty()) prepare_output_dir(parent.string(), {std::filesystem::path(o.out).filename().string()});
   auto guidance = guidance_factory(o.guidance, config)();
   auto env = environment_factory(config)();
   std::vector<TrajectoryRow> rows;

@@ -127,6 +127,7 @@ void add_train_command(CLI::App& app) {
     if (o.threads < 0 || o.episodes < 0 || (episodes_opt->count() > 0 && o.episodes < 1)) {
       throw InputError("train: --threads and --episodes-per-update must be >= 1");
     }
+    if (o.threads > 256) throw InputError("train: --threads: at most 256, got " + std::to_string(o.threads));
     if (o.resume && o.overwrite) throw InputError("train: --resume continues the run in OUT, --overwrite replaces it: give one");
     std::unique_ptr<train::Trainer> trainer;
     Processes& procs = processes();

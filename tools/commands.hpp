@@ -12,6 +12,11 @@ inline CLI::Validator non_negative_integer() {
         if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
           return "must be an integer >= 0, got '" + s + "'";
         }
+        // CLI11 saturates what does not fit: 2^64 would silently become 2^64 - 1.
+        const std::string digits = s.substr(std::min(s.find_first_not_of('0'), s.size()));
+        if (digits.size() > 20 || (digits.size() == 20 && digits > "18446744073709551615")) {
+          return "must be at most 18446744073709551615 (64 bits), got '" + s + "'";
+        }
         return std::string();
       },
       "INT>=0");
@@ -28,4 +33,5 @@ void add_export_command(CLI::App& app);
 void add_diagnose_command(CLI::App& app);
 void add_optimal_command(CLI::App& app);
 void add_nav_profile_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
 }  // namespace pinpoint

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "common/format.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"
 
@@ -13,7 +14,19 @@ namespace pinpoint {
 Config load_run_config(const std::string& path) { return path.empty() ? Config{} : load_config(path); }
 
 std::vector<Scenario> batch_scenarios(const Config& config, const std::string& file, int64_t episodes, uint64_t seed) {
-  if (!file.empty()) return read_scenarios_csv(file);
+  if (!file.empty()) {
+    std::vector<Scenario> scenarios = read_scenarios_csv(file);
+    // The file's masses against this configuration's vehicle: no propellant is no descent.
+    for (size_t i = 0; i < scenarios.size(); ++i) {
+      const double wet = config.vehicle.wet_mass_kg * scenarios[i].m0_scale;
+      if (!(wet > config.vehicle.dry_mass_kg)) {
+        throw InputError(file + ": scenario id " + std::to_string(scenarios[i].id) + ": column 'm0_scale' value " + format_double(scenarios[i].m0_scale) +
+                         " gives a wet mass of " + format_double(wet) + " kg, not above vehicle.dry_mass_kg = " +
+                         format_double(config.vehicle.dry_mass_kg) + " kg");
+      }
+    }
+    return scenarios;
+  }
   if (episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(episodes));
   return sample_scenarios(config, seed, episodes);
 }
@@ -42,7 +55,10 @@ void record_run(const std::string& dir, const Config& config, uint64_t seed, con
   write_file_atomic((std::filesystem::path(dir) / "config.toml").string(), to_toml(config));
   nlohmann::json j{{"seed", seed}, {"guidance", guidance}, {"command", invocation()}, {"version", "0.1.0"},
                    {"instruction_set", PINPOINT_SIMD_NAME}};
-  write_file_atomic((std::filesystem::path(dir) / "run.json").string(), j.dump(2) + "\n");
+  // A command line may hold bytes that are not UTF-8 (a file name): replaced by U+FFFD
+  // in the record rather than refused.
+  write_file_atomic((std::filesystem::path(dir) / "run.json").string(),
+                    j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
 }
 
 }  // namespace pinpoint

@@ -80,6 +80,11 @@ std::vector<OptimalRow> read_optimal_csv(const std::string& path) {
     const double id = parse_csv_number(f[0], at, "id");
     if (!(id >= 0) || id != std::floor(id)) throw InputError(at + ": column 'id' value '" + f[0] + "' is not an id");
     r.id = static_cast<int64_t>(id);
+    for (const OptimalRow& seen : rows) {
+      if (seen.id == r.id) throw InputError(at + ": scenario id " + f[0] + " appears twice");
+    }
+    // The scenario the optimum was solved for, to check it against the one flown.
+    for (int k = 1; k < 11; ++k) r.scenario_fields += (k > 1 ? "," : "") + f[static_cast<size_t>(k)];
     const std::string& st = f[11];
     if (st == "optimal") r.status = OptimalStatus::kOptimal;
     else if (st == "infeasible") r.status = OptimalStatus::kInfeasible;
@@ -88,8 +93,8 @@ std::vector<OptimalRow> read_optimal_csv(const std::string& path) {
     r.fuel_kg = std::numeric_limits<double>::quiet_NaN();
     if (r.status == OptimalStatus::kOptimal) {
       r.fuel_kg = parse_csv_number(f[12], at, "fuel_opt_kg");
-      if (!(r.fuel_kg >= 0) || !std::isfinite(r.fuel_kg)) {
-        throw InputError(at + ": column 'fuel_opt_kg' value '" + f[12] + "' is not a fuel mass");
+      if (!(r.fuel_kg > 0) || !std::isfinite(r.fuel_kg)) {
+        throw InputError(at + ": column 'fuel_opt_kg' value '" + f[12] + "' is not a fuel mass (> 0 kg)");
       }
     }
     r.tf_s = parse_csv_number(f[13], at, "tf_s");
@@ -107,6 +112,13 @@ void attach_optimum(std::vector<EpisodeRecord>& records, const std::vector<Optim
     if (it == by_id.end()) {
       throw InputError(source + ": no optimum for scenario id " + std::to_string(e.scenario.id) +
                        " (made for other scenarios? run pinpoint optimal with the same --episodes/--seed or --scenarios)");
+    }
+    // Same id, same scenario: every field as optimal.csv writes it (shortest round trip).
+    const std::string flown = scenario_csv_fields(e.scenario);
+    const std::string solved = std::to_string(e.scenario.id) + "," + it->second->scenario_fields;
+    if (flown != solved) {
+      throw InputError(source + ": the optimum of scenario id " + std::to_string(e.scenario.id) + " was solved for (" + solved +
+                       "), but the flown scenario is (" + flown + "): a file made for other scenarios");
     }
     e.optimal_status = optimal_status_name(it->second->status);
     e.fuel_opt_kg = it->second->fuel_kg;

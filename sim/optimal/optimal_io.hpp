@@ -23,6 +23,7 @@ struct OptimalRow {
   OptimalStatus status = OptimalStatus::kSolverFailure;
   double fuel_kg = 0.0;  // NaN unless optimal
   double tf_s = 0.0;
+  std::string scenario_fields;  // x .. failure_factor as written (without the id)
 };
 
 extern const char* const kOptimalHeader;
