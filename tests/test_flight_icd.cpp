@@ -11,6 +11,7 @@
 #include "flight_accuracy.hpp"
 #include "generated/random_seed1.hpp"
 #include "generated/shipped_weights.hpp"
+#include "pinpoint/flight/link.hpp"
 #include "pinpoint/flight/status.hpp"
 #include "pinpoint/flight/weights.hpp"
 
@@ -71,13 +72,13 @@ TEST(FlightIcd, PolicyAccuraciesAreTheStatedOnes) {
 TEST(FlightIcd, BlobLayoutIsTheStatedOne) {
   EXPECT_EQ(sizeof(fl::ShapeSignature), 48u);
   EXPECT_EQ(offsetof(fl::WeightBlobF32, norm), 56u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, conv1), 80u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 131612u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 209440u);
-  EXPECT_EQ(sizeof(fl::WeightBlobF32), 209448u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66388u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98364u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105684u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, conv1), 84u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 131616u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 209448u);
+  EXPECT_EQ(sizeof(fl::WeightBlobF32), 209456u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66392u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98368u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105688u);
   EXPECT_EQ(offsetof(fl::WeightBlobQ15, content_hash), 105888u);
   EXPECT_EQ(sizeof(fl::WeightBlobQ15), 105896u);
 }
@@ -86,4 +87,17 @@ TEST(FlightIcd, InitStatusTextsAreConstexpr) {
   static_assert(fl::to_string(fl::InitStatus::kOk)[0] == 'a', "constexpr to_string");
   EXPECT_STREQ(fl::to_string(fl::InitStatus::kBlobHash), "content hash mismatch (corrupted or edited)");
   EXPECT_STREQ(fl::to_string(fl::InitStatus::kConfig), "invalid flight configuration");
+}
+
+// The link's payload lengths as the ICD's "**X payload** (..., L = N" lines state them.
+TEST(FlightIcd, LinkPayloadLengthsAreTheStatedOnes) {
+  const std::string doc = icd();
+  auto stated_length = [&doc](const std::string& what) -> long {
+    const std::size_t at = doc.find("**" + what + " payload** (");
+    if (at == std::string::npos) return -1;
+    const std::size_t l = doc.find("L = ", at);
+    return l == std::string::npos ? -1 : std::stol(doc.substr(l + 4));
+  };
+  EXPECT_EQ(stated_length("Command"), static_cast<long>(pinpoint::flight::link::kCommandPayloadBytes));
+  EXPECT_EQ(stated_length("Sensor"), static_cast<long>(pinpoint::flight::link::kSensorPayloadBytes));
 }

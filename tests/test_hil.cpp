@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -212,4 +215,110 @@ TEST(FlightComputer, RefusesAConfigurationItCannotHonour) {
   r = run_fc("--tmax-n 3000 --fallback-n 2430 --period-us 200000 --image-size " + n);
   EXPECT_EQ(r.first, 0) << r.second;  // accepted; exits at the end of its input
   std::remove(out.c_str());
+}
+
+// ---- the flight computer's own link discipline ----------------------------------------
+
+namespace {
+struct ComputerProcess {
+  pid_t pid = -1;
+  int to_fc = -1;    // its stdin
+  int from_fc = -1;  // its stdout
+};
+ComputerProcess start_computer(int deadline_ms) {
+  int in[2], out[2];
+  EXPECT_EQ(::pipe(in), 0);
+  EXPECT_EQ(::pipe(out), 0);
+  ComputerProcess p;
+  p.pid = ::fork();
+  if (p.pid == 0) {
+    ::dup2(in[0], 0);
+    ::dup2(out[1], 1);
+    ::close(in[1]);
+    ::close(out[0]);
+    const std::string d = std::to_string(deadline_ms);
+    ::execl(PINPOINT_FLIGHT_COMPUTER, PINPOINT_FLIGHT_COMPUTER, "--deadline-ms", d.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(in[0]);
+  ::close(out[1]);
+  p.to_fc = in[1];
+  p.from_fc = out[0];
+  ::fcntl(p.from_fc, F_SETFL, ::fcntl(p.from_fc, F_GETFL) | O_NONBLOCK);
+  ::fcntl(p.from_fc, F_SETPIPE_SZ, 4096);  // a small pipe: a reader that never drains fills it in about a second
+  return p;
+}
+int wait_status(pid_t pid) {
+  int status = 0;
+  for (int i = 0; i < 300; ++i) {  // 3 s at most
+    if (::waitpid(pid, &status, WNOHANG) == pid) return status;
+    ::usleep(10000);
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
+}  // namespace
+
+// A link that drips noise (bytes, never a valid sensor frame) must not keep the computer
+// from its timeout's safe command: the deadline runs from the last accepted frame.
+TEST(FlightComputer, NoiseOnTheLinkDoesNotDefeatTheDeadline) {
+  ::signal(SIGPIPE, SIG_IGN);
+  ComputerProcess fc = start_computer(100);
+  lk::Decoder d;
+  lk::decoder_reset(d);
+  int timeouts = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  uint8_t noise = 0x37;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(1200)) {
+    noise = static_cast<uint8_t>(noise * 73 + 11);
+    ASSERT_EQ(::write(fc.to_fc, &noise, 1), 1);
+    uint8_t buf[512];
+    const ssize_t n = ::read(fc.from_fc, buf, sizeof buf);
+    for (ssize_t i = 0; i < n; ++i) {
+      if (lk::decoder_push(d, buf[i]) == lk::DecodeResult::kFrame && d.header.type == lk::MsgType::kCommand) {
+        lk::CommandMsg m{};
+        ASSERT_TRUE(lk::decode_command(d.payload, d.header.length, &m));
+        timeouts += (m.link_status & lk::kLinkTimeout) ? 1 : 0;
+      }
+    }
+    ::usleep(20000);
+  }
+  ::close(fc.to_fc);
+  const int status = wait_status(fc.pid);
+  ::close(fc.from_fc);
+  // 1.2 s at a 100 ms deadline: 12 are due; the scheduler may cost a few.
+  EXPECT_GE(timeouts, 8) << "safe commands on timeout while noise arrived";
+  EXPECT_TRUE(WIFEXITED(status)) << "status " << status;
+}
+
+// A reader that goes away: the computer ends by itself (exit status 0), not by SIGPIPE.
+TEST(FlightComputer, AReaderThatGoesAwayEndsItCleanly) {
+  ComputerProcess fc = start_computer(50);
+  ::close(fc.from_fc);  // nobody reads its commands: its first timeout command meets EPIPE
+  const int status = wait_status(fc.pid);
+  ::close(fc.to_fc);
+  ASSERT_NE(status, -1) << "still running after 3 s";
+  EXPECT_FALSE(WIFSIGNALED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+}
+
+// A reader that never drains: the write is bounded by the deadline, then it stops.
+TEST(FlightComputer, AReaderThatNeverDrainsDoesNotBlockItForever) {
+  ComputerProcess fc = start_computer(20);  // a timeout command every 20 ms fills the 4 KiB pipe in ~1 s
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  pid_t done = 0;
+  while (done == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(15)) {
+    done = ::waitpid(fc.pid, &status, WNOHANG);
+    ::usleep(50000);
+  }
+  if (done == 0) {
+    ::kill(fc.pid, SIGKILL);
+    ::waitpid(fc.pid, &status, 0);
+  }
+  ::close(fc.to_fc);
+  ::close(fc.from_fc);
+  EXPECT_EQ(done, fc.pid) << "still blocked after 15 s";
+  EXPECT_TRUE(WIFEXITED(status)) << status;
 }

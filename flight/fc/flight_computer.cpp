@@ -17,6 +17,8 @@
 // unsolicited command flagged kLinkTimeout, so it keeps commanding whatever the link does.
 // No heap: every buffer below is static and sized at compile time.
 #include <fcntl.h>
+#include <csignal>
+#include <ctime>
 #include <poll.h>
 #include <termios.h>
 #include <unistd.h>
@@ -57,16 +59,43 @@ struct Session {
   std::uint32_t seq_faults = 0;
   fl::TimeUs last_t_us = 0;
   fl::StepOutput last_output{{0.0f, 0.0f, 0.0f}, 0};
+  bool sensor_accepted = false;  // set by handle_frame: restarts the deadline
 };
 
+// Monotonic milliseconds (the deadline never follows the link's own time stamps).
+std::int64_t now_ms() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000 + ts.tv_nsec / 1000000;
+}
+
+// t + dt without overflow at the int64 end (a link may stamp INT64_MAX).
+fl::TimeUs add_saturating(fl::TimeUs t, fl::TimeUs dt) {
+  return t > INT64_MAX - dt ? INT64_MAX : t + dt;
+}
+
+// Writes all n bytes, waiting at most write_timeout_ms in all for a reader that does not
+// drain the link (the descriptor is non-blocking): false when the far end is gone or too
+// slow, and the computer then stops instead of hanging.
+int g_write_timeout_ms = 2000;
 bool write_all(int fd, const std::uint8_t* p, std::size_t n) {
+  const std::int64_t give_up = now_ms() + g_write_timeout_ms;
   for (std::size_t guard = 0; n > 0 && guard < 1000000; ++guard) {
     const ssize_t w = ::write(fd, p, n);
     if (w < 0 && errno == EINTR) {
       continue;
     }
+    if (w < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
+      const std::int64_t left = give_up - now_ms();
+      pollfd q{fd, POLLOUT, 0};
+      if (left <= 0 || ::poll(&q, 1, static_cast<int>(left)) <= 0) {
+        std::fprintf(stderr, "flight_computer: the link has not taken a command for %d ms: stopping\n", g_write_timeout_ms);
+        return false;
+      }
+      continue;
+    }
     if (w <= 0) {
-      return false;
+      return false;  // EPIPE (SIGPIPE is ignored) and the like: the reader is gone
     }
     p += w;
     n -= static_cast<std::size_t>(w);
@@ -120,6 +149,7 @@ bool handle_frame(Session& s) {
       s.last_seq = h.seq;
       s.last_t_us = h.t_us;
       s.last_output = fl::StepOutput{{0.0f, 0.0f, 0.0f}, 0};
+      s.sensor_accepted = true;
       // Acknowledge with a zero command so the far end knows the reset took.
       return send_command(s, s.last_output, h.seq, h.t_us);
     case lk::MsgType::kShutdown:
@@ -154,6 +184,7 @@ bool handle_frame(Session& s) {
         s.last_output = run_step(s, g_sensor.frame_present ? &g_frame : nullptr, alt, h.t_us);
       }
       s.last_t_us = h.t_us;
+      s.sensor_accepted = true;
       return send_command(s, s.last_output, h.seq, h.t_us);
     }
     case lk::MsgType::kCommand:
@@ -206,6 +237,49 @@ bool parse_int(const char* s, long long* out) {
 }
 
 }  // namespace
+
+// The loop: the deadline runs from the last accepted sensor frame (or reset), not from
+// the last byte, so a link that drips noise or repeats stale frames still gets the
+// timeout's safe command on time.
+int serve(Session& s, const fl::FlightConfig& config) {
+  std::int64_t deadline = now_ms() + s.deadline_ms;
+  for (;;) {
+    const std::int64_t left = deadline - now_ms();
+    if (left <= 0) {
+      // Deadline: no sensor frame. Step without inputs (safe response) and say so.
+      s.link_status |= lk::kLinkTimeout;
+      const fl::FlightAltimeterSample none{0.0f, 0.0f, false};
+      s.last_t_us = add_saturating(s.last_t_us, config.period_us);
+      s.last_output = run_step(s, nullptr, none, s.last_t_us);
+      if (!send_command(s, s.last_output, s.last_seq, s.last_t_us)) {
+        return 0;  // far end gone
+      }
+      deadline = now_ms() + s.deadline_ms;
+      continue;
+    }
+    pollfd p{s.in_fd, POLLIN, 0};
+    const int ready = ::poll(&p, 1, static_cast<int>(left));
+    if (ready <= 0) {
+      continue;  // EINTR, or the deadline (handled above)
+    }
+    const ssize_t n = ::read(s.in_fd, g_in, sizeof g_in);
+    if (n < 0 && (errno == EINTR || errno == EAGAIN || errno == EWOULDBLOCK)) {
+      continue;
+    }
+    if (n <= 0) {
+      return 0;  // end of stream: the simulator closed the link
+    }
+    for (ssize_t i = 0; i < n; ++i) {
+      s.sensor_accepted = false;
+      if (!process(s, lk::decoder_push(g_decoder, g_in[i]))) {
+        return 0;
+      }
+      if (s.sensor_accepted) {
+        deadline = now_ms() + s.deadline_ms;
+      }
+    }
+  }
+}
 
 int main(int argc, char** argv) {
   Session s;
@@ -281,34 +355,12 @@ int main(int argc, char** argv) {
     return 3;
   }
   lk::decoder_reset(g_decoder);
-  for (;;) {
-    pollfd p{s.in_fd, POLLIN, 0};
-    const int ready = ::poll(&p, 1, s.deadline_ms);
-    if (ready < 0 && errno == EINTR) {
-      continue;
-    }
-    if (ready == 0) {
-      // Deadline: no sensor frame. Step without inputs (safe response) and say so.
-      s.link_status |= lk::kLinkTimeout;
-      const fl::FlightAltimeterSample none{0.0f, 0.0f, false};
-      s.last_t_us += config.period_us;
-      s.last_output = run_step(s, nullptr, none, s.last_t_us);
-      if (!send_command(s, s.last_output, s.last_seq, s.last_t_us)) {
-        return 0;  // far end gone
-      }
-      continue;
-    }
-    const ssize_t n = ::read(s.in_fd, g_in, sizeof g_in);
-    if (n < 0 && errno == EINTR) {
-      continue;
-    }
-    if (n <= 0) {
-      return 0;  // end of stream: the simulator closed the link
-    }
-    for (ssize_t i = 0; i < n; ++i) {
-      if (!process(s, lk::decoder_push(g_decoder, g_in[i]))) {
-        return 0;
-      }
-    }
+  // A dead reader must not kill the computer by a signal, nor a full pipe block it.
+  ::signal(SIGPIPE, SIG_IGN);
+  g_write_timeout_ms = s.deadline_ms;
+  const int flags = ::fcntl(s.out_fd, F_GETFL);
+  if (flags >= 0) {
+    ::fcntl(s.out_fd, F_SETFL, flags | O_NONBLOCK);
   }
+  return serve(s, config);
 }

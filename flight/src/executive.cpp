@@ -8,6 +8,13 @@ namespace {
 
 bool finite(float v) { return finite_f32(v); }
 
+// later - earlier for later >= earlier, without overflow at the int64 ends: the true
+// difference always fits in uint64 (two's-complement wrap-around of the unsigned
+// subtraction is defined).
+std::uint64_t elapsed_us(TimeUs later, TimeUs earlier) {
+  return static_cast<std::uint64_t>(later) - static_cast<std::uint64_t>(earlier);
+}
+
 std::uint32_t check_time(const ExecutiveState& e, const FlightConfig& c, TimeUs t_us) {
   if (!e.has_call) {
     return 0u;
@@ -18,9 +25,11 @@ std::uint32_t check_time(const ExecutiveState& e, const FlightConfig& c, TimeUs 
   if (t_us < e.last_call_us) {
     return kFaultTimeBackwards;
   }
-  const TimeUs dt = t_us - e.last_call_us;
-  const TimeUs error = dt > c.period_us ? dt - c.period_us : c.period_us - dt;
-  return error > c.period_tolerance_us ? std::uint32_t{kFaultOffRate} : std::uint32_t{0};
+  const std::uint64_t dt = elapsed_us(t_us, e.last_call_us);
+  const auto period = static_cast<std::uint64_t>(c.period_us);  // config_valid: > 0
+  const std::uint64_t error = dt > period ? dt - period : period - dt;
+  return error > static_cast<std::uint64_t>(c.period_tolerance_us) ? std::uint32_t{kFaultOffRate}
+                                                                   : std::uint32_t{0};
 }
 
 std::uint32_t check_frame_time(const ExecutiveState& e, const FlightConfig& c,
@@ -28,7 +37,7 @@ std::uint32_t check_frame_time(const ExecutiveState& e, const FlightConfig& c,
   if (e.has_frame && f.t_us == e.last_frame_us) {
     return kFaultFrameRepeated;
   }
-  if (f.t_us > t_us || t_us - f.t_us > c.max_frame_age_us ||
+  if (f.t_us > t_us || elapsed_us(t_us, f.t_us) > static_cast<std::uint64_t>(c.max_frame_age_us) ||
       (e.has_frame && f.t_us < e.last_frame_us)) {
     return kFaultFrameStale;
   }
