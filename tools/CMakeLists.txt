@@ -29,9 +29,12 @@ add_executable(pinpoint
   cmd_diagnose.cpp
   cmd_optimal.cpp
   cmd_nav_profile.cpp
+  cmd_sweep.cpp
 )
 target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_guidance pinpoint_bridge pinpoint_flight_weights pinpoint_export pinpoint_train CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 pinpoint_warnings(pinpoint)
+# pinpoint sweep draws its figure with tools/report/sweep.py of this source tree.
+target_compile_definitions(pinpoint PRIVATE PINPOINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(pinpoint PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 include(${PROJECT_SOURCE_DIR}/tests/test_cli.cmake)
 include(${PROJECT_SOURCE_DIR}/tests/test_mpi.cmake)
@@ -71,8 +74,14 @@ endif()
 if(PINPOINT_BUILD_TESTS)
   add_test(NAME shipped_header_reexport COMMAND ${CMAKE_COMMAND} -DPINPOINT=$<TARGET_FILE:pinpoint>
     -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/reexport
+    -DCHECKPOINT=docs/results/runs/image_envelope/best.bin
+    -DHEADER=flight/generated/ppo_image_envelope_seed1.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
+    -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
+  # And the policy that shipped before it (kept for the comparisons of docs/results.md).
+  add_test(NAME previous_header_reexport COMMAND ${CMAKE_COMMAND} -DPINPOINT=$<TARGET_FILE:pinpoint>
+    -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/reexport_previous
     -DCHECKPOINT=docs/results/runs/image_privileged/best.bin
     -DHEADER=flight/generated/ppo_image_privileged_seed1.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
     -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
-  set_tests_properties(shipped_header_reexport PROPERTIES TIMEOUT 300)
+  set_tests_properties(shipped_header_reexport previous_header_reexport PROPERTIES TIMEOUT 300)
 endif()

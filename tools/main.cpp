@@ -36,6 +36,7 @@ int run(int argc, char** argv) {
   pinpoint::add_diagnose_command(app);
   pinpoint::add_optimal_command(app);
   pinpoint::add_nav_profile_command(app);
+  pinpoint::add_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
