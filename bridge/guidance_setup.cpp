@@ -23,14 +23,19 @@ namespace pinpoint {
 std::shared_ptr<const World> shared_world(const Config& config) {
   // One world per configuration while anyone holds it: the guidance that navigates on the
   // terrain (trn-zemzev) and the environments share the terrain and the radiance map.
+  // A world of another camera or sun over the same ground (a sweep's cells) reuses the
+  // terrain of a world still held.
   static std::mutex mutex;
   static std::map<std::string, std::weak_ptr<const World>> worlds;
+  static std::map<std::string, std::weak_ptr<const Terrain>> terrains;
   std::lock_guard<std::mutex> lock(mutex);
   std::weak_ptr<const World>& slot = worlds[to_toml(config)];
   std::shared_ptr<const World> w = slot.lock();
   if (!w) {
-    w = make_world(config);
+    std::weak_ptr<const Terrain>& ground = terrains[terrain_key(config)];
+    w = make_world(config, ground.lock());
     slot = w;
+    ground = w->terrain;
   }
   return w;
 }
@@ -45,7 +50,7 @@ std::string read_bytes(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) {
     throw InputError(path + ": is a folder, not a weights file (a training run's checkpoint is FOLDER/checkpoint.bin)");
   }
-  check_readable_file(path, "a weights file (--weights)");  // a FIFO or /dev/zero would never end
+  check_readable_file(path, "the weights file (--weights)");  // a FIFO or /dev/zero would never end
   return read_file(path, "the weights file (--weights)");
 }
 

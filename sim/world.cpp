@@ -23,10 +23,25 @@ std::string World::describe() const {
   return buf;
 }
 
-std::shared_ptr<const World> make_world(const Config& config) {
+std::string terrain_key(const Config& config) {
+  Config k;
+  k.terrain = config.terrain;
+  k.target = config.target;
+  k.initial = config.initial;
+  k.camera.focal_mm = config.camera.focal_mm;
+  k.camera.sensor_mm = config.camera.sensor_mm;
+  return to_toml(k);
+}
+
+std::shared_ptr<const World> make_world(const Config& config, std::shared_ptr<const Terrain> terrain) {
   auto w = std::make_shared<World>();
   w->config = config;
-  w->terrain = make_terrain(config, &w->terrain_setup);
+  if (terrain) {
+    w->terrain = std::move(terrain);
+    w->terrain_setup.description = "(the same terrain as the world before)";
+  } else {
+    w->terrain = make_terrain(config, &w->terrain_setup);
+  }
   if (config.camera.enabled) {
     w->renderer = make_renderer(config.camera.renderer, w->terrain, config.camera, &w->render_setup);
     const SunGrid grid = sun_grid(config.camera, config.envelope);

@@ -30,7 +30,12 @@ struct World {
   std::string describe() const;
 };
 
-std::shared_ptr<const World> make_world(const Config& config);
+// terrain: reuse this one (it must be make_terrain(c) of a configuration with the same
+// terrain_key()); null: build it.
+std::shared_ptr<const World> make_world(const Config& config, std::shared_ptr<const Terrain> terrain = nullptr);
+// What the terrain depends on (its table, the target height, the camera's field and the
+// initial-condition box that size it), as text: equal keys, equal terrains.
+std::string terrain_key(const Config& config);
 
 // Wraps each sensor an environment gets (e.g. to time it); identity when empty.
 using SensorWrapper = std::function<std::unique_ptr<Sensor>(std::unique_ptr<Sensor>)>;

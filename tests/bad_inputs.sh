@@ -5,7 +5,7 @@
 # (default build/release, built with the tests). Writes only into a fresh temporary
 # folder; prints one line per input and the totals. The same cases are ctest tests
 # (tests/test_cli.cmake); this script gives the figure in one go.
-R=$(cd "$(dirname "$0")/.." && pwd); BUILD=${1:-$R/build/release}; P=$BUILD/bin/pinpoint; D=$R/tests/data; FC=$BUILD/bin/flight_computer
+R=$(cd "$(dirname "$0")/.." && pwd); BUILD=$(cd "${1:-$R/build/release}" && pwd); P=$BUILD/bin/pinpoint; D=$R/tests/data; FC=$BUILD/bin/flight_computer
 B=$(mktemp -d "${TMPDIR:-/tmp}/pinpoint_bad_inputs.XXXXXX")
 T=$D/train_tiny.toml
 nice -n 15 $P train --mode image --config $T --out $B/image --updates 1 --threads 1 >/dev/null 2>&1 || echo "setup image failed"

@@ -1,12 +1,12 @@
 #!/bin/bash
-# Generated bad inputs (property-style): every configuration key of `pinpoint config` at
-# values at and beyond its range ends (0, -0, +-1e308, nan, +-inf, 64-bit extremes, a
-# huge string), and every file reader fed special files (a folder, a FIFO, /dev/zero,
-# an empty, a truncated and a binary file). The property: pinpoint never crashes (a
+# Generated bad inputs (property-style): every file reader fed special files (a folder,
+# a FIFO, /dev/zero, an empty, a truncated and a binary file, a missing one) and numeric
+# options at and beyond their ends (the configuration keys are generated in-process by
+# test_config and test_train_config). The property: pinpoint never crashes (a
 # signal, or exit 3 "internal error"), never hangs (killed after 60 s), and a refusal
 # is exit 2 with "pinpoint: error:". Usage: tests/generated_bad_inputs.sh [BUILD_DIR]
 # Writes only into a fresh temporary folder; prints the failures and the totals.
-R=$(cd "$(dirname "$0")/.." && pwd); BUILD=${1:-$R/build/release}; P=$BUILD/bin/pinpoint
+R=$(cd "$(dirname "$0")/.." && pwd); BUILD=$(cd "${1:-$R/build/release}" && pwd); P=$BUILD/bin/pinpoint
 B=$(mktemp -d "${TMPDIR:-/tmp}/pinpoint_generated.XXXXXX")
 trap 'rm -rf "$B"' EXIT
 tried=0; clean=0; crashes=0; hangs=0; other=0
@@ -19,29 +19,8 @@ check() {  # name, args...: exit 0 or a clean refusal is fine
   else other=$((other+1)); echo "OTHER  $name (rc=$rc): $(printf '%s' "$out" | tail -1 | cut -c1-200)"; fi
 }
 
-# 1. Every key of every table, through the parser and validator (pinpoint config).
-values=(0 -0.0 1e308 -1e308 nan inf -inf 9223372036854775807 -9223372036854775808 18446744073709551616
-        0.5 -1 1e-320 '"x"' true '[1, 2]' "\"$(head -c 3000 /dev/zero | tr '\0' a)\"")
-section=""
-while IFS= read -r line; do
-  case "$line" in
-    \[*\]) section=${line#[}; section=${section%]} ;;
-    *" = "*)
-      key=${line%% = *}
-      for v in "${values[@]}"; do
-        printf '[%s]\n%s = %s\n' "$section" "$key" "$v" > $B/k.toml
-        check "config $section.$key = ${v:0:24}" $P config --config $B/k.toml
-      done ;;
-  esac
-done < <($P config | grep -v '^#')
-# The trainer's table.
-printf '[train]\nmode = "image"\n' > $B/t.toml
-for key in $($P config --config $B/t.toml | sed -n '/^\[train\]/,$p' | grep ' = ' | sed 's/ = .*//'); do
-  for v in "${values[@]}"; do
-    printf '[train]\n%s = %s\n' "$key" "$v" > $B/k.toml
-    check "config train.$key = ${v:0:24}" $P config --config $B/k.toml
-  done
-done
+# 1. Every configuration key at and beyond its range ends: in-process, in test_config
+#    (Config.EveryKeyAtItsEndsIsAcceptedOrRefusedCleanly) and test_train_config.
 
 # 2. Every file reader fed special files.
 mkdir -p $B/folder; mkfifo $B/fifo; : > $B/empty; head -c 4096 /dev/urandom > $B/binary
@@ -66,6 +45,8 @@ done
 for v in -1 -9223372036854775808 18446744073709551616 nan inf 1e999; do
   check "eval --seed $v"          $P eval --episodes 1 --seed "$v" --out $B/n.1
   check "eval --threads $v"       $P eval --episodes 1 --threads "$v" --out $B/n.2
+  check "eval --episodes $v"      $P eval --episodes "$v" --out $B/n.8
+  check "optimal --episodes $v"   $P optimal --episodes "$v" --out $B/n.9
   check "render --size $v"        $P render --at 0,0,2000 --size "$v" --out $B/n.3
   check "render --companion $v"   $P render --at 0,0,2000 --companion "$v" --out $B/n.4
   check "optimal --nodes $v"      $P optimal --episodes 1 --nodes "$v" --out $B/n.5

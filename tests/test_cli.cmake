@@ -99,7 +99,7 @@ pinpoint_cli_test(eval_weights_missing EXIT 2 REGEX "does_not_exist.bin: cannot 
 pinpoint_cli_test(eval_weights_garbage EXIT 2 REGEX "scenarios_ok.csv: neither a training checkpoint.*nor a float weight blob"
   ARGS eval --guidance policy --weights ${_data}/scenarios_ok.csv --episodes 2 --out ${_w}/bad_garbage
   NO_FILE ${_w}/bad_garbage/summary.json)
-pinpoint_cli_test(eval_weights_truncated EXIT 2 REGEX "checkpoint_truncated.bin: checkpoint truncated at byte"
+pinpoint_cli_test(eval_weights_truncated EXIT 2 REGEX "checkpoint_truncated.bin: checkpoint without a checksum trailer \\(cut off"
   ARGS eval --guidance policy --weights ${_data}/checkpoint_truncated.bin --episodes 2 --out ${_w}/bad_truncated
   NO_FILE ${_w}/bad_truncated/summary.json)
 pinpoint_cli_test(eval_weights_zemzev EXIT 2 REGEX "--weights: only --guidance policy flies weights"
@@ -241,6 +241,8 @@ pinpoint_cli_test(scenario_binary_header ARGS eval --scenarios ${_bad}/binary_he
   EXIT 2 REGEX "binary_header.csv:1: not a text CSV: the first line \\(50000000 bytes\\)" MAX_CHARS 600 NO_FILE ${_bad}/e5/summary.json)
 pinpoint_cli_test(trajectory_binary_header ARGS render --trajectory ${_bad}/binary_header.csv --out ${_bad}/e6
   EXIT 2 REGEX "binary_header.csv:1: not a trajectory CSV: not a text CSV" MAX_CHARS 600)
+# A huge count in a file without the trailer: read (asked for) and refused without bad_alloc.
+set_tests_properties(cli.checkpoint_huge_count PROPERTIES ENVIRONMENT PINPOINT_UNVERIFIED_CHECKPOINTS=1)
 set_tests_properties(cli.checkpoint_flipped cli.checkpoint_nan cli.export_nan cli.export_flipped cli.checkpoint_huge_count
   cli.blob_flipped cli.scenario_binary_header cli.trajectory_binary_header PROPERTIES FIXTURES_REQUIRED bad_inputs)
 

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "common/error.hpp"
 #include "common/file.hpp"
 
@@ -158,4 +163,40 @@ TEST(Config, OneValueSetByKey) {
   EXPECT_NE(fails("camera.sun_elevation_deg", "95").find("camera.sun_elevation_deg"), std::string::npos);
   EXPECT_NE(fails("sun_elevation_deg", "20").find("SECTION.KEY"), std::string::npos);
   EXPECT_NE(fails("camera.exposure", "0.5\n[vehicle]").find("SECTION.KEY"), std::string::npos);
+}
+
+// Property: every key of every table, at and beyond its range ends and at the special
+// values, is either taken or refused with InputError naming the key - never another
+// exception.
+TEST(Config, EveryKeyAtItsEndsIsAcceptedOrRefusedCleanly) {
+  const std::vector<std::string> values = {"0", "-0.0", "1e308", "-1e308", "nan", "inf", "-inf", "9223372036854775807",
+                                           "-9223372036854775808", "18446744073709551616", "-1", "1e-320", "0.5",
+                                           "\"x\"", "true", "[1, 2]", "\"" + std::string(3000, 'a') + "\""};
+  std::string section;
+  int tried = 0, refused = 0;
+  std::istringstream in(to_toml(Config{}));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') {
+      section = line.substr(1, line.size() - 2);
+      continue;
+    }
+    const std::string key = line.substr(0, line.find(" = "));
+    for (const std::string& v : values) {
+      ++tried;
+      const std::string text = "[" + section + "]\n" + key + " = " + v + "\n";
+      try {
+        (void)parse_config(text, "gen.toml");
+      } catch (const InputError& e) {
+        ++refused;
+        const std::string m = e.what();
+        EXPECT_NE(m.find("gen.toml"), std::string::npos) << text << m;
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << text << "threw " << e.what();
+      }
+    }
+  }
+  std::printf("generated configuration values: %d tried, %d refused cleanly, the rest taken\n", tried, refused);
+  EXPECT_GT(tried, 1000);
 }

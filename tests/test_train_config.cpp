@@ -1,6 +1,11 @@
 // ground/train/train_config: defaults, round trip, [train] overrides, error messages.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "ground/train/train_config.hpp"
 #include "sim/config.hpp"
 #include "common/error.hpp"
@@ -138,4 +143,35 @@ TEST(TrainConfig, RecordedRunTrainTomlIsWrittenBackByteForByte) {
   ASSERT_NE(expected.find(teacher), std::string::npos);
   expected.insert(expected.find(teacher) + teacher.size(), "teacher_checksum = \"\"\n");
   EXPECT_EQ(train_config_toml(parse_train_config(text, path)), expected);
+}
+
+// Property: every [train] key at and beyond its range ends and at the special values is
+// taken or refused with InputError naming the source - never another exception.
+TEST(TrainConfig, EveryKeyAtItsEndsIsAcceptedOrRefusedCleanly) {
+  const std::vector<std::string> values = {"0", "-0.0", "1e308", "-1e308", "nan", "inf", "-inf", "9223372036854775807",
+                                           "-9223372036854775808", "18446744073709551616", "-1", "1e-320", "0.5",
+                                           "\"x\"", "true", "[1, 2]", "\"a\\nb\""};
+  int tried = 0, refused = 0;
+  std::istringstream in(train_config_toml(TrainConfig{}));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == '[') continue;
+    const std::string key = line.substr(0, line.find(" = "));
+    for (const std::string& v : values) {
+      ++tried;
+      const std::string text = "[train]\n" + key + " = " + v + "\n";
+      try {
+        const TrainConfig c = parse_train_config(text, "gen.toml");
+        // What is taken is written back as a table that parses to the same.
+        EXPECT_EQ(train_config_toml(parse_train_config(train_config_toml(c), "back")), train_config_toml(c)) << text;
+      } catch (const InputError& e) {
+        ++refused;
+        EXPECT_NE(std::string(e.what()).find("gen.toml"), std::string::npos) << text << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << text << "threw " << e.what();
+      }
+    }
+  }
+  std::printf("generated [train] values: %d tried, %d refused cleanly, the rest taken\n", tried, refused);
+  EXPECT_GT(tried, 500);
 }

@@ -3,6 +3,8 @@
 // for bit, as an uninterrupted run.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -280,9 +282,13 @@ TEST(Checkpoint, ChecksumFinitenessAndHugeCountsAreCheckedOnLoad) {
   w.str("state"), w.str(""), w.str("");
   w.u64(1), w.i64(0), w.i64(0), w.i64(0), w.f64(0.0), w.u64(0);
   w.u64(std::uint64_t{1} << 62);  // params count
+  // Without a trailer: refused (cut off or written before checksums) unless asked for.
+  EXPECT_NE(error(w.bytes()).find("without a checksum trailer"), std::string::npos) << error(w.bytes());
+  EXPECT_NE(error(bytes.substr(0, bytes.size() - 16)).find("PINPOINT_UNVERIFIED_CHECKPOINTS=1"), std::string::npos);
+  ::setenv("PINPOINT_UNVERIFIED_CHECKPOINTS", "1", 1);
   EXPECT_NE(error(w.bytes()).find("truncated at byte"), std::string::npos) << error(w.bytes());
-  // A file of an older build (no trailer) still reads.
   EXPECT_NO_THROW((void)parse_checkpoint(bytes.substr(0, bytes.size() - 16), "old.bin"));
+  ::unsetenv("PINPOINT_UNVERIFIED_CHECKPOINTS");
 }
 
 // A policy that hovers above the target until the time limit (small errors, no landing)

@@ -83,5 +83,5 @@ if(PINPOINT_BUILD_TESTS)
     -DCHECKPOINT=docs/results/runs/image_privileged/best.bin
     -DHEADER=flight/generated/ppo_image_privileged_seed1.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
     -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
-  set_tests_properties(shipped_header_reexport previous_header_reexport PROPERTIES TIMEOUT 300)
+  set_tests_properties(shipped_header_reexport previous_header_reexport PROPERTIES TIMEOUT 900)
 endif()

@@ -17,6 +17,7 @@
 #include "progress.hpp"
 #include "run_context.hpp"
 #include "sim/results_io.hpp"
+#include "sim/world.hpp"
 
 namespace pinpoint {
 namespace {
@@ -110,9 +111,11 @@ std::vector<EpisodeRecord> fly_cell(const SweepOptions& o, const Cell& cell, con
 void draw_figure(const std::string& out) {
   const std::string script = std::string(PINPOINT_SOURCE_DIR) + "/tools/report/sweep.py";
   if (!std::filesystem::exists(script)) return;
-  const std::string cmd = "python3 '" + script + "' '" + out + "/sweep.csv' '" + out + "/sweep.png' >&2";
+  // Debian's interpreter, which has python3-matplotlib (tools/deps.sh), not whatever
+  // python3 comes first on the PATH.
+  const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "/sweep.csv' '" + out + "/sweep.png' >&2";
   if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "sweep: no figure (python3 with matplotlib?): run %s\n", cmd.c_str());
+    std::fprintf(stderr, "sweep: no figure (/usr/bin/python3 with matplotlib: python3-matplotlib): run %s\n", cmd.c_str());
   }
 }
 
@@ -133,7 +136,9 @@ void run_sweep(const SweepOptions& o) {
   std::string csv = csv_header(axes);
   ProgressLine progress("sweep " + o.guidance + " (" + std::to_string(cells.size()) + " cells)", "episodes");
   const size_t total = cells.size() * scenarios.size();
+  std::shared_ptr<const World> held;  // the last cell's world: the next one reuses its terrain
   for (size_t i = 0; i < cells.size(); ++i) {
+    held = shared_world(cells[i].config);  // built while the last one is held; kept for the cell
     const std::vector<EpisodeRecord> records = fly_cell(o, cells[i], scenarios, progress, i * scenarios.size(), total);
     const std::filesystem::path dir = std::filesystem::path(staged.path()) / "cells" / std::to_string(i);
     std::filesystem::create_directories(dir);

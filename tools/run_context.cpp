@@ -28,6 +28,12 @@ std::vector<Scenario> batch_scenarios(const Config& config, const std::string& f
     return scenarios;
   }
   if (episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(episodes));
+  // A scenario is ~100 bytes and its record more: beyond this a batch is a mistake (and
+  // CLI11 turns what does not fit into 64 bits into the largest value).
+  constexpr int64_t kMaxEpisodes = 100000000;
+  if (episodes > kMaxEpisodes) {
+    throw InputError("--episodes: at most " + std::to_string(kMaxEpisodes) + " per run, got " + std::to_string(episodes));
+  }
   return sample_scenarios(config, seed, episodes);
 }
 

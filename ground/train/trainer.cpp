@@ -192,30 +192,34 @@ EpisodeStats episode_stats(const std::vector<EpisodeOutcome>& episodes) {
   return s;
 }
 
-// The update index that starts a log row, checked: the row has the header's column
-// count and a whole number first (a cut or edited row is refused, never resumed from).
-std::int64_t row_update(const std::string& line, std::size_t columns, const std::string& source, std::size_t line_no) {
-  const std::size_t cells = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+// The update index that starts a log row (a whole number >= 1, or the row is refused).
+std::int64_t row_update(const std::string& line, const std::string& source, std::size_t line_no) {
   const std::string first = line.substr(0, line.find(','));
   std::int64_t u = 0;
   const auto [end, err] = std::from_chars(first.data(), first.data() + first.size(), u);
-  if (cells != columns || err != std::errc() || end != first.data() + first.size() || u < 1) {
-    throw InputError(source + ":" + std::to_string(line_no) + ": not a row of this log (" + std::to_string(cells) + " of " +
-                     std::to_string(columns) + " columns, update '" + first + "'): the file was cut or edited; not resumed");
+  if (err != std::errc() || end != first.data() + first.size() || u < 1) {
+    throw InputError(source + ":" + std::to_string(line_no) + ": not a row of this log (update '" + first.substr(0, 40) +
+                     "'): the file was edited or damaged; not resumed");
   }
   return u;
 }
 
-// Rows of a CSV whose first column is an update index <= `last` (resume drops later ones).
+// Rows of a CSV whose first column is an update index <= `last` (resume drops later ones:
+// their updates were never checkpointed). A kept row must have the header's columns.
 std::string rows_up_to(const std::string& text, const std::string& header, std::int64_t last, const std::string& source,
                        const std::function<void(const std::string&)>& each = {}) {
   std::istringstream in(text);
   std::string line, out = header + "\n";
-  const std::size_t columns = static_cast<std::size_t>(std::count(header.begin(), header.end(), ',')) + 1;
+  const auto columns = std::count(header.begin(), header.end(), ',') + 1;
   std::size_t line_no = 0;
   while (std::getline(in, line)) {
     if (++line_no == 1 || line.empty()) continue;
-    if (row_update(line, columns, source, line_no) > last) continue;
+    if (row_update(line, source, line_no) > last) continue;
+    const auto cells = std::count(line.begin(), line.end(), ',') + 1;
+    if (cells != columns) {
+      throw InputError(source + ":" + std::to_string(line_no) + ": a row of " + std::to_string(cells) + " columns, the header has " +
+                       std::to_string(columns) + " (cut or edited); not resumed");
+    }
     out += line + "\n";
     if (each) each(line);
   }
