@@ -4,9 +4,10 @@
 # the state-mode policies of the recorded runs (GRU and its feed-forward ablation,
 # docs/results/runs/*/best.bin), the image policies through the flight module: the
 # reward-only PPO run (its float blob), the privileged run at the end of its DAgger phase
-# (update 1800) and at its best evaluation in the PPO fine-tuning phase (update 1825), and
-# the shipped policy (the run's best.bin, update 1275 of the DAgger phase) in float and
-# fixed point; then one report (out/results/report.md) with the
+# (update 1800) and at its best evaluation in the PPO fine-tuning phase (update 1825), its
+# best.bin (update 1275, the policy shipped before), and the shipped policy (trained
+# across the operating envelope, docs/results/runs/image_envelope/) in float and fixed
+# point; then one report (out/results/report.md) with the
 # split by engine failure, the learning curves of the recorded runs and the auxiliary
 # head's error against altitude. Also the fuel optimum of every scenario (the reference of
 # the fuel columns), the failure-adaptive guidance, the state-mode GRU trained to adapt
@@ -37,6 +38,7 @@ $pp eval --guidance policy --weights $runs/state_ff/best.bin "${common[@]}" --ou
 $pp eval --guidance policy --weights $runs/image/ppo_image_seed1.blob "${common[@]}" --out $out/image-ppo
 $pp eval --guidance policy --weights $runs/image_privileged/dagger_upd1800.bin "${common[@]}" --out $out/image-dagger1800
 $pp eval --guidance policy --weights $runs/image_privileged/ppo_upd1825.bin "${common[@]}" --out $out/image-ppo1825
+$pp eval --guidance policy --weights $runs/image_privileged/best.bin "${common[@]}" --out $out/image-privileged-1275
 $pp eval --guidance policy --arith float "${common[@]}" --trajectories --out $out/image-float
 $pp eval --guidance policy --arith fixed "${common[@]}" --out $out/image-fixed
 # The classical image-based baseline: terrain-relative navigation + ZEM/ZEV or the
@@ -59,8 +61,9 @@ $pp nav-profile --sizes 64,256 --episodes 20 --seed 1 --config configs/camera_64
   --run "image mode, reward-only PPO=$out/image-ppo" \
   --run "image mode, privileged, end of DAgger (update 1800)=$out/image-dagger1800" \
   --run "image mode, privileged, + PPO fine-tuning (update 1825)=$out/image-ppo1825" \
-  --run "image mode, privileged (shipped), float=$out/image-float" \
-  --run "image mode, privileged (shipped), fixed=$out/image-fixed" \
+  --run "image mode, privileged, one sun and exposure (shipped before, update 1275)=$out/image-privileged-1275" \
+  --run "image mode, privileged across the envelope (shipped), float=$out/image-float" \
+  --run "image mode, privileged across the envelope (shipped), fixed=$out/image-fixed" \
   --run "TRN + ZEM/ZEV, 16 x 16 frames=$out/trn-zemzev-16" \
   --run "TRN + ZEM/ZEV, 64 x 64 frames=$out/trn-zemzev-64" \
   --run "TRN + adaptive, 16 x 16 frames=$out/trn-adaptive-16" \
@@ -69,6 +72,7 @@ $pp nav-profile --sizes 64,256 --episodes 20 --seed 1 --config configs/camera_64
   --train "state feed-forward=$runs/state_ff/train.csv" \
   --train "image, reward-only PPO=$runs/image/train.csv" \
   --train "image, privileged=$runs/image_privileged/train.csv" \
+  --train "image, privileged across the envelope=$runs/image_envelope/train.csv" \
   --aux "image, privileged (shipped checkpoint)=$runs/image_privileged/aux_profile.csv"
 /usr/bin/python3 tools/report/seeds.py --out $out/ablation.md \
   --arm "GRU=$out/adapt-gru-s1,$out/adapt-gru-s2,$out/adapt-gru-s3" \
