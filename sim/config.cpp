@@ -216,6 +216,12 @@ void validate_config(const Config& c, const std::string& source) {
                "/ sun_elevation_above_deg take the sun to [" + fmt_real(el - c.envelope.sun_elevation_below_deg) + ", " +
                    fmt_real(el + c.envelope.sun_elevation_above_deg) + "] deg, outside [0.5, 90] around camera.sun_elevation_deg = " + fmt_real(el));
   }
+  // A field of view beyond 90 degrees is no navigation camera, and the terrain sized to
+  // its footprint grows without bound (a 1 mm lens: 174 degrees, minutes of terrain).
+  if (c.camera.sensor_mm / c.camera.focal_mm > 2.0) {
+    fail_field(source, "camera.focal_mm", "= " + fmt_real(c.camera.focal_mm) + " with camera.sensor_mm = " + fmt_real(c.camera.sensor_mm) +
+                                              " gives a field of view above 90 deg (sensor / focal must be <= 2)");
+  }
   if (c.initial.r_min_m.z() <= 0.0) {
     fail_field(source, "initial.r_min_m", "z = " + fmt_real(c.initial.r_min_m.z()) + " must be above the target (z > 0)");
   }

@@ -116,6 +116,10 @@ cp -r $B/state $B/garbage && printf 'garbage,row\n' >> $B/garbage/train.csv
 run resume_garbage_train_row  $P train --resume --out $B/garbage --updates 2
 cp -r $B/state $B/cut && head -c -40 $B/state/train.csv > $B/cut/train.csv
 run resume_cut_train_row      $P train --resume --out $B/cut --updates 2
+run nav_profile_band_tiny     $P nav-profile --sizes 16 --episodes 1 --band 1e-300 --out $B/q14
+run nav_profile_band_huge     $P nav-profile --sizes 16 --episodes 1 --band 1e300 --out $B/q15
+printf '[camera]\nfocal_mm = 1.0\n' > $B/focal1.toml
+run config_focal_1mm          $P eval --episodes 1 --config $B/focal1.toml --out $B/q16
 echo "bad inputs tried: $tried, refused cleanly: $refused, crashes: $crashes, hangs: $hangs, other: $other"
 rm -rf "$B"
 [ $((crashes + hangs + other)) -eq 0 ]

@@ -102,6 +102,7 @@ TEST(Config, InconsistentFields) {
   EXPECT_NE(error_of("[vehicle]\ndry_mass_kg = 1500\n").find("vehicle.dry_mass_kg"), std::string::npos);
   EXPECT_NE(error_of("[vehicle]\ntmin_n = 7000\n").find("vehicle.tmin_n"), std::string::npos);
   EXPECT_NE(error_of("[initial]\nr_min_m = [2500, 0, 2200]\n").find("initial.r_min_m"), std::string::npos);
+  EXPECT_NE(error_of("[camera]\nfocal_mm = 1.0\n").find("camera.focal_mm"), std::string::npos);
 }
 
 TEST(Config, MissingFile) {

@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "commands.hpp"
+#include "common/format.hpp"
 #include "nav/nav_profile.hpp"
 #include "progress.hpp"
 #include "run_context.hpp"
@@ -63,7 +64,11 @@ class LoggedTrn final : public Guidance {
 void run_nav_profile(const NavProfileOptions& o) {
   const Config base = load_run_config(o.config);
   if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
-  if (!(o.band_m > 0.0)) throw InputError("--band: must be positive, got " + std::to_string(o.band_m));
+  // Bands of at least 1 m and at most 10 km: a tiny band made billions of bins (a size
+  // that overflowed), a huge one a loop that never ended.
+  if (!(o.band_m >= 1.0 && o.band_m <= 10000.0)) {
+    throw InputError("--band: must be in [1, 10000] m, got " + format_double(o.band_m));
+  }
   for (const int n : o.sizes) {
     if (n < 4 || n > 512) throw InputError("--sizes: frame sizes must be in [4, 512], got " + std::to_string(n));
   }
