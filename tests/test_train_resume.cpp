@@ -298,3 +298,40 @@ TEST(TrainerEval, ScoreRanksLandingsAboveSmallErrorsWithoutLanding) {
   EXPECT_LT(eval_score(1.0, 0.5, 1.0), eval_score(3.0, 0.5, 1.0));  // among full successes: the errors
   EXPECT_EQ(eval_score(4.0, 2.0, 1.0), 6.0);
 }
+
+// A checkpoint teacher is recorded by its checksum; a resume refuses a replaced file.
+TEST(TrainerResume, AReplacedTeacherCheckpointIsRefused) {
+  const Config world = test::tiny_world(3.0);
+  const std::string dir = tmpdir("teacher_src");
+  {
+    Trainer t(world, test::tiny_train(Mode::kState), 1, dir, flat_environment_factory(world));
+    t.run(Budget{1, -1.0});
+  }
+  const std::string teacher = dir + "/teacher.bin";
+  std::filesystem::copy_file(dir + "/checkpoint.bin", teacher, std::filesystem::copy_options::overwrite_existing);
+  TrainConfig tc = test::tiny_train(Mode::kState);
+  tc.teacher = teacher;
+  tc.imitation_updates = 2;
+  const std::string run = tmpdir("teacher_run");
+  {
+    Trainer t(world, tc, 2, run, flat_environment_factory(world));
+    t.run(Budget{1, -1.0});
+  }
+  const Checkpoint ck = read_checkpoint(run + "/checkpoint.bin");
+  EXPECT_NE(ck.train_toml.find("teacher_checksum = \""), std::string::npos);
+  EXPECT_EQ(ck.train_toml.find("teacher_checksum = \"\""), std::string::npos) << "not recorded";
+  // The same file resumes; another checkpoint under its name is refused.
+  EXPECT_NO_THROW((void)Trainer::resume(run, [](const Config& c) { return flat_environment_factory(c); }, 1));
+  {
+    const std::string other = tmpdir("teacher_other");
+    Trainer t(world, test::tiny_train(Mode::kState), 7, other, flat_environment_factory(world));
+    t.run(Budget{1, -1.0});
+    std::filesystem::copy_file(other + "/checkpoint.bin", teacher, std::filesystem::copy_options::overwrite_existing);
+  }
+  try {
+    (void)Trainer::resume(run, [](const Config& c) { return flat_environment_factory(c); }, 1);
+    FAIL() << "a replaced teacher was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the teacher checkpoint changed since the run started"), std::string::npos) << e.what();
+  }
+}

@@ -99,9 +99,6 @@ std::string non_finite_field(const Checkpoint& ck) {
 }
 
 void restore(const Checkpoint& ck, Agent& agent, const std::string& source) {
-  // A diverged or forged checkpoint would fly, resume or teach NaN.
-  const std::string bad = non_finite_field(ck);
-  if (!bad.empty()) throw InputError(source + ": the checkpoint's " + bad + " hold a non-finite value (a diverged run?)");
   const auto n = static_cast<std::size_t>(nn::param_count(agent.params()));
   if (ck.params.size() != n || ck.adam_m.size() != n || ck.adam_v.size() != n) {
     throw InputError(source + ": checkpoint holds " + std::to_string(ck.params.size()) +

@@ -46,7 +46,7 @@ std::string non_finite_field(const Checkpoint& ck);
 // The learnable state of `agent` (counters and text fields are left to the caller).
 void capture(Agent& agent, Checkpoint& ck);
 // Writes it back into an agent built from the same configuration; throws InputError
-// (naming `source`) on a size mismatch or a non-finite value.
+// (naming `source`) on a size mismatch (parse_checkpoint refuses non-finite values).
 void restore(const Checkpoint& ck, Agent& agent, const std::string& source);
 
 // A new agent from the checkpoint's [train] configuration and seed, restored from it

@@ -16,6 +16,7 @@
 #include "common/file.hpp"
 #include "bridge/flight_config.hpp"
 #include "common/format.hpp"
+#include "sim/csv.hpp"
 #include "sim/results_io.hpp"
 #include "sim/optimal/adaptive_guidance.hpp"
 #include "sim/zemzev.hpp"
@@ -411,8 +412,9 @@ std::string non_finite_diagnostic(const ppo::UpdateDiagnostics& d) {
 
 void Trainer::check_teacher_file(bool fresh) {
   if (!tc_.has_teacher() || tc_.teacher == "zemzev" || tc_.teacher == "adaptive") return;
-  (void)read_checkpoint(tc_.teacher);  // verified: its trailer is the checksum of its bytes
+  check_readable_file(tc_.teacher, "the teacher checkpoint");
   const std::string bytes = read_file(tc_.teacher, "the teacher checkpoint");
+  (void)parse_checkpoint(bytes, tc_.teacher);  // verified: its trailer is the checksum of its bytes
   std::string sum;
   for (std::size_t i = bytes.size() - 8; i < bytes.size(); ++i) {
     char b[3];
