@@ -15,7 +15,8 @@ namespace pinpoint {
 // (the environments and a guidance that navigates on the terrain).
 std::shared_ptr<const World> shared_world(const Config& config);
 // "zemzev" (the baseline on the true state), "adaptive" (failure-identifying fuel-optimal
-// re-planning on the true state, sim/optimal/), "trn-zemzev" / "trn-adaptive"
+// re-planning on the true state, sim/optimal/), "adaptive-informed" (the same told the
+// failure by the scenario: the privileged teacher, not a flight law), "trn-zemzev" / "trn-adaptive"
 // (ZEM/ZEV / the adaptive guidance on the terrain-relative navigation estimate, nav/) or "policy" (the shipped weights through the
 // flight module, arithmetic "float" or "fixed"); InputError for an unknown name.
 GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith = "float");

@@ -1,6 +1,7 @@
 // ground/train/diagnose: the auxiliary head's error profile of a checkpoint.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -14,27 +15,43 @@ using namespace pinpoint;
 using namespace pinpoint::train;
 
 namespace {
-Checkpoint tiny_checkpoint(double aux_coef, const std::string& name) {
+struct TinyRun {
+  Checkpoint ck;
+  EvalRow eval;  // the trainer's own deterministic evaluation of that checkpoint
+};
+TinyRun tiny_run(double aux_coef, const std::string& name, int eval_episodes = 3) {
   const Config world = test::tiny_world(3.0);
   TrainConfig tc = test::tiny_train(Mode::kState);
   tc.aux_coef = aux_coef;
+  tc.eval_episodes = eval_episodes;
   const auto d = std::filesystem::temp_directory_path() / ("pinpoint_test_diagnose_" + name);
   std::filesystem::remove_all(d);
   Trainer t(world, tc, 5, d.string(), flat_environment_factory(world));
   t.run(Budget{1, -1.0});
-  return t.checkpoint();
+  return {t.checkpoint(), t.evaluate()};
 }
+Checkpoint tiny_checkpoint(double aux_coef, const std::string& name) { return tiny_run(aux_coef, name).ck; }
+bool same(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }  // an empty band is NaN
 }  // namespace
 
 TEST(Diagnose, ProfileCoversEveryStepAndMatchesTheTrainersEvaluation) {
-  const Checkpoint ck = tiny_checkpoint(0.5, "aux");
+  const TinyRun run = tiny_run(0.5, "aux");
+  const Checkpoint& ck = run.ck;
   const auto factory = [](const Config& c) { return flat_environment_factory(c); };
   const AuxProfile p = aux_profile(ck, "ck", factory, 3, 1);
   EXPECT_EQ(p.episodes, 3);
   double n = 0.0;
   for (int k = 0; k < kAuxBins; ++k) n += p.aux.n[k];
   EXPECT_GT(n, 0.0);
-  // The same flights as the trainer's own deterministic evaluation (same family, same bits).
+  // The same flights as the trainer's own deterministic evaluation (same family, same
+  // policy mean, same bits): its terminal errors and every band of the head's error.
+  EXPECT_EQ(p.pos_mean_m, run.eval.pos_mean);
+  EXPECT_EQ(p.vel_mean_mps, run.eval.vel_mean);
+  for (int b = 0; b < kAuxBands; ++b) {
+    EXPECT_TRUE(same(p.aux.pos_rmse(b), run.eval.aux.pos_rmse(b))) << b;
+    EXPECT_TRUE(same(p.aux.vel_rmse(b), run.eval.aux.vel_rmse(b))) << b;
+  }
+  // And on any thread count.
   const AuxProfile q = aux_profile(ck, "ck", factory, 3, 2);
   EXPECT_EQ(p.pos_mean_m, q.pos_mean_m);
   EXPECT_EQ(p.aux.pos_rmse(kAuxBands - 1), q.aux.pos_rmse(kAuxBands - 1));

@@ -35,7 +35,10 @@ TEST(Export, FlightReproducesTrainerActions) {
   std::printf("float max action error %.3g, float->fixed %.3g over %ld steps\n", r.float_errors.max_error,
               r.fixed_errors.max_error, r.float_errors.steps);
   EXPECT_LE(r.float_errors.max_error, 1e-5);
-  EXPECT_LT(r.fixed_errors.max_error, 0.1);
+  // Measured 1.9e-5 of the unit action; the shipped policy's is 3.2e-4 (docs/icd.md, over
+  // longer flights that reach larger activations). Any scaling mistake (a wrong Q shift,
+  // a saturated accumulator) is above 1e-2.
+  EXPECT_LT(r.fixed_errors.max_error, 1e-3);
 
   // Through the executive (input checks, thrust mapping) on the same recorded sequences.
   Agent agent(tc, ck.seed);

@@ -21,8 +21,8 @@ TEST(TrnGuidance, PriorIsTheInitialBox) {
   EXPECT_DOUBLE_EQ(P(4, 4), 60.0 * 60.0 / 12.0);
 }
 
-// Closed loop on the default world at 64 x 64: two dispersed episodes land near the
-// target flying only the navigation estimate, every step is reported, the navigation
+// Closed loop on the default world at 64 x 64: two dispersed episodes land (inside the
+// success box) flying only the navigation estimate, every step is reported, the navigation
 // error lands in the episode record, and a second flight repeats the first bit for bit.
 TEST(TrnGuidance, LandsOnTheDefaultWorldAt64Px) {
   Config c;
@@ -45,7 +45,10 @@ TEST(TrnGuidance, LandsOnTheDefaultWorldAt64Px) {
     ASSERT_TRUE(std::isfinite(r.nav_pos_err_m));
     EXPECT_LT(r.nav_pos_err_m, 10.0) << s.id;
     EXPECT_LT(r.nav_vel_err_mps, 1.0) << s.id;
-    EXPECT_LT(r.pos_err_m, 20.0) << s.id;
+    // Landed: inside the success box of the episode (5 m, 2 m/s; measured 0.80 m and
+    // 0.22 m/s, 0.57 m and 0.14 m/s).
+    EXPECT_LT(r.pos_err_m, c.episode.r_lim_m) << s.id;
+    EXPECT_LT(r.vel_err_mps, c.episode.v_lim_mps) << s.id;
     nav::TrnZemZevGuidance again(map, c);
     const EpisodeRecord r2 = fly_episode(*env, again, s, episode_noise_seed(1, s.id));
     EXPECT_EQ(r2.pos_err_m, r.pos_err_m);

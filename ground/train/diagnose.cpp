@@ -21,10 +21,9 @@ AuxProfile aux_profile(const Checkpoint& ck, const std::string& source,
   AuxProfile p;
   p.aux = c.aux;
   p.episodes = static_cast<int>(c.episodes.size());
-  for (const auto& e : c.episodes) {
-    p.pos_mean_m += e.record.pos_err_m / p.episodes;
-    p.vel_mean_mps += e.record.vel_err_mps / p.episodes;
-  }
+  const EpisodeStats st = episode_stats(c.episodes);  // as the trainer's eval.csv sums them
+  p.pos_mean_m = st.pos_mean;
+  p.vel_mean_mps = st.vel_mean;
   return p;
 }
 

@@ -55,8 +55,11 @@ struct TrainConfig {
   //     from imitation_coef to 0 over imitation_anneal_updates updates.
   // teacher: "none", "zemzev" (ZEM/ZEV on the true state, the episode's true gravity and
   // mass), "adaptive" (the failure-adaptive guidance on the true state, which identifies
-  // the failure and re-plans near the fuel optimum: ~1.4 s of CPU per episode) or the
-  // path of a state-mode training checkpoint (its mean action).
+  // the failure and re-plans near the fuel optimum: ~1.4 s of CPU per episode; its
+  // identification compares its own command with the motion, which is the student's when
+  // the student flies), "adaptive-informed" (the same told the failure by the scenario:
+  // labels right whoever flies) or the path of a state-mode training checkpoint (its mean
+  // action).
   std::string teacher = "none";
   // Recorded by a run with a checkpoint teacher: its checksum (the file's trailer), so a
   // resume refuses a teacher file that was replaced. Empty: not recorded yet.

@@ -166,12 +166,6 @@ const std::string& eval_csv_header() {
 std::string UpdateRow::csv() const { return train_csv().row(*this); }
 std::string EvalRow::csv() const { return eval_csv().row(*this); }
 
-namespace {
-// Means and maxima of one collection's terminal records (train.csv and eval.csv rows).
-struct EpisodeStats {
-  double mean_return = 0, pos_mean = 0, pos_max = 0, vel_mean = 0, vel_max = 0, fuel_mean = 0, success = 0;
-  int out_of_terrain = 0;
-};
 EpisodeStats episode_stats(const std::vector<EpisodeOutcome>& episodes) {
   EpisodeStats s;
   for (const auto& e : episodes) {
@@ -192,6 +186,8 @@ EpisodeStats episode_stats(const std::vector<EpisodeOutcome>& episodes) {
   s.success /= n;
   return s;
 }
+
+namespace {
 
 // The update index that starts a log row (a whole number >= 1, or the row is refused).
 std::int64_t row_update(const std::string& line, const std::string& source, std::size_t line_no) {
@@ -326,8 +322,8 @@ GuidanceFactory Trainer::make_teacher(const TrainConfig& tc, const Config& confi
     const ZemZevParams p = zemzev_params(config);
     return [p] { return std::make_unique<ZemZevGuidance>(p); };
   }
-  if (tc.teacher == "adaptive") {
-    const AdaptiveParams p = adaptive_params(config);
+  if (tc.teacher == "adaptive" || tc.teacher == "adaptive-informed") {
+    const AdaptiveParams p = adaptive_params(config, tc.teacher == "adaptive-informed");
     return [p] { return std::make_unique<AdaptiveGuidance>(p); };
   }
   const Checkpoint ck = read_checkpoint(tc.teacher);
@@ -411,7 +407,9 @@ std::string non_finite_diagnostic(const ppo::UpdateDiagnostics& d) {
 }  // namespace
 
 void Trainer::check_teacher_file(bool fresh) {
-  if (!tc_.has_teacher() || tc_.teacher == "zemzev" || tc_.teacher == "adaptive") return;
+  if (!tc_.has_teacher() || tc_.teacher == "zemzev" || tc_.teacher == "adaptive" || tc_.teacher == "adaptive-informed") {
+    return;
+  }
   check_readable_file(tc_.teacher, "the teacher checkpoint");
   const std::string bytes = read_file(tc_.teacher, "the teacher checkpoint");
   (void)parse_checkpoint(bytes, tc_.teacher);  // verified: its trailer is the checksum of its bytes

@@ -86,6 +86,14 @@ inline double eval_score(double pos_mean_m, double vel_mean_mps, double success_
   return pos_mean_m + vel_mean_mps + kMissedLandingScore * (1.0 - success_rate);
 }
 
+// Means and maxima of one collection's terminal records (train.csv and eval.csv rows,
+// pinpoint diagnose): the one place they are summed.
+struct EpisodeStats {
+  double mean_return = 0, pos_mean = 0, pos_max = 0, vel_mean = 0, vel_max = 0, fuel_mean = 0, success = 0;
+  int out_of_terrain = 0;
+};
+EpisodeStats episode_stats(const std::vector<EpisodeOutcome>& episodes);
+
 using FactoryMaker = std::function<EnvironmentFactory(const Config&)>;
 
 class Trainer {

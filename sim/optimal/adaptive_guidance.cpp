@@ -5,8 +5,9 @@
 
 namespace pinpoint {
 
-AdaptiveParams adaptive_params(const Config& config) {
+AdaptiveParams adaptive_params(const Config& config, bool informed) {
   AdaptiveParams p;
+  p.informed = informed;
   Scenario nominal;
   p.vehicle = descent_problem(config, nominal);
   p.failure_factor_min = config.dispersion.failure_factor_min;
@@ -15,13 +16,29 @@ AdaptiveParams adaptive_params(const Config& config) {
   p.fallback = zemzev_params(config);
   p.landing_pos_m = config.episode.r_lim_m;
   p.landing_vel_mps = config.episode.v_lim_mps;
+  if (informed) {
+    // A labeller runs on every training step: a coarser plan (6 s intervals, a 60 s scan
+    // of the final time on 6 intervals, one linearisation, a re-plan every 30 s) costs
+    // about 80 ms of CPU per episode instead of 600 ms and flies as well (40 episodes:
+    // 123.3 kg against 122.9 kg, all landed within 0.1 m; docs/results.md).
+    p.plan_dt_s = 6.0;
+    p.optimal.search_nodes = 6;
+    p.optimal.scan_step_s = 60.0;
+    p.replan_period_s = 30.0;
+    p.optimal.passes = 1;
+  }
   return p;
 }
 
-void AdaptiveGuidance::reset(const Scenario&) {
-  axis_.fill(Axis::kUnknown);
+void AdaptiveGuidance::reset(const Scenario& scenario) {
+  axis_.fill(p_.informed ? Axis::kHealthy : Axis::kUnknown);
   cap_n_.fill(p_.vehicle.tmax_n);
-  step_ = 0;
+  if (p_.informed && scenario.failure_axis >= 0 && scenario.failure_axis < 3) {
+    const auto a = static_cast<size_t>(scenario.failure_axis);
+    axis_[a] = Axis::kFailed;
+    cap_n_[a] = scenario.failure_factor * p_.vehicle.tmax_n;
+  }
+  step_ = p_.informed ? 2 : 0;  // informed: nothing to probe
   last_cmd_n_ = Vec3::Zero();
   replan_now_ = true;
   plan_ = OptimalTrajectory{};
@@ -32,7 +49,7 @@ void AdaptiveGuidance::reset(const Scenario&) {
 
 void AdaptiveGuidance::identify(const Observation& obs) {
   const double dt = obs.t_s - last_t_;
-  if (step_ == 0 || !(dt > 0.0)) return;
+  if (p_.informed || step_ == 0 || !(dt > 0.0)) return;
   // Constant thrust over the step: dv = g dt + T int dt / m, and int dt / m = dt / m_mid
   // to a relative 1e-8 for the mass change of one step.
   const double m_mid = 0.5 * (last_m_ + obs.truth.m_kg);

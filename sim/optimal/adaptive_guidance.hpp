@@ -18,6 +18,13 @@
 // correction towards the planned state (the plan's own zero-order-hold solution at that
 // time), times the current mass. When the target cannot be reached it flies the closest
 // descent (the planner's terminal state is elastic); without any plan, ZEM/ZEV.
+//
+// Informed (`informed`, `--guidance adaptive-informed`, the trainer's teacher
+// "adaptive-informed"): the same planner told the failure by the scenario at reset, with
+// no probes and no identification. Not a flight law (no flight computer knows its failure
+// beforehand): the privileged teacher of the image policy, whose labels stay right when
+// the student flies (identification compares the teacher's own command with the motion,
+// which the student's command made), and an upper bound on what identification can buy.
 #pragma once
 #include <array>
 
@@ -41,10 +48,11 @@ struct AdaptiveParams {
   double plan_thrust_margin = 0.95;  // the plan's thrust bounds, x the identified ones
   double landing_pos_m = 5.0;    // the success box (episode.r_lim_m, v_lim_mps): a plan
   double landing_vel_mps = 2.0;  //   missing by a hundredth of it is good enough to fly
+  bool informed = false;         // told the failure at reset (a privileged teacher)
   OptimalOptions optimal;
   ZemZevParams fallback;
 };
-AdaptiveParams adaptive_params(const Config& config);
+AdaptiveParams adaptive_params(const Config& config, bool informed = false);
 
 class AdaptiveGuidance final : public Guidance {
  public:
