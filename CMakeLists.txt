@@ -20,6 +20,9 @@ if(NOT PINPOINT_FLIGHT_ONLY)
   include(PinpointSimd)
 endif()
 
+if(PINPOINT_FLIGHT_ONLY AND PINPOINT_BUILD_TESTS)
+  enable_testing()  # the flight-only host builds (flight-ubsan) run their tests from the top
+endif()
 add_subdirectory(flight)
 
 if(NOT PINPOINT_FLIGHT_ONLY)

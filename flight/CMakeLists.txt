@@ -99,6 +99,12 @@ endif()
 
 set(_compare ${CMAKE_CURRENT_SOURCE_DIR}/cmake/compare_output.cmake)
 
+# A flight-only build (the sanitizer build below) runs its host tests and stops here.
+if(PINPOINT_FLIGHT_ONLY)
+  add_test(NAME flight_hash_host COMMAND flight_hash)
+  return()
+endif()
+
 # The host run of the test program (its line is the reference of the cross runs).
 add_test(NAME flight_hash_host COMMAND flight_hash)
 set_tests_properties(flight_hash_host PROPERTIES
@@ -110,10 +116,29 @@ add_test(NAME flight_no_heap_symbols COMMAND ${CMAKE_COMMAND}
   -DNM=${PINPOINT_NM} -DFILES=$<TARGET_FILE:pinpoint_flight>
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_no_heap.cmake)
 
+# The flight tests under UndefinedBehaviorSanitizer (a flight-only host build of the same
+# sources, every finding fatal): signed overflow, shifts, out-of-bounds indexing of
+# fixed arrays, misaligned loads. ctest flight_tests_ubsan runs its whole suite.
+include(ExternalProject)
+option(PINPOINT_FLIGHT_UBSAN "Build the flight tests once more under UBSan (ctest flight_tests_ubsan)" ON)
+if(PINPOINT_FLIGHT_UBSAN)
+  set(_dir ${CMAKE_BINARY_DIR}/flight-ubsan)
+  set(_san "-fsanitize=undefined -fno-sanitize-recover=all -fno-omit-frame-pointer")
+  ExternalProject_Add(flight_ubsan
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${_dir}
+    CMAKE_ARGS -DPINPOINT_FLIGHT_ONLY=ON -DPINPOINT_FLIGHT_HOST_TESTS=ON -DPINPOINT_BUILD_BENCHMARKS=OFF
+               -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS=${_san}
+               -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=undefined
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON)
+  add_test(NAME flight_tests_ubsan COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${_dir} --output-on-failure --no-tests=error)
+  set_tests_properties(flight_tests_ubsan PROPERTIES TIMEOUT 600 ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+endif()
+
 # Cross builds of the same sources (this repository, flight only) and their hash checks.
 # A missing cross compiler or emulator does not skip the check: the test is registered
 # as failing, with the reason.
-include(ExternalProject)
 set(_toolchains ${PROJECT_SOURCE_DIR}/cmake/toolchains)
 
 find_program(PINPOINT_AARCH64_CXX aarch64-linux-gnu-g++)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <type_traits>
 
@@ -143,6 +144,28 @@ TYPED_TEST(FlightExecutive, FrameOlderThanTheLastAccepted) {
   ASSERT_EQ(fl::init(*this->g_, this->cfg_, *this->blob_), fl::InitStatus::kOk);
   this->expect_fault(fl::kFaultFrameStale, [this] { this->frame_.t_us = -kPeriod; });
 }
+// Time stamps at the int64 ends are faults, never arithmetic overflow (ctest
+// flight_tests_ubsan runs this under UBSan, where an overflow aborts).
+TYPED_TEST(FlightExecutive, FrameStampedAtTheInt64EndsIsStale) {
+  this->expect_fault(fl::kFaultFrameStale, [this] { this->frame_.t_us = std::numeric_limits<fl::TimeUs>::min(); });
+}
+TYPED_TEST(FlightExecutive, CallAtTheInt64EndIsOffRate) {
+  this->expect_fault(fl::kFaultOffRate, [this] {
+    this->t_ = std::numeric_limits<fl::TimeUs>::max();
+    this->frame_.t_us = this->t_ - 15000;
+  });
+}
+TYPED_TEST(FlightExecutive, FirstCallAtTheInt64EndsThenAFullPeriodLater) {
+  this->clean(0);
+  this->t_ = std::numeric_limits<fl::TimeUs>::min();
+  this->frame_.t_us = this->t_;
+  const fl::StepOutput first = this->again();
+  EXPECT_EQ(this->faults(first), 0u);
+  this->t_ += kPeriod;
+  this->frame_.t_us = this->t_ - 15000;
+  EXPECT_EQ(this->faults(this->again()), 0u);
+}
+
 TYPED_TEST(FlightExecutive, BlankFrame) {
   this->expect_fault(fl::kFaultFrameBlank, [this] {
     for (float& p : this->frame_.pixels) p = 0.0f;

@@ -37,9 +37,34 @@ std::vector<std::string> eval_rows(const std::string& csv_path) {
   return rows;
 }
 
-void check_resume(Mode mode, bool privileged = false) {
-  const Config world = test::tiny_world(3.0);
+// shipped: the recipe of configs/train_image_*.toml in image mode on the rendered camera:
+// the operating envelope (sun grid, gain, noise, boresight, altimeter bias), the noisy
+// altimeter, standardised frames, the failure-aware teacher, the failure head and the
+// oversampled vertical failures, on top of `privileged`.
+void check_resume(Mode mode, bool privileged = false, bool shipped = false) {
+  Config world = test::tiny_world(3.0);
   TrainConfig tc = test::tiny_train(mode);
+  FactoryMaker make = [](const Config& c) { return flat_environment_factory(c); };
+  if (shipped) {
+    EnvelopeParams& e = world.envelope;
+    e.sun_elevation_below_deg = 10.0;
+    e.sun_elevation_above_deg = 10.0;
+    e.sun_elevation_steps = 2;
+    e.sun_azimuth_steps = 1;
+    e.gain_spread = 0.2;
+    e.noise_sigma_max = 0.02;
+    e.boresight_sigma_deg = 0.05;
+    e.boresight_jitter_deg = 0.01;
+    e.altimeter_bias_frac_sigma = 0.003;
+    world.altimeter.alt_sigma_m = 1.0;
+    world.altimeter.alt_sigma_frac = 0.002;
+    tc.frame_norm = "standardise";
+    tc.aux_failure = true;
+    tc.hard_failure_share = 0.5;
+    // Built once (terrain and two radiance maps): the resumed trainer gets the same world.
+    const EnvironmentFactory rendered = training_environment_factory(world, mode);
+    make = [rendered](const Config&) { return rendered; };
+  }
   if (privileged) {  // teacher share, imitation noise, aux head, asymmetric critic, shards
     tc.teacher = "zemzev";
     tc.imitation_updates = 2;
@@ -49,28 +74,29 @@ void check_resume(Mode mode, bool privileged = false) {
     tc.aux_coef = 0.5;
     tc.critic = "privileged";
     tc.ppo.shards = 2;
+    if (shipped) tc.teacher = "adaptive-informed";
   }
   // The learning-rate schedule and the periodic evaluation must survive a resume too.
   tc.lr_final = 2e-4;
   tc.lr_decay_updates = 2;
   tc.eval_every = 1;
   tc.eval_episodes = 2;
-  const std::string tag = std::string(mode_name(mode)) + (privileged ? "_priv" : "");
+  const std::string tag = std::string(mode_name(mode)) + (privileged ? "_priv" : "") + (shipped ? "_shipped" : "");
   const std::string a = tmpdir("a_" + tag);
   const std::string b = tmpdir("b_" + tag);
   {
-    Trainer t(world, tc, 42, a, flat_environment_factory(world));
+    Trainer t(world, tc, 42, a, make(world));
     std::vector<std::int64_t> seen;
     t.run(Budget{3, -1.0}, [&](const UpdateRow& r) { seen.push_back(r.update); });
     EXPECT_EQ(seen, (std::vector<std::int64_t>{1, 2, 3}));
   }
   {
-    Trainer t(world, tc, 42, b, flat_environment_factory(world));
+    Trainer t(world, tc, 42, b, make(world));
     t.run(Budget{2, -1.0});
   }
   {
     // Resumed in a fresh trainer (as after a kill), with another worker count.
-    auto t = Trainer::resume(b, [](const Config& c) { return flat_environment_factory(c); }, 2);
+    auto t = Trainer::resume(b, make, 2);
     EXPECT_EQ(t->updates(), 2);
     t->run(Budget{3, -1.0});
     EXPECT_EQ(t->updates(), 3);
@@ -104,6 +130,9 @@ TEST(TrainerResume, StateModeIsBitIdentical) { check_resume(Mode::kState); }
 TEST(TrainerResume, ImageModeIsBitIdentical) { check_resume(Mode::kImage); }
 // The privileged-training schedule crosses from imitation to PPO across the resume.
 TEST(TrainerResume, PrivilegedTrainingIsBitIdentical) { check_resume(Mode::kState, true); }
+// The shipped recipe: image mode on rendered frames across the envelope, taught by the
+// failure-aware guidance, with every privileged aid.
+TEST(TrainerResume, ShippedRecipeOnTheCameraIsBitIdentical) { check_resume(Mode::kImage, true, true); }
 
 TEST(TrainConfigSchedule, LearningRateDecaysLinearlyThenHolds) {
   TrainConfig tc;
