@@ -61,3 +61,27 @@ TEST(AdaptiveGuidance, WithoutAFailureFindsAllProbedAxesHealthyAndLands) {
   EXPECT_EQ(g.axis_state(0), AdaptiveGuidance::Axis::kHealthy);
   EXPECT_EQ(g.axis_state(2), AdaptiveGuidance::Axis::kHealthy);
 }
+
+// Informed (the privileged teacher): told the failure at reset, it knows the failed axis
+// and its exact cap before the first step, probes nothing (the first command is the
+// plan's, not probe_factor x Tmax on the vertical axis) and lands the hard case.
+TEST(AdaptiveGuidance, InformedKnowsTheFailureAtResetAndLands) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  const AdaptiveParams p = adaptive_params(c, true);
+  EXPECT_TRUE(p.informed);
+  AdaptiveGuidance g(p);
+  const Scenario s = hard_vertical_failure();
+  g.reset(s);
+  EXPECT_EQ(g.axis_state(2), AdaptiveGuidance::Axis::kFailed);
+  EXPECT_DOUBLE_EQ(g.axis_cap_n(2), 0.55 * c.vehicle.tmax_n);
+  EXPECT_EQ(g.axis_state(0), AdaptiveGuidance::Axis::kHealthy);
+  EXPECT_EQ(g.axis_state(1), AdaptiveGuidance::Axis::kHealthy);
+  const Observation& o = env.reset(s, 1);
+  const Vec3 first = g.command_n(o);
+  EXPECT_LE(std::abs(first.z()), 0.55 * c.vehicle.tmax_n * (1.0 + 1e-9)) << "a probe, or beyond the known cap";
+  EXPECT_EQ(g.plans(), 1);
+  AdaptiveGuidance f(p);
+  const EpisodeRecord r = fly_episode(env, f, s, 1);
+  EXPECT_TRUE(r.success) << r.pos_err_m << " m " << r.vel_err_mps << " m/s";
+}

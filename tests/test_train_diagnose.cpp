@@ -1,6 +1,7 @@
 // ground/train/diagnose: the auxiliary head's error profile of a checkpoint.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -73,4 +74,38 @@ TEST(Diagnose, RefusesACheckpointWithoutAuxiliaryHead) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("plain.bin: the checkpoint has no auxiliary state head"), std::string::npos);
   }
+}
+
+// A head that regresses the failure reports its identification per time bin over the
+// steps of failure episodes (every episode fails here); a head without it reports none.
+TEST(Diagnose, FailureReadOutAgainstTimeSinceTheStart) {
+  Config world = test::tiny_world(3.0);
+  world.dispersion.failure_probability = 1.0;
+  TrainConfig tc = test::tiny_train(Mode::kState);
+  tc.aux_coef = 0.5;
+  tc.aux_failure = true;
+  const auto d = std::filesystem::temp_directory_path() / "pinpoint_test_diagnose_failure";
+  std::filesystem::remove_all(d);
+  Trainer t(world, tc, 5, d.string(), flat_environment_factory(world));
+  t.run(Budget{1, -1.0});
+  const auto factory = [](const Config& c) { return flat_environment_factory(c); };
+  const AuxProfile p = aux_profile(t.checkpoint(), "ck", factory, 4, 1);
+  ASSERT_TRUE(p.failure_head);
+  double steps = 0.0;
+  for (int k = 0; k < kFailureIdBins; ++k) {
+    steps += p.aux.failure.n[k];
+    EXPECT_LE(p.aux.failure.axis_right[k], p.aux.failure.n[k]);
+    if (k >= 2) {
+      EXPECT_EQ(p.aux.failure.n[k], 0.0) << "3 s episodes reach no later bin";
+    }
+  }
+  double all = 0.0;
+  for (int k = 0; k < kAuxBins; ++k) all += p.aux.n[k];
+  EXPECT_EQ(steps, all);  // every step of every (failed) episode
+  const std::string csv = failure_id_csv(p);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "t_lo_s,t_hi_s,steps,axis_accuracy,factor_abs_err_mean");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);  // header, [0, 2), [2, 5)
+  const AuxProfile q = aux_profile(tiny_checkpoint(0.5, "nofail"), "ck", factory, 2, 1);
+  EXPECT_FALSE(q.failure_head);
+  EXPECT_EQ(q.aux.failure.n[0], 0.0);
 }

@@ -1,7 +1,9 @@
 // pinpoint diagnose --checkpoint FILE [--episodes N] [--threads T] --out DIR
 // The auxiliary state head of an image- or state-mode checkpoint flown over N
 // deterministic evaluation episodes of its run (ground/train/diagnose.hpp): DIR/aux_profile.csv
-// with the head's position and velocity RMS error per 100 m of height above the target.
+// with the head's position and velocity RMS error per 100 m of height above the target,
+// and for a head that regresses the failure DIR/failure_id.csv: its identification
+// against the time since the start.
 #include <cstdio>
 #include <filesystem>
 
@@ -24,7 +26,7 @@ void add_diagnose_command(CLI::App& app) {
   cmd->add_option("--checkpoint", opt->checkpoint, "Training checkpoint (checkpoint.bin or best.bin)")->required();
   cmd->add_option("--episodes", opt->episodes, "Deterministic evaluation episodes of the run")->capture_default_str();
   cmd->add_option("--threads", opt->threads, "Worker threads (results do not depend on it)")->capture_default_str();
-  cmd->add_option("--out", opt->out, "Output folder (aux_profile.csv)")->required();
+  cmd->add_option("--out", opt->out, "Output folder (aux_profile.csv, failure_id.csv)")->required();
   cmd->callback([opt]() {
     const Options& o = *opt;
     if (o.episodes < 1) throw InputError("diagnose: --episodes must be >= 1, not " + std::to_string(o.episodes));
@@ -49,6 +51,19 @@ void add_diagnose_command(CLI::App& app) {
                   p.aux.pos_rmse(b), p.aux.vel_rmse(b));
     }
     std::printf("diagnose: wrote %s\n", path.c_str());
+    if (p.failure_head) {
+      const std::string fpath = (std::filesystem::path(o.out) / "failure_id.csv").string();
+      write_file_atomic(fpath, train::failure_id_csv(p));
+      const train::FailureId& f = p.aux.failure;
+      for (int k = 0; k < train::kFailureIdBins; ++k) {
+        if (f.n[k] <= 0) continue;
+        std::printf("diagnose: t in [%g, %s) s: failure axis right %.1f %% of steps, factor error %.3f (mean)\n",
+                    train::kFailureIdStartS[k],
+                    k + 1 < train::kFailureIdBins ? std::to_string(static_cast<int>(train::kFailureIdStartS[k + 1])).c_str() : "inf",
+                    100.0 * f.axis_right[k] / f.n[k], f.factor_abs_err[k] / f.n[k]);
+      }
+      std::printf("diagnose: wrote %s\n", fpath.c_str());
+    }
   });
 }
 

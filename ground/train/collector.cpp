@@ -30,7 +30,24 @@ int aux_band(double z_m) {
   return b;
 }
 
+void FailureId::add(const FailureId& o) {
+  for (int k = 0; k < kFailureIdBins; ++k) {
+    n[k] += o.n[k];
+    axis_right[k] += o.axis_right[k];
+    factor_abs_err[k] += o.factor_abs_err[k];
+  }
+}
+
+void FailureId::add_step(double t_s, bool axis_right_now, double factor_abs_err_now) {
+  int k = 0;
+  while (k + 1 < kFailureIdBins && t_s >= kFailureIdStartS[k + 1]) ++k;
+  n[k] += 1.0;
+  axis_right[k] += axis_right_now ? 1.0 : 0.0;
+  factor_abs_err[k] += factor_abs_err_now;
+}
+
 void AuxBands::add(const AuxBands& o) {
+  failure.add(o.failure);
   for (int k = 0; k < kAuxBins; ++k) {
     n[k] += o.n[k];
     pos_sq[k] += o.pos_sq[k];
@@ -189,6 +206,12 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
         ve += dv * dv;
       }
       ep_aux.add_step(obs->truth.r_m.z(), pe, ve);
+      if (w.aux.out() == ppo::kAuxTargets && sc.failure_axis >= 0) {
+        int axis = 0;
+        for (int i = 1; i < 3; ++i) axis = w.aux_y(6 + i, 0) > w.aux_y(6 + axis, 0) ? i : axis;
+        const double factor = 1.0 - w.aux_y(9, 0) * ppo::kAuxFailureScale;
+        ep_aux.failure.add_step(obs->t_s, axis == sc.failure_axis, std::abs(factor - sc.failure_factor));
+      }
     }
     w.inference_s += seconds(t0, Clock::now());
     if (rec != nullptr) {

@@ -64,7 +64,22 @@ inline constexpr int kAuxBandFirstBin[kAuxBands + 1] = {0, 1, 5, 10, 20, kAuxBin
 int aux_bin(double z_m);
 int aux_band(double z_m);
 
+// The failure read-out of a head that regresses it ([train] aux_failure), per time since
+// the episode's start (bins of kFailureIdStartS: lower edges, the last one open), over
+// the steps of episodes with a failure: how often the largest of the three axis outputs
+// is the failed axis, and the mean |factor_hat - factor|.
+inline constexpr int kFailureIdBins = 7;
+inline constexpr double kFailureIdStartS[kFailureIdBins] = {0.0, 2.0, 5.0, 10.0, 20.0, 40.0, 80.0};
+struct FailureId {
+  double n[kFailureIdBins] = {};
+  double axis_right[kFailureIdBins] = {};
+  double factor_abs_err[kFailureIdBins] = {};
+  void add(const FailureId& o);
+  void add_step(double t_s, bool axis_right_now, double factor_abs_err_now);
+};
+
 struct AuxBands {
+  FailureId failure;  // empty unless the head regresses the failure
   double n[kAuxBins] = {};
   double pos_sq[kAuxBins] = {};  // sum of ||r_hat - r||^2 [m^2]
   double vel_sq[kAuxBins] = {};  // sum of ||v_hat - v||^2 [(m/s)^2]

@@ -20,6 +20,7 @@ AuxProfile aux_profile(const Checkpoint& ck, const std::string& source,
   const Collection c = col.collect(*agent, ck.seed, kEvalFamily, 0, episodes, true);
   AuxProfile p;
   p.aux = c.aux;
+  p.failure_head = agent->aux.out() == ppo::kAuxTargets;
   p.episodes = static_cast<int>(c.episodes.size());
   const EpisodeStats st = episode_stats(c.episodes);  // as the trainer's eval.csv sums them
   p.pos_mean_m = st.pos_mean;
@@ -35,6 +36,19 @@ std::string aux_profile_csv(const AuxProfile& p) {
     os << format_double(k * kAuxBinM) << ',' << (k + 1 < kAuxBins ? format_double((k + 1) * kAuxBinM) : "inf") << ','
        << static_cast<long>(p.aux.n[k]) << ',' << format_double(p.aux.bin_pos_rmse(k)) << ','
        << format_double(p.aux.bin_vel_rmse(k)) << '\n';
+  }
+  return os.str();
+}
+
+std::string failure_id_csv(const AuxProfile& p) {
+  std::ostringstream os;
+  os << "t_lo_s,t_hi_s,steps,axis_accuracy,factor_abs_err_mean\n";
+  const FailureId& f = p.aux.failure;
+  for (int k = 0; k < kFailureIdBins; ++k) {
+    if (f.n[k] <= 0) continue;
+    os << format_double(kFailureIdStartS[k]) << ',' << (k + 1 < kFailureIdBins ? format_double(kFailureIdStartS[k + 1]) : "inf")
+       << ',' << static_cast<long>(f.n[k]) << ',' << format_double(f.axis_right[k] / f.n[k]) << ','
+       << format_double(f.factor_abs_err[k] / f.n[k]) << '\n';
   }
   return os.str();
 }

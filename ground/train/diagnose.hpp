@@ -15,6 +15,7 @@ namespace pinpoint::train {
 
 struct AuxProfile {
   AuxBands aux;
+  bool failure_head = false;  // the head also regresses the failure (aux.failure is filled)
   int episodes = 0;
   double pos_mean_m = 0.0, vel_mean_mps = 0.0;  // the flights' terminal errors
 };
@@ -26,5 +27,8 @@ AuxProfile aux_profile(const Checkpoint& ck, const std::string& source,
 
 // CSV: z_lo_m,z_hi_m,steps,pos_rmse_m,vel_rmse_mps (one row per non-empty bin).
 std::string aux_profile_csv(const AuxProfile& p);
+// CSV: t_lo_s,t_hi_s,steps,axis_accuracy,factor_abs_err_mean (the failure read-out against
+// the time since the start, over the episodes with a failure; one row per non-empty bin).
+std::string failure_id_csv(const AuxProfile& p);
 
 }  // namespace pinpoint::train

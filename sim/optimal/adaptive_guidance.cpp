@@ -17,14 +17,16 @@ AdaptiveParams adaptive_params(const Config& config, bool informed) {
   p.landing_pos_m = config.episode.r_lim_m;
   p.landing_vel_mps = config.episode.v_lim_mps;
   if (informed) {
-    // A labeller runs on every training step: a coarser plan (6 s intervals, a 60 s scan
-    // of the final time on 6 intervals, one linearisation, a re-plan every 30 s) costs
-    // about 80 ms of CPU per episode instead of 600 ms and flies as well (40 episodes:
-    // 123.3 kg against 122.9 kg, all landed within 0.1 m; docs/results.md).
+    // A labeller runs on every training step, mostly off its own plan (the student flies):
+    // a coarser plan (6 s intervals, a 60 s scan of the final time on 6 intervals, one
+    // linearisation) re-planned from the current state every 3 s, so that a label is the
+    // optimum from where the student is, not a pull back to a stale plan (re-planned every
+    // 30 s, the labels saturated and the student did not learn). About 170 ms of CPU per
+    // episode instead of 600 ms; 40 episodes: 124.6 kg against 122.9 kg, all within 0.1 m.
     p.plan_dt_s = 6.0;
     p.optimal.search_nodes = 6;
     p.optimal.scan_step_s = 60.0;
-    p.replan_period_s = 30.0;
+    p.replan_period_s = 3.0;
     p.optimal.passes = 1;
   }
   return p;
