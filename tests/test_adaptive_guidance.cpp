@@ -85,3 +85,24 @@ TEST(AdaptiveGuidance, InformedKnowsTheFailureAtResetAndLands) {
   const EpisodeRecord r = fly_episode(env, f, s, 1);
   EXPECT_TRUE(r.success) << r.pos_err_m << " m " << r.vel_err_mps << " m/s";
 }
+
+// Episode 185 of the 200 test episodes (seed 1): a vertical failure (factor 0.777) whose
+// every plan within the tracking margin (0.95 x the identified cap) misses the target;
+// flying the closest of them crossed at 4.1 m/s. A plan with the whole identified thrust
+// reaches it, and lands.
+TEST(AdaptiveGuidance, PlansWithTheWholeIdentifiedThrustWhenTheMarginCannotLand) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  Scenario s;
+  s.id = 185;
+  s.r0_m = Vec3(1807.93227985388, -44.652467783672265, 2330.1050873943673);
+  s.v0_mps = Vec3(-95.86270442776502, 25.763008064900948, -27.360751219656734);
+  s.g_scale = 0.9677137599987613;
+  s.m0_scale = 0.9559472997054348;
+  s.failure_axis = 2;
+  s.failure_factor = 0.7773890997673706;
+  AdaptiveGuidance g(adaptive_params(c));
+  const EpisodeRecord r = fly_episode(env, g, s, 1);
+  EXPECT_TRUE(r.success) << r.pos_err_m << " m " << r.vel_err_mps << " m/s";
+  EXPECT_LT(r.vel_err_mps, 0.5);
+}

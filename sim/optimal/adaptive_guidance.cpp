@@ -81,29 +81,28 @@ Vec3 AdaptiveGuidance::limit(const Vec3& t) const {
   return out;
 }
 
-bool AdaptiveGuidance::plan(const Observation& obs, bool free_time) {
+// A plan is usable when it exists and reaches the target to within the landing box's
+// hundredth (the terminal state is elastic: an unreachable target still gives the
+// closest descent, which is flown when nothing better exists).
+bool AdaptiveGuidance::close(const OptimalTrajectory& t) const {
+  return !t.r_m.empty() && t.miss_pos_m < 0.01 * p_.landing_pos_m && t.miss_vel_mps < 0.01 * p_.landing_vel_mps;
+}
+
+OptimalTrajectory AdaptiveGuidance::solve(const Observation& obs, bool free_time, double margin) const {
   DescentProblem q = p_.vehicle;
   q.r0_m = obs.truth.r_m;
   q.v0_mps = obs.truth.v_mps;
   q.m0_kg = obs.truth.m_kg;
   q.gravity_mps2 = obs.truth.gravity_mps2;
   q.max_time_s = p_.vehicle.max_time_s - obs.t_s;
-  // The plan keeps a thrust margin for the tracking correction: a fuel-optimal descent
-  // ends at full thrust, where any correction would be clipped.
-  q.tmax_n = p_.plan_thrust_margin * p_.vehicle.tmax_n;
+  q.tmax_n = margin * p_.vehicle.tmax_n;
   for (int i = 0; i < 3; ++i) {
     const auto a = static_cast<size_t>(i);
-    q.axis_cap_n[i] = axis_[a] == Axis::kFailed    ? p_.plan_thrust_margin * cap_n_[a]
-                      : axis_[a] == Axis::kUnknown ? p_.plan_thrust_margin * p_.failure_factor_min * p_.vehicle.tmax_n
+    q.axis_cap_n[i] = axis_[a] == Axis::kFailed    ? margin * cap_n_[a]
+                      : axis_[a] == Axis::kUnknown ? margin * p_.failure_factor_min * p_.vehicle.tmax_n
                                                    : 1e30;
   }
   auto intervals = [this](double tgo) { return std::max(4, static_cast<int>(std::ceil(tgo / p_.plan_dt_s - 1e-9))); };
-  // A plan is usable when it exists and reaches the target to within the landing box's
-  // hundredth (the terminal state is elastic: an unreachable target still gives the
-  // closest descent, which is flown when nothing better exists).
-  auto close = [this](const OptimalTrajectory& t) {
-    return !t.r_m.empty() && t.miss_pos_m < 0.01 * p_.landing_pos_m && t.miss_vel_mps < 0.01 * p_.landing_vel_mps;
-  };
   OptimalTrajectory t;
   if (!free_time && !plan_.r_m.empty()) {
     const double tgo = plan_tf_s_ - obs.t_s;
@@ -117,6 +116,20 @@ bool AdaptiveGuidance::plan(const Observation& obs, bool free_time) {
       OptimalTrajectory fine = solve_fixed_time(q, coarse.tf_s, intervals(coarse.tf_s), p_.optimal);
       if (!fine.r_m.empty() && (t.r_m.empty() || fine.objective < t.objective)) t = std::move(fine);
     }
+  }
+  return t;
+}
+
+bool AdaptiveGuidance::plan(const Observation& obs, bool free_time) {
+  // The plan keeps a thrust margin for the tracking correction: a fuel-optimal descent
+  // ends at full thrust, where any correction would be clipped. When no descent within the
+  // margin reaches the target, one with the whole identified thrust may: it is flown
+  // rather than the closest descent within the margin, which crosses fast (of the 200
+  // test episodes, episode 185, z factor 0.78, crossed at 4.1 m/s on the margin's plan).
+  OptimalTrajectory t = solve(obs, free_time, p_.plan_thrust_margin);
+  if (!close(t) && p_.plan_thrust_margin < 1.0) {
+    OptimalTrajectory full = solve(obs, true, 1.0);
+    if (close(full) || (!full.r_m.empty() && (t.r_m.empty() || full.objective < t.objective))) t = std::move(full);
   }
   ++plans_;
   if (t.r_m.empty()) return false;

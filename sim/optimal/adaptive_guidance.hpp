@@ -69,6 +69,8 @@ class AdaptiveGuidance final : public Guidance {
  private:
   void identify(const Observation& obs);
   bool plan(const Observation& obs, bool free_time);
+  bool close(const OptimalTrajectory& t) const;
+  OptimalTrajectory solve(const Observation& obs, bool free_time, double margin) const;
   Vec3 limit(const Vec3& t) const;
   Vec3 track(const Observation& obs) const;
 
