@@ -167,6 +167,33 @@ else()
   set_tests_properties(flight_hash_aarch64 PROPERTIES WILL_FAIL ON)
 endif()
 
+# Big-endian: 32-bit PowerPC (-mcpu=750, the RAD750's core) under qemu-ppc.
+find_program(PINPOINT_PPC_CXX powerpc-linux-gnu-g++)
+find_program(PINPOINT_QEMU_PPC qemu-ppc)
+if(PINPOINT_PPC_CXX AND PINPOINT_QEMU_PPC)
+  set(_dir ${CMAKE_BINARY_DIR}/flight-powerpc)
+  ExternalProject_Add(flight_powerpc
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${_dir}
+    CMAKE_ARGS -DPINPOINT_FLIGHT_ONLY=ON -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
+               -DCMAKE_TOOLCHAIN_FILE=${_toolchains}/powerpc-linux-gnu.cmake
+    BUILD_COMMAND ${CMAKE_COMMAND} --build ${_dir} --target flight_hash flight_computer
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    BUILD_BYPRODUCTS ${_dir}/flight/flight_hash ${_dir}/bin/flight_computer)
+  set(PINPOINT_PPC_FLIGHT_COMPUTER ${_dir}/bin/flight_computer CACHE INTERNAL "")
+  add_test(NAME flight_hash_powerpc COMMAND ${CMAKE_COMMAND}
+    -DREFERENCE=$<TARGET_FILE:flight_hash>
+    "-DCANDIDATE=${PINPOINT_QEMU_PPC};${_dir}/flight/flight_hash"
+    -P ${_compare})
+else()
+  message(WARNING "flight: powerpc-linux-gnu-g++ or qemu-ppc not found: "
+    "flight_hash_powerpc is registered as a FAILING test (install g++-powerpc-linux-gnu qemu-user)")
+  add_test(NAME flight_hash_powerpc COMMAND ${CMAKE_COMMAND} -E echo
+    "powerpc cross compiler or qemu-ppc missing")
+  set_tests_properties(flight_hash_powerpc PROPERTIES WILL_FAIL ON)
+endif()
+
 find_program(PINPOINT_ARM_EABI_CXX arm-none-eabi-g++)
 find_program(PINPOINT_QEMU_SYSTEM_ARM qemu-system-arm)
 if(PINPOINT_ARM_EABI_CXX AND PINPOINT_QEMU_SYSTEM_ARM)

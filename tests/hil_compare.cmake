@@ -1,6 +1,10 @@
-# The rig with the aarch64 flight computer under qemu-aarch64 against the host one:
-# the same scenarios must give the same episodes.csv, bit for bit, in both arithmetics.
-#   cmake -DPINPOINT=... -DHOST_FC=... -DCROSS_FC=... -DQEMU=... -DOUT=... -P hil_compare.cmake
+# The rig with a cross-compiled flight computer under qemu (aarch64, or TARGET=powerpc,
+# big-endian) against the host one: the same scenarios must give the same episodes.csv,
+# bit for bit, in both arithmetics.
+#   cmake -DPINPOINT=... -DHOST_FC=... -DCROSS_FC=... -DQEMU=... -DOUT=... [-DTARGET=...] -P hil_compare.cmake
+if(NOT DEFINED TARGET)
+  set(TARGET aarch64)
+endif()
 foreach(arith float fixed)
   foreach(side host cross)
     if(side STREQUAL host)
@@ -21,11 +25,11 @@ foreach(arith float fixed)
   file(READ ${OUT}/host-${arith}/episodes.csv a)
   file(READ ${OUT}/cross-${arith}/episodes.csv b)
   if(NOT a STREQUAL b)
-    message(FATAL_ERROR "aarch64 and host flight computers differ (${arith}):\n--- host ---\n${a}\n--- aarch64 ---\n${b}")
+    message(FATAL_ERROR "${TARGET} and host flight computers differ (${arith}):\n--- host ---\n${a}\n--- ${TARGET} ---\n${b}")
   endif()
   file(READ ${OUT}/cross-${arith}/link.json link)
   string(JSON lost GET "${link}" frames_lost)
   if(NOT lost EQUAL 0)
-    message(FATAL_ERROR "aarch64 rig lost ${lost} frames (${arith})")
+    message(FATAL_ERROR "${TARGET} rig lost ${lost} frames (${arith})")
   endif()
 endforeach()
