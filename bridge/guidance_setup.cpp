@@ -66,10 +66,10 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
                              const std::string& weights) {
   const FlightArith a = parse_flight_arith(arith);
   GuidanceSetup g;
-  if (name == "zemzev" || name == "adaptive" || name == "adaptive-informed") {
+  if (name == "zemzev" || name == "zemzev-informed" || name == "adaptive" || name == "adaptive-informed") {
     if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
-    if (name == "zemzev") {
-      const ZemZevParams p = zemzev_params(config);
+    if (name == "zemzev" || name == "zemzev-informed") {
+      const ZemZevParams p = zemzev_params(config, name == "zemzev-informed");
       g.make = [p]() { return std::make_unique<ZemZevGuidance>(p); };
     } else {
       const AdaptiveParams p = adaptive_params(config, name == "adaptive-informed");
@@ -93,7 +93,7 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     g.needs_camera = true;
     return g;
   }
-  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, adaptive, adaptive-informed, trn-zemzev, trn-adaptive, policy)");
+  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, zemzev-informed, adaptive, adaptive-informed, trn-zemzev, trn-adaptive, policy)");
   g.needs_camera = true;
   if (weights.empty()) {
     g.make = flight_policy(a, nullptr, config);

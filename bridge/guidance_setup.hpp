@@ -14,7 +14,8 @@ namespace pinpoint {
 // The world of `config`, shared by everyone who asks while one holder keeps it alive
 // (the environments and a guidance that navigates on the terrain).
 std::shared_ptr<const World> shared_world(const Config& config);
-// "zemzev" (the baseline on the true state), "adaptive" (failure-identifying fuel-optimal
+// "zemzev" (the baseline on the true state), "zemzev-informed" (told the failure: a
+// privileged teacher), "adaptive" (failure-identifying fuel-optimal
 // re-planning on the true state, sim/optimal/), "adaptive-informed" (the same told the
 // failure by the scenario: the privileged teacher, not a flight law), "trn-zemzev" / "trn-adaptive"
 // (ZEM/ZEV / the adaptive guidance on the terrain-relative navigation estimate, nav/) or "policy" (the shipped weights through the

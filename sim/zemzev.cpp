@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pinpoint {
 
@@ -49,16 +50,59 @@ Vec3 zemzev_acceleration(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2,
   return 6.0 * zem / (tgo_s * tgo_s) - 2.0 * zev / tgo_s;
 }
 
+namespace {
+// The profile's excess over the cap on one axis (<= 0: within it) and its energy.
+struct Profile {
+  double excess, energy;
+};
+Profile profile(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, double tgo, int axis, double limit_mps2,
+                const ZemZevParams& p) {
+  const Vec3 zem = p.r_f_m - (r_m + v_mps * tgo + 0.5 * g_mps2 * tgo * tgo);
+  const Vec3 zev = p.v_f_mps - (v_mps + g_mps2 * tgo);
+  const Vec3 u0 = 6.0 * zem / (tgo * tgo) - 2.0 * zev / tgo;
+  const Vec3 u1 = -6.0 * zem / (tgo * tgo) + 4.0 * zev / tgo;
+  const Vec3 c2 = (u1 - u0) / tgo;
+  const double excess = std::max(std::abs(u0[axis]), std::abs(u1[axis])) - limit_mps2;
+  return {excess, tgo * (u0.squaredNorm() + tgo * u0.dot(c2) + tgo * tgo * c2.squaredNorm() / 3.0)};
+}
+}  // namespace
+
+double zemzev_capped_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, double m_kg, int axis,
+                                double cap_n, const ZemZevParams& p) {
+  const double root = std::max(p.tgo_min_s, zemzev_time_to_go(r_m, v_mps, g_mps2, p));
+  if (axis < 0 || axis > 2) return root;
+  const double limit = p.cap_margin * cap_n / m_kg;
+  if (profile(r_m, v_mps, g_mps2, root, axis, limit, p).excess <= 0.0) return root;
+  double best = root, best_energy = std::numeric_limits<double>::infinity();
+  double least = root, least_excess = std::numeric_limits<double>::infinity();
+  for (double t = 0.5 * root; t <= 4.0 * root; t *= 1.02) {
+    if (t < p.tgo_min_s) continue;
+    const Profile q = profile(r_m, v_mps, g_mps2, t, axis, limit, p);
+    if (q.excess <= 0.0 && q.energy < best_energy) best = t, best_energy = q.energy;
+    if (q.excess < least_excess) least = t, least_excess = q.excess;
+  }
+  return std::isfinite(best_energy) ? best : least;
+}
+
+void ZemZevGuidance::reset(const Scenario& scenario) {
+  failed_axis_ = p_.informed ? scenario.failure_axis : -1;
+  cap_n_ = scenario.failure_factor * p_.tmax_n;
+}
+
 Vec3 ZemZevGuidance::command_n(const Observation& obs) {
   const Truth& x = obs.truth;
-  const double tgo = std::max(p_.tgo_min_s, zemzev_time_to_go(x.r_m, x.v_mps, x.gravity_mps2, p_));
+  const double tgo = failed_axis_ >= 0
+                         ? zemzev_capped_time_to_go(x.r_m, x.v_mps, x.gravity_mps2, x.m_kg, failed_axis_, cap_n_, p_)
+                         : std::max(p_.tgo_min_s, zemzev_time_to_go(x.r_m, x.v_mps, x.gravity_mps2, p_));
   last_tgo_s_ = tgo;
   return x.m_kg * zemzev_acceleration(x.r_m, x.v_mps, x.gravity_mps2, tgo, p_);
 }
 
-ZemZevParams zemzev_params(const Config& config) {
+ZemZevParams zemzev_params(const Config& config, bool informed) {
   ZemZevParams p;
   p.v_f_mps = config.target.v_mps;
+  p.informed = informed;
+  p.tmax_n = config.vehicle.tmax_n;
   return p;
 }
 

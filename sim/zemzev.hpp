@@ -20,7 +20,26 @@ struct ZemZevParams {
   Vec3 r_f_m = Vec3::Zero();
   Vec3 v_f_mps{0.0, 0.0, -1.0};
   double tgo_min_s = 0.05;
+  // Informed (`--guidance zemzev-informed`, the trainer's teacher "zemzev-informed"): told
+  // the engine failure by the scenario at reset, it picks the time to go whose whole
+  // remaining profile keeps the failed axis within its cap (below). A privileged teacher,
+  // not a flight law; without a failure it is ZEM/ZEV exactly.
+  bool informed = false;
+  double tmax_n = 6000.0;       // the engine's thrust (the failed axis's cap = factor x this)
+  double cap_margin = 0.95;     // the profile keeps this share of the cap (the rest: mass, disturbances)
 };
+
+// ZEM/ZEV's command is the start of the energy-optimal profile for that time to go,
+// linear in time: u(tau) = c1 + c2 tau with u(0) = 6 ZEM/t^2 - 2 ZEV/t and
+// u(t) = -6 ZEM/t^2 + 4 ZEV/t, of energy J = t (|c1|^2 + t c1.c2 + t^2 |c2|^2 / 3).
+// Told that axis i delivers at most cap_n, the informed law keeps the nominal root when
+// its profile stays within margin x cap / m at both ends (a linear profile peaks at an
+// end); else it takes the time to go of least energy among those whose profile does, on
+// a geometric grid of 0.5 .. 4 x the root (2 % apart), or, if none does, the one of least
+// excess. Smooth in the state, like ZEM/ZEV, so a student can copy it; it brakes early
+// when the failed axis could not brake late.
+double zemzev_capped_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, double m_kg, int axis,
+                                double cap_n, const ZemZevParams& p);
 
 // The smallest positive root of the t_go quartic (a bracket by scanning, then bisection).
 double zemzev_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, const ZemZevParams& p);
@@ -30,15 +49,17 @@ Vec3 zemzev_acceleration(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2,
 class ZemZevGuidance final : public Guidance {
  public:
   explicit ZemZevGuidance(const ZemZevParams& p) : p_(p) {}
-  void reset(const Scenario&) override {}
+  void reset(const Scenario& scenario) override;
   Vec3 command_n(const Observation& obs) override;
   double last_tgo_s() const { return last_tgo_s_; }
 
  private:
   ZemZevParams p_;
   double last_tgo_s_ = 0.0;
+  int failed_axis_ = -1;  // informed: the scenario's failure
+  double cap_n_ = 0.0;
 };
 
-ZemZevParams zemzev_params(const Config& config);
+ZemZevParams zemzev_params(const Config& config, bool informed = false);
 
 }  // namespace pinpoint

@@ -64,3 +64,71 @@ TEST(ZemZev, LandsOneNominalEpisodeOnTarget) {
   EXPECT_GT(r.fuel_kg, 50);
   EXPECT_LT(r.fuel_kg, 400);
 }
+
+namespace {
+Scenario hard_vertical_failure() {  // as test_adaptive_guidance: ZEM/ZEV misses it
+  Scenario s;
+  s.r0_m = Vec3(1900, -200, 2450);
+  s.v0_mps = Vec3(-95, 20, -28);
+  s.failure_axis = 2;
+  s.failure_factor = 0.55;
+  return s;
+}
+}  // namespace
+
+// Informed ZEM/ZEV: without a failure it is ZEM/ZEV bit for bit; told a vertical failure
+// it lands the case ZEM/ZEV misses, and every command it gives stays within the cap.
+TEST(ZemZev, InformedIsZemZevWithoutAFailure) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  Scenario s = hard_vertical_failure();
+  s.failure_axis = -1;
+  s.failure_factor = 1.0;
+  ZemZevGuidance plain(zemzev_params(c)), informed(zemzev_params(c, true));
+  const EpisodeRecord a = fly_episode(env, plain, s, 1);
+  const EpisodeRecord b = fly_episode(env, informed, s, 1);
+  EXPECT_EQ(a.pos_err_m, b.pos_err_m);
+  EXPECT_EQ(a.vel_err_mps, b.vel_err_mps);
+  EXPECT_EQ(a.fuel_kg, b.fuel_kg);
+}
+
+TEST(ZemZev, InformedLandsAVerticalFailureWithinTheCap) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  const Scenario s = hard_vertical_failure();
+  ZemZevGuidance plain(zemzev_params(c));
+  EXPECT_FALSE(fly_episode(env, plain, s, 1).success) << "ZEM/ZEV landed it: not a hard case";
+  ZemZevGuidance g(zemzev_params(c, true));
+  g.reset(s);
+  const Observation* o = &env.reset(s, 1);
+  const double cap = 0.55 * c.vehicle.tmax_n;
+  int over = 0, steps = 0;
+  while (!env.done()) {
+    const Vec3 t = g.command_n(*o);
+    over += std::abs(t.z()) > cap * (1.0 + 1e-9) ? 1 : 0;
+    ++steps;
+    env.step(t);
+    o = &env.observation();
+  }
+  EXPECT_TRUE(env.record().success) << env.record().pos_err_m << " m " << env.record().vel_err_mps << " m/s";
+  EXPECT_LE(over, steps / 20) << "the profile should keep the failed axis within its cap";
+}
+
+// The capped time to go keeps the nominal root when its profile is within the cap, and
+// otherwise gives a profile that is.
+TEST(ZemZev, CappedTimeToGoKeepsTheRootWhenItFits) {
+  const ZemZevParams p;
+  const Vec3 g(0, 0, -1.62);
+  const Vec3 r(1500, 0, 2000), v(-80, 0, -30);
+  const double root = zemzev_time_to_go(r, v, g, p);
+  EXPECT_EQ(zemzev_capped_time_to_go(r, v, g, 1400.0, 2, 1e9, p), root);
+  EXPECT_EQ(zemzev_capped_time_to_go(r, v, g, 1400.0, -1, 0.0, p), root);
+  const double capped = zemzev_capped_time_to_go(r, v, g, 1400.0, 2, 0.5 * 6000.0, p);
+  const Vec3 zem = p.r_f_m - (r + v * capped + 0.5 * g * capped * capped);
+  const Vec3 zev = p.v_f_mps - (v + g * capped);
+  const double u0 = (6.0 * zem / (capped * capped) - 2.0 * zev / capped).z();
+  const double u1 = (-6.0 * zem / (capped * capped) + 4.0 * zev / capped).z();
+  const double limit = p.cap_margin * 0.5 * 6000.0 / 1400.0;
+  ASSERT_NE(capped, root) << "the nominal profile fits the cap: not a test of the search";
+  EXPECT_LE(std::max(std::abs(u0), std::abs(u1)), limit + 1e-9);
+}

@@ -135,7 +135,8 @@ void add_eval_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("eval", "Fly a Monte Carlo batch of landings and summarise the terminal errors");
   cmd->add_option("--guidance", o->guidance,
                   "Guidance law: zemzev (baseline, true state), adaptive (failure-identifying fuel-optimal re-planning, "
-                  "true state), trn-zemzev / trn-adaptive (ZEM/ZEV / the adaptive guidance on the terrain-relative navigation estimate) or policy (shipped weights or --weights)")
+                  "true state), zemzev-informed / adaptive-informed (the same told the failure: privileged teachers, not "
+                  "flight laws), trn-zemzev / trn-adaptive (ZEM/ZEV / the adaptive guidance on the terrain-relative navigation estimate) or policy (shipped weights or --weights)")
       ->capture_default_str();
   cmd->add_option("--arith", o->arith, "Flight arithmetic of the policy: float or fixed")->capture_default_str();
   cmd->add_option("--weights", o->weights,

@@ -318,8 +318,8 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const Facto
 
 GuidanceFactory Trainer::make_teacher(const TrainConfig& tc, const Config& config) {
   if (!tc.has_teacher()) return {};
-  if (tc.teacher == "zemzev") {
-    const ZemZevParams p = zemzev_params(config);
+  if (tc.teacher == "zemzev" || tc.teacher == "zemzev-informed") {
+    const ZemZevParams p = zemzev_params(config, tc.teacher == "zemzev-informed");
     return [p] { return std::make_unique<ZemZevGuidance>(p); };
   }
   if (tc.teacher == "adaptive" || tc.teacher == "adaptive-informed") {
@@ -407,7 +407,8 @@ std::string non_finite_diagnostic(const ppo::UpdateDiagnostics& d) {
 }  // namespace
 
 void Trainer::check_teacher_file(bool fresh) {
-  if (!tc_.has_teacher() || tc_.teacher == "zemzev" || tc_.teacher == "adaptive" || tc_.teacher == "adaptive-informed") {
+  if (!tc_.has_teacher() || tc_.teacher == "zemzev" || tc_.teacher == "zemzev-informed" || tc_.teacher == "adaptive" ||
+      tc_.teacher == "adaptive-informed") {
     return;
   }
   check_readable_file(tc_.teacher, "the teacher checkpoint");
