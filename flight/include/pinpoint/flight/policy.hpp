@@ -112,17 +112,23 @@ inline FrameStats frame_stats(const float* pixels) {
   return FrameStats{mean, rsqrt_newton(var + 1.0f / 65536.0f)};
 }
 
+// The frame's statistics as frame_norm asks for them (identity without standardisation),
+// and pixel i as the offsets and scales see it: the one definition of the frame norm.
+inline bool standardises(const Normalisation& n) {
+  return n.frame_norm == static_cast<std::uint32_t>(FrameNorm::kStandardise);
+}
+inline FrameStats frame_norm_stats(const Normalisation& n, const float* pixels) {
+  return standardises(n) ? frame_stats(pixels) : FrameStats{0.0f, 1.0f};
+}
+inline float normed_pixel(const Normalisation& n, const FrameStats& st, const float* pixels, int i) {
+  return standardises(n) ? (pixels[i] - st.mean) * st.gain : pixels[i];
+}
+
 // The frame as the offsets and scales see it (frame_norm applied), into kImagePixels floats.
 inline void normalise_frame(const Normalisation& n, const float* pixels, float* out) {
-  if (n.frame_norm == static_cast<std::uint32_t>(FrameNorm::kStandardise)) {
-    const FrameStats st = frame_stats(pixels);
-    for (int i = 0; i < kImagePixels; ++i) {
-      out[i] = (pixels[i] - st.mean) * st.gain;
-    }
-  } else {
-    for (int i = 0; i < kImagePixels; ++i) {
-      out[i] = pixels[i];
-    }
+  const FrameStats st = frame_norm_stats(n, pixels);
+  for (int i = 0; i < kImagePixels; ++i) {
+    out[i] = normed_pixel(n, st, pixels, i);
   }
 }
 
@@ -133,11 +139,9 @@ inline void normalise_frame(const Normalisation& n, const float* pixels, float* 
 template <class PixelOut>
 void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
                       float vz_mps, PixelOut&& pixel_out, float vec_u[kVectorInputs]) {
-  const bool standardise = n.frame_norm == static_cast<std::uint32_t>(FrameNorm::kStandardise);
-  const FrameStats st = standardise ? frame_stats(pixels) : FrameStats{0.0f, 1.0f};
+  const FrameStats st = frame_norm_stats(n, pixels);
   for (int i = 0; i < kImagePixels; ++i) {
-    const float p = standardise ? (pixels[i] - st.mean) * st.gain : pixels[i];
-    pixel_out(i, (p - n.image_offset) * n.image_scale);
+    pixel_out(i, (normed_pixel(n, st, pixels, i) - n.image_offset) * n.image_scale);
   }
   vec_u[0] = (altitude_m - n.altitude_offset) * n.altitude_scale;
   vec_u[1] = (vz_mps - n.vz_offset) * n.vz_scale;
