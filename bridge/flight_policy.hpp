@@ -41,11 +41,12 @@ std::shared_ptr<const FlightWeights> read_weight_blob(const std::string& path);
 std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes, const std::string& name);
 // A policy run through the flight executive in this process, one instance per thread:
 // the shipped header (flight/generated/shipped_weights.hpp), or `weights`, with the
-// executive configured by `config` (bridge/flight_config.hpp derives it from the world's).
+// executive configured by `config`: always the one derivation from the world's
+// (bridge/flight_config.hpp flight_config), so there is no default.
 class FlightPolicyGuidance final : public Guidance {
  public:
-  explicit FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights = nullptr,
-                                const flight::FlightConfig& config = flight::FlightConfig{});
+  FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights,
+                       const flight::FlightConfig& config);
   ~FlightPolicyGuidance() override;
   void reset(const Scenario& scenario) override;
   Vec3 command_n(const Observation& obs) override;

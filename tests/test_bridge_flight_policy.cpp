@@ -20,7 +20,7 @@ using pinpoint::test::observation;
 
 TEST(FlightBridge, PolicyIsDeterministicAndResetClearsItsMemory) {
   for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
-    FlightPolicyGuidance g(a);
+    FlightPolicyGuidance g(a, nullptr, flight_config(Config{}));
     Scenario s;
     std::vector<Vec3> first, second;
     g.reset(s);
@@ -36,7 +36,7 @@ TEST(FlightBridge, PolicyIsDeterministicAndResetClearsItsMemory) {
 }
 
 TEST(FlightBridge, MissingFrameGivesTheSafeResponse) {
-  FlightPolicyGuidance g(FlightArith::kFloat);
+  FlightPolicyGuidance g(FlightArith::kFloat, nullptr, flight_config(Config{}));
   g.reset(Scenario{});
   const Vec3 c = g.command_n(observation(0.0, false));
   EXPECT_TRUE(g.last_status() & flight::kFaultFrameMissing);
@@ -69,7 +69,7 @@ TEST(FlightBridge, WeightBlobBytesRoundTripAndFlyLikeTheHeader) {
   EXPECT_EQ(w->f32->content_hash, flight::shipped::kWeightsF32.content_hash);
   EXPECT_EQ(w->q15->content_hash, flight::shipped::kWeightsQ15.content_hash);
   for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
-    FlightPolicyGuidance shipped(a), loaded(a, w);
+    FlightPolicyGuidance shipped(a, nullptr, flight_config(Config{})), loaded(a, w, flight_config(Config{}));
     shipped.reset(Scenario{});
     loaded.reset(Scenario{});
     for (int k = 0; k < 10; ++k) {
@@ -112,7 +112,7 @@ TEST(FlightBridge, FliesTheWorldsThrustLimit) {
 // the commands stay the same bits.
 TEST(FlightBridge, FlownPolicyIgnoresEverythingPrivileged) {
   for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
-    FlightPolicyGuidance plain(a), perturbed(a);
+    FlightPolicyGuidance plain(a, nullptr, flight_config(Config{})), perturbed(a, nullptr, flight_config(Config{}));
     Scenario s;
     Scenario other;
     other.id = 77;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "bridge/flight_config.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -91,7 +93,7 @@ TEST(Hil, MatchesTheInProcessRunBitForBit) {
   const auto scenarios = sample_scenarios(c, 5, 3);
   for (const char* arith : {"float", "fixed"}) {
     const FlightArith a = parse_flight_arith(arith);
-    const auto local = run_batch(scenarios, 5, env_factory(c), [a]() { return std::make_unique<FlightPolicyGuidance>(a); });
+    const auto local = run_batch(scenarios, 5, env_factory(c), [a, fc = flight_config(c)]() { return std::make_unique<FlightPolicyGuidance>(a, nullptr, fc); });
     const RigRun rig = run(options(arith), scenarios, 2);
     EXPECT_EQ(episodes_csv(local), episodes_csv(rig.records)) << arith;
     for (const auto& e : rig.link) {
