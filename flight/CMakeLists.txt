@@ -116,6 +116,20 @@ add_test(NAME flight_no_heap_symbols COMMAND ${CMAKE_COMMAND}
   -DNM=${PINPOINT_NM} -DFILES=$<TARGET_FILE:pinpoint_flight>
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_no_heap.cmake)
 
+# Static analysis of the flight module with cppcheck (when installed): warnings, style,
+# performance and portability, every finding an error. Suppressed in the code, each with
+# its reason (cppcheck-suppress ... ; why); here only useStlAlgorithm: flight code keeps
+# plain bounded loops and does not include <algorithm>.
+find_program(PINPOINT_CPPCHECK cppcheck)
+if(PINPOINT_CPPCHECK)
+  add_test(NAME flight_cppcheck COMMAND ${PINPOINT_CPPCHECK} --enable=warning,style,performance,portability
+    --std=c++17 --language=c++ --inline-suppr --suppress=useStlAlgorithm --error-exitcode=1 -q
+    -I ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/include
+    ${CMAKE_CURRENT_SOURCE_DIR}/fc ${CMAKE_CURRENT_SOURCE_DIR}/test_program)
+else()
+  message(STATUS "flight: cppcheck not found: no flight_cppcheck test")
+endif()
+
 # The flight tests under UndefinedBehaviorSanitizer (a flight-only host build of the same
 # sources, every finding fatal): signed overflow, shifts, out-of-bounds indexing of
 # fixed arrays, misaligned loads. ctest flight_tests_ubsan runs its whole suite.

@@ -103,7 +103,7 @@ bool write_all(int fd, const std::uint8_t* p, std::size_t n) {
   return n == 0;
 }
 
-fl::StepOutput run_step(Session& s, const fl::FlightCameraFrame* frame, const fl::FlightAltimeterSample& alt,
+fl::StepOutput run_step(const Session& s, const fl::FlightCameraFrame* frame, const fl::FlightAltimeterSample& alt,
                         fl::TimeUs t_us) {
   return s.fixed ? fl::step(g_q15, frame, alt, t_us) : fl::step(g_f32, frame, alt, t_us);
 }

@@ -83,6 +83,7 @@ void drop_front(Decoder& d, std::size_t n) {
 // buf[0 .. min(have, 4)) is a prefix of the sync word.
 bool starts_with_sync_prefix(const Decoder& d) {
   const std::size_t n = d.have < 4 ? d.have : 4;
+  // cppcheck-suppress knownConditionTrueFalse ; d.have is the decoder's byte count (0 .. buffer size), not 0
   for (std::size_t i = 0; i < n; ++i) {
     if (d.buf[i] != kSyncBytes[i]) {
       return false;

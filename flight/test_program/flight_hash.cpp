@@ -171,7 +171,7 @@ void write_number(const char* label, unsigned long v) {
 
 int parse_int(const char* s) {
   int v = 0;
-  for (int i = 0; s[i] != '\0' && i < 9; ++i) {
+  for (int i = 0; i < 9 && s[i] != '\0'; ++i) {
     if (s[i] < '0' || s[i] > '9') {
       return -1;
     }

@@ -27,6 +27,7 @@ constexpr std::array<std::int16_t, kTanhTableSteps + 1> make_tanh_table() {
   std::array<std::int16_t, kTanhTableSteps + 1> t{};
   for (int i = 0; i <= kTanhTableSteps; ++i) {
     const float x = static_cast<float>(i) / 32.0f;
+    // cppcheck-suppress containerOutOfBounds ; i <= kTanhTableSteps indexes the kTanhTableSteps + 1 points
     t[static_cast<std::size_t>(i)] = quantise_i16(static_cast<double>(tanh_f32(x)), kActFrac);
   }
   return t;

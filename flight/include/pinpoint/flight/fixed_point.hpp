@@ -26,6 +26,7 @@
 
 namespace pinpoint::flight::fx {
 
+// cppcheck-suppress shiftNegativeLHS ; this assertion is what checks the compiler's behaviour here
 static_assert((-1 >> 1) == -1, "arithmetic right shift of signed integers is required");
 
 inline constexpr int kInputFrac = 11;
