@@ -89,6 +89,10 @@ struct TrainConfig {
 
   bool privileged_critic() const { return critic == "privileged"; }
   bool has_teacher() const { return teacher != "none"; }
+  // A guidance law named by the teacher key, not a checkpoint file.
+  bool builtin_teacher() const {
+    return teacher == "zemzev" || teacher == "zemzev-informed" || teacher == "adaptive" || teacher == "adaptive-informed";
+  }
 };
 
 // The weights of the loss terms and the teacher's share of update `update` (0-based)

@@ -407,10 +407,7 @@ std::string non_finite_diagnostic(const ppo::UpdateDiagnostics& d) {
 }  // namespace
 
 void Trainer::check_teacher_file(bool fresh) {
-  if (!tc_.has_teacher() || tc_.teacher == "zemzev" || tc_.teacher == "zemzev-informed" || tc_.teacher == "adaptive" ||
-      tc_.teacher == "adaptive-informed") {
-    return;
-  }
+  if (!tc_.has_teacher() || tc_.builtin_teacher()) return;
   check_readable_file(tc_.teacher, "the teacher checkpoint");
   const std::string bytes = read_file(tc_.teacher, "the teacher checkpoint");
   (void)parse_checkpoint(bytes, tc_.teacher);  // verified: its trailer is the checksum of its bytes
