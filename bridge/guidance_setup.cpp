@@ -122,13 +122,19 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
                  weights.c_str());
   }
   g.label = "policy checkpoint:" + weights + " (" + ck.mode + ", update " + std::to_string(ck.updates) + ") " + arith;
-  if (mode == train::Mode::kImage) {
+  const bool feed_forward = mode == train::Mode::kImage && !agent->image_policy.recurrent;
+  if (feed_forward && a == FlightArith::kFixed) {
+    throw InputError(weights + ": a feed-forward (recurrent = false) image checkpoint with --arith fixed: the ablation "
+                     "runs only in the trainer's float arithmetic");
+  }
+  if (mode == train::Mode::kImage && !feed_forward) {
     // The flight network: its blob (with the frozen input statistics) through the executive.
     g.make = flight_policy(a, flight_weights(train::agent_blob(*agent), weights), config);
     return g;
   }
-  // The state policy is not the flight network: the trainer's forward pass, in-process.
-  g.needs_camera = false;
+  // The state policy and the feed-forward ablation are not the flight network: the
+  // trainer's forward pass, in-process.
+  g.needs_camera = feed_forward;
   g.make = train::agent_guidance_factory(agent, config);
   return g;
 }

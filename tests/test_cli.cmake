@@ -105,6 +105,22 @@ pinpoint_cli_test(eval_weights_truncated EXIT 2 REGEX "checkpoint_truncated.bin:
 pinpoint_cli_test(eval_weights_zemzev EXIT 2 REGEX "--weights: only --guidance policy flies weights"
   ARGS eval --guidance zemzev --weights ${_data}/checkpoint_truncated.bin --episodes 2 --out ${_w}/bad_zemzev
   NO_FILE ${_w}/bad_zemzev/summary.json)
+# The image feed-forward ablation (train.recurrent = false): it flies in the trainer's float
+# forward pass (on the camera), never through the flight module: no fixed point, no blob.
+pinpoint_cli_test(weights_train_image_ff EXIT 0 REGEX "1 updates done"
+  ARGS train --mode image --config ${_data}/train_tiny_ff.toml --out ${_w}/image_ff --updates 1 --threads 1
+  FILE ${_w}/image_ff/checkpoint.bin)
+pinpoint_cli_test(eval_weights_image_ff EXIT 0 REGEX "checkpoint:[^ ]*image_ff/checkpoint.bin \\(image, update 1\\) float"
+  ARGS eval --guidance policy --weights ${_w}/image_ff/checkpoint.bin --config ${_tiny} --episodes 2 --threads 1
+  --out ${_w}/eval_image_ff FILE ${_w}/eval_image_ff/summary.json)
+pinpoint_cli_test(eval_weights_image_ff_fixed EXIT 2 REGEX "feed-forward \\(recurrent = false\\) image checkpoint with --arith fixed"
+  ARGS eval --guidance policy --weights ${_w}/image_ff/checkpoint.bin --arith fixed --episodes 2 --out ${_w}/bad_ff_fixed
+  NO_FILE ${_w}/bad_ff_fixed/summary.json)
+pinpoint_cli_test(export_image_ff EXIT 2 REGEX "has no flight blob: the flight module is the CNN-GRU"
+  ARGS export --checkpoint ${_w}/image_ff/checkpoint.bin --blob ${_w}/image_ff.blob --episodes 1 NO_FILE ${_w}/image_ff.blob)
+set_tests_properties(cli.weights_train_image_ff PROPERTIES FIXTURES_REQUIRED weights_clean FIXTURES_SETUP weights_image_ff)
+set_tests_properties(cli.eval_weights_image_ff cli.eval_weights_image_ff_fixed cli.export_image_ff
+  PROPERTIES FIXTURES_REQUIRED weights_image_ff)
 set_tests_properties(cli.weights_clean PROPERTIES FIXTURES_SETUP weights_clean)
 set_tests_properties(cli.weights_train_image PROPERTIES FIXTURES_REQUIRED weights_clean FIXTURES_SETUP weights_image)
 set_tests_properties(cli.weights_train_state PROPERTIES FIXTURES_REQUIRED weights_clean FIXTURES_SETUP weights_state)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "ground/nn/flight_blob.hpp"
@@ -55,6 +56,55 @@ TEST(NnPolicy, GradientMatchesFiniteDifferences) {
   report("policy h0", rh);
   EXPECT_LE(rh.max_rel, 1e-6);
   std::printf("[gradcheck] policy worst tensor max rel %.3e\n", worst);
+}
+
+// The feed-forward ablation (PolicyNet(false)): the same check over its parameters (the
+// GRU's are not among them); its output ignores h0 and the step before.
+TEST(NnPolicy, FeedForwardAblationGradientAndNoMemory) {
+  Rng rng(37);
+  PolicyNet<double> net(false);
+  init_policy(net, rng, InitGains{1.4142135623730951, 1.0, 1.0, 1.0});
+  ParamList<double> ps;
+  net.collect(ps);
+  bool has_ff = false;
+  for (const auto& p : ps) {
+    EXPECT_NE(std::string(p.name).rfind("gru", 0), 0u) << p.name;
+    has_ff = has_ff || std::string(p.name).rfind("ff", 0) == 0;
+    for (Eigen::Index i = 0; i < p.size; ++i) p.value[i] += 0.05 * rng.normal();
+  }
+  EXPECT_TRUE(has_ff);
+  const int T = 4, B = 2;
+  Mat<double> img(PolicyNet<double>::kPixels, T * B), vec(2, T * B), h0(73, B), G(3, T * B), dh0;
+  fill_normal(img, rng, 1.0);
+  fill_normal(vec, rng, 1.0);
+  fill_normal(h0, rng, 0.3);
+  fill_normal(G, rng, 1.0);
+  const Mat<double> keep = Mat<double>::Ones(T, B);
+  auto loss = [&] { return (net.forward(img, vec, h0, keep, T, B).array() * G.array()).sum(); };
+  zero_grads(ps);
+  loss();
+  net.backward(vec, G, &dh0);
+  for (const auto& p : ps) {
+    const auto r = check_tensor(p.value, p.grad, p.size, loss, 48);
+    report(std::string("ff policy ") + p.name, r);
+    EXPECT_LE(r.max_rel, 1e-6) << p.name;
+  }
+  EXPECT_EQ(dh0.rows(), 73);
+  EXPECT_EQ(dh0.cols(), B);
+  EXPECT_EQ(dh0.norm(), 0.0);
+  // Every column depends on its own step only: the same frame gives the same action
+  // whatever came before (the GRU net's output differs: its state carries along).
+  Mat<double> same(PolicyNet<double>::kPixels, T * B), sv(2, T * B);
+  for (int c = 0; c < T * B; ++c) {
+    same.col(c) = img.col(0);
+    sv.col(c) = vec.col(0);
+  }
+  const Mat<double> a = net.forward(same, sv, h0, keep, T, B);
+  for (int c = 1; c < T * B; ++c) EXPECT_EQ(a.col(c), a.col(0)) << c;
+  PolicyNet<double> gru;
+  init_policy(gru, rng);
+  const Mat<double> g = gru.forward(same, sv, h0, keep, T, B);
+  EXPECT_NE(g.col(0), g.col(T - 1));
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "ground/train/agent.hpp"
+#include "ground/train/export_policy.hpp"
 #include "ground/train/state_policy.hpp"
 #include "common/error.hpp"
 #include "nn_gradcheck.hpp"
@@ -61,11 +62,13 @@ TEST(StatePolicy, FeedForwardAblationHasNoMemory) {
   EXPECT_NE(g.col(0), g.col(T - 1));  // while the GRU carries its state along
 }
 
-TEST(StatePolicy, FeedForwardAblationIsStateModeOnly) {
+TEST(StatePolicy, FeedForwardImageAblationHasNoFlightBlob) {
   train::TrainConfig tc;
   tc.recurrent = false;
   tc.mode = train::Mode::kState;
   EXPECT_NO_THROW(train::Agent(tc, 1));
   tc.mode = train::Mode::kImage;
-  EXPECT_THROW(train::Agent(tc, 1), InputError);
+  const train::Agent ff(tc, 1);
+  EXPECT_FALSE(ff.image_policy.recurrent);
+  EXPECT_THROW((void)train::agent_blob(ff), InputError);  // the flight module is the CNN-GRU
 }

@@ -141,7 +141,7 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--arith", o->arith, "Flight arithmetic of the policy: float or fixed")->capture_default_str();
   cmd->add_option("--weights", o->weights,
                   "Policy weights instead of the shipped header: a training checkpoint (OUT/checkpoint.bin of pinpoint "
-                  "train; image mode through the flight module, state mode in the trainer's float forward pass) or a "
+                  "train; image mode through the flight module; state mode and the image feed-forward ablation in the trainer's float forward pass) or a "
                   "float weight blob (pinpoint export --blob)");
   auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
   auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")->capture_default_str();

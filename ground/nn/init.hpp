@@ -79,6 +79,8 @@ void init_policy(PolicyNet<S>& p, Rng& rng, const InitGains& g = {}) {
   dense(p.fc1, g.hidden);
   dense(p.fc2, g.hidden);
   dense(p.fc3, g.policy_out);
+  // Drawn last, so that the GRU network initialises as it always has.
+  if (!p.recurrent) dense(p.ff, g.hidden);
 }
 
 template <class S>

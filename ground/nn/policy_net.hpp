@@ -6,6 +6,12 @@
 //   conv1..conv4 (tanh) -> x[0..127] (CHW flat), vec fc 2 -> 16 tanh -> x[128..143],
 //   GRU 144 -> 73, fc1 30 tanh, fc2 30 tanh, fc3 3 linear = the action mean.
 // Layer dimensions come from the flight module's shapes.hpp.
+//
+// PolicyNet(false) is the image-mode ablation of the paper's meta-learning claim (the
+// counterpart of StatePolicyNet's): the GRU replaced by a feed-forward layer of equal
+// width (144 -> 73, tanh) that keeps nothing from one step to the next; h0 and keep are
+// then ignored and hidden() is that layer's output. It trains and flies in-process only:
+// the flight module is the CNN-GRU, so it has no flight blob.
 #pragma once
 
 #include "ground/nn/conv.hpp"
@@ -37,6 +43,13 @@ struct PolicyNet {
   Dense<S> fc1{kHidden, fl::kFc1, Activation::kTanh, "fc1"};
   Dense<S> fc2{fl::kFc1, fl::kFc2, Activation::kTanh, "fc2"};
   Dense<S> fc3{fl::kFc2, kActions, Activation::kLinear, "fc3"};
+  Dense<S> ff{1, 1, Activation::kTanh, "ff"};  // the GRU's stand-in when !recurrent
+  bool recurrent = true;
+
+  PolicyNet() = default;
+  explicit PolicyNet(bool is_recurrent)
+      : ff(is_recurrent ? 1 : kGruIn, is_recurrent ? 1 : kHidden, Activation::kTanh, "ff"),
+        recurrent(is_recurrent) {}
 
   // Forward record and work buffers. The CNN runs on blocked copies (conv.hpp): the
   // image, conv1..4 outputs and their gradients, samples innermost.
@@ -46,6 +59,7 @@ struct PolicyNet {
   Mat<S> h_;             // GRU outputs (73 x TB)
   Mat<S> f1_, f2_, mean_;
   Mat<S> df2_, df1_, dh_, dx_, da3_, da2_, da1_;
+  int h0_cols_ = 0;  // B of the last forward (the ablation's zero dh0)
 
   static_assert(fl::kImageFeatures == fl::Conv4::kOutSize, "conv4 flattening");
 
@@ -55,7 +69,11 @@ struct PolicyNet {
     conv3.collect(ps);
     conv4.collect(ps);
     vec.collect(ps);
-    gru.collect(ps);
+    if (recurrent) {
+      gru.collect(ps);
+    } else {
+      ff.collect(ps);
+    }
     fc1.collect(ps);
     fc2.collect(ps);
     fc3.collect(ps);
@@ -66,6 +84,7 @@ struct PolicyNet {
   const Mat<S>& forward(const CRef<S>& image, const CRef<S>& vecin, const CRef<S>& h0,
                         const CRef<S>& keep, int T, int B) {
     const Eigen::Index TB = image.cols();
+    h0_cols_ = B;
     pack_blocks<S>(image, img_b_);
     const Eigen::Index nb = img_b_.cols();
     a1_.resize(static_cast<Eigen::Index>(conv1.out_size()) * kConvBlock, nb);
@@ -83,7 +102,11 @@ struct PolicyNet {
     conv4.forward_blocked(a3_.data(), a4_.data(), nb);
     unpack_blocks<S>(a4_, x_.topRows(fl::kImageFeatures));
     vec.forward(vecin, x_.bottomRows(fl::kVectorFeatures));
-    gru.forward(x_, h0, keep, T, B, h_);
+    if (recurrent) {
+      gru.forward(x_, h0, keep, T, B, h_);
+    } else {
+      ff.forward(x_, h_);
+    }
     fc1.forward(h_, f1_);
     fc2.forward(f1_, f2_);
     fc3.forward(f2_, mean_);
@@ -100,7 +123,12 @@ struct PolicyNet {
     fc2.backward(f1_, f2_, df2_, &df1_);
     fc1.backward(h_, f1_, df1_, &dh_);
     if (dh_extra != nullptr) dh_ += *dh_extra;
-    gru.backward(x_, dh_, &dx_, dh0);
+    if (recurrent) {
+      gru.backward(x_, dh_, &dx_, dh0);
+    } else {
+      ff.backward(x_, h_, dh_, &dx_);
+      if (dh0 != nullptr) dh0->setZero(kHidden, h0_cols_);
+    }
     vec.backward(vecin, x_.bottomRows(fl::kVectorFeatures),
                  dx_.bottomRows(fl::kVectorFeatures), nullptr);
     pack_blocks<S>(dx_.topRows(fl::kImageFeatures), da4_);

@@ -10,7 +10,8 @@ int critic_input_count(const TrainConfig& tc) { return tc.privileged_critic() ? 
 }  // namespace
 
 Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
-    : state_policy(tc.state_encoder_width, tc.recurrent),
+    : image_policy(tc.recurrent),
+      state_policy(tc.state_encoder_width, tc.recurrent),
       head(pinpoint::flight::kActions, tc.init_log_std),
       critic({critic_input_count(tc), 60, 17, 5, 1}, "critic"),
       aux(pinpoint::flight::kGruHidden, tc.aux_failure ? ppo::kAuxTargets : ppo::kAuxStateTargets, nn::Activation::kLinear,
@@ -24,9 +25,6 @@ Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
       seed_(seed),
       ppo_config_(tc.ppo) {
   ppo_config_.threads = tc.threads;
-  if (tc.mode == Mode::kImage && !tc.recurrent) {
-    throw InputError("[train] recurrent = false is the state-mode ablation; the image policy is the flight module's CNN-GRU");
-  }
   Rng rng(derive_seed(seed, kInitStream));
   if (mode_ == Mode::kImage) {
     nn::init_policy(image_policy, rng);

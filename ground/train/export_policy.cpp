@@ -17,6 +17,10 @@ namespace pinpoint::train {
 namespace fl = pinpoint::flight;
 
 std::unique_ptr<fl::WeightBlobF32> agent_blob(const Agent& agent) {
+  if (agent.mode() == Mode::kImage && !agent.image_policy.recurrent) {
+    throw InputError("a feed-forward (recurrent = false) image policy has no flight blob: the flight module is the CNN-GRU; "
+                     "it flies in-process only (pinpoint eval --weights CHECKPOINT, float)");
+  }
   auto blob = std::make_unique<fl::WeightBlobF32>();
   nn::to_flight_blob(agent.image_policy, agent.frozen().image, *blob);
   return blob;
