@@ -155,57 +155,48 @@ endif()
 # as failing, with the reason.
 set(_toolchains ${PROJECT_SOURCE_DIR}/cmake/toolchains)
 
-find_program(PINPOINT_AARCH64_CXX aarch64-linux-gnu-g++)
-find_program(PINPOINT_QEMU_AARCH64 qemu-aarch64)
-if(PINPOINT_AARCH64_CXX AND PINPOINT_QEMU_AARCH64)
-  set(_dir ${CMAKE_BINARY_DIR}/flight-aarch64)
-  ExternalProject_Add(flight_aarch64
+# A hosted Linux cross target under qemu-user: its flight-only sub-build (flight_hash,
+# flight_computer) in flight-<id>, the test flight_hash_<id> against the host's hash, and
+# PINPOINT_<ID>_FLIGHT_COMPUTER for the rig's test (tools/CMakeLists.txt). The compiler
+# and emulator are cached as PINPOINT_<ID>_CXX and PINPOINT_QEMU_<ID>.
+function(pinpoint_flight_linux_target id cxx qemu packages)
+  string(TOUPPER ${id} ID)
+  find_program(PINPOINT_${ID}_CXX ${cxx})
+  find_program(PINPOINT_QEMU_${ID} ${qemu})
+  if(NOT (PINPOINT_${ID}_CXX AND PINPOINT_QEMU_${ID}))
+    message(WARNING "flight: ${cxx} or ${qemu} not found: flight_hash_${id} is registered as a "
+      "FAILING test (install ${packages})")
+    add_test(NAME flight_hash_${id} COMMAND ${CMAKE_COMMAND} -E echo "${id} cross compiler or ${qemu} missing")
+    set_tests_properties(flight_hash_${id} PROPERTIES WILL_FAIL ON)
+    return()
+  endif()
+  set(_dir ${CMAKE_BINARY_DIR}/flight-${id})
+  ExternalProject_Add(flight_${id}
     SOURCE_DIR ${PROJECT_SOURCE_DIR}
     BINARY_DIR ${_dir}
     CMAKE_ARGS -DPINPOINT_FLIGHT_ONLY=ON -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
-               -DCMAKE_TOOLCHAIN_FILE=${_toolchains}/aarch64-linux-gnu.cmake
+               -DCMAKE_TOOLCHAIN_FILE=${_toolchains}/${id}-linux-gnu.cmake
     BUILD_COMMAND ${CMAKE_COMMAND} --build ${_dir} --target flight_hash flight_computer
     INSTALL_COMMAND ""
     BUILD_ALWAYS ON
     BUILD_BYPRODUCTS ${_dir}/flight/flight_hash ${_dir}/bin/flight_computer)
-  set(PINPOINT_AARCH64_FLIGHT_COMPUTER ${_dir}/bin/flight_computer CACHE INTERNAL "")
-  add_test(NAME flight_hash_aarch64 COMMAND ${CMAKE_COMMAND}
+  set(PINPOINT_${ID}_FLIGHT_COMPUTER ${_dir}/bin/flight_computer CACHE INTERNAL "")
+  add_test(NAME flight_hash_${id} COMMAND ${CMAKE_COMMAND}
     -DREFERENCE=$<TARGET_FILE:flight_hash>
-    "-DCANDIDATE=${PINPOINT_QEMU_AARCH64};${_dir}/flight/flight_hash"
+    "-DCANDIDATE=${PINPOINT_QEMU_${ID}};${_dir}/flight/flight_hash"
     -P ${_compare})
-else()
-  message(WARNING "flight: aarch64-linux-gnu-g++ or qemu-aarch64 not found: "
-    "flight_hash_aarch64 is registered as a FAILING test (install g++-aarch64-linux-gnu qemu-user)")
-  add_test(NAME flight_hash_aarch64 COMMAND ${CMAKE_COMMAND} -E echo
-    "aarch64 cross compiler or qemu-aarch64 missing")
-  set_tests_properties(flight_hash_aarch64 PROPERTIES WILL_FAIL ON)
-endif()
+endfunction()
 
+pinpoint_flight_linux_target(aarch64 aarch64-linux-gnu-g++ qemu-aarch64 "g++-aarch64-linux-gnu qemu-user")
 # Big-endian: 32-bit PowerPC (-mcpu=750, the RAD750's core) under qemu-ppc.
-find_program(PINPOINT_PPC_CXX powerpc-linux-gnu-g++)
-find_program(PINPOINT_QEMU_PPC qemu-ppc)
-if(PINPOINT_PPC_CXX AND PINPOINT_QEMU_PPC)
-  set(_dir ${CMAKE_BINARY_DIR}/flight-powerpc)
-  ExternalProject_Add(flight_powerpc
-    SOURCE_DIR ${PROJECT_SOURCE_DIR}
-    BINARY_DIR ${_dir}
-    CMAKE_ARGS -DPINPOINT_FLIGHT_ONLY=ON -DCMAKE_BUILD_TYPE=${CMAKE_BUILD_TYPE}
-               -DCMAKE_TOOLCHAIN_FILE=${_toolchains}/powerpc-linux-gnu.cmake
-    BUILD_COMMAND ${CMAKE_COMMAND} --build ${_dir} --target flight_hash flight_computer
-    INSTALL_COMMAND ""
-    BUILD_ALWAYS ON
-    BUILD_BYPRODUCTS ${_dir}/flight/flight_hash ${_dir}/bin/flight_computer)
-  set(PINPOINT_PPC_FLIGHT_COMPUTER ${_dir}/bin/flight_computer CACHE INTERNAL "")
-  add_test(NAME flight_hash_powerpc COMMAND ${CMAKE_COMMAND}
-    -DREFERENCE=$<TARGET_FILE:flight_hash>
-    "-DCANDIDATE=${PINPOINT_QEMU_PPC};${_dir}/flight/flight_hash"
-    -P ${_compare})
-else()
-  message(WARNING "flight: powerpc-linux-gnu-g++ or qemu-ppc not found: "
-    "flight_hash_powerpc is registered as a FAILING test (install g++-powerpc-linux-gnu qemu-user)")
-  add_test(NAME flight_hash_powerpc COMMAND ${CMAKE_COMMAND} -E echo
-    "powerpc cross compiler or qemu-ppc missing")
-  set_tests_properties(flight_hash_powerpc PROPERTIES WILL_FAIL ON)
+pinpoint_flight_linux_target(powerpc powerpc-linux-gnu-g++ qemu-ppc "g++-powerpc-linux-gnu qemu-user")
+# Big-endian: 32-bit SPARC V8 (-mcpu=leon3, the LEON3/LEON4 of ESA missions) under
+# qemu-sparc32plus (cmake/toolchains/sparc-linux-gnu.cmake: what is V8 and what is not).
+pinpoint_flight_linux_target(sparc sparc64-linux-gnu-g++ qemu-sparc32plus
+  "g++-sparc64-linux-gnu g++-12-multilib-sparc64-linux-gnu qemu-user")
+if(TARGET flight_sparc)
+  add_test(NAME flight_sparc_objects_are_v8 COMMAND ${CMAKE_COMMAND}
+    -DDIR=${CMAKE_BINARY_DIR}/flight-sparc/flight -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/check_sparc_v8.cmake)
 endif()
 
 find_program(PINPOINT_ARM_EABI_CXX arm-none-eabi-g++)

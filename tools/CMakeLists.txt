@@ -40,30 +40,23 @@ include(${PROJECT_SOURCE_DIR}/tests/test_cli.cmake)
 include(${PROJECT_SOURCE_DIR}/tests/test_mpi.cmake)
 
 
-# The rig with the aarch64 (and the PowerPC) flight computer under qemu matches the host
-# rig bit for bit.
+# The rig with each cross-compiled Linux flight computer under qemu (aarch64, and the
+# big-endian PowerPC and SPARC: the link's byte order is the ICD's, not the host's)
+# matches the host rig bit for bit.
 if(PINPOINT_BUILD_TESTS)
-  if(PINPOINT_AARCH64_FLIGHT_COMPUTER)
-    add_test(NAME hil_aarch64_matches_host COMMAND ${CMAKE_COMMAND}
-      -DPINPOINT=$<TARGET_FILE:pinpoint> -DHOST_FC=$<TARGET_FILE:flight_computer>
-      -DCROSS_FC=${PINPOINT_AARCH64_FLIGHT_COMPUTER} -DQEMU=${PINPOINT_QEMU_AARCH64}
-      -DOUT=${PROJECT_BINARY_DIR}/hil_compare -P ${PROJECT_SOURCE_DIR}/tests/hil_compare.cmake)
-    set_tests_properties(hil_aarch64_matches_host PROPERTIES TIMEOUT 600)
-  else()
-    add_test(NAME hil_aarch64_matches_host COMMAND ${CMAKE_COMMAND} -E echo "no aarch64 flight computer (cross toolchain missing)")
-    set_tests_properties(hil_aarch64_matches_host PROPERTIES WILL_FAIL ON)
-  endif()
-  # The same on big-endian PowerPC: the link's byte order is the ICD's, not the host's.
-  if(PINPOINT_PPC_FLIGHT_COMPUTER)
-    add_test(NAME hil_powerpc_matches_host COMMAND ${CMAKE_COMMAND}
-      -DPINPOINT=$<TARGET_FILE:pinpoint> -DHOST_FC=$<TARGET_FILE:flight_computer>
-      -DCROSS_FC=${PINPOINT_PPC_FLIGHT_COMPUTER} -DQEMU=${PINPOINT_QEMU_PPC} -DTARGET=powerpc
-      -DOUT=${PROJECT_BINARY_DIR}/hil_compare_powerpc -P ${PROJECT_SOURCE_DIR}/tests/hil_compare.cmake)
-    set_tests_properties(hil_powerpc_matches_host PROPERTIES TIMEOUT 600)
-  else()
-    add_test(NAME hil_powerpc_matches_host COMMAND ${CMAKE_COMMAND} -E echo "no powerpc flight computer (cross toolchain missing)")
-    set_tests_properties(hil_powerpc_matches_host PROPERTIES WILL_FAIL ON)
-  endif()
+  foreach(id aarch64 powerpc sparc)
+    string(TOUPPER ${id} ID)
+    if(PINPOINT_${ID}_FLIGHT_COMPUTER)
+      add_test(NAME hil_${id}_matches_host COMMAND ${CMAKE_COMMAND}
+        -DPINPOINT=$<TARGET_FILE:pinpoint> -DHOST_FC=$<TARGET_FILE:flight_computer>
+        -DCROSS_FC=${PINPOINT_${ID}_FLIGHT_COMPUTER} -DQEMU=${PINPOINT_QEMU_${ID}} -DTARGET=${id}
+        -DOUT=${PROJECT_BINARY_DIR}/hil_compare_${id} -P ${PROJECT_SOURCE_DIR}/tests/hil_compare.cmake)
+      set_tests_properties(hil_${id}_matches_host PROPERTIES TIMEOUT 600)
+    else()
+      add_test(NAME hil_${id}_matches_host COMMAND ${CMAKE_COMMAND} -E echo "no ${id} flight computer (cross toolchain missing)")
+      set_tests_properties(hil_${id}_matches_host PROPERTIES WILL_FAIL ON)
+    endif()
+  endforeach()
 endif()
 
 # The shipped weights as a blob file, flown again through eval --weights.

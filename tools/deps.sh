@@ -9,7 +9,8 @@ build_pkgs=(g++ cmake ninja-build pkg-config libeigen3-dev libembree-dev libopen
   libopenmpi-dev openmpi-bin)  # MPI: mpirun -np N pinpoint eval|train (optional to the build)
 # Cross targets of the flight module (with the C++ library of the bare-metal target)
 # and the emulators that run them.
-test_pkgs=(g++-aarch64-linux-gnu g++-powerpc-linux-gnu gcc-arm-none-eabi libnewlib-arm-none-eabi
+test_pkgs=(g++-aarch64-linux-gnu g++-powerpc-linux-gnu g++-sparc64-linux-gnu g++-12-multilib-sparc64-linux-gnu
+  gcc-arm-none-eabi libnewlib-arm-none-eabi
   libstdc++-arm-none-eabi-newlib qemu-user
   qemu-system-arm valgrind)
 pkgs=("${build_pkgs[@]}")
