@@ -90,3 +90,24 @@ if(PINPOINT_BUILD_TESTS)
     -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
   set_tests_properties(shipped_header_reexport previous_header_reexport PROPERTIES TIMEOUT 900)
 endif()
+
+# The report scripts of tools/report/ that have no pinpoint command in front of them:
+# the ablation's across-seed table and the learning curves, on small fixed inputs whose
+# figures are worked out by hand (tests/data/report/).
+find_program(PINPOINT_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(PINPOINT_BUILD_TESTS AND PINPOINT_SYSTEM_PYTHON3)
+  set(_rd ${PROJECT_SOURCE_DIR}/tests/data/report)
+  set(_ro ${PROJECT_BINARY_DIR}/report_test)
+  add_test(NAME report.seeds COMMAND ${CMAKE_COMMAND} -DPROG=${PINPOINT_SYSTEM_PYTHON3}
+    "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/seeds.py@@--arm@@A=${_rd}/run1,${_rd}/run2@@--out@@${_ro}/seeds.md"
+    "-DEXPECT_REGEX=\\| A \\| all \\| 2 \\| 2 \\| 75.0 [^ ]+ 25.0 % \\| 3.50 [^ ]+ 1.50 m \\| 2.00 [^ ]+ 1.00 m/s \\| 115.0 [^ ]+ 5.0 kg \\| 1.200 [^ ]+ 0.100 \\|"
+    -DEXPECT_EXIT=0 -DEXPECT_FILE=${_ro}/seeds.md -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
+  add_test(NAME report.curves COMMAND ${CMAKE_COMMAND} -DPROG=${PINPOINT_SYSTEM_PYTHON3}
+    "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/curves.py@@--run@@GRU 1=${_rd}/eval.csv@@--run@@FF 1=${_rd}/eval.csv@@--out@@${_ro}/curves"
+    "-DEXPECT_REGEX=wrote .*curves.csv and .*curves.png \\(2 runs\\)" -DEXPECT_EXIT=0 -DEXPECT_FILE=${_ro}/curves.png
+    -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
+  add_test(NAME report.curves_bad_column COMMAND ${CMAKE_COMMAND} -DPROG=${PINPOINT_SYSTEM_PYTHON3}
+    "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/curves.py@@--run@@GRU 1=${_rd}/run1/episodes.csv@@--out@@${_ro}/bad"
+    "-DEXPECT_REGEX=episodes.csv:1: column 'update' missing" -DEXPECT_EXIT=2 -DEXPECT_NO_FILE=${_ro}/bad.png
+    -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
+endif()

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The meta-learning ablation across seeds: for each arm (several eval runs of the same
-configuration with different training seeds), the success rate and the mean terminal
-errors per failure group, as the mean and the spread (population std) over its seeds.
+configuration with different training seeds), the success rate, the mean terminal
+errors and the fuel (mean, and the mean ratio to the optimum over the landings when the
+eval solved the optimum) per failure group, as the mean and the spread (population std)
+over its seeds.
 
     seeds.py --out ablation.md --arm "GRU=run1,run2,run3" --arm "feed-forward=run4,run5,run6"
 
@@ -31,7 +33,7 @@ def episodes(folder):
     except OSError as e:
         fail(f"{path}: {e.strerror}")
     for i, r in enumerate(rows, start=2):
-        for k in ("failure_axis", "success", "pos_err_m", "vel_err_ms"):
+        for k in ("failure_axis", "success", "pos_err_m", "vel_err_ms", "fuel_kg"):
             if k not in r:
                 fail(f"{path}:{i}: column '{k}' missing")
     return rows
@@ -48,14 +50,15 @@ def main():
     ap.add_argument("--arm", action="append", required=True, help="LABEL=RUN_DIR,RUN_DIR,... (one run per seed)")
     ap.add_argument("--out", required=True, help="Markdown file to write")
     args = ap.parse_args()
-    lines = ["| arm | group | seeds | episodes per seed | success | pos mean | vel mean |", "|---|---|---|---|---|---|---|"]
+    lines = ["| arm | group | seeds | episodes per seed | success | pos mean | vel mean | fuel mean | fuel / optimum (landed) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for spec in args.arm:
         if "=" not in spec:
             fail(f"--arm: '{spec}' is not LABEL=RUN_DIR,...")
         label, folders = spec.split("=", 1)
         runs = [episodes(f) for f in folders.split(",") if f]
         for name, keep in GROUPS:
-            succ, pos, vel, n = [], [], [], 0
+            succ, pos, vel, fuel, ratio, n = [], [], [], [], [], 0
             for rows in runs:
                 sel = [r for r in rows if keep(int(r["failure_axis"]))]
                 if not sel:
@@ -64,9 +67,15 @@ def main():
                 succ.append(100.0 * sum(int(r["success"]) for r in sel) / len(sel))
                 pos.append(statistics.fmean(float(r["pos_err_m"]) for r in sel))
                 vel.append(statistics.fmean(float(r["vel_err_ms"]) for r in sel))
+                fuel.append(statistics.fmean(float(r["fuel_kg"]) for r in sel))
+                landed = [float(r["fuel_ratio"]) for r in sel if r.get("fuel_ratio") not in (None, "", "nan")
+                          and int(r["success"]) == 1]
+                if landed:
+                    ratio.append(statistics.fmean(landed))
             if succ:
                 lines.append(f"| {label} | {name} | {len(succ)} | {n} | {spread(succ, '{:.1f}')} % | "
-                             f"{spread(pos, '{:.2f}')} m | {spread(vel, '{:.2f}')} m/s |")
+                             f"{spread(pos, '{:.2f}')} m | {spread(vel, '{:.2f}')} m/s | {spread(fuel, '{:.1f}')} kg | "
+                             f"{spread(ratio, '{:.3f}') if len(ratio) == len(succ) else 'n/a'} |")
     text = "\n".join(lines) + "\n"
     out_dir = os.path.dirname(os.path.abspath(args.out))
     os.makedirs(out_dir, exist_ok=True)
