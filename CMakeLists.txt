@@ -21,7 +21,7 @@ if(NOT PINPOINT_FLIGHT_ONLY)
 endif()
 
 if(PINPOINT_FLIGHT_ONLY AND PINPOINT_BUILD_TESTS)
-  enable_testing()  # the flight-only host builds (flight-ubsan) run their tests from the top
+  enable_testing()  # the flight-only host builds (flight-sanitizers, coverage) run their tests from the top
 endif()
 add_subdirectory(flight)
 
@@ -62,4 +62,5 @@ if(NOT PINPOINT_FLIGHT_ONLY)
   add_subdirectory(bridge)
   add_subdirectory(ground)
   add_subdirectory(tools)
+  add_subdirectory(tests/fuzz)  # fuzz targets and their ctests fuzz_<name> (tools/fuzz.sh: the long runs)
 endif()

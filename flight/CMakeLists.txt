@@ -130,24 +130,50 @@ else()
   message(STATUS "flight: cppcheck not found: no flight_cppcheck test")
 endif()
 
-# The flight tests under UndefinedBehaviorSanitizer (a flight-only host build of the same
-# sources, every finding fatal): signed overflow, shifts, out-of-bounds indexing of
-# fixed arrays, misaligned loads. ctest flight_tests_ubsan runs its whole suite.
+# Static analysis with clang-tidy (when installed): the checks of the repository's
+# .clang-tidy (bugprone, cert, clang-analyzer, performance, modernize, readability, each
+# exclusion with its reason there) over every flight translation unit and flight/'s
+# headers, every finding an error. The flags are given here, after `--`, so the test needs
+# no compile database; suppressions sit in the code, NOLINT(check): reason.
+find_program(PINPOINT_CLANG_TIDY NAMES clang-tidy clang-tidy-14)
+if(PINPOINT_CLANG_TIDY)
+  file(GLOB _tidy_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fc/*.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_program/*.cpp)
+  add_test(NAME flight_clang_tidy COMMAND ${PINPOINT_CLANG_TIDY} --quiet
+    --config-file=${PROJECT_SOURCE_DIR}/.clang-tidy -warnings-as-errors=* ${_tidy_sources}
+    -- -std=c++17 -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_SOURCE_DIR}
+    -I${CMAKE_CURRENT_SOURCE_DIR}/test_program ${PINPOINT_FLIGHT_CODE_FLAGS} -ffp-contract=off)
+  set_tests_properties(flight_clang_tidy PROPERTIES TIMEOUT 300)
+else()
+  message(STATUS "flight: clang-tidy not found: no flight_clang_tidy test")
+endif()
+
+# The flight tests under AddressSanitizer + UndefinedBehaviorSanitizer (a flight-only host
+# build of the same sources, every finding fatal): out-of-bounds and use-after-scope
+# accesses of the static buffers and stack arrays, leaks, signed overflow, shifts,
+# misaligned loads. ctest flight_tests_sanitizers runs its whole suite, test_flight_noalloc
+# included (its -Wl,--wrap of malloc sits in front of ASan's allocator, and its trap test
+# proves the wrap still fires under ASan).
 include(ExternalProject)
-option(PINPOINT_FLIGHT_UBSAN "Build the flight tests once more under UBSan (ctest flight_tests_ubsan)" ON)
-if(PINPOINT_FLIGHT_UBSAN)
-  set(_dir ${CMAKE_BINARY_DIR}/flight-ubsan)
-  set(_san "-fsanitize=undefined -fno-sanitize-recover=all -fno-omit-frame-pointer")
-  ExternalProject_Add(flight_ubsan
+option(PINPOINT_FLIGHT_SANITIZERS
+  "Build the flight tests once more under ASan + UBSan (ctest flight_tests_sanitizers)" ON)
+if(PINPOINT_FLIGHT_SANITIZERS)
+  # The sub-build's own jobs (its ninja would otherwise start cores + 2 compilers).
+  set(PINPOINT_FLIGHT_SANITIZERS_JOBS 2 CACHE STRING "Parallel jobs of the flight-sanitizers sub-build")
+  set(_dir ${CMAKE_BINARY_DIR}/flight-sanitizers)
+  set(_san "-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer")
+  ExternalProject_Add(flight_sanitizers
     SOURCE_DIR ${PROJECT_SOURCE_DIR}
     BINARY_DIR ${_dir}
     CMAKE_ARGS -DPINPOINT_FLIGHT_ONLY=ON -DPINPOINT_FLIGHT_HOST_TESTS=ON -DPINPOINT_BUILD_BENCHMARKS=OFF
                -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS=${_san}
-               -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=undefined
+               -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined
+    BUILD_COMMAND ${CMAKE_COMMAND} --build ${_dir} --parallel ${PINPOINT_FLIGHT_SANITIZERS_JOBS}
     INSTALL_COMMAND ""
     BUILD_ALWAYS ON)
-  add_test(NAME flight_tests_ubsan COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${_dir} --output-on-failure --no-tests=error)
-  set_tests_properties(flight_tests_ubsan PROPERTIES TIMEOUT 600 ENVIRONMENT "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  add_test(NAME flight_tests_sanitizers COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${_dir} --output-on-failure --no-tests=error)
+  set_tests_properties(flight_tests_sanitizers PROPERTIES TIMEOUT 900 ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1:strict_string_checks=1;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endif()
 
 # Cross builds of the same sources (this repository, flight only) and their hash checks.
@@ -224,4 +250,20 @@ else()
   add_test(NAME flight_hash_cortex_m7 COMMAND ${CMAKE_COMMAND} -E echo
     "arm-none-eabi toolchain or qemu-system-arm missing")
   set_tests_properties(flight_hash_cortex_m7 PROPERTIES WILL_FAIL ON)
+endif()
+
+# Worst-case stack depth of init/reset/step (and the link's decoder) on aarch64 and
+# Cortex-M7 from GCC's -fstack-usage/-fcallgraph-info call graphs (tools/stack_usage.sh:
+# its own flight-only builds stack-aarch64 and stack-cortex-m7, about 20 s; budget
+# 32 KiB - sizeof(GuidanceF32), spec §11.1). Fails on recursion, dynamic frames,
+# unresolved indirect calls or a chain over the budget.
+find_program(PINPOINT_PYTHON3 python3)
+if(PINPOINT_AARCH64_CXX AND PINPOINT_QEMU_AARCH64 AND PINPOINT_ARM_EABI_CXX AND PINPOINT_PYTHON3)
+  add_test(NAME flight_stack_bounds
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tools/stack_usage.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(flight_stack_bounds PROPERTIES TIMEOUT 600)
+else()
+  add_test(NAME flight_stack_bounds COMMAND ${CMAKE_COMMAND} -E echo
+    "aarch64-linux-gnu-g++, qemu-aarch64, arm-none-eabi-g++ or python3 missing")
+  set_tests_properties(flight_stack_bounds PROPERTIES WILL_FAIL ON)
 endif()

@@ -145,7 +145,7 @@ TYPED_TEST(FlightExecutive, FrameOlderThanTheLastAccepted) {
   this->expect_fault(fl::kFaultFrameStale, [this] { this->frame_.t_us = -kPeriod; });
 }
 // Time stamps at the int64 ends are faults, never arithmetic overflow (ctest
-// flight_tests_ubsan runs this under UBSan, where an overflow aborts).
+// flight_tests_sanitizers runs this under UBSan, where an overflow aborts).
 TYPED_TEST(FlightExecutive, FrameStampedAtTheInt64EndsIsStale) {
   this->expect_fault(fl::kFaultFrameStale, [this] { this->frame_.t_us = std::numeric_limits<fl::TimeUs>::min(); });
 }
@@ -316,6 +316,55 @@ TEST(FlightExecutiveChecks, AltimeterAndPixelChecksArePure) {
   EXPECT_EQ(fl::check_frame_pixels(c, px), fl::kFaultFramePixel);
   px[0] = INFINITY;
   EXPECT_EQ(fl::check_frame_pixels(c, px), fl::kFaultFramePixel);
+}
+
+// config_valid: the defaults pass; each value alone not finite, or each condition alone
+// broken, is refused.
+TEST(FlightConfigValid, EveryConditionIsChecked) {
+  ASSERT_TRUE(fl::config_valid(fl::FlightConfig{}));
+  float fl::FlightConfig::*const floats[] = {
+      &fl::FlightConfig::tmax_n, &fl::FlightConfig::altitude_min_m, &fl::FlightConfig::altitude_max_m,
+      &fl::FlightConfig::vz_min_mps, &fl::FlightConfig::vz_max_mps, &fl::FlightConfig::blank_min_contrast,
+      &fl::FlightConfig::saturated_level, &fl::FlightConfig::saturated_max_fraction,
+      &fl::FlightConfig::fallback_thrust_up_n};
+  for (auto field : floats) {
+    fl::FlightConfig c;
+    c.*field = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_FALSE(fl::config_valid(c));
+    c.*field = std::numeric_limits<float>::infinity();
+    EXPECT_FALSE(fl::config_valid(c));
+  }
+  void (*const broken[])(fl::FlightConfig&) = {
+      [](fl::FlightConfig& c) { c.tmax_n = 0.0f; },
+      [](fl::FlightConfig& c) { c.period_us += 1; },
+      [](fl::FlightConfig& c) { c.period_tolerance_us = -1; },
+      [](fl::FlightConfig& c) { c.period_tolerance_us = c.period_us; },
+      [](fl::FlightConfig& c) { c.max_frame_age_us = -1; },
+      [](fl::FlightConfig& c) { c.altitude_min_m = c.altitude_max_m; },
+      [](fl::FlightConfig& c) { c.vz_min_mps = c.vz_max_mps; },
+      [](fl::FlightConfig& c) { c.blank_min_contrast = -0.01f; },
+      [](fl::FlightConfig& c) { c.saturated_level = 0.0f; },
+      [](fl::FlightConfig& c) { c.saturated_level = 1.01f; },
+      [](fl::FlightConfig& c) { c.saturated_max_fraction = -0.01f; },
+      [](fl::FlightConfig& c) { c.saturated_max_fraction = 1.01f; },
+      [](fl::FlightConfig& c) { c.hold_steps = 1001u; },
+      [](fl::FlightConfig& c) { c.fallback_thrust_up_n = -1.0f; },
+      [](fl::FlightConfig& c) { c.fallback_thrust_up_n = c.tmax_n + 1.0f; }};
+  int k = 0;
+  for (auto change : broken) {
+    fl::FlightConfig c;
+    change(c);
+    EXPECT_FALSE(fl::config_valid(c)) << "condition " << k++;
+  }
+  fl::FlightConfig edge;  // the inclusive ends are accepted
+  edge.period_tolerance_us = 0;
+  edge.max_frame_age_us = 0;
+  edge.blank_min_contrast = 0.0f;
+  edge.saturated_level = 1.0f;
+  edge.saturated_max_fraction = 1.0f;
+  edge.hold_steps = 1000u;
+  edge.fallback_thrust_up_n = edge.tmax_n;
+  EXPECT_TRUE(fl::config_valid(edge));
 }
 
 }  // namespace

@@ -152,4 +152,12 @@ TEST(FlightActivations, Q15TanhAndSigmoidWithinBudget) {
   EXPECT_EQ(fx::sigmoid_q15(0), 16384);
 }
 
+TEST(FlightFixedPoint, Pow2IsExactAndBoundedAt62) {
+  EXPECT_EQ(fx::pow2(0), 1.0);
+  EXPECT_EQ(fx::pow2(-3), 1.0);  // no negative exponents: the loop does not run
+  EXPECT_EQ(fx::pow2(30), 1073741824.0);
+  EXPECT_EQ(fx::pow2(62), 4611686018427387904.0);
+  EXPECT_EQ(fx::pow2(70), fx::pow2(62));  // the bounded loop stops at 2^62
+}
+
 }  // namespace

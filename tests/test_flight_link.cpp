@@ -42,6 +42,73 @@ std::vector<std::uint32_t> feed(Decoder& d, const std::vector<std::uint8_t>& byt
   }
   return seqs;
 }
+TEST(FlightLink, EncodeFrameRefusesWhatDoesNotFit) {
+  std::uint8_t payload[kMaxPayload + 1] = {};
+  std::vector<std::uint8_t> out(kMaxFrameBytes + 16);
+  const Header h{MsgType::kSensor, 0, 16, 1, 0};
+  const std::size_t total = kHeaderBytes + 16 + kCrcBytes;
+  EXPECT_EQ(encode_frame(h, payload, out.data(), total - 1), 0u);  // one byte short
+  EXPECT_EQ(encode_frame(h, payload, out.data(), total), total);
+  const Header big{MsgType::kSensor, 0, static_cast<std::uint16_t>(kMaxPayload + 1), 1, 0};
+  EXPECT_EQ(encode_frame(big, payload, out.data(), out.size()), 0u);
+}
+
+TEST(FlightLink, AnEmptyPayloadFrameIsDecoded) {
+  std::vector<std::uint8_t> out(kMaxFrameBytes);
+  const Header h{MsgType::kCommand, 3, 0, 42, -5};
+  out.resize(encode_frame(h, nullptr, out.data(), out.size()));
+  ASSERT_EQ(out.size(), kHeaderBytes + kCrcBytes);
+  Decoder d;
+  decoder_reset(d);
+  ASSERT_EQ(feed(d, out), std::vector<std::uint32_t>{42});
+  EXPECT_EQ(d.header.length, 0u);
+  EXPECT_EQ(d.header.flags, 3u);
+  EXPECT_EQ(d.header.t_us, -5);
+}
+
+TEST(FlightLink, SensorFlagsRoundTripAndOnlyZeroOrOneIsAccepted) {
+  SensorMsg m{};
+  m.frame_present = false;
+  m.altimeter_valid = false;
+  m.image_size = kImageSize;
+  std::vector<std::uint8_t> p(kSensorPayloadBytes);
+  encode_sensor(m, p.data());
+  SensorMsg back{};
+  back.frame_present = true;
+  back.altimeter_valid = true;
+  ASSERT_TRUE(decode_sensor(p.data(), p.size(), &back));
+  EXPECT_FALSE(back.frame_present);
+  EXPECT_FALSE(back.altimeter_valid);
+  EXPECT_FALSE(decode_sensor(p.data(), p.size() - 1, &back));  // wrong length
+  p[8] = 2;  // frame_present neither 0 nor 1
+  EXPECT_FALSE(decode_sensor(p.data(), p.size(), &back));
+  p[8] = 1;
+  p[9] = 2;  // altimeter_valid neither 0 nor 1
+  EXPECT_FALSE(decode_sensor(p.data(), p.size(), &back));
+  p[9] = 1;
+  ASSERT_TRUE(decode_sensor(p.data(), p.size(), &back));
+  EXPECT_TRUE(back.frame_present);
+  EXPECT_TRUE(back.altimeter_valid);
+}
+
+// A caller that pushes the next byte without draining: the decoded frame is dropped
+// first, and the next frame still decodes with no byte skipped.
+TEST(FlightLink, PushAfterAFrameWithoutDrainingDropsIt) {
+  Decoder d;
+  decoder_reset(d);
+  DecodeResult r = DecodeResult::kNeedMore;
+  for (std::uint8_t x : sensor_frame(1, 10.0f)) r = decoder_push(d, x);
+  ASSERT_EQ(r, DecodeResult::kFrame);
+  EXPECT_EQ(d.header.seq, 1u);
+  for (std::uint8_t x : sensor_frame(2, 20.0f)) r = decoder_push(d, x);
+  ASSERT_EQ(r, DecodeResult::kFrame);
+  EXPECT_EQ(d.header.seq, 2u);
+  EXPECT_EQ(d.bytes_skipped, 0u);
+  SensorMsg m{};
+  ASSERT_TRUE(decode_sensor(d.payload, d.header.length, &m));
+  EXPECT_EQ(m.altitude_m, 20.0f);
+}
+
 }  // namespace
 
 TEST(FlightLink, Crc32CheckValue) {

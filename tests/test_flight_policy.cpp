@@ -124,6 +124,11 @@ TEST(FlightThrust, ClampsPerAxisThenLimitsTheNorm) {
   EXPECT_TRUE(c.nonfinite);
   EXPECT_EQ(c.thrust_n[0], 0.0f);
   EXPECT_EQ(c.thrust_n[2], 0.0f);
+  const float minus_inf[3] = {0.5f, -INFINITY, 0.25f};  // the negative end alone
+  const fl::ThrustCommand m = fl::action_to_thrust(minus_inf, tmax);
+  EXPECT_TRUE(m.nonfinite);
+  EXPECT_EQ(m.thrust_n[1], 0.0f);
+  EXPECT_FLOAT_EQ(m.thrust_n[0], 0.5f * tmax);
   for (double r = 1.0; r <= 3.0; r += 0.001) {
     ASSERT_NEAR(fl::sqrt_1_to_3(r), std::sqrt(r), 1e-15);
   }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <set>
+#include <string>
 
 #include "flight_reference.hpp"
 #include "pinpoint/flight/executive.hpp"
@@ -137,6 +139,149 @@ TEST_F(FlightInit, RejectsABadConfig) {
   c = fl::FlightConfig{};
   c.period_tolerance_us = c.period_us;
   EXPECT_EQ(fl::init(*gq_, c, *q_), fl::InitStatus::kConfig);
+}
+
+TEST(FlightStatus, EveryInitStatusHasItsOwnText) {
+  std::set<std::string> seen;
+  for (std::uint32_t s = 0; s <= static_cast<std::uint32_t>(fl::InitStatus::kConfig); ++s) {
+    const std::string text = fl::to_string(static_cast<fl::InitStatus>(s));
+    EXPECT_NE(text, "unknown init status") << s;
+    EXPECT_TRUE(seen.insert(text).second) << s << ": " << text;
+  }
+  EXPECT_STREQ(fl::to_string(fl::InitStatus::kOk), "accepted");
+  EXPECT_STREQ(fl::to_string(static_cast<fl::InitStatus>(99u)), "unknown init status");
+}
+
+TEST(FlightShape, EveryFieldOfTheSignatureCounts) {
+  const fl::ShapeSignature good = fl::kShape;
+  EXPECT_TRUE(fl::same_shape(good, fl::kShape));
+  std::int32_t fl::ShapeSignature::*const scalars[] = {
+      &fl::ShapeSignature::image_size, &fl::ShapeSignature::vector_inputs,
+      &fl::ShapeSignature::vector_features, &fl::ShapeSignature::gru_inputs,
+      &fl::ShapeSignature::gru_hidden};
+  for (auto field : scalars) {
+    fl::ShapeSignature b = good;
+    b.*field += 1;
+    EXPECT_FALSE(fl::same_shape(b, fl::kShape));
+  }
+  for (int i = 0; i < 4; ++i) {
+    fl::ShapeSignature b = good;
+    b.conv_channels[i] += 1;
+    EXPECT_FALSE(fl::same_shape(b, fl::kShape)) << i;
+  }
+  for (int i = 0; i < 3; ++i) {
+    fl::ShapeSignature b = good;
+    b.fc[i] += 1;
+    EXPECT_FALSE(fl::same_shape(b, fl::kShape)) << i;
+  }
+}
+
+// Each normalisation value alone not finite, below and above its window, in both
+// arithmetics; then an unknown frame normalisation.
+template <class Blob>
+void expect_every_norm_value_checked(const Blob& good) {
+  struct Field {
+    float fl::Normalisation::*value;
+    bool scale;
+  };
+  const Field fields[] = {{&fl::Normalisation::image_offset, false}, {&fl::Normalisation::image_scale, true},
+                          {&fl::Normalisation::altitude_offset, false}, {&fl::Normalisation::altitude_scale, true},
+                          {&fl::Normalisation::vz_offset, false}, {&fl::Normalisation::vz_scale, true}};
+  ASSERT_EQ(fl::validate_blob(good), fl::InitStatus::kOk);
+  auto b = std::make_unique<Blob>(good);
+  for (const Field& f : fields) {
+    for (const float v : {std::nanf(""), f.scale ? 1.0e-7f : -2.0e6f, 2.0e6f}) {
+      b->norm = good.norm;
+      b->norm.*f.value = v;
+      EXPECT_EQ(fl::validate_blob(*b), fl::InitStatus::kBlobNormalisation) << v;
+    }
+  }
+  b->norm = good.norm;
+  b->norm.frame_norm = 7u;
+  EXPECT_EQ(fl::validate_blob(*b), fl::InitStatus::kBlobNormalisation);
+}
+
+TEST(FlightWeights, EveryNormalisationValueIsChecked) {
+  expect_every_norm_value_checked(gen::kWeightsF32);
+  expect_every_norm_value_checked(gen::kWeightsQ15);
+}
+
+TEST(FlightWeights, AFloatBlobMustSayFloat) {
+  auto f = std::make_unique<fl::WeightBlobF32>(gen::kWeightsF32);
+  f->arithmetic = static_cast<std::uint32_t>(fl::Arithmetic::kQ15);
+  EXPECT_EQ(fl::validate_blob(*f), fl::InitStatus::kBlobArithmetic);
+}
+
+// Applies f(layer, input_frac) to the k-th layer of b (declaration order).
+template <class Blob, class F>
+void on_layer(Blob& b, int k, F&& f) {
+  int i = 0;
+  fl::for_each_layer(b, [&](const char*, auto& layer, int input_frac) {
+    if (i++ == k) {
+      f(layer, input_frac);
+    }
+  });
+}
+
+TEST(FlightWeights, EveryFloatLayerIsCheckedForExponentsAndFiniteValues) {
+  auto b = std::make_unique<fl::WeightBlobF32>(gen::kWeightsF32);
+  for (int k = 0; k < 10; ++k) {
+    const auto expect = [&](auto change, fl::InitStatus want) {
+      *b = gen::kWeightsF32;
+      on_layer(*b, k, change);
+      EXPECT_EQ(fl::validate_blob(*b), want) << "layer " << k;
+    };
+    expect([](auto& l, int) { l.q.weight_frac = 1; }, fl::InitStatus::kBlobExponent);
+    expect([](auto& l, int) { l.q.bias_frac = 1; }, fl::InitStatus::kBlobExponent);
+    expect([](auto& l, int) { l.weight[l.kWeights - 1] = INFINITY; }, fl::InitStatus::kBlobNonFinite);
+    expect([](auto& l, int) { l.bias[0] = std::nanf(""); }, fl::InitStatus::kBlobNonFinite);
+    // Both faults: the exponent is reported (the first check).
+    expect([](auto& l, int) { l.q.weight_frac = 2; l.weight[0] = -INFINITY; }, fl::InitStatus::kBlobExponent);
+  }
+}
+
+TEST(FlightWeights, EveryFixedPointLayerIsCheckedForItsExponentWindow) {
+  auto b = std::make_unique<fl::WeightBlobQ15>(gen::kWeightsQ15);
+  for (int k = 0; k < 10; ++k) {
+    const auto expect_refused = [&](auto change) {
+      *b = gen::kWeightsQ15;
+      on_layer(*b, k, change);
+      EXPECT_EQ(fl::validate_blob(*b), fl::InitStatus::kBlobExponent) << "layer " << k;
+    };
+    expect_refused([](auto& l, int) { l.q.weight_frac = fx::kMinWeightFrac - 1; });
+    expect_refused([](auto& l, int) { l.q.weight_frac = fx::kMaxWeightFrac + 1; });
+    expect_refused([](auto& l, int) { l.q.bias_frac = fx::kMinBiasFrac - 1; });
+    expect_refused([](auto& l, int in) { l.q.bias_frac = l.q.weight_frac + in + 1; });
+    expect_refused([](auto& l, int in) {  // below the alignment window (wf at its top, so bf >= 0)
+      l.q.weight_frac = fx::kMaxWeightFrac;
+      l.q.bias_frac = fx::kMaxWeightFrac + in - fl::kBiasAlignMaxShift - 1;
+    });
+  }
+}
+
+// A bias too large for the alignment window below acc_frac: the quantiser takes the
+// window's lowest exponent (acc_frac - 30), saturates the bias, and init accepts the blob.
+TEST(FlightWeights, QuantiserClampsTheBiasExponentToTheAlignmentWindow) {
+  auto f = std::make_unique<fl::WeightBlobF32>(gen::kWeightsF32);
+  auto q = std::make_unique<fl::WeightBlobQ15>();
+  for (int k = 0; k < 10; ++k) {
+    *f = gen::kWeightsF32;
+    int input_frac = -1;
+    on_layer(*f, k, [&](auto& l, int in) {
+      for (int i = 0; i < l.kWeights; ++i) {
+        l.weight[i] = 1.0e-6f;  // weight_frac at its top (30)
+      }
+      l.bias[0] = 1.0e8f;
+      input_frac = in;
+    });
+    fl::quantise_blob(*f, *q);
+    on_layer(*q, k, [&](auto& l, int) {
+      EXPECT_EQ(l.q.weight_frac, fx::kMaxWeightFrac) << k;
+      EXPECT_EQ(l.q.bias_frac, fx::kMaxWeightFrac + input_frac - fl::kBiasAlignMaxShift) << k;
+      EXPECT_EQ(l.bias[0], 2147483647) << k;
+    });
+    EXPECT_EQ(fl::validate_blob(*q), fl::InitStatus::kOk) << k;
+  }
 }
 
 }  // namespace

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Prints the flight module's budgets against the limits of docs/specification.md §11.1:
-#   RAM (state + scratch) bytes, int16 weight bytes, instructions per step on aarch64
-#   and PowerPC 750 (float, fixed), and the Cortex-M7 image's arm-none-eabi-size
-#   .text/.data/.bss.
+#   RAM (state + scratch) bytes, int16 weight bytes, instructions per step on aarch64,
+#   PowerPC 750 and Cortex-M7 (float, fixed; one table), and the Cortex-M7 image's
+#   arm-none-eabi-size .text/.data/.bss.
 # Usage: tools/flight_budget.sh [build-dir]   (default build/release; the host build
 #   builds the cross images under <build-dir>/flight-aarch64 and flight-cortex-m7)
 # Instructions are counted by qemu-aarch64 -singlestep -d exec,nochain (one log line per
 # executed guest instruction; Debian's qemu-user ships no TCG plugins): per step =
-# (count(N steps) - count(0 steps)) / N, on the committed weights, clean inputs.
+# (count(N steps) - count(0 steps)) / N, on the committed weights, clean inputs. The
+# Cortex-M7 image runs on qemu-system-arm -machine mps2-an500 with the same flags (system
+# mode, log to a file); its arguments come by semihosting (SYS_GET_CMDLINE, startup.cpp).
+# The budget (400 000) is the spec's for aarch64; the other targets are reported beside it.
 set -euo pipefail
 build=${1:-build/release}
 host=$build/flight/flight_hash
@@ -28,20 +31,48 @@ echo "  RAM budget 32768 B: f32 $ram_f32, q15 $ram_q15; int16 weight budget 1310
 count() {  # qemu image mode steps -> executed instructions
   "$1" -singlestep -d exec,nochain "$2" count "$3" "$4" 2>&1 >/dev/null | grep -c '^Trace'
 }
-per_step() {  # target qemu image
-  echo "== instructions per step ($1, qemu -singlestep, $steps steps)"
-  for mode in f32 q15; do
-    c0=$(count "$2" "$3" $mode 0)
-    cn=$(count "$2" "$3" $mode "$steps")
-    per=$(( (cn - c0) / steps ))
-    verdict=ok; [ "$per" -le 400000 ] || verdict=OVER
-    echo "  $mode: $per instructions/step (budget 400000: $verdict)"
-  done
+m7_qemu=(qemu-system-arm -machine mps2-an500 -cpu cortex-m7 -nographic -monitor none -serial none)
+count_m7() {  # ignored image mode steps -> executed instructions (qemu-system-arm)
+  local log n
+  log=$(mktemp)
+  "${m7_qemu[@]}" -singlestep -d exec,nochain -D "$log" -kernel "$2" \
+    -semihosting-config "enable=on,target=native,arg=flight_hash,arg=count,arg=$3,arg=$4" >/dev/null
+  n=$(grep -c '^Trace' "$log")
+  rm -f "$log"
+  echo "$n"
 }
-per_step aarch64 qemu-aarch64 "$a64"
+rows=()
+per_step() {  # label counter runner image -> one table row
+  local row="$1" per c0 cn
+  for mode in f32 q15; do
+    c0=$($2 "$3" "$4" $mode 0)
+    cn=$($2 "$3" "$4" $mode "$steps")
+    per=$(( (cn - c0) / steps ))
+    row="$row|$per"
+  done
+  rows+=("$row")
+}
+per_step aarch64 count qemu-aarch64 "$a64"
 # Big-endian PowerPC (-mcpu=750), when its cross build exists.
 ppc=$build/flight-powerpc/flight/flight_hash
-if [ -e "$ppc" ]; then per_step "powerpc 750" qemu-ppc "$ppc"; fi
+if [ -e "$ppc" ]; then per_step "powerpc 750" count qemu-ppc "$ppc"; fi
+# An image built before startup.cpp read its command line runs the whole sequence.
+m7_sizes=$("${m7_qemu[@]}" -kernel "$m7" -semihosting-config enable=on,target=native,arg=flight_hash,arg=sizes 2>&1)
+if [[ $m7_sizes == *ram_bytes* ]]; then
+  per_step "cortex-m7" count_m7 - "$m7"
+else
+  rows+=("cortex-m7|(image without semihosting arguments: rebuild)|")
+fi
+echo "== instructions per step (qemu -singlestep, $steps steps; budget 400000 on aarch64, spec §11.1)"
+printf '  %-12s %14s %14s  %s\n' target f32 q15 "aarch64 budget"
+for r in "${rows[@]}"; do
+  IFS='|' read -r t f q <<<"$r"
+  verdict=""
+  if [ "$t" = aarch64 ]; then
+    verdict=ok; { [ "$f" -le 400000 ] && [ "$q" -le 400000 ]; } || verdict=OVER
+  fi
+  printf '  %-12s %14s %14s  %s\n' "$t" "$f" "$q" "$verdict"
+done
 
 echo "== cortex-m7 image (arm-none-eabi-size; .text includes .rodata = both weight sets)"
 arm-none-eabi-size "$m7" | sed 's/^/  /'

@@ -89,7 +89,8 @@ bool write_all(int fd, const std::uint8_t* p, std::size_t n) {
       const std::int64_t left = give_up - now_ms();
       pollfd q{fd, POLLOUT, 0};
       if (left <= 0 || ::poll(&q, 1, static_cast<int>(left)) <= 0) {
-        std::fprintf(stderr, "flight_computer: the link has not taken a command for %d ms: stopping\n", g_write_timeout_ms);
+        (void)std::fprintf(stderr, "flight_computer: the link has not taken a command for %d ms: stopping\n",
+                           g_write_timeout_ms);
         return false;
       }
       continue;
@@ -218,9 +219,9 @@ bool process(Session& s, lk::DecodeResult r) {
 }
 
 int usage() {
-  std::fprintf(stderr,
-               "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n"
-               "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n");
+  (void)std::fprintf(stderr,
+                     "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n"
+                     "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n");
   return 2;
 }
 
@@ -281,86 +282,124 @@ int serve(Session& s, const fl::FlightConfig& config) {
   }
 }
 
+// Opens the rig's serial line or pseudo-terminal: raw bytes, no echo, no line editing.
+// Returns 0, or the exit status after saying why.
+int open_device(const char* path, Session& s) {
+  const int fd = ::open(path, O_RDWR | O_NOCTTY);
+  if (fd < 0) {
+    (void)std::fprintf(stderr, "flight_computer: cannot open %s: %s\n", path, std::strerror(errno));
+    return 2;
+  }
+  termios t{};
+  if (::isatty(fd) != 0 && ::tcgetattr(fd, &t) == 0) {
+    ::cfmakeraw(&t);
+    if (::tcsetattr(fd, TCSANOW, &t) != 0) {
+      (void)std::fprintf(stderr, "flight_computer: cannot set %s to raw mode: %s\n", path, std::strerror(errno));
+      return 2;
+    }
+  }
+  s.in_fd = fd;
+  s.out_fd = fd;
+  return 0;
+}
+
+bool parse_arith(const char* a, bool* fixed) {
+  *fixed = std::strcmp(a, "fixed") == 0;
+  return *fixed || std::strcmp(a, "float") == 0;
+}
+
+// A whole-string positive int (the deadline in milliseconds).
+bool parse_positive_int(const char* a, int* out) {
+  long long v = 0;
+  if (!parse_int(a, &v) || v <= 0 || v > INT32_MAX) {
+    return false;
+  }
+  *out = static_cast<int>(v);
+  return true;
+}
+
+// One option and its value. Returns 0, or the exit status (after the usage or the reason).
+int parse_option(const char* opt, const char* val, Session& s, fl::FlightConfig& config, long long& image_size) {
+  bool ok = false;
+  if (std::strcmp(opt, "--arith") == 0) {
+    ok = parse_arith(val, &s.fixed);
+  } else if (std::strcmp(opt, "--deadline-ms") == 0) {
+    ok = parse_positive_int(val, &s.deadline_ms);
+  } else if (std::strcmp(opt, "--tmax-n") == 0) {
+    ok = parse_float(val, &config.tmax_n);
+  } else if (std::strcmp(opt, "--fallback-n") == 0) {
+    ok = parse_float(val, &config.fallback_thrust_up_n);
+  } else if (std::strcmp(opt, "--period-us") == 0) {
+    long long v = 0;
+    ok = parse_int(val, &v);
+    config.period_us = v;
+  } else if (std::strcmp(opt, "--image-size") == 0) {
+    ok = parse_int(val, &image_size);
+  } else if (std::strcmp(opt, "--device") == 0) {
+    return open_device(val, s);
+  }
+  return ok ? 0 : usage();
+}
+
+// The configuration checks before the first frame. Returns 0, or the exit status.
+int check_config(const fl::FlightConfig& config, long long image_size) {
+  if (image_size != fl::kImageSize) {
+    (void)std::fprintf(stderr, "flight_computer: --image-size %lld: this build takes %d x %d frames\n", image_size,
+                       fl::kImageSize, fl::kImageSize);
+    return 2;
+  }
+  if (!fl::config_valid(config)) {
+    (void)std::fprintf(stderr,
+                       "flight_computer: configuration refused (tmax %g N, fallback %g N, period %lld us; this build "
+                       "flies a %lld us period with 0 <= fallback <= tmax)\n",
+                       static_cast<double>(config.tmax_n), static_cast<double>(config.fallback_thrust_up_n),
+                       static_cast<long long>(config.period_us), static_cast<long long>(fl::kGuidancePeriodUs));
+    return 2;
+  }
+  return 0;
+}
+
+// A dead reader must not kill the computer by a signal, nor a full pipe block it.
+// Returns 0, or the exit status after saying why.
+int setup_link(Session& s) {
+  lk::decoder_reset(g_decoder);
+  if (std::signal(SIGPIPE, SIG_IGN) == SIG_ERR) {
+    (void)std::fprintf(stderr, "flight_computer: cannot ignore SIGPIPE\n");
+    return 2;
+  }
+  g_write_timeout_ms = s.deadline_ms;
+  const int flags = ::fcntl(s.out_fd, F_GETFL);
+  if (flags < 0 || ::fcntl(s.out_fd, F_SETFL, flags | O_NONBLOCK) < 0) {
+    (void)std::fprintf(stderr, "flight_computer: cannot make the link non-blocking: %s\n", std::strerror(errno));
+    return 2;
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   Session s;
   fl::FlightConfig config;
   long long image_size = fl::kImageSize;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--arith") == 0 && i + 1 < argc) {
-      const char* a = argv[++i];
-      if (std::strcmp(a, "fixed") == 0) {
-        s.fixed = true;
-      } else if (std::strcmp(a, "float") != 0) {
-        return usage();
-      }
-    } else if (std::strcmp(argv[i], "--deadline-ms") == 0 && i + 1 < argc) {
-      s.deadline_ms = std::atoi(argv[++i]);
-      if (s.deadline_ms <= 0) {
-        return usage();
-      }
-    } else if (std::strcmp(argv[i], "--tmax-n") == 0 && i + 1 < argc) {
-      if (!parse_float(argv[++i], &config.tmax_n)) {
-        return usage();
-      }
-    } else if (std::strcmp(argv[i], "--fallback-n") == 0 && i + 1 < argc) {
-      if (!parse_float(argv[++i], &config.fallback_thrust_up_n)) {
-        return usage();
-      }
-    } else if (std::strcmp(argv[i], "--period-us") == 0 && i + 1 < argc) {
-      long long v = 0;
-      if (!parse_int(argv[++i], &v)) {
-        return usage();
-      }
-      config.period_us = v;
-    } else if (std::strcmp(argv[i], "--image-size") == 0 && i + 1 < argc) {
-      if (!parse_int(argv[++i], &image_size)) {
-        return usage();
-      }
-    } else if (std::strcmp(argv[i], "--device") == 0 && i + 1 < argc) {
-      const int fd = ::open(argv[++i], O_RDWR | O_NOCTTY);
-      if (fd < 0) {
-        std::fprintf(stderr, "flight_computer: cannot open %s: %s\n", argv[i], std::strerror(errno));
-        return 2;
-      }
-      // A serial line or pseudo-terminal carries raw bytes: no echo, no line editing.
-      termios t{};
-      if (::isatty(fd) && ::tcgetattr(fd, &t) == 0) {
-        ::cfmakeraw(&t);
-        ::tcsetattr(fd, TCSANOW, &t);
-      }
-      s.in_fd = fd;
-      s.out_fd = fd;
-    } else {
-      return usage();
+  for (int i = 1; i < argc; i += 2) {
+    if (i + 1 >= argc) {
+      return usage();  // every option takes a value
+    }
+    const int rc = parse_option(argv[i], argv[i + 1], s, config, image_size);
+    if (rc != 0) {
+      return rc;
     }
   }
-  if (image_size != fl::kImageSize) {
-    std::fprintf(stderr, "flight_computer: --image-size %lld: this build takes %d x %d frames\n", image_size,
-                 fl::kImageSize, fl::kImageSize);
-    return 2;
-  }
-  if (!fl::config_valid(config)) {
-    std::fprintf(stderr,
-                 "flight_computer: configuration refused (tmax %g N, fallback %g N, period %lld us; this build "
-                 "flies a %lld us period with 0 <= fallback <= tmax)\n",
-                 static_cast<double>(config.tmax_n), static_cast<double>(config.fallback_thrust_up_n),
-                 static_cast<long long>(config.period_us), static_cast<long long>(fl::kGuidancePeriodUs));
-    return 2;
+  const int rc = check_config(config, image_size);
+  if (rc != 0) {
+    return rc;
   }
   const fl::InitStatus st = s.fixed ? fl::init(g_q15, config, pinpoint::flight::shipped::kWeightsQ15)
                                     : fl::init(g_f32, config, pinpoint::flight::shipped::kWeightsF32);
   if (st != fl::InitStatus::kOk) {
-    std::fprintf(stderr, "flight_computer: weight table rejected (init status %u: %s)\n", static_cast<unsigned>(st),
-                 fl::to_string(st));
+    (void)std::fprintf(stderr, "flight_computer: weight table rejected (init status %u: %s)\n",
+                       static_cast<unsigned>(st), fl::to_string(st));
     return 3;
   }
-  lk::decoder_reset(g_decoder);
-  // A dead reader must not kill the computer by a signal, nor a full pipe block it.
-  ::signal(SIGPIPE, SIG_IGN);
-  g_write_timeout_ms = s.deadline_ms;
-  const int flags = ::fcntl(s.out_fd, F_GETFL);
-  if (flags >= 0) {
-    ::fcntl(s.out_fd, F_SETFL, flags | O_NONBLOCK);
-  }
-  return serve(s, config);
+  const int link_rc = setup_link(s);
+  return link_rc != 0 ? link_rc : serve(s, config);
 }

@@ -16,7 +16,7 @@ constexpr CrcTable make_crc_table() {
   for (std::uint32_t i = 0; i < 256; ++i) {
     std::uint32_t c = i;
     for (int k = 0; k < 8; ++k) {
-      c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
+      c = ((c & 1u) != 0u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
     }
     t.v[i] = c;
   }
@@ -191,12 +191,12 @@ bool decode_sensor(const std::uint8_t* p, std::size_t n, SensorMsg* m) {
 
 void encode_command(const CommandMsg& m, std::uint8_t* p) {
   for (int i = 0; i < 3; ++i) {
-    put_f32(p + 4 * i, m.thrust_n[i]);
+    put_f32(p + 4 * static_cast<std::size_t>(i), m.thrust_n[i]);
   }
   const std::uint32_t words[9] = {m.status, m.link_status, m.ack_seq, m.steps, m.inferences,
                                   m.holds, m.fallbacks, m.crc_errors, m.seq_faults};
   for (int i = 0; i < 9; ++i) {
-    put_u32(p + 12 + 4 * i, words[i]);
+    put_u32(p + 12 + 4 * static_cast<std::size_t>(i), words[i]);
   }
 }
 
@@ -205,12 +205,12 @@ bool decode_command(const std::uint8_t* p, std::size_t n, CommandMsg* m) {
     return false;
   }
   for (int i = 0; i < 3; ++i) {
-    m->thrust_n[i] = get_f32(p + 4 * i);
+    m->thrust_n[i] = get_f32(p + 4 * static_cast<std::size_t>(i));
   }
   std::uint32_t* words[9] = {&m->status, &m->link_status, &m->ack_seq, &m->steps, &m->inferences,
                              &m->holds, &m->fallbacks, &m->crc_errors, &m->seq_faults};
   for (int i = 0; i < 9; ++i) {
-    *words[i] = get_u32(p + 12 + 4 * i);
+    *words[i] = get_u32(p + 12 + 4 * static_cast<std::size_t>(i));
   }
   return true;
 }

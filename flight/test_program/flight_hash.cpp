@@ -53,7 +53,7 @@ class Hash {
     std::memcpy(&u, &v, sizeof u);
     add_u32(u);
   }
-  std::uint64_t value() const { return h_; }
+  [[nodiscard]] std::uint64_t value() const { return h_; }
 
  private:
   std::uint64_t h_ = 0xcbf29ce484222325ULL;
@@ -98,10 +98,14 @@ void make_inputs(int k, Inputs& in) {
     case 100: in.frame_present = false; break;
     case 150: in.frame.t_us = in.t_us - 200000 - 15000; break;  // the previous frame's
     case 200:
-      for (float& p : in.frame.pixels) p = 0.25f;  // blank
+      for (float& p : in.frame.pixels) {
+        p = 0.25f;  // blank
+      }
       break;
     case 201:
-      for (float& p : in.frame.pixels) p = 1.0f;  // saturated
+      for (float& p : in.frame.pixels) {
+        p = 1.0f;  // saturated
+      }
       break;
     case 250: in.t_us += 60000; in.frame.t_us += 60000; break;  // off rate
     default: break;

@@ -5,9 +5,11 @@
 
 namespace pinpoint::flight::platform {
 
+// A line that cannot be written is a failed run (the hash line is the test's result).
 void write(const char* text) {
-  std::fputs(text, stdout);
-  std::fflush(stdout);
+  if (std::fputs(text, stdout) < 0 || std::fflush(stdout) != 0) {
+    std::exit(1);
+  }
 }
 
 void exit(int code) { std::exit(code); }

@@ -28,9 +28,41 @@ int semihost(int op, const void* arg) {
 }
 
 constexpr int kSysWrite0 = 0x04;
+constexpr int kSysGetCmdline = 0x15;
 constexpr int kSysExit = 0x18;
 constexpr std::uintptr_t kApplicationExit = 0x20026;  // exit status 0
 constexpr std::uintptr_t kRunTimeError = 0x20023;     // exit status 1
+
+// The command line the debugger/emulator passes (qemu: -semihosting-config
+// arg=flight_hash,arg=count,arg=f32,arg=3), split at spaces into argv, so that the
+// image runs the same modes as the hosted program (count for instructions per step).
+// Without arguments qemu passes the kernel's file name: argc 1, the default run.
+constexpr int kMaxArgs = 8;
+char g_cmdline[128];
+char* g_argv[kMaxArgs + 1];
+
+int command_line_args() {
+  struct {
+    char* buf;
+    int len;
+  } block = {g_cmdline, static_cast<int>(sizeof g_cmdline) - 1};
+  if (semihost(kSysGetCmdline, &block) != 0) {
+    return 0;
+  }
+  int argc = 0;
+  bool in_word = false;
+  for (int i = 0; i < block.len && g_cmdline[i] != '\0'; ++i) {
+    if (g_cmdline[i] == ' ') {
+      g_cmdline[i] = '\0';
+      in_word = false;
+    } else if (!in_word && argc < kMaxArgs) {
+      g_argv[argc++] = &g_cmdline[i];
+      in_word = true;
+    }
+  }
+  g_argv[argc] = nullptr;
+  return argc;
+}
 
 }  // namespace
 
@@ -62,7 +94,8 @@ extern "C" void Reset_Handler() {
   for (void (**f)() = __init_array_start; f < __init_array_end; ++f) {
     (*f)();
   }
-  const int rc = flight_hash_main(0, nullptr);
+  const int argc = command_line_args();
+  const int rc = flight_hash_main(argc, g_argv);
   pinpoint::flight::platform::exit(rc);
 }
 

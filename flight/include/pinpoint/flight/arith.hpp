@@ -49,7 +49,7 @@ struct ArithF32 {
     }
     return ((s0 + s1) + (s2 + s3)) + tail;
   }
-  static pre_t finish(acc_t acc, bias_t b, const TensorExponents&, int) { return acc + b; }
+  static pre_t finish(acc_t acc, bias_t b, const TensorExponents& /*q*/, int /*input_frac*/) { return acc + b; }
   static act_t tanh(pre_t p) { return tanh_f32(p); }
   static act_t sigmoid(pre_t p) { return sigmoid_f32(p); }
   static pre_t add(pre_t a, pre_t b) { return a + b; }
@@ -72,12 +72,14 @@ struct ArithQ15 {
   // The boundary quantiser: normalised float to Q4.11 (the only float on the way in).
   static act_t input(float u) { return fx::quantise_input(u); }
   static acc_t mac(acc_t acc, weight_t w, act_t x) {
+    // NOLINTNEXTLINE(bugprone-implicit-widening-of-multiplication-result): int16 x int16 is exact in int32 (|p| <= 2^30), the targets' one-instruction Q15 multiply
     return acc + std::int64_t{std::int32_t{w} * std::int32_t{x}};
   }
   template <int N>
   static acc_t dot(const weight_t* w, const act_t* x) {
     std::int64_t acc = 0;
     for (int i = 0; i < N; ++i) {
+      // NOLINTNEXTLINE(bugprone-implicit-widening-of-multiplication-result): int16 x int16 is exact in int32 (|p| <= 2^30)
       acc += std::int32_t{w[i]} * std::int32_t{x[i]};
     }
     return acc;

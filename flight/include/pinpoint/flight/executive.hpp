@@ -127,7 +127,7 @@ using GuidanceF32 = FlightGuidance<ArithF32>;
 using GuidanceQ15 = FlightGuidance<ArithQ15>;
 
 // RAM budget (spec §11.1, docs/icd.md §8): state + scratch <= 32 KiB per instance, checked here.
-inline constexpr std::size_t kRamBudgetBytes = 32 * 1024;
+inline constexpr std::size_t kRamBudgetBytes = std::size_t{32} * 1024;
 static_assert(sizeof(GuidanceF32) <= kRamBudgetBytes, "float guidance state over budget");
 static_assert(sizeof(GuidanceQ15) <= kRamBudgetBytes, "fixed guidance state over budget");
 

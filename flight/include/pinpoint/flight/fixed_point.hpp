@@ -135,8 +135,11 @@ constexpr std::int64_t quantise_double(double v, int frac, std::int64_t lo, std:
   }
   // |scaled| < 2^31 here for the int16/int32 ranges used, so +0.5 is exact enough for
   // ties: scaled is a double with at least 21 fractional bits in this range.
+  // NOLINTBEGIN(bugprone-incorrect-roundings): the callers pass float values (24-bit significands)
+  // scaled by a power of two, for which scaled + 0.5 is exact in double: this is round half away.
   const std::int64_t t = scaled >= 0.0 ? static_cast<std::int64_t>(scaled + 0.5)
                                        : -static_cast<std::int64_t>(-scaled + 0.5);
+  // NOLINTEND(bugprone-incorrect-roundings)
   return t < lo ? lo : (t > hi ? hi : t);
 }
 
@@ -163,8 +166,12 @@ constexpr std::int16_t quantise_input(float v) {
   if (scaled <= -32768.0f) {
     return -32768;
   }
+  // NOLINTBEGIN(bugprone-incorrect-roundings): kept, though real at one edge: the largest float
+  // below half an LSB (scaled = 0.5 - 2^-25) gives 1, not 0, as the float sum rounds up. The
+  // trainer and the export share this function, and a change would change the flight's bits.
   const std::int32_t t = scaled >= 0.0f ? static_cast<std::int32_t>(scaled + 0.5f)
                                         : -static_cast<std::int32_t>(-scaled + 0.5f);
+  // NOLINTEND(bugprone-incorrect-roundings)
   return saturate_i16(t);
 }
 

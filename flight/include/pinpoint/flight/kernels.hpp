@@ -38,6 +38,7 @@ constexpr int conv3x3_scratch_size() {
 // scratch: conv3x3_scratch_size<S>() accumulators.
 // Per output the sum runs over (ci, ky, kx) in index order, then the bias is added.
 template <class S, class A, bool OutPadded>
+// NOLINTNEXTLINE(readability-function-cognitive-complexity): the convolution's loop nest (out channel, row, column, in channel, taps) is the kernel; split, it would lose the inlining the cycle budget counts on
 void conv3x3_tanh(const LayerOf<S, typename A::weight_t, typename A::bias_t>& p,
                   int input_frac, const typename A::act_t* in, typename A::act_t* out,
                   typename A::acc_t* scratch) {

@@ -39,7 +39,7 @@ enum class MsgType : std::uint8_t {
 // (u8), image size N (u16), altitude [m] (f32), vertical velocity [m/s] (f32),
 // then N*N pixels (f32, row-major, row 0 = image top).
 inline constexpr std::size_t kSensorFixedBytes = 8 + 1 + 1 + 2 + 4 + 4;
-inline constexpr std::size_t kSensorPayloadBytes = kSensorFixedBytes + 4 * kImagePixels;
+inline constexpr std::size_t kSensorPayloadBytes = kSensorFixedBytes + std::size_t{4} * kImagePixels;
 // Command payload: thrust [N] x, y, z (3 x f32), status word (u32, StatusBit of the
 // executive), link status (u32, LinkBit), sequence number of the sensor frame answered
 // (u32), telemetry: steps, inferences, holds, fallbacks, CRC errors, sequence faults

@@ -54,22 +54,32 @@ void policy_reset(PolicyState<A>& s) {
   }
 }
 
+// Every element of a fixed array to T{0}.
+template <class T, class Array>
+void fill_zero(Array& a) {
+  for (auto& v : a) {
+    v = T{0};
+  }
+}
+
 // Zeroes the whole scratch (the padded borders stay zero forever after: no kernel
 // writes them). Called by init().
 template <class A>
 void policy_clear_scratch(PolicyScratch<A>& s) {
   using act_t = typename A::act_t;
-  for (act_t& v : s.image) v = act_t{0};
-  for (act_t& v : s.c1) v = act_t{0};
-  for (act_t& v : s.c2) v = act_t{0};
-  for (act_t& v : s.c3) v = act_t{0};
-  for (act_t& v : s.gru_in) v = act_t{0};
-  for (act_t& v : s.f1) v = act_t{0};
-  for (act_t& v : s.f2) v = act_t{0};
-  for (act_t& v : s.vec_in) v = act_t{0};
-  for (auto& v : s.gates) v = typename A::pre_t{0};
-  for (auto& v : s.out) v = typename A::pre_t{0};
-  for (auto& v : s.acc) v = typename A::acc_t{0};
+  using pre_t = typename A::pre_t;
+  using acc_t = typename A::acc_t;
+  fill_zero<act_t>(s.image);
+  fill_zero<act_t>(s.c1);
+  fill_zero<act_t>(s.c2);
+  fill_zero<act_t>(s.c3);
+  fill_zero<act_t>(s.gru_in);
+  fill_zero<act_t>(s.f1);
+  fill_zero<act_t>(s.f2);
+  fill_zero<act_t>(s.vec_in);
+  fill_zero<pre_t>(s.gates);
+  fill_zero<pre_t>(s.out);
+  fill_zero<acc_t>(s.acc);
 }
 
 // 1 / sqrt(x) for x in [2^-60, 2^60]: the classic bit-level first guess, then Newton

@@ -45,12 +45,12 @@ constexpr ThrustCommand action_to_thrust(const float action[3], float tmax_n) {
     }
     t[i] = static_cast<double>(tmax_n) * static_cast<double>(a);
   }
-  const double tmax = static_cast<double>(tmax_n);
+  const auto tmax = static_cast<double>(tmax_n);
   const double n2 = t[0] * t[0] + t[1] * t[1] + t[2] * t[2];
   if (n2 > tmax * tmax) {
     const double s = (1.0 - 1.0 / 1048576.0) / sqrt_1_to_3(n2 / (tmax * tmax));
-    for (int i = 0; i < 3; ++i) {
-      t[i] = t[i] * s;
+    for (double& v : t) {
+      v = v * s;
     }
     c.saturated = true;
   }

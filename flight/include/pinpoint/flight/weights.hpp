@@ -126,7 +126,7 @@ inline constexpr int kBiasCount = Conv1::kBiases + Conv2::kBiases + Conv3::kBias
                                   Fc1::kBiases + Fc2::kBiases + Fc3::kBiases;
 
 // Flash budget (spec §11.1, docs/icd.md §8): int16 weights <= 128 KiB.
-inline constexpr std::size_t kFlashBudgetBytes = 128 * 1024;
+inline constexpr std::size_t kFlashBudgetBytes = std::size_t{128} * 1024;
 static_assert(sizeof(WeightBlobQ15) <= kFlashBudgetBytes, "fixed weight blob over budget");
 
 // ---- content hash -----------------------------------------------------------------
@@ -145,7 +145,7 @@ class Fnv1a64 {
   void add(std::int32_t v) { add_u32(static_cast<std::uint32_t>(v)); }
   void add(std::uint32_t v) { add_u32(v); }
   void add(std::int16_t v) {
-    const std::uint16_t u = static_cast<std::uint16_t>(v);
+    const auto u = static_cast<std::uint16_t>(v);
     add_byte(static_cast<std::uint8_t>(u & 0xFFu));
     add_byte(static_cast<std::uint8_t>(u >> 8));
   }
@@ -155,7 +155,7 @@ class Fnv1a64 {
     std::memcpy(&u, &v, sizeof(u));
     add_u32(u);
   }
-  std::uint64_t value() const { return h_; }
+  [[nodiscard]] std::uint64_t value() const { return h_; }
 
  private:
   std::uint64_t h_ = 0xcbf29ce484222325ULL;
@@ -212,6 +212,7 @@ inline bool offset_ok(float o) { return finite_f32(o) && o >= -1.0e6f && o <= 1.
 inline constexpr int kBiasAlignMaxShift = 30;
 
 template <class Blob>
+// NOLINTNEXTLINE(readability-function-cognitive-complexity): one flat list of the ICD's init checks in their order (docs/icd.md); each layer's checks in the one lambda
 InitStatus validate_blob(const Blob& b) {
   if (b.format_version != kWeightFormatVersion) {
     return InitStatus::kBlobVersion;
@@ -248,10 +249,12 @@ InitStatus validate_blob(const Blob& b) {
       }
     } else {
       const int wf = layer.q.weight_frac;
-      const int acc_frac = wf + input_frac;
       const int bf = layer.q.bias_frac;
-      if (wf < fx::kMinWeightFrac || wf > fx::kMaxWeightFrac || bf < fx::kMinBiasFrac ||
-          bf > acc_frac || bf < acc_frac - kBiasAlignMaxShift) {
+      // wf is range-checked before it is used: wf + input_frac overflows int for a corrupt
+      // wf near INT_MAX (found by tests/fuzz/fuzz_weight_blob; corpus q15_exponent_overflow).
+      const bool wf_ok = wf >= fx::kMinWeightFrac && wf <= fx::kMaxWeightFrac;
+      const int acc_frac = wf_ok ? wf + input_frac : 0;
+      if (!wf_ok || bf < fx::kMinBiasFrac || bf > acc_frac || bf < acc_frac - kBiasAlignMaxShift) {
         err = InitStatus::kBlobExponent;
       }
     }
