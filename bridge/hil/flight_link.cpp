@@ -100,6 +100,7 @@ void FlightLink::start() {
   // Writes too: the deadline applies to them (send_bytes polls for room).
   ::fcntl(to_fc_, F_SETFL, ::fcntl(to_fc_, F_GETFL) | O_NONBLOCK);
   exit_.clear();
+  closed_ = false;
   lk::decoder_reset(decoder_);
   ++restarts_;
 }
@@ -226,7 +227,10 @@ std::optional<lk::CommandMsg> FlightLink::receive_command(std::chrono::steady_cl
     if (ready <= 0) return std::nullopt;
     const ssize_t n = ::read(from_fc_, rx_.data(), rx_.size());
     if (n < 0 && (errno == EAGAIN || errno == EINTR)) continue;
-    if (n <= 0) return std::nullopt;  // closed: the flight computer is gone
+    if (n <= 0) {  // closed: the flight computer is gone
+      closed_ = true;
+      return std::nullopt;
+    }
     rx_fill_ = static_cast<size_t>(n);
   }
 }

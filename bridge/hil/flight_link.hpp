@@ -47,6 +47,9 @@ class FlightLink {
   bool send_frame(const flight::link::Header& h, const uint8_t* payload, std::chrono::steady_clock::time_point deadline);
   // Whether the last failed send ran out of time (the computer stopped reading).
   bool write_timed_out() const { return write_timed_out_; }
+  // The computer's side of the link ended (end of stream or an error on reading): it
+  // exited or closed the link, whether or not its process has been reaped yet.
+  bool closed() const { return closed_; }
   // How the last process ended ("exit status 127", "killed by signal 11 (Segmentation
   // fault)"), or "still running" / "not started".
   std::string exit_description();
@@ -70,6 +73,7 @@ class FlightLink {
   }
   void note_exit(int status);
   bool write_timed_out_ = false;
+  bool closed_ = false;
   std::string exit_;
   flight::link::Decoder decoder_{};
   std::vector<uint8_t> rx_;

@@ -217,7 +217,9 @@ Vec3 HilGuidance::command_n(const Observation& obs) {
   if (!answered) {
     ++stats_.lost;
     ++stats_.deadline_misses;
-    if (!link_.alive() && !stats_.fc_killed && !stats_.fc_stuck) stats_.fc_crashed = true;
+    // Dead, or its link closed: the rest of the episode flies on failed or unanswered
+    // frames at once, and may end before its process is reaped.
+    if ((!link_.alive() || link_.closed()) && !stats_.fc_killed && !stats_.fc_stuck) stats_.fc_crashed = true;
   }
   // Without an answer the actuators hold the last command they were given.
   return last_command_;
