@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Prints the flight module's budgets against the limits of docs/specification.md §11.1:
 #   RAM (state + scratch) bytes, int16 weight bytes, instructions per step on aarch64,
-#   PowerPC 750 and Cortex-M7 (float, fixed; one table), and the Cortex-M7 image's
+#   PowerPC 750, SPARC (LEON3) and Cortex-M7 (float, fixed; one table), and the Cortex-M7 image's
 #   arm-none-eabi-size .text/.data/.bss.
 # Usage: tools/flight_budget.sh [build-dir]   (default build/release; the host build
 #   builds the cross images under <build-dir>/flight-aarch64 and flight-cortex-m7)
@@ -56,6 +56,9 @@ per_step aarch64 count qemu-aarch64 "$a64"
 # Big-endian PowerPC (-mcpu=750), when its cross build exists.
 ppc=$build/flight-powerpc/flight/flight_hash
 if [ -e "$ppc" ]; then per_step "powerpc 750" count qemu-ppc "$ppc"; fi
+# Big-endian SPARC V8 (-mcpu=leon3), when its cross build exists.
+sparc=$build/flight-sparc/flight/flight_hash
+if [ -e "$sparc" ]; then per_step "sparc leon3" count qemu-sparc32plus "$sparc"; fi
 # An image built before startup.cpp read its command line runs the whole sequence.
 m7_sizes=$("${m7_qemu[@]}" -kernel "$m7" -semihosting-config enable=on,target=native,arg=flight_hash,arg=sizes 2>&1)
 if [[ $m7_sizes == *ram_bytes* ]]; then
