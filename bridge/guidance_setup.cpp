@@ -112,29 +112,28 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
   }
   const train::Checkpoint ck = train::parse_checkpoint(bytes, weights);
   const train::Mode mode = train::parse_mode(ck.mode, weights + " (checkpoint mode)");
-  if (mode == train::Mode::kState && a == FlightArith::kFixed) {
-    throw InputError(weights + ": a state-mode checkpoint with --arith fixed: state-mode policies run only in the trainer's "
-                     "float arithmetic");
-  }
   std::shared_ptr<const train::Agent> agent = train::restore_agent(ck, weights);
+  // The state policy and the feed-forward ablation are not the flight network: they fly
+  // in the trainer's float forward pass, in-process.
+  const bool state_mode = mode == train::Mode::kState;
+  const bool in_process = state_mode || !agent->image_policy.recurrent;
+  if (in_process && a == FlightArith::kFixed) {
+    throw InputError(weights + (state_mode ? ": a state-mode checkpoint with --arith fixed: state-mode policies run"
+                                           : ": a feed-forward (recurrent = false) image checkpoint with --arith fixed: "
+                                             "the ablation runs") +
+                     " only in the trainer's float arithmetic");
+  }
   if (ck.config_toml != to_toml(config)) {
     std::fprintf(stderr, "eval: %s was trained in another world configuration; it flies this run's (OUT/config.toml)\n",
                  weights.c_str());
   }
   g.label = "policy checkpoint:" + weights + " (" + ck.mode + ", update " + std::to_string(ck.updates) + ") " + arith;
-  const bool feed_forward = mode == train::Mode::kImage && !agent->image_policy.recurrent;
-  if (feed_forward && a == FlightArith::kFixed) {
-    throw InputError(weights + ": a feed-forward (recurrent = false) image checkpoint with --arith fixed: the ablation "
-                     "runs only in the trainer's float arithmetic");
-  }
-  if (mode == train::Mode::kImage && !feed_forward) {
+  if (!in_process) {
     // The flight network: its blob (with the frozen input statistics) through the executive.
     g.make = flight_policy(a, flight_weights(train::agent_blob(*agent), weights), config);
     return g;
   }
-  // The state policy and the feed-forward ablation are not the flight network: the
-  // trainer's forward pass, in-process.
-  g.needs_camera = feed_forward;
+  g.needs_camera = !state_mode;
   g.make = train::agent_guidance_factory(agent, config);
   return g;
 }
