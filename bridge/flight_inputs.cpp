@@ -10,6 +10,7 @@ void flight_inputs(const Observation& obs, FlightInputs& out) {
                       obs.camera.pixels.size() == static_cast<std::size_t>(flight::kImagePixels);
   out.altitude_m = static_cast<float>(obs.altimeter.altitude_m);
   out.vz_mps = static_cast<float>(obs.altimeter.vz_mps);
+  for (int i = 0; i < 3; ++i) out.sun_dir[i] = static_cast<float>(obs.camera.sun_dir[i]);
   if (out.frame_present) {
     std::memcpy(out.pixels, obs.camera.pixels.data(), sizeof out.pixels);
   } else {
@@ -28,6 +29,7 @@ void observation_to_sensor(const Observation& obs, flight::link::SensorMsg& out,
   out.altimeter_valid = obs.altimeter.valid;
   out.altitude_m = fi.altitude_m;
   out.vertical_velocity_mps = fi.vz_mps;
+  std::memcpy(out.sun_dir, fi.sun_dir, sizeof out.sun_dir);
   std::memcpy(out.pixels, fi.pixels, sizeof out.pixels);
 }
 

@@ -13,11 +13,13 @@
 namespace pinpoint {
 
 // What the flight network is given at one step, before its input normalisation:
-// altitude and vertical velocity cast to float, the pixels as they are. Without a frame
-// of the flight module's size (no camera, another size) the pixels are zeros and
-// frame_present is false; the executive flags such a step as a missing frame.
+// altitude and vertical velocity cast to float, the pixels as they are, the frame's sun
+// direction. Without a frame of the flight module's size (no camera, another size) the
+// pixels are zeros and frame_present is false; the executive flags such a step as a
+// missing frame.
 struct FlightInputs {
   float pixels[flight::kImagePixels];
+  float sun_dir[3];
   float altitude_m;
   float vz_mps;
   bool frame_present;

@@ -20,6 +20,9 @@ struct CameraFrame {
   int size = 0;
   std::vector<float> pixels;
   double t_s = 0.0;  // time stamp of the exposure
+  // Unit vector to the sun (target frame, z up) that lit this frame: what flight software
+  // knows from its ephemeris and clock. Zero without a camera.
+  Vec3 sun_dir = Vec3::Zero();
 };
 
 struct Truth {

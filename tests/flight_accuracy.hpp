@@ -90,12 +90,23 @@ struct Obs {
   float pixels[fl::kImagePixels];
   float alt;
   float vz;
+  fl::PolicyContext ctx;
 };
+
+// A context as the executive gives it: a command within Tmax, a sun above the horizon.
+inline void random_context(Rng& rng, fl::PolicyContext& c) {
+  for (float& v : c.prev_command) v = static_cast<float>(rng.uniform(-1.0, 1.0));
+  const double el = rng.uniform(0.05, 1.2), az = rng.uniform(0.0, 6.283185307179586);
+  c.sun_dir[0] = static_cast<float>(std::cos(el) * std::cos(az));
+  c.sun_dir[1] = static_cast<float>(std::cos(el) * std::sin(az));
+  c.sun_dir[2] = static_cast<float>(std::sin(el));
+}
 
 inline void random_obs(Rng& rng, Obs& o) {
   random_image(rng, o.pixels);
   o.alt = static_cast<float>(rng.uniform(0.0, 4000.0));
   o.vz = static_cast<float>(rng.uniform(-80.0, 20.0));
+  random_context(rng, o.ctx);
 }
 
 // The float policy against the double reference over 200 random steps of each of the
@@ -116,8 +127,8 @@ inline FloatPolicyErrors float_policy_errors() {
     for (int step = 0; step < 200; ++step) {
       random_obs(rng, o);
       float a[3];
-      fl::policy_step<fl::ArithF32>(*w, o.pixels, o.alt, o.vz, net->state, net->scratch, a);
-      const std::array<double, 3> r = ref::policy(*w, o.pixels, o.alt, o.vz, h);
+      fl::policy_step<fl::ArithF32>(*w, o.pixels, o.alt, o.vz, o.ctx, net->state, net->scratch, a);
+      const std::array<double, 3> r = ref::policy(*w, o.pixels, o.alt, o.vz, o.ctx, h);
       for (std::size_t i = 0; i < 3; ++i) {
         e.action = std::fmax(e.action, std::fabs(a[i] - r[i]) / std::fmax(std::fabs(r[i]), 1.0));
       }
@@ -153,8 +164,8 @@ inline FixedPolicyErrors fixed_policy_errors(const fl::WeightBlobF32& fw, const 
       random_obs(rng, o);
       float af[3];
       float aq[3];
-      fl::policy_step<fl::ArithF32>(fw, o.pixels, o.alt, o.vz, nf->state, nf->scratch, af);
-      fl::policy_step<fl::ArithQ15>(qw, o.pixels, o.alt, o.vz, nq->state, nq->scratch, aq);
+      fl::policy_step<fl::ArithF32>(fw, o.pixels, o.alt, o.vz, o.ctx, nf->state, nf->scratch, af);
+      fl::policy_step<fl::ArithQ15>(qw, o.pixels, o.alt, o.vz, o.ctx, nq->state, nq->scratch, aq);
       for (int i = 0; i < 3; ++i) {
         const double d = std::fabs(clamp1(aq[i]) - clamp1(af[i]));
         e.max = std::fmax(e.max, d);

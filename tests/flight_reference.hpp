@@ -179,7 +179,7 @@ void gru(const Ih& ih, const Hh& hh, const std::vector<double>& x, std::vector<d
 
 // The whole policy; h (73) carried by the caller.
 inline std::array<double, 3> policy(const fl::WeightBlobF32& w, const float* pixels, float alt,
-                                    float vz, std::vector<double>& h) {
+                                    float vz, const fl::PolicyContext& ctx, std::vector<double>& h) {
   const int n = fl::kImageSize;
   std::vector<double> img(static_cast<std::size_t>(n * n));
   // Frame standardisation in plain double (mean, variance, sqrt).
@@ -199,9 +199,11 @@ inline std::array<double, 3> policy(const fl::WeightBlobF32& w, const float* pix
   a = conv3x3_tanh(w.conv2, a, 4, n, n, 4, 2);
   a = conv3x3_tanh(w.conv3, a, 4, n / 2, n / 2, 8, 1);
   a = conv3x3_tanh(w.conv4, a, 8, n / 2, n / 2, 8, 2);
-  const std::vector<double> v = {(double{alt} - w.norm.altitude_offset) * w.norm.altitude_scale,
-                                 (double{vz} - w.norm.vz_offset) * w.norm.vz_scale};
-  const std::vector<double> vf = tanh_all(linear(w.vec, v, 2, fl::kVectorFeatures));
+  std::vector<double> v = {(double{alt} - w.norm.altitude_offset) * w.norm.altitude_scale,
+                           (double{vz} - w.norm.vz_offset) * w.norm.vz_scale};
+  for (float c : ctx.prev_command) v.push_back(c);
+  for (float c : ctx.sun_dir) v.push_back(c);
+  const std::vector<double> vf = tanh_all(linear(w.vec, v, fl::kVectorInputs, fl::kVectorFeatures));
   a.insert(a.end(), vf.begin(), vf.end());
   gru(w.gru_ih, w.gru_hh, a, h);
   std::vector<double> f = tanh_all(linear(w.fc1, h, fl::kGruHidden, fl::kFc1));
@@ -296,7 +298,8 @@ void gru(const Ih& ih, const Hh& hh, const std::vector<std::int16_t>& x,
 
 // The whole fixed policy; returns the Q15.16 action.
 inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const float* pixels,
-                                          float alt, float vz, std::vector<std::int16_t>& h) {
+                                          float alt, float vz, const fl::PolicyContext& ctx,
+                                          std::vector<std::int16_t>& h) {
   const int n = fl::kImageSize;
   std::vector<std::int16_t> img(static_cast<std::size_t>(n * n));
   // The float stage before quantisation is the flight module's own (its frame
@@ -311,11 +314,13 @@ inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const floa
   a = conv3x3_tanh(w.conv2, fx::kActFrac, a, 4, n, n, 4, 2);
   a = conv3x3_tanh(w.conv3, fx::kActFrac, a, 4, n / 2, n / 2, 8, 1);
   a = conv3x3_tanh(w.conv4, fx::kActFrac, a, 8, n / 2, n / 2, 8, 2);
-  const std::vector<std::int16_t> v = {
+  std::vector<std::int16_t> v = {
       fx::quantise_input((alt - w.norm.altitude_offset) * w.norm.altitude_scale),
       fx::quantise_input((vz - w.norm.vz_offset) * w.norm.vz_scale)};
+  for (float c : ctx.prev_command) v.push_back(fx::quantise_input(c));
+  for (float c : ctx.sun_dir) v.push_back(fx::quantise_input(c));
   const std::vector<std::int16_t> vf =
-      tanh_all(linear(w.vec, fx::kInputFrac, v, 2, fl::kVectorFeatures));
+      tanh_all(linear(w.vec, fx::kInputFrac, v, fl::kVectorInputs, fl::kVectorFeatures));
   a.insert(a.end(), vf.begin(), vf.end());
   gru(w.gru_ih, w.gru_hh, a, h);
   std::vector<std::int16_t> f = tanh_all(linear(w.fc1, fx::kActFrac, h, fl::kGruHidden, fl::kFc1));

@@ -43,6 +43,8 @@ class FlightExecutive : public ::testing::Test {
     flight_test::random_image(rng, frame_.pixels);
     t_ = static_cast<fl::TimeUs>(k) * kPeriod;
     frame_.t_us = t_ - 15000;
+    const float sun[3] = {0.3f, -0.5f, 0.8124f};  // elevation 54 deg
+    std::memcpy(frame_.sun_dir, sun, sizeof sun);
     alt_ = fl::FlightAltimeterSample{2000.0f - 10.0f * static_cast<float>(k), -20.0f, true};
   }
   fl::StepOutput run(int k) {
@@ -187,6 +189,58 @@ TYPED_TEST(FlightExecutive, NanPixel) {
 TYPED_TEST(FlightExecutive, PixelOutOfRange) {
   this->expect_fault(fl::kFaultFramePixel, [this] { this->frame_.pixels[3] = 1.5f; });
 }
+TYPED_TEST(FlightExecutive, NanSunDirection) {
+  this->expect_fault(fl::kFaultFrameSun, [this] { this->frame_.sun_dir[1] = std::nanf(""); });
+}
+TYPED_TEST(FlightExecutive, SunDirectionOutOfRange) {
+  this->expect_fault(fl::kFaultFrameSun, [this] { this->frame_.sun_dir[2] = 1.01f; });
+}
+TYPED_TEST(FlightExecutive, InfiniteSunDirection) {
+  this->expect_fault(fl::kFaultFrameSun, [this] { this->frame_.sun_dir[0] = -INFINITY; });
+}
+
+// The network's context is the command the executive output the step before (any kind:
+// a fallback too) over Tmax, and the frame's sun: the executive's outputs are those of
+// policy_step given that context, bit for bit; and the context changes them (the
+// committed random blob has live context weights).
+TYPED_TEST(FlightExecutive, ContextIsThePreviousOutputAndTheFramesSun) {
+  using A = TypeParam;
+  this->cfg_.hold_steps = 0;  // a fault falls back at once: a non-network output
+  ASSERT_EQ(fl::init(*this->g_, this->cfg_, *this->blob_), fl::InitStatus::kOk);
+  fl::reset(*this->g_);
+  auto state = std::make_unique<fl::PolicyState<A>>();
+  auto scratch = std::make_unique<fl::PolicyScratch<A>>();
+  fl::policy_reset(*state);
+  fl::policy_clear_scratch(*scratch);
+  float prev[3] = {0.0f, 0.0f, 0.0f};
+  bool context_mattered = false;
+  for (int k = 0; k < 8; ++k) {
+    this->clean(k);
+    if (k == 4) this->alt_.valid = false;  // one fallback step
+    this->frame_.sun_dir[0] = 0.1f * static_cast<float>(k - 4);
+    const fl::StepOutput o = this->again();
+    if (k == 4) {
+      ASSERT_NE(o.status & fl::kStatusFallback, 0u);
+    } else {
+      ASSERT_NE(o.status & fl::kStatusInferred, 0u) << k;
+      const fl::PolicyContext ctx = fl::policy_context(prev, this->cfg_.tmax_n, this->frame_.sun_dir);
+      float a[3], a0[3];
+      auto other = std::make_unique<fl::PolicyState<A>>(*state);
+      fl::policy_step<A>(*this->blob_, this->frame_.pixels, this->alt_.altitude_m,
+                         this->alt_.vertical_velocity_mps, ctx, *state, *scratch, a);
+      fl::policy_step<A>(*this->blob_, this->frame_.pixels, this->alt_.altitude_m,
+                         this->alt_.vertical_velocity_mps, fl::PolicyContext{}, *other, *scratch, a0);
+      const fl::ThrustCommand ref = fl::action_to_thrust(a, this->cfg_.tmax_n);
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(o.thrust_n[i], ref.thrust_n[i]) << "step " << k << " axis " << i;
+        context_mattered = context_mattered || a[i] != a0[i];
+      }
+    }
+    for (int i = 0; i < 3; ++i) prev[i] = o.thrust_n[i];
+  }
+  EXPECT_TRUE(context_mattered);
+}
+
 TYPED_TEST(FlightExecutive, RepeatedCallTimeStamp) {
   this->expect_fault(fl::kFaultTimeRepeated, [this] { this->t_ = 0; this->frame_.t_us = -15000 + 1; });
 }

@@ -48,8 +48,8 @@ TEST(FlightPolicy, FixedIsBitExactAgainstIntegerReference) {
   for (int step = 0; step < 100; ++step) {
     random_obs(rng, o);
     float a[3];
-    fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, net->state, net->scratch, a);
-    const std::array<std::int32_t, 3> r = flight_test::refq::policy(*q, o.pixels, o.alt, o.vz, h);
+    fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, o.ctx, net->state, net->scratch, a);
+    const std::array<std::int32_t, 3> r = flight_test::refq::policy(*q, o.pixels, o.alt, o.vz, o.ctx, h);
     for (int i = 0; i < 3; ++i) {
       ASSERT_EQ(a[i], fl::ArithQ15::pre_to_float(r[static_cast<std::size_t>(i)]))
           << "step " << step << " action " << i;
@@ -214,11 +214,11 @@ TEST(FrameNorm, FloatMatchesDoubleReferenceAndFixedIsBitExact) {
   for (int step = 0; step < 200; ++step) {
     random_obs(rng, o);
     float a[3], aq[3];
-    fl::policy_step<fl::ArithF32>(*w, o.pixels, o.alt, o.vz, net->state, net->scratch, a);
-    const std::array<double, 3> r = flight_test::ref::policy(*w, o.pixels, o.alt, o.vz, h);
+    fl::policy_step<fl::ArithF32>(*w, o.pixels, o.alt, o.vz, o.ctx, net->state, net->scratch, a);
+    const std::array<double, 3> r = flight_test::ref::policy(*w, o.pixels, o.alt, o.vz, o.ctx, h);
     for (std::size_t i = 0; i < 3; ++i) worst = std::fmax(worst, std::fabs(a[i] - r[i]) / std::fmax(std::fabs(r[i]), 1.0));
-    fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, netq->state, netq->scratch, aq);
-    const std::array<std::int32_t, 3> rq = flight_test::refq::policy(*q, o.pixels, o.alt, o.vz, hq);
+    fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, o.ctx, netq->state, netq->scratch, aq);
+    const std::array<std::int32_t, 3> rq = flight_test::refq::policy(*q, o.pixels, o.alt, o.vz, o.ctx, hq);
     for (int i = 0; i < 3; ++i) ASSERT_EQ(netq->scratch.out[i], rq[static_cast<std::size_t>(i)]) << "step " << step;
   }
   EXPECT_LE(worst, 1.0e-5);

@@ -20,13 +20,13 @@ float code(int e, int t) { return static_cast<float>(1000 * (e + 1) + t); }
 
 RolloutStorage make(const std::vector<int>& lengths) {
   RolloutStorage r(kP, 5, kH);
-  std::vector<float> img(kP), vec(2), cr(5), h(kH), a(3);
+  std::vector<float> img(kP), vec(pinpoint::flight::kVectorInputs), cr(5), h(kH), a(3);
   for (int e = 0; e < static_cast<int>(lengths.size()); ++e) {
     r.begin_episode();
     for (int t = 0; t < lengths[e]; ++t) {
       const float c = code(e, t);
       std::fill(img.begin(), img.end(), c);
-      vec = {c, -c};
+      vec = {c, -c, 0.5f * c, 0.25f * c, -0.5f * c, 1.0f, 2.0f, c + 7.0f};
       std::fill(cr.begin(), cr.end(), c + 0.5f);
       std::fill(h.begin(), h.end(), t == 0 ? 0.0f : c);
       a = {c, c, c};
@@ -69,6 +69,7 @@ TEST(PpoRollout, BatchStartsFromStoredHiddenStateAndMasksPadding) {
   EXPECT_EQ(b.image(17, 3 * 4 + 0), code(0, 63));
   EXPECT_EQ(b.action(2, 9 * 4 + 1), code(0, 129));
   EXPECT_EQ(b.vec(1, 6 * 4 + 2), -code(1, 6));
+  EXPECT_EQ(b.vec(7, 6 * 4 + 2), code(1, 6) + 7.0f);  // the context rows travel too
   EXPECT_EQ(b.critic(4, 0), code(0, 60) + 0.5f);
   EXPECT_EQ(b.logp_old(0, 4 * 4 + 2), -code(1, 4));
   double valid = b.valid.sum();

@@ -182,6 +182,7 @@ bool handle_frame(Session& s) {
                                       g_sensor.altimeter_valid};
         g_frame.t_us = g_sensor.frame_t_us;
         std::memcpy(g_frame.pixels, g_sensor.pixels, sizeof g_frame.pixels);
+        std::memcpy(g_frame.sun_dir, g_sensor.sun_dir, sizeof g_frame.sun_dir);
         s.last_output = run_step(s, g_sensor.frame_present ? &g_frame : nullptr, alt, h.t_us);
       }
       s.last_t_us = h.t_us;

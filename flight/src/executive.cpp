@@ -133,10 +133,20 @@ std::uint32_t check_frame_pixels(const FlightConfig& c, const float* pixels) {
   return faults;
 }
 
+std::uint32_t check_frame_sun(const FlightCameraFrame& f) {
+  for (float v : f.sun_dir) {
+    // NaN fails the comparison; Inf fails the range.
+    if (!(v >= -1.0f && v <= 1.0f)) {
+      return kFaultFrameSun;
+    }
+  }
+  return 0u;
+}
+
 template <class A>
 void reset(FlightGuidance<A>& g) {
   policy_reset(g.policy);
-  g.exec = ExecutiveState{false, 0, false, 0, false, {0.0f, 0.0f, 0.0f}};
+  g.exec = ExecutiveState{false, 0, false, 0, false, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}};
   g.telemetry = Telemetry{};
 }
 
@@ -159,10 +169,11 @@ InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename
   return InitStatus::kOk;
 }
 
+namespace {
+
 template <class A>
-StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame, const FlightAltimeterSample& altimeter,
-                TimeUs t_us) {
-  ++g.telemetry.steps;
+StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
+                        const FlightAltimeterSample& altimeter, TimeUs t_us) {
   if (!g.initialised) {
     // No trusted configuration: zero thrust, no inference (docs/icd.md).
     ++g.telemetry.fallbacks;
@@ -180,7 +191,8 @@ StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame, const Flig
     faults |= kFaultFrameMissing;
   } else {
     const std::uint32_t frame_faults =
-        check_frame_time(g.exec, c, *frame, t_us) | check_frame_pixels(c, frame->pixels);
+        check_frame_time(g.exec, c, *frame, t_us) | check_frame_pixels(c, frame->pixels) |
+        check_frame_sun(*frame);
     if (frame_faults == 0u) {
       g.exec.has_frame = true;
       g.exec.last_frame_us = frame->t_us;
@@ -193,8 +205,9 @@ StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame, const Flig
   }
 
   float action[3] = {0.0f, 0.0f, 0.0f};
+  const PolicyContext ctx = policy_context(g.exec.output_n, c.tmax_n, frame->sun_dir);
   policy_step<A>(*g.weights, frame->pixels, altimeter.altitude_m,
-                 altimeter.vertical_velocity_mps, g.policy, g.scratch, action);
+                 altimeter.vertical_velocity_mps, ctx, g.policy, g.scratch, action);
   ++g.telemetry.inferences;
   const ThrustCommand cmd = action_to_thrust(action, c.tmax_n);
   if (cmd.nonfinite) {
@@ -212,6 +225,19 @@ StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame, const Flig
   g.exec.has_valid_command = true;
   for (int i = 0; i < 3; ++i) {
     g.exec.last_command_n[i] = cmd.thrust_n[i];
+  }
+  return out;
+}
+
+}  // namespace
+
+template <class A>
+StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame, const FlightAltimeterSample& altimeter,
+                TimeUs t_us) {
+  ++g.telemetry.steps;
+  const StepOutput out = checked_step(g, frame, altimeter, t_us);
+  for (int i = 0; i < 3; ++i) {
+    g.exec.output_n[i] = out.thrust_n[i];
   }
   return out;
 }

@@ -168,6 +168,9 @@ void encode_sensor(const SensorMsg& m, std::uint8_t* p) {
   put_u16(p + 10, m.image_size);
   put_f32(p + 12, m.altitude_m);
   put_f32(p + 16, m.vertical_velocity_mps);
+  for (int i = 0; i < 3; ++i) {
+    put_f32(p + 20 + 4 * static_cast<std::size_t>(i), m.sun_dir[i]);
+  }
   for (int i = 0; i < kImagePixels; ++i) {
     put_f32(p + kSensorFixedBytes + 4 * static_cast<std::size_t>(i), m.pixels[i]);
   }
@@ -183,6 +186,9 @@ bool decode_sensor(const std::uint8_t* p, std::size_t n, SensorMsg* m) {
   m->image_size = get_u16(p + 10);
   m->altitude_m = get_f32(p + 12);
   m->vertical_velocity_mps = get_f32(p + 16);
+  for (int i = 0; i < 3; ++i) {
+    m->sun_dir[i] = get_f32(p + 20 + 4 * static_cast<std::size_t>(i));
+  }
   for (int i = 0; i < kImagePixels; ++i) {
     m->pixels[i] = get_f32(p + kSensorFixedBytes + 4 * static_cast<std::size_t>(i));
   }

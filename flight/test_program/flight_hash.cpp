@@ -13,7 +13,8 @@
 // The sequence: a descent from 3300 m (altimeter), images of an integer hash texture
 // drifting with the step, an episode reset at step 300 and injected faults (NaN and
 // out-of-range altimeter, a missing, repeated, blank and saturated frame, an off-rate
-// call, a repeated time stamp), so that the fault paths are in the hash too.
+// call, a repeated time stamp, a sun direction out of range), so that the fault paths are
+// in the hash too; the frames' sun direction drifts, so the network's context does too.
 #include <cstdint>
 #include <cstring>
 
@@ -84,6 +85,10 @@ void make_inputs(int k, Inputs& in) {
           static_cast<float>(v) * (1.0f / 9437184.0f);  // [0, 1)
     }
   }
+  // The sun drifts in azimuth over the run (exact dyadic values within [-1, 1]).
+  in.frame.sun_dir[0] = 0.5f - 0.0009765625f * static_cast<float>(k % 512);
+  in.frame.sun_dir[1] = -0.25f + 0.0009765625f * static_cast<float>(k % 256);
+  in.frame.sun_dir[2] = 0.75f;
   in.alt.altitude_m = 3300.0f - 5.5f * static_cast<float>(k);
   in.alt.vertical_velocity_mps = -27.5f + 0.03125f * static_cast<float>(k);
   in.alt.valid = true;
@@ -108,6 +113,7 @@ void make_inputs(int k, Inputs& in) {
       }
       break;
     case 250: in.t_us += 60000; in.frame.t_us += 60000; break;  // off rate
+    case 260: in.frame.sun_dir[2] = 1.5f; break;  // a sun direction out of range
     default: break;
   }
   if (k >= 400 && k < 410) {

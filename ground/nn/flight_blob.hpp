@@ -12,7 +12,9 @@ namespace pinpoint::nn {
 void to_flight_blob(const PolicyNet<float>& net, const pinpoint::flight::Normalisation& norm,
                     pinpoint::flight::WeightBlobF32& blob);
 
-// The inverse (for tests and for starting the trainer from a header's weights).
-void from_flight_blob(const pinpoint::flight::WeightBlobF32& blob, PolicyNet<float>& net);
+// The inverse (for tests and for starting the trainer from a header's weights); false
+// when the blob has non-zero weights in columns the network has no room for (a blob that
+// uses the context read into a network without it).
+[[nodiscard]] bool from_flight_blob(const pinpoint::flight::WeightBlobF32& blob, PolicyNet<float>& net);
 
 }  // namespace pinpoint::nn

@@ -2,8 +2,10 @@
 // of T steps x B sequences, with its backward pass. It computes the function of the
 // flight module's policy_step (flight/policy.hpp) on normalised inputs:
 //   image u (kImagePixels x TB, row-major pixels, u = (p - offset) * scale),
-//   vector u (2 x TB: altitude, vertical velocity, normalised),
-//   conv1..conv4 (tanh) -> x[0..127] (CHW flat), vec fc 2 -> 16 tanh -> x[128..143],
+//   vector u (kVectorInputs x TB: altitude, vertical velocity, normalised, then the
+//   context of flight::PolicyContext), of which the vector branch reads the first 2
+//   (context = false: the networks before weight format 4) or all 8,
+//   conv1..conv4 (tanh) -> x[0..127] (CHW flat), vec fc 2|8 -> 16 tanh -> x[128..143],
 //   GRU 144 -> 73, fc1 30 tanh, fc2 30 tanh, fc3 3 linear = the action mean.
 // Layer dimensions come from the flight module's shapes.hpp.
 //
@@ -38,7 +40,7 @@ struct PolicyNet {
                    "conv3"};
   Conv3x3<S> conv4{fl::Conv4::kInC, fl::Conv4::kInH, fl::Conv4::kInW, fl::Conv4::kOutC, 2,
                    "conv4"};
-  Dense<S> vec{fl::kVectorInputs, fl::kVectorFeatures, Activation::kTanh, "vec"};
+  Dense<S> vec{fl::kAltimeterInputs, fl::kVectorFeatures, Activation::kTanh, "vec"};
   Gru<S> gru{kGruIn, kHidden, "gru"};
   Dense<S> fc1{kHidden, fl::kFc1, Activation::kTanh, "fc1"};
   Dense<S> fc2{fl::kFc1, fl::kFc2, Activation::kTanh, "fc2"};
@@ -47,9 +49,12 @@ struct PolicyNet {
   bool recurrent = true;
 
   PolicyNet() = default;
-  explicit PolicyNet(bool is_recurrent)
-      : ff(is_recurrent ? 1 : kGruIn, is_recurrent ? 1 : kHidden, Activation::kTanh, "ff"),
+  explicit PolicyNet(bool is_recurrent, bool context = false)
+      : vec(context ? fl::kVectorInputs : fl::kAltimeterInputs, fl::kVectorFeatures,
+            Activation::kTanh, "vec"),
+        ff(is_recurrent ? 1 : kGruIn, is_recurrent ? 1 : kHidden, Activation::kTanh, "ff"),
         recurrent(is_recurrent) {}
+  bool context() const { return vec.in() == fl::kVectorInputs; }
 
   // Forward record and work buffers. The CNN runs on blocked copies (conv.hpp): the
   // image, conv1..4 outputs and their gradients, samples innermost.
@@ -79,7 +84,7 @@ struct PolicyNet {
     fc3.collect(ps);
   }
 
-  // image: kPixels x TB, vecin: 2 x TB, h0: 73 x B, keep: T x B (see gru.hpp).
+  // image: kPixels x TB, vecin: kVectorInputs x TB, h0: 73 x B, keep: T x B (gru.hpp).
   // Returns the action mean (3 x TB); hidden() the GRU outputs (73 x TB).
   const Mat<S>& forward(const CRef<S>& image, const CRef<S>& vecin, const CRef<S>& h0,
                         const CRef<S>& keep, int T, int B) {
@@ -101,7 +106,7 @@ struct PolicyNet {
     conv3.forward_blocked(a2_.data(), a3_.data(), nb);
     conv4.forward_blocked(a3_.data(), a4_.data(), nb);
     unpack_blocks<S>(a4_, x_.topRows(fl::kImageFeatures));
-    vec.forward(vecin, x_.bottomRows(fl::kVectorFeatures));
+    vec.forward(vecin.topRows(vec.in()), x_.bottomRows(fl::kVectorFeatures));
     if (recurrent) {
       gru.forward(x_, h0, keep, T, B, h_);
     } else {
@@ -129,7 +134,7 @@ struct PolicyNet {
       ff.backward(x_, h_, dh_, &dx_);
       if (dh0 != nullptr) dh0->setZero(kHidden, h0_cols_);
     }
-    vec.backward(vecin, x_.bottomRows(fl::kVectorFeatures),
+    vec.backward(vecin.topRows(vec.in()), x_.bottomRows(fl::kVectorFeatures),
                  dx_.bottomRows(fl::kVectorFeatures), nullptr);
     pack_blocks<S>(dx_.topRows(fl::kImageFeatures), da4_);
     const Eigen::Index nb = da4_.cols();

@@ -40,7 +40,7 @@ template <class S>
 struct WindowBatch {
   int T = 0, B = 0;
   Mat<S> image;    // kPixels x TB (normalised)
-  Mat<S> vec;      // 2 x TB (normalised)
+  Mat<S> vec;      // kVectorInputs x TB (normalised; flight/shapes.hpp)
   Mat<S> critic;   // critic inputs x TB (normalised)
   Mat<S> action;   // 3 x TB
   Mat<S> teacher;  // 3 x TB: the teacher's action (imitation target)
@@ -57,7 +57,7 @@ struct WindowBatch {
     B = B_;
     const Eigen::Index TB = static_cast<Eigen::Index>(T) * B;
     image.resize(nn::PolicyNet<S>::kPixels, TB);
-    vec.resize(2, TB);
+    vec.resize(pinpoint::flight::kVectorInputs, TB);
     critic.resize(critic_inputs, TB);
     action.resize(3, TB);
     teacher.resize(3, TB);

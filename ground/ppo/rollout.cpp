@@ -24,7 +24,7 @@ void RolloutStorage::add_step(const StepRecord& s) {
     throw std::logic_error("RolloutStorage: add_step outside an episode");
   }
   image_.insert(image_.end(), s.image_u, s.image_u + P_);
-  vec_.insert(vec_.end(), s.vec_u, s.vec_u + 2);
+  vec_.insert(vec_.end(), s.vec_u, s.vec_u + pinpoint::flight::kVectorInputs);
   critic_.insert(critic_.end(), s.critic_u, s.critic_u + C_);
   h_.insert(h_.end(), s.h_prev, s.h_prev + H_);
   action_.insert(action_.end(), s.action, s.action + 3);
@@ -178,8 +178,7 @@ void fill_batch(const RolloutStorage& r, const std::vector<Window>& windows, int
         const long s = s0 + t;
         const float* im = r.image(s);
         for (int i = 0; i < P; ++i) b.image(i, c) = im[i];
-        b.vec(0, c) = r.vec(s)[0];
-        b.vec(1, c) = r.vec(s)[1];
+        for (int i = 0; i < pinpoint::flight::kVectorInputs; ++i) b.vec(i, c) = r.vec(s)[i];
         const float* cr = r.critic(s);
         for (int i = 0; i < C; ++i) b.critic(i, c) = cr[i];
         for (int i = 0; i < 3; ++i) b.action(i, c) = r.action(s)[i];

@@ -28,7 +28,7 @@ namespace pinpoint::ppo {
 
 struct StepRecord {
   const float* image_u;   // [pixels]
-  const float* vec_u;     // [2]
+  const float* vec_u;     // [flight::kVectorInputs]
   const float* critic_u;  // [critic_inputs]
   const float* h_prev;    // [hidden]
   const float* action;    // [3]
@@ -67,7 +67,7 @@ class RolloutStorage {
   int hidden() const { return H_; }
 
   const float* image(long t) const { return image_.data() + t * P_; }
-  const float* vec(long t) const { return vec_.data() + t * 2; }
+  const float* vec(long t) const { return vec_.data() + t * pinpoint::flight::kVectorInputs; }
   const float* critic(long t) const { return critic_.data() + t * C_; }
   const float* h_prev(long t) const { return h_.data() + t * H_; }
   const float* action(long t) const { return action_.data() + t * 3; }

@@ -16,6 +16,7 @@
 #include "ground/nn/policy_net.hpp"
 #include "ground/train/agent.hpp"
 #include "ground/train/obs_adapter.hpp"
+#include "ground/train/policy_inputs.hpp"
 #include "ground/train/state_policy.hpp"
 #include "sim/config.hpp"
 #include "sim/guidance.hpp"
@@ -40,6 +41,7 @@ class AgentGuidance final : public Guidance {
   nn::PolicyNet<float> image_policy_;  // image mode
   StatePolicyNet<float> state_policy_;  // state mode
   nn::Mat<float> in_u_, vec_u_, h_, keep_;
+  PreviousCommand prev_;
   FlightInputs fi_{};
   float st_[kStateInputs] = {};
   float action_[3] = {0.0f, 0.0f, 0.0f};

@@ -152,7 +152,8 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
   };
   const int P = mode == Mode::kImage ? kImagePixels : kStateInputs;
   w.in_u.resize(P, 1);
-  w.vec_u.setZero(2, 1);
+  w.vec_u.setZero(pinpoint::flight::kVectorInputs, 1);
+  PreviousCommand prev;
   w.crit_u.resize(C, 1);
   w.h.setZero(pinpoint::flight::kGruHidden, 1);
   w.keep.setOnes(1, 1);
@@ -179,7 +180,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     aux_t[9] = static_cast<float>(sc.failure_axis >= 0 ? (1.0 - sc.failure_factor) / ppo::kAuxFailureScale : 0.0);
     const auto t0 = Clock::now();
     fill_critic(*obs, cr);
-    normalise_policy_inputs(mode, fz, fi, st, w.in_u.data(), w.vec_u.data());
+    normalise_policy_inputs(mode, fz, fi, st, prev.n, tmax, w.in_u.data(), w.vec_u.data());
     const nn::Mat<float>& mean = policy.forward(w.in_u, w.vec_u, w.h, w.keep, 1, 1);
     if (deterministic) {
       w.a = mean;
@@ -217,6 +218,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     if (rec != nullptr) {
       RecordedStep rs;
       rs.inputs = fi;
+      rs.context = pinpoint::flight::policy_context(prev.n, tmax, fi.sun_dir);
       if (mode != Mode::kImage) flight_inputs(*obs, rs.inputs);
       rs.t_us = std::llround(obs->t_s * 1e6);
       rs.frame_t_us = std::llround(obs->camera.t_s * 1e6);
@@ -238,7 +240,9 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     const float act[3] = {w.a(0, 0), w.a(1, 0), w.a(2, 0)};
     // An episode that flies past the terrain edge is ended by the environment itself
     // (violation off_terrain), like any other termination.
-    const StepResult res = env.step(action_thrust_n(act, tmax));
+    const Vec3 thrust = action_thrust_n(act, tmax);
+    prev.remember(thrust);
+    const StepResult res = env.step(thrust);
     const double r_total = res.reward;
     const double r_term = res.info.reward_terms.terminal;
     obs = &env.observation();

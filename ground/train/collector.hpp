@@ -42,6 +42,7 @@
 
 #include "ground/ppo/rollout.hpp"
 #include "ground/train/agent.hpp"
+#include "pinpoint/flight/policy.hpp"
 #include "sim/environment.hpp"
 #include "sim/guidance.hpp"
 #include "sim/monte_carlo.hpp"
@@ -128,6 +129,7 @@ struct Collection {
 // One recorded step of a deterministic flight (for the export checks).
 struct RecordedStep {
   FlightInputs inputs;
+  pinpoint::flight::PolicyContext context;  // the context the trainer gave the network
   std::int64_t t_us;
   std::int64_t frame_t_us;
   float mean[3];  // the trainer's deterministic action

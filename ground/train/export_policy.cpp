@@ -41,7 +41,7 @@ ActionErrors policy_errors(const typename A::Blob& blob, const std::vector<Recor
     fl::policy_reset(*state);
     for (const auto& s : ep) {
       float a[3];
-      fl::policy_step<A>(blob, s.inputs.pixels, s.inputs.altitude_m, s.inputs.vz_mps, *state, *scratch, a);
+      fl::policy_step<A>(blob, s.inputs.pixels, s.inputs.altitude_m, s.inputs.vz_mps, s.context, *state, *scratch, a);
       for (int i = 0; i < 3; ++i) e.max_error = std::max(e.max_error, action_error(a[i], s.mean[i]));
       ++e.steps;
     }
@@ -71,6 +71,7 @@ ExecutiveErrors executive_errors(const fl::WeightBlobF32& blob, const std::vecto
     for (const auto& s : ep) {
       frame->t_us = s.frame_t_us;
       std::copy(s.inputs.pixels, s.inputs.pixels + fl::kImagePixels, frame->pixels);
+      std::copy(s.inputs.sun_dir, s.inputs.sun_dir + 3, frame->sun_dir);
       const fl::FlightAltimeterSample alt{s.inputs.altitude_m, s.inputs.vz_mps, true};
       const fl::StepOutput o = fl::step(*g, s.inputs.frame_present ? frame.get() : nullptr, alt, s.t_us);
       if ((o.status & fl::kStatusInferred) == 0) {

@@ -21,9 +21,20 @@ namespace pinpoint::train {
 void raw_policy_inputs(const Observation& obs, Mode mode, FlightInputs& fi, float st[kStateInputs]);
 
 // Normalised policy inputs: in_u gets kImagePixels (image) or kStateInputs (state) values,
-// vec_u the two normalised altimeter values (image mode only).
+// vec_u (image mode only) the flight::kVectorInputs values: the two normalised altimeter
+// values, then the context (flight::policy_context) of the previous step's command
+// prev_command_n [N] (zero at an episode's start) and the frame's sun direction.
 void normalise_policy_inputs(Mode mode, const FrozenNormalisation& fz, const FlightInputs& fi,
-                             const float st[kStateInputs], float* in_u, float* vec_u);
+                             const float st[kStateInputs], const float prev_command_n[3], float tmax_n,
+                             float* in_u, float* vec_u);
+
+// The command of the step before, as the flight executive remembers it for the context.
+struct PreviousCommand {
+  float n[3] = {0.0f, 0.0f, 0.0f};
+  void remember(const Vec3& thrust_n) {
+    for (int i = 0; i < 3; ++i) n[i] = static_cast<float>(thrust_n[i]);
+  }
+};
 
 // The thrust command [N, target frame] of an action (flight action_to_thrust).
 Vec3 action_thrust_n(const float action[3], float tmax_n);

@@ -50,6 +50,7 @@ const TomlTable<TrainConfig>& table() {
     integer("normaliser_warmup_episodes", [](TrainConfig& c) -> int& { return c.normaliser_warmup_episodes; }, 0, 100000, "episodes that only seed the observation statistics");
     integer("state_encoder_width", [](TrainConfig& c) -> int& { return c.state_encoder_width; }, 1, 4096, "state mode: encoder width before the GRU");
     boolean("recurrent", [](TrainConfig& c) -> bool& { return c.recurrent; }, "GRU (true) or a feed-forward layer of equal width (false: the ablation, flown in-process, never exported)");
+    boolean("context_inputs", [](TrainConfig& c) -> bool& { return c.context_inputs; }, "image mode: the vector branch also sees the previous command and the sun direction (weight format 4)");
     real("reward_scale", [](TrainConfig& c) -> double& { return c.reward_scale; }, 1e-6, 100, "rewards are multiplied by this for the returns and the critic");
     real("init_log_std", [](TrainConfig& c) -> double& { return c.init_log_std; }, -10, 2, "initial log-std of the Gaussian head");
     real("critic_hidden_gain", [](TrainConfig& c) -> double& { return c.critic_hidden_gain; }, 1e-6, 10, "orthogonal-init gain of the critic's hidden layers");

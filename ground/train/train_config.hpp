@@ -27,6 +27,9 @@ struct TrainConfig {
   int normaliser_warmup_episodes = 10;  // rollout before update 0 that only seeds the statistics
   int state_encoder_width = 64;    // state mode: fc state -> width (tanh) before the GRU
   bool recurrent = true;           // false = GRU replaced by a feed-forward layer of equal width (ablation; not exportable)
+  // Image mode: the network is given the context of flight::PolicyContext (its previous
+  // command and the sun direction) besides the altimeter; false = the networks before.
+  bool context_inputs = false;
   // Rewards are multiplied by this before they reach the returns and the critic (the
   // episode returns in train.csv stay unscaled). The critic's linear output moves by
   // about lr per Adam step, so returns of O(100) take thousands of updates to fit at

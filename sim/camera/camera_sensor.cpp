@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "sim/camera/photometry.hpp"
 
 namespace pinpoint {
 namespace {
@@ -71,6 +72,7 @@ void CameraSensor::measure(const SensorContext& ctx, Rng& rng, Observation& obs)
   frame.size = cam_.size;
   frame.pixels.resize(n);
   frame.t_s = ctx.t_s;
+  frame.sun_dir = sun_direction(cond_.sun_elevation_deg, cond_.sun_azimuth_deg);
   if (env_.boresight_jitter_deg > 0.0 && !first_frame_) {
     const double phi = std::exp(-(ctx.t_s - last_t_s_) / env_.boresight_jitter_tau_s);
     const double q = env_.boresight_jitter_deg * kDegToRad * std::sqrt(std::max(0.0, 1.0 - phi * phi));

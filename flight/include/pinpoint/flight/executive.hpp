@@ -53,6 +53,8 @@ struct FlightConfig {
 
 struct FlightCameraFrame {
   TimeUs t_us;                 // exposure time stamp
+  float sun_dir[3];            // unit vector to the sun, target frame, at t_us (from the
+                               // ephemeris; the network's context: policy.hpp)
   float pixels[kImagePixels];  // [0, 1], row-major, row 0 = image top (+y of the target
                                // frame up, +x right)
 };
@@ -63,7 +65,7 @@ struct FlightAltimeterSample {
   bool valid;                   // the sensor's own validity flag
 };
 
-// Status word bits (StepOutput::status). Bits 0..13 are faults of this step.
+// Status word bits (StepOutput::status). Bits 0..14 are faults of this step.
 enum StatusBit : std::uint32_t {
   kFaultNotInitialised = 1u << 0,  // init() did not succeed: fallback command, no inference
   kFaultAltInvalid = 1u << 1,      // FlightAltimeterSample::valid false
@@ -80,12 +82,13 @@ enum StatusBit : std::uint32_t {
   kFaultTimeBackwards = 1u << 11,  // t_us before the previous call's
   kFaultOffRate = 1u << 12,        // spacing to the previous call off the period
   kFaultNumeric = 1u << 13,        // the network produced a non-finite action
+  kFaultFrameSun = 1u << 14,       // a sun direction component NaN/Inf or outside [-1, 1]
   kStatusInferred = 1u << 16,      // the network ran and its command is output
   kStatusHold = 1u << 17,          // output = last valid command (held)
   kStatusFallback = 1u << 18,      // output = fallback command
   kStatusSaturated = 1u << 19,     // the command was clamped / norm-limited
 };
-inline constexpr int kFaultBitCount = 14;
+inline constexpr int kFaultBitCount = 15;
 inline constexpr std::uint32_t kFaultMask = (1u << kFaultBitCount) - 1u;
 
 struct Telemetry {
@@ -109,7 +112,8 @@ struct ExecutiveState {
   bool has_frame;         // a frame was accepted (since reset)
   TimeUs last_frame_us;
   bool has_valid_command;
-  float last_command_n[3];
+  float last_command_n[3];  // the last network command (what a hold repeats)
+  float output_n[3];        // the last command output, of any kind (the network's context)
 };
 
 template <class A>
@@ -145,6 +149,7 @@ template <class A>
 // Input checks, exposed for tests and ground tools (pure functions of their inputs).
 std::uint32_t check_altimeter(const FlightConfig& c, const FlightAltimeterSample& a);
 std::uint32_t check_frame_pixels(const FlightConfig& c, const float* pixels);
+std::uint32_t check_frame_sun(const FlightCameraFrame& f);
 
 extern template InitStatus init<ArithF32>(GuidanceF32&, const FlightConfig&, const WeightBlobF32&);
 extern template InitStatus init<ArithQ15>(GuidanceQ15&, const FlightConfig&, const WeightBlobQ15&);

@@ -36,9 +36,10 @@ enum class MsgType : std::uint8_t {
 };
 
 // Sensor payload: frame time stamp [us] (int64), frame present (u8), altimeter valid
-// (u8), image size N (u16), altitude [m] (f32), vertical velocity [m/s] (f32),
-// then N*N pixels (f32, row-major, row 0 = image top).
-inline constexpr std::size_t kSensorFixedBytes = 8 + 1 + 1 + 2 + 4 + 4;
+// (u8), image size N (u16), altitude [m] (f32), vertical velocity [m/s] (f32), the sun
+// direction of the frame x, y, z (3 x f32), then N*N pixels (f32, row-major, row 0 =
+// image top).
+inline constexpr std::size_t kSensorFixedBytes = 8 + 1 + 1 + 2 + 4 + 4 + 3 * 4;
 inline constexpr std::size_t kSensorPayloadBytes = kSensorFixedBytes + std::size_t{4} * kImagePixels;
 // Command payload: thrust [N] x, y, z (3 x f32), status word (u32, StatusBit of the
 // executive), link status (u32, LinkBit), sequence number of the sensor frame answered
@@ -75,6 +76,7 @@ struct SensorMsg {
   std::uint16_t image_size;
   float altitude_m;
   float vertical_velocity_mps;
+  float sun_dir[3];
   float pixels[kImagePixels];
 };
 

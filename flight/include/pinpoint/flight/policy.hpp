@@ -7,8 +7,9 @@
 //           the frame (float, fixed order: the same bits on every target)
 //   pixel u = (p' - image_offset) * image_scale  (fixed: then Q4.11)
 //   altitude u = (alt_m - altitude_offset) * altitude_scale; vz likewise (Q4.11)
+//   context  the previous command / Tmax (3) and the sun direction (3), as they are
 // Image branch conv1..conv4 (tanh), flattened c * 16 + y * 4 + x -> x[0..127];
-// vector branch vec: 2 -> 16, tanh -> x[128..143]; GRU 144 -> 73; fc1 30 tanh, fc2 30
+// vector branch vec: 8 -> 16, tanh -> x[128..143]; GRU 144 -> 73; fc1 30 tanh, fc2 30
 // tanh, fc3 3 linear. State (h) and scratch are caller-owned; sizes are compile-time.
 #pragma once
 
@@ -142,42 +143,78 @@ inline void normalise_frame(const Normalisation& n, const float* pixels, float* 
   }
 }
 
+// The context the network is given besides the sensors (weight format 4), every value in
+// [-1, 1] and fed as it is:
+//   prev_command  the command the executive output at the previous step, / Tmax (zero
+//                 after reset). Why: an engine failure caps one axis, and it shows only
+//                 as motion that differs from what was commanded; a recurrent policy that
+//                 is told its own command can compare (RL^2 and most recurrent meta-RL
+//                 feed the previous action for this reason).
+//   sun_dir       the unit vector to the sun in the target frame at the exposure (the
+//                 ephemeris at the flight's clock). Why: the shading of relief reverses
+//                 when the sun moves round; told the sun, one network spans the envelope.
+// Networks trained without the context carry zero weights in its columns (the export
+// pads them), which leaves their sums, and so their outputs, bit for bit unchanged.
+struct PolicyContext {
+  float prev_command[3];
+  float sun_dir[3];
+};
+// The context from the previous output command [N] and the sun direction: the one
+// definition of the scaling, called by the executive and by the trainer.
+inline PolicyContext policy_context(const float prev_command_n[3], float tmax_n, const float sun_dir[3]) {
+  PolicyContext c{};
+  for (int i = 0; i < 3; ++i) {
+    c.prev_command[i] = prev_command_n[i] / tmax_n;
+    c.sun_dir[i] = sun_dir[i];
+  }
+  return c;
+}
+
 // The input normalisation u = (raw - offset) * scale, in float, of the blob's
 // Normalisation: the one definition, called by policy_step and by the trainer, so both
 // sides give the network the same bits. pixel_out(i, u) receives pixel i (row-major) in
-// order; vec_u gets the altitude's and the vertical velocity's.
+// order; vec_u gets the altitude's and the vertical velocity's, then the context.
 template <class PixelOut>
 void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
-                      float vz_mps, PixelOut&& pixel_out, float vec_u[kVectorInputs]) {
+                      float vz_mps, const PolicyContext& ctx, PixelOut&& pixel_out,
+                      float vec_u[kVectorInputs]) {
   const FrameStats st = frame_norm_stats(n, pixels);
   for (int i = 0; i < kImagePixels; ++i) {
     pixel_out(i, (normed_pixel(n, st, pixels, i) - n.image_offset) * n.image_scale);
   }
   vec_u[0] = (altitude_m - n.altitude_offset) * n.altitude_scale;
   vec_u[1] = (vz_mps - n.vz_offset) * n.vz_scale;
+  for (int i = 0; i < 3; ++i) {
+    vec_u[kAltimeterInputs + i] = ctx.prev_command[i];
+    vec_u[kAltimeterInputs + 3 + i] = ctx.sun_dir[i];
+  }
 }
 // The same into kImagePixels floats.
 inline void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
-                             float vz_mps, float* image_u, float vec_u[kVectorInputs]) {
-  normalise_inputs(n, pixels, altitude_m, vz_mps, [image_u](int i, float u) { image_u[i] = u; },
-                   vec_u);
+                             float vz_mps, const PolicyContext& ctx, float* image_u,
+                             float vec_u[kVectorInputs]) {
+  normalise_inputs(n, pixels, altitude_m, vz_mps, ctx,
+                   [image_u](int i, float u) { image_u[i] = u; }, vec_u);
 }
+static_assert(kContextInputs == 6, "normalise_inputs writes 3 + 3 context values");
 
 // One network step. pixels: kImagePixels floats, row-major, row 0 = image top.
 // The inputs must be finite (the executive checks them); action: 3 floats out.
 template <class A>
 void policy_step(const typename A::Blob& w, const float* pixels, float altitude_m,
-                 float vz_mps, PolicyState<A>& state, PolicyScratch<A>& s, float action[3]) {
+                 float vz_mps, const PolicyContext& ctx, PolicyState<A>& state,
+                 PolicyScratch<A>& s, float action[3]) {
   float vec_u[kVectorInputs];
-  normalise_inputs(w.norm, pixels, altitude_m, vz_mps,
+  normalise_inputs(w.norm, pixels, altitude_m, vz_mps, ctx,
                    [&s](int i, float u) {
                      const int y = i / kImageSize;
                      const int x = i - y * kImageSize;
                      s.image[(y + 1) * Conv1::kPaddedInW + (x + 1)] = A::input(u);
                    },
                    vec_u);
-  s.vec_in[0] = A::input(vec_u[0]);
-  s.vec_in[1] = A::input(vec_u[1]);
+  for (int i = 0; i < kVectorInputs; ++i) {
+    s.vec_in[i] = A::input(vec_u[i]);
+  }
 
   conv3x3_tanh<Conv1, A, true>(w.conv1, in_frac::kConv1, s.image, s.c1, s.acc);
   conv3x3_tanh<Conv2, A, true>(w.conv2, in_frac::kHidden, s.c1, s.c2, s.acc);

@@ -6,7 +6,8 @@
 // of the generated header's initialisers):
 //   format_version, arithmetic, shape, norm,
 //   conv1, conv2, conv3, conv4   weight [out][in][ky][kx], bias [out]
-//   vec                          weight [16][2] (in: altitude, vertical velocity), bias [16]
+//   vec                          weight [16][8] (in: altitude, vertical velocity, previous
+//                                command / Tmax x, y, z, sun direction x, y, z), bias [16]
 //   gru_ih                       W_ih [3*73][144] rows [r; z; n], b_ih [3*73]
 //                                (columns 0..127 = flattened conv4 output c*16 + y*4 + x,
 //                                 columns 128..143 = vector features)
@@ -27,10 +28,12 @@
 
 namespace pinpoint::flight {
 
-// 3: Normalisation carries the per-frame image normalisation (frame_norm); 2: network
+// 4: the vector branch takes the context too (8 inputs: altitude, vertical velocity, the
+// previous command / Tmax, the sun direction; policy.hpp); 3: Normalisation carries the
+// per-frame image normalisation (frame_norm); 2: network
 // inputs in Q4.11 (1: Q3.12). A blob of another version would compute something else,
 // so init() refuses it.
-inline constexpr std::uint32_t kWeightFormatVersion = 3;
+inline constexpr std::uint32_t kWeightFormatVersion = 4;
 
 // Per-frame image normalisation, before the offsets and scales below.
 enum class FrameNorm : std::uint32_t {
