@@ -20,6 +20,27 @@ if(NOT PINPOINT_FLIGHT_ONLY)
   include(PinpointSimd)
 endif()
 
+# Optional: the Python module (python/) when Python 3 and pybind11 are found. Decided
+# before any library is defined: the module is a shared object linking the static
+# libraries, so they are all built position-independent then.
+option(PINPOINT_WITH_PYTHON "Build the Python module pinpoint (python/) when Python 3 and pybind11 are found" ON)
+if(NOT PINPOINT_FLIGHT_ONLY AND PINPOINT_WITH_PYTHON)
+  # Debian's python3-pybind11 and python3-numpy belong to the system interpreter, not to
+  # whichever python3 comes first on PATH (a pyenv or a virtualenv).
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the Python module is built for")
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 CONFIG)
+  endif()
+  if(pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "Python module: not built (needs Python 3 with its headers and pybind11: tools/deps.sh test)")
+  endif()
+endif()
+
 if(PINPOINT_FLIGHT_ONLY AND PINPOINT_BUILD_TESTS)
   enable_testing()  # the flight-only host builds (flight-sanitizers, coverage) run their tests from the top
 endif()
@@ -62,5 +83,8 @@ if(NOT PINPOINT_FLIGHT_ONLY)
   add_subdirectory(bridge)
   add_subdirectory(ground)
   add_subdirectory(tools)
+  if(pybind11_FOUND)
+    add_subdirectory(python)
+  endif()
   add_subdirectory(tests/fuzz)  # fuzz targets and their ctests fuzz_<name> (tools/fuzz.sh: the long runs)
 endif()

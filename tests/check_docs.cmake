@@ -49,7 +49,7 @@ else()
   file(GLOB top RELATIVE "${SRC}" "${SRC}/*.txt" "${SRC}/*.md" "${SRC}/*.json" "${SRC}/.gitignore")
   file(GLOB_RECURSE deep RELATIVE "${SRC}"
        "${SRC}/.ci/*" "${SRC}/cmake/*" "${SRC}/configs/*" "${SRC}/docs/*" "${SRC}/flight/*"
-       "${SRC}/ground/*" "${SRC}/sim/*" "${SRC}/tests/*" "${SRC}/tools/*")
+       "${SRC}/ground/*" "${SRC}/sim/*" "${SRC}/tests/*" "${SRC}/tools/*" "${SRC}/python/*" "${SRC}/examples/*")
   set(files ${top} ${deep})
   set(listed_by "globbing the source folders")
 endif()
