@@ -36,11 +36,13 @@ Scenario sample_scenario(const Config& c, Rng& rng, int64_t id) {
 std::vector<Scenario> sample_scenarios(const Config& config, uint64_t seed, int64_t count) {
   std::vector<Scenario> out;
   out.reserve(static_cast<size_t>(count));
-  for (int64_t i = 0; i < count; ++i) {
-    Rng rng(derive_seed(seed, static_cast<uint64_t>(i)));
-    out.push_back(sample_scenario(config, rng, i));
-  }
+  for (int64_t i = 0; i < count; ++i) out.push_back(batch_scenario(config, seed, i));
   return out;
+}
+
+Scenario batch_scenario(const Config& config, uint64_t seed, int64_t index) {
+  Rng rng(derive_seed(seed, static_cast<uint64_t>(index)));
+  return sample_scenario(config, rng, index);
 }
 
 void validate_scenario(const Scenario& s, const std::string& where) {

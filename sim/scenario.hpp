@@ -29,6 +29,8 @@ Scenario sample_scenario(const Config& config, Rng& rng, int64_t id);
 
 // The episodes of a batch: episode i uses Rng(derive_seed(seed, i)) (stream 0 of it).
 std::vector<Scenario> sample_scenarios(const Config& config, uint64_t seed, int64_t count);
+// Episode `index` (>= 0) of that batch alone, without drawing the ones before it.
+Scenario batch_scenario(const Config& config, uint64_t seed, int64_t index);
 
 extern const char* const kScenarioHeader;
 
