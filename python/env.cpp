@@ -65,9 +65,15 @@ py::tuple Env::reset(const py::object& seed, const py::object& options) {
     }
   }
   if (!chosen) scenario = batch_scenario(config_, seed_, next_episode_++);
-  const Observation& obs = env_->reset(scenario, episode_noise_seed(seed_, scenario.id));
+  started_ = false;  // until the new episode has started
+  try {
+    env_->reset(scenario, episode_noise_seed(seed_, scenario.id));
+  } catch (const InputError& e) {
+    // A caller's scenario that starts beyond the terrain model, say.
+    throw InputError(std::string(chosen ? "options.scenario: " : "reset: ") + e.what());
+  }
   started_ = true;
-  return py::make_tuple(observation_dict(obs), info());
+  return py::make_tuple(observation_dict(env_->observation()), info());
 }
 
 py::tuple Env::step(const py::object& action) {

@@ -158,6 +158,11 @@ def test_bad_reset_options_raise_value_error(env):
     scenario["r0_m"] = [0.0, 0.0, -5.0]
     with pytest.raises(ValueError, match="'z'"):
         env.reset(options={"scenario": scenario})
+    scenario["r0_m"] = [9e5, 0.0, 2000.0]
+    with pytest.raises(ValueError, match="options.scenario: .*outside the terrain"):
+        env.reset(options={"scenario": scenario})
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(np.zeros(3))  # the refused reset started no episode
 
 
 def test_step_before_reset_raises():
