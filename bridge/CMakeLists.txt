@@ -11,18 +11,16 @@ pinpoint_warnings(pinpoint_bridge)
 pinpoint_add_test(NAME test_bridge_flight_inputs SOURCES test_bridge_flight_inputs.cpp LIBS pinpoint_bridge)
 pinpoint_add_test(NAME test_bridge_flight_config SOURCES test_bridge_flight_config.cpp LIBS pinpoint_bridge)
 
-# pinpoint_guidance: policies of any origin behind sim/guidance.hpp - the flight executive
-# in-process with the shipped header or a weight blob (flight_policy), the guidance named
-# on the command line (guidance_setup: zemzev, the shipped header, a training checkpoint
-# through ground/train), and the rig's simulator side (hil/: the link and HilGuidance).
+# pinpoint_guidance: the flight executive behind sim/guidance.hpp - in-process with the
+# shipped header or a weight blob (flight_policy) - and the rig's simulator side (hil/: the
+# link and HilGuidance). Choosing a guidance by name is app/'s (guidance_setup).
 add_library(pinpoint_guidance STATIC
   flight_policy.cpp
-  guidance_setup.cpp
   hil/flight_link.cpp
   hil/hil_guidance.cpp
 )
-target_link_libraries(pinpoint_guidance PUBLIC pinpoint_bridge pinpoint_world pinpoint_optimal pinpoint_nav pinpoint_flight pinpoint_flight_link
-  PRIVATE pinpoint_flight_weights pinpoint_train Threads::Threads)
+target_link_libraries(pinpoint_guidance PUBLIC pinpoint_bridge pinpoint_world pinpoint_flight pinpoint_flight_link
+  PRIVATE pinpoint_flight_weights Threads::Threads)
 pinpoint_warnings(pinpoint_guidance)
 
 pinpoint_add_test(NAME test_bridge_flight_policy SOURCES test_bridge_flight_policy.cpp

@@ -5,7 +5,7 @@ pybind11_add_module(pinpoint_python MODULE module.cpp convert.cpp env.cpp vec_en
 # build/<preset>/python/pinpoint.cpython-*.so: PYTHONPATH=build/release/python
 set_target_properties(pinpoint_python PROPERTIES OUTPUT_NAME pinpoint
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
-target_link_libraries(pinpoint_python PRIVATE pinpoint_guidance pinpoint_world pinpoint_optimal pinpoint_train)
+target_link_libraries(pinpoint_python PRIVATE pinpoint_app pinpoint_guidance pinpoint_world pinpoint_optimal pinpoint_train)
 pinpoint_warnings(pinpoint_python)
 # cmake --install: beside Debian's own modules under the prefix (/usr/local/lib/python3/dist-packages
 # is on the system interpreter's path).

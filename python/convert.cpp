@@ -42,8 +42,7 @@ double double_from(const py::handle& obj, const std::string& field) {
   if (!py::isinstance<py::str>(obj) && !py::isinstance<py::bytes>(obj)) {
     try {
       return obj.cast<double>();  // floats, ints and anything with __float__ (numpy scalars)
-    } catch (const py::cast_error&) {
-    }
+    } catch (const py::cast_error&) {}
   }
   throw InputError(field + ": expected a number, got " + std::string(py::repr(obj)));
 }
@@ -59,14 +58,15 @@ T index_from(const py::handle& obj, const std::string& field, const char* expect
     try {
       return py::module_::import("operator").attr("index")(obj).cast<T>();
     } catch (const py::error_already_set&) {
-    } catch (const py::cast_error&) {
-    }
+    } catch (const py::cast_error&) {}
   }
   throw InputError(field + ": expected " + expected + ", got " + std::string(py::repr(obj)));
 }
 }  // namespace
 
-int64_t int_from(const py::handle& obj, const std::string& field) { return index_from<int64_t>(obj, field, "an integer"); }
+int64_t int_from(const py::handle& obj, const std::string& field) {
+  return index_from<int64_t>(obj, field, "an integer");
+}
 
 uint64_t seed_from(const py::handle& obj, const std::string& field) {
   return index_from<uint64_t>(obj, field, "an integer in [0, 2**64)");
@@ -87,7 +87,8 @@ Config config_from(const py::object& config) {
   if (py::isinstance<py::dict>(config)) {
     Config c;
     for (const auto& kv : py::reinterpret_borrow<py::dict>(config)) {
-      if (!py::isinstance<py::str>(kv.first)) throw InputError("config: keys are 'section.key' strings, got " + type_name(kv.first));
+      if (!py::isinstance<py::str>(kv.first))
+        throw InputError("config: keys are 'section.key' strings, got " + type_name(kv.first));
       const std::string key = kv.first.cast<std::string>();
       c = with_config_value(c, key, toml_value(kv.second, key), "config");
     }
@@ -98,15 +99,15 @@ Config config_from(const py::object& config) {
   if (py::isinstance<py::str>(config) || py::isinstance(config, os.attr("PathLike"))) {
     return load_config(py::str(os.attr("fspath")(config)).cast<std::string>());
   }
-  throw InputError("config: expected None, a TOML file path or a dict of 'section.key' values, got " + type_name(config));
+  throw InputError("config: expected None, a TOML file path or a dict of 'section.key' values, got " +
+                   type_name(config));
 }
 
 Vec3 vec3_from(const py::handle& obj, const std::string& field) {
   py::array_t<double, py::array::c_style | py::array::forcecast> a;
   try {
     a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obj);
-  } catch (const py::error_already_set&) {
-  }
+  } catch (const py::error_already_set&) {}
   if (!a || a.ndim() != 1 || a.shape(0) != 3) {
     throw InputError(field + ": expected 3 numbers (shape (3,)), got " + std::string(py::repr(obj)));
   }
@@ -149,6 +150,7 @@ py::dict observation_dict(const Observation& obs) {
     py::array_t<float> frame({obs.camera.size, obs.camera.size});
     std::memcpy(frame.mutable_data(), obs.camera.pixels.data(), obs.camera.pixels.size() * sizeof(float));
     d["frame"] = frame;
+    d["sun_dir"] = vec3_array(obs.camera.sun_dir);
   }
   py::array_t<double> alt(2);
   alt.mutable_at(0) = obs.altimeter.altitude_m;
@@ -173,10 +175,10 @@ void frame_from(const py::handle& obj, double t_s, CameraFrame& out) {
   py::array_t<float, py::array::c_style | py::array::forcecast> a;
   try {
     a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(obj);
-  } catch (const py::error_already_set&) {
-  }
+  } catch (const py::error_already_set&) {}
   if (!a || a.ndim() != 2 || a.shape(0) != a.shape(1) || a.shape(0) == 0) {
-    throw InputError("obs.frame: expected a square image (shape (S, S), float32), got " + std::string(py::repr(obj.attr("__class__"))) +
+    throw InputError("obs.frame: expected a square image (shape (S, S), float32), got " +
+                     std::string(py::repr(obj.attr("__class__"))) +
                      (a ? " of shape " + std::string(py::repr(py::tuple(a.attr("shape")))) : std::string()));
   }
   out.size = static_cast<int>(a.shape(0));
@@ -193,13 +195,14 @@ Observation observation_from(const py::handle& obj, const py::handle& info) {
   py::array_t<double, py::array::c_style | py::array::forcecast> alt;
   try {
     alt = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(item(d, "altimeter", "obs"));
-  } catch (const py::error_already_set&) {
-  }
-  if (!alt || alt.ndim() != 1 || alt.shape(0) != 2) throw InputError("obs.altimeter: expected [altitude_m, vz_mps] (shape (2,))");
+  } catch (const py::error_already_set&) {}
+  if (!alt || alt.ndim() != 1 || alt.shape(0) != 2)
+    throw InputError("obs.altimeter: expected [altitude_m, vz_mps] (shape (2,))");
   o.altimeter.altitude_m = alt.at(0);
   o.altimeter.vz_mps = alt.at(1);
   o.altimeter.valid = py::bool_(item(d, "altimeter_valid", "obs")).cast<bool>();
   if (d.contains("frame") && !d["frame"].is_none()) frame_from(d["frame"], o.t_s, o.camera);
+  if (d.contains("sun_dir")) o.camera.sun_dir = vec3_from(d["sun_dir"], "obs.sun_dir");
   if (!info.is_none()) {
     const py::dict st = as_dict(item(as_dict(info, "info"), "state", "info"), "info.state");
     o.truth.r_m = vec3_from(item(st, "r_m", "info.state"), "info.state.r_m");
@@ -293,6 +296,7 @@ py::dict observation_space(const Config& config, int batch) {
   if (config.camera.enabled) {
     const py::ssize_t s = config.camera.size;
     d["frame"] = space(shape_of(batch, {s, s}), "float32", py::float_(0.0), py::float_(1.0));
+    d["sun_dir"] = space(shape_of(batch, {3}), "float64", py::float_(-1.0), py::float_(1.0));
   }
   d["altimeter"] = space(shape_of(batch, {2}), "float64", py::float_(-inf), py::float_(inf));
   d["altimeter_valid"] = space(shape_of(batch, {}), "bool", py::bool_(false), py::bool_(true));

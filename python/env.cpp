@@ -2,13 +2,14 @@
 
 #include <cstring>
 
-#include "bridge/guidance_setup.hpp"
+#include "app/guidance_setup.hpp"
 #include "common/error.hpp"
 #include "sim/monte_carlo.hpp"
 
 namespace pinpoint::python {
 
-Env::Env(const py::object& config, const py::object& seed) : config_(config_from(config)), seed_(seed_from(seed, "seed")) {
+Env::Env(const py::object& config, const py::object& seed)
+    : config_(config_from(config)), seed_(seed_from(seed, "seed")) {
   // The world of `pinpoint eval` (shared with every environment and guidance of the same
   // configuration alive in this process); the camera is kept to report its conditions.
   world_ = shared_world(config_);

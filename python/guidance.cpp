@@ -1,5 +1,5 @@
 // The guidance laws for Python through the one path `pinpoint eval --guidance NAME
-// [--weights X] [--arith A]` takes (bridge/guidance_setup.hpp): the flight module with the
+// [--weights X] [--arith A]` takes (app/guidance_setup.hpp): the flight module with the
 // shipped or given weights, ZEM/ZEV, the adaptive and terrain-relative laws. Nothing of
 // flight/ is bound directly, so the binding follows whatever inputs the flight module
 // takes behind FlightPolicyGuidance. Also the fuel optimum, the scenario generator and
@@ -9,7 +9,7 @@
 #include <chrono>
 
 #include "bridge/flight_policy.hpp"
-#include "bridge/guidance_setup.hpp"
+#include "app/guidance_setup.hpp"
 #include "common/error.hpp"
 #include "ground/train/collector.hpp"
 #include "ground/train/env_factory.hpp"
@@ -22,7 +22,8 @@ std::string weights_path(const py::object& weights) {
   if (weights.is_none()) return "";
   py::object os = py::module_::import("os");
   if (!py::isinstance<py::str>(weights) && !py::isinstance(weights, os.attr("PathLike"))) {
-    throw InputError("weights: expected None (the shipped weights) or a file path, got " + std::string(py::repr(weights.get_type())));
+    throw InputError("weights: expected None (the shipped weights) or a file path, got " +
+                     std::string(py::repr(weights.get_type())));
   }
   const std::string path = py::str(os.attr("fspath")(weights));
   if (path.empty()) throw InputError("weights: an empty path (None flies the shipped weights)");
@@ -30,7 +31,8 @@ std::string weights_path(const py::object& weights) {
 }
 }  // namespace
 
-PyGuidance::PyGuidance(const std::string& name, const py::object& config, const py::object& weights, const std::string& arith)
+PyGuidance::PyGuidance(const std::string& name, const py::object& config, const py::object& weights,
+                       const std::string& arith)
     : config_(config_from(config)) {
   const GuidanceSetup setup = guidance_setup(name, config_, arith, weights_path(weights));
   if (setup.needs_camera && !config_.camera.enabled) {
@@ -103,7 +105,8 @@ CollectorBench::CollectorBench(int threads) : impl_(std::make_unique<Impl>()) {
   train::TrainConfig tc;
   tc.mode = train::Mode::kImage;
   impl_->agent = std::make_unique<train::Agent>(tc, 1);
-  impl_->collector = std::make_unique<train::Collector>(world, train::training_environment_factory(world, tc.mode), tc.mode, threads);
+  impl_->collector =
+      std::make_unique<train::Collector>(world, train::training_environment_factory(world, tc.mode), tc.mode, threads);
 }
 
 CollectorBench::~CollectorBench() = default;

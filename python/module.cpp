@@ -69,12 +69,17 @@ void bind_guidance(py::module_& m) {
       .def(py::init<const py::object&, const std::string&, const py::object&>(), py::arg("weights") = py::none(),
            py::arg("arith") = "float", py::arg("config") = py::none());
   m.def(
-      "zemzev", [](const py::object& config, bool informed) { return PyGuidance(informed ? "zemzev-informed" : "zemzev", config, py::none(), "float"); },
-      py::arg("config") = py::none(), py::arg("informed") = false, "The ZEM/ZEV baseline on the true state (a Guidance).");
+      "zemzev",
+      [](const py::object& config, bool informed) {
+        return PyGuidance(informed ? "zemzev-informed" : "zemzev", config, py::none(), "float");
+      },
+      py::arg("config") = py::none(), py::arg("informed") = false,
+      "The ZEM/ZEV baseline on the true state (a Guidance).");
   m.def("optimal", &optimal, py::arg("scenario"), py::arg("config") = py::none(),
         "The fuel-optimal descent of a scenario dict, as `pinpoint optimal` solves it: {status, message, fuel_kg, "
         "tf_s, r_m (N+1, 3), v_mps (N+1, 3), m_kg (N+1,), thrust_n (N, 3)} float64.");
-  m.def("scenarios", &scenarios, py::arg("count"), py::arg("seed") = 0, py::arg("config") = py::none(), py::arg("first") = 0,
+  m.def("scenarios", &scenarios, py::arg("count"), py::arg("seed") = 0, py::arg("config") = py::none(),
+        py::arg("first") = 0,
         "Scenarios first .. first + count - 1 of `pinpoint eval --seed seed` as dicts {id, r0_m (3,), v0_mps (3,), "
         "g_scale, m0_scale, failure_axis, failure_factor}.");
   m.def("shipped_weights", &shipped_policy_name, "The name of the shipped weight header (flight/generated/).");
@@ -91,7 +96,8 @@ void bind_env(py::module_& m) {
       .def("reset", &Env::reset, py::arg("seed") = py::none(), py::arg("options") = py::none())
       .def("step", &Env::step, py::arg("action"))
       .def("render", &Env::render)
-      .def("close", [](Env&) {}, "Nothing to release (Gymnasium API).")
+      .def(
+          "close", [](Env&) {}, "Nothing to release (Gymnasium API).")
       .def_property_readonly("observation_space", [](const Env& e) { return observation_space(e.config()); })
       .def_property_readonly("action_space", [](const Env& e) { return action_space(e.config()); })
       .def_property_readonly("seed", &Env::seed, "The master seed of the episodes");
@@ -101,10 +107,12 @@ void bind_env(py::module_& m) {
       .def("reset", &VecEnv::reset, py::arg("seed") = py::none())
       .def("step", &VecEnv::step, py::arg("actions"))
       .def("render", &VecEnv::render)
-      .def("close", [](VecEnv&) {}, "Nothing to release (the threads end with the object).")
+      .def(
+          "close", [](VecEnv&) {}, "Nothing to release (the threads end with the object).")
       .def_property_readonly("num_envs", &VecEnv::size)
       .def_property_readonly("threads", &VecEnv::threads)
-      .def_property_readonly("observation_space", [](const VecEnv& e) { return observation_space(e.config(), e.size()); })
+      .def_property_readonly("observation_space",
+                             [](const VecEnv& e) { return observation_space(e.config(), e.size()); })
       .def_property_readonly("action_space", [](const VecEnv& e) { return action_space(e.config(), e.size()); })
       .def_property_readonly("single_observation_space", [](const VecEnv& e) { return observation_space(e.config()); })
       .def_property_readonly("single_action_space", [](const VecEnv& e) { return action_space(e.config()); });

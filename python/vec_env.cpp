@@ -4,7 +4,7 @@
 #include <limits>
 #include <mutex>
 
-#include "bridge/guidance_setup.hpp"
+#include "app/guidance_setup.hpp"
 #include "common/error.hpp"
 #include "python/env.hpp"
 #include "sim/monte_carlo.hpp"
@@ -22,7 +22,9 @@ struct BlockPool::Shared {
 };
 
 BlockPool::BlockPool(int threads, size_t n)
-    : threads_(std::max(1, std::min(threads, static_cast<int>(std::max<size_t>(n, 1))))), n_(n), shared_(std::make_unique<Shared>()) {
+    : threads_(std::max(1, std::min(threads, static_cast<int>(std::max<size_t>(n, 1))))),
+      n_(n),
+      shared_(std::make_unique<Shared>()) {
   for (int t = 1; t < threads_; ++t) {
     pool_.emplace_back([this, t]() {
       Shared& s = *shared_;
@@ -81,18 +83,37 @@ void BlockPool::run(const std::function<void(size_t, size_t)>& job) {
 // raw pointers (each worker writes only the rows of its own environments).
 struct VecEnv::Batch {
   py::array_t<float> frame;
-  py::array_t<double> altimeter, t, reward, r, v, m, thrust;
+  py::array_t<double> altimeter, sun, t, reward, r, v, m, thrust;
   py::array_t<bool> valid, terminated, truncated, final_success;
   py::array_t<int64_t> episode, final_episode;
   py::array_t<double> final_pos, final_vel, final_fuel, final_tf, final_reward;
   py::array_t<uint32_t> final_violations;
   Batch(py::ssize_t n, py::ssize_t s)
-      : frame({n, s, s}), altimeter({n, py::ssize_t{2}}), t(n), reward(n), r({n, py::ssize_t{3}}), v({n, py::ssize_t{3}}), m(n),
-        thrust({n, py::ssize_t{3}}), valid(n), terminated(n), truncated(n), final_success(n), episode(n), final_episode(n),
-        final_pos(n), final_vel(n), final_fuel(n), final_tf(n), final_reward(n), final_violations(n) {}
+      : frame({n, s, s}),
+        altimeter({n, py::ssize_t{2}}),
+        sun({n, py::ssize_t{3}}),
+        t(n),
+        reward(n),
+        r({n, py::ssize_t{3}}),
+        v({n, py::ssize_t{3}}),
+        m(n),
+        thrust({n, py::ssize_t{3}}),
+        valid(n),
+        terminated(n),
+        truncated(n),
+        final_success(n),
+        episode(n),
+        final_episode(n),
+        final_pos(n),
+        final_vel(n),
+        final_fuel(n),
+        final_tf(n),
+        final_reward(n),
+        final_violations(n) {}
   // Pointers taken while the GIL is held.
   float* pix = nullptr;
-  double *alt = nullptr, *tt = nullptr, *rew = nullptr, *rr = nullptr, *vv = nullptr, *mm = nullptr, *th = nullptr;
+  double *alt = nullptr, *sd = nullptr, *tt = nullptr, *rew = nullptr, *rr = nullptr, *vv = nullptr, *mm = nullptr,
+         *th = nullptr;
   bool *val = nullptr, *term = nullptr, *trunc = nullptr, *fsucc = nullptr;
   int64_t *ep = nullptr, *fep = nullptr;
   double *fpos = nullptr, *fvel = nullptr, *ffuel = nullptr, *ftf = nullptr, *frew = nullptr;
@@ -109,6 +130,7 @@ struct VecEnv::Batch {
   void take_pointers() {
     pix = frame.mutable_data();
     alt = altimeter.mutable_data();
+    sd = sun.mutable_data();
     tt = t.mutable_data();
     rew = reward.mutable_data();
     rr = r.mutable_data();
@@ -135,7 +157,8 @@ VecEnv::VecEnv(int n, const py::object& config, const py::object& seed, int thre
   if (n < 1) throw InputError("n: the number of environments must be >= 1, got " + std::to_string(n));
   if (threads < 0) throw InputError("threads: must be >= 0 (0: all cores), got " + std::to_string(threads));
   constexpr int kMaxEnvs = 1 << 16;  // a batch beyond this is a mistake (each environment holds its sensors)
-  if (n > kMaxEnvs) throw InputError("n: at most " + std::to_string(kMaxEnvs) + " environments, got " + std::to_string(n));
+  if (n > kMaxEnvs)
+    throw InputError("n: at most " + std::to_string(kMaxEnvs) + " environments, got " + std::to_string(n));
   world_ = shared_world(config_);
   const EnvironmentFactory make = environment_factory(world_);
   for (int i = 0; i < n; ++i) envs_.push_back(make());
@@ -155,6 +178,7 @@ void VecEnv::write(size_t i, Batch& b) const {
   const Observation& o = e.observation();
   const size_t px = static_cast<size_t>(config_.camera.enabled ? config_.camera.size * config_.camera.size : 0);
   if (px > 0) std::memcpy(b.pix + i * px, o.camera.pixels.data(), px * sizeof(float));
+  for (int k = 0; k < 3; ++k) b.sd[3 * i + k] = o.camera.sun_dir[k];
   b.alt[2 * i] = o.altimeter.altitude_m;
   b.alt[2 * i + 1] = o.altimeter.vz_mps;
   b.val[i] = o.altimeter.valid;
@@ -168,9 +192,12 @@ void VecEnv::write(size_t i, Batch& b) const {
 }
 
 namespace {
-py::dict batch_obs(bool camera, py::array frame, py::array alt, py::array valid, py::array t) {
+py::dict batch_obs(bool camera, py::array frame, py::array sun, py::array alt, py::array valid, py::array t) {
   py::dict obs;
-  if (camera) obs["frame"] = frame;
+  if (camera) {
+    obs["frame"] = frame;
+    obs["sun_dir"] = sun;
+  }
   obs["altimeter"] = alt;
   obs["altimeter_valid"] = valid;
   obs["t"] = t;
@@ -194,7 +221,7 @@ py::tuple VecEnv::reset(const py::object& seed) {
     });
   }
   py::dict info = b.state_info();
-  return py::make_tuple(batch_obs(config_.camera.enabled, b.frame, b.altimeter, b.valid, b.t), info);
+  return py::make_tuple(batch_obs(config_.camera.enabled, b.frame, b.sun, b.altimeter, b.valid, b.t), info);
 }
 
 py::tuple VecEnv::step(const py::object& actions) {
@@ -203,11 +230,11 @@ py::tuple VecEnv::step(const py::object& actions) {
   Actions a;
   try {
     a = Actions::ensure(actions);
-  } catch (const py::error_already_set&) {
-  }
+  } catch (const py::error_already_set&) {}
   if (!a || a.ndim() != 2 || a.shape(0) != n || a.shape(1) != 3) {
-    throw InputError("actions: expected thrust commands of shape (" + std::to_string(n) + ", 3) [N], got " +
-                     (a ? "shape " + std::string(py::repr(a.attr("shape"))) : std::string(py::repr(actions.get_type()))));
+    throw InputError(
+        "actions: expected thrust commands of shape (" + std::to_string(n) + ", 3) [N], got " +
+        (a ? "shape " + std::string(py::repr(a.attr("shape"))) : std::string(py::repr(actions.get_type()))));
   }
   const double* cmd = a.data();
   for (py::ssize_t k = 0; k < 3 * n; ++k) {
@@ -255,8 +282,8 @@ py::tuple VecEnv::step(const py::object& actions) {
   info["final_total_reward"] = b.final_reward;
   info["final_success"] = b.final_success;
   info["final_violations"] = b.final_violations;
-  return py::make_tuple(batch_obs(config_.camera.enabled, b.frame, b.altimeter, b.valid, b.t), b.reward, b.terminated,
-                        b.truncated, info);
+  return py::make_tuple(batch_obs(config_.camera.enabled, b.frame, b.sun, b.altimeter, b.valid, b.t), b.reward,
+                        b.terminated, b.truncated, info);
 }
 
 py::object VecEnv::render() const {

@@ -6,7 +6,7 @@ add_library(pinpoint_tools STATIC
   run_processes.cpp
 )
 target_include_directories(pinpoint_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pinpoint_tools PUBLIC pinpoint_guidance pinpoint_world
+target_link_libraries(pinpoint_tools PUBLIC pinpoint_app pinpoint_guidance pinpoint_world
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 pinpoint_warnings(pinpoint_tools)
 # run.json records the host instruction set (cmake/PinpointSimd.cmake): bits depend on it.

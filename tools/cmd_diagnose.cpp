@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "run_context.hpp"
 #include "ground/train/diagnose.hpp"
 #include "ground/train/env_factory.hpp"
 #include "common/error.hpp"
@@ -34,8 +35,9 @@ void add_diagnose_command(CLI::App& app) {
     const train::Checkpoint ck = train::read_checkpoint(o.checkpoint);
     const train::Mode mode = train::parse_mode(ck.mode, o.checkpoint);
     const train::AuxProfile p = train::aux_profile(
-        ck, o.checkpoint, [mode](const Config& c) { return train::training_environment_factory(c, mode); }, o.episodes,
-        o.threads);
+        ck, o.checkpoint,
+        [mode](const Config& c) { return train::training_environment_factory(c, mode, print_world("diagnose")); },
+        o.episodes, o.threads);
     std::error_code ec;
     if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec)) {
       throw InputError(o.out + ": --out must be a folder, and a file is in the way");
@@ -47,7 +49,9 @@ void add_diagnose_command(CLI::App& app) {
     for (int b = 0; b < train::kAuxBands; ++b) {
       std::printf("diagnose: z in [%g, %s) m: aux position RMSE %.2f m, velocity RMSE %.3f m/s\n",
                   train::kAuxBandFirstBin[b] * train::kAuxBinM,
-                  b + 1 < train::kAuxBands ? std::to_string(static_cast<int>(train::kAuxBandFirstBin[b + 1] * train::kAuxBinM)).c_str() : "inf",
+                  b + 1 < train::kAuxBands
+                      ? std::to_string(static_cast<int>(train::kAuxBandFirstBin[b + 1] * train::kAuxBinM)).c_str()
+                      : "inf",
                   p.aux.pos_rmse(b), p.aux.vel_rmse(b));
     }
     std::printf("diagnose: wrote %s\n", path.c_str());
@@ -59,7 +63,9 @@ void add_diagnose_command(CLI::App& app) {
         if (f.n[k] <= 0) continue;
         std::printf("diagnose: t in [%g, %s) s: failure axis right %.1f %% of steps, factor error %.3f (mean)\n",
                     train::kFailureIdStartS[k],
-                    k + 1 < train::kFailureIdBins ? std::to_string(static_cast<int>(train::kFailureIdStartS[k + 1])).c_str() : "inf",
+                    k + 1 < train::kFailureIdBins
+                        ? std::to_string(static_cast<int>(train::kFailureIdStartS[k + 1])).c_str()
+                        : "inf",
                     100.0 * f.axis_right[k] / f.n[k], f.factor_abs_err[k] / f.n[k]);
       }
       std::printf("diagnose: wrote %s\n", fpath.c_str());

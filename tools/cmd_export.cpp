@@ -14,6 +14,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "run_context.hpp"
 #include "bridge/flight_policy.hpp"
 #include "ground/train/env_factory.hpp"
 #include "ground/train/export_policy.hpp"
@@ -33,11 +34,13 @@ void add_export_command(CLI::App& app) {
     double fixed_tolerance = 0.05;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("export", "Write a trained policy as a flight weight header and/or a weight blob file");
+  CLI::App* cmd =
+      app.add_subcommand("export", "Write a trained policy as a flight weight header and/or a weight blob file");
   cmd->add_option("--checkpoint", opt->checkpoint, "Training checkpoint (OUT/checkpoint.bin of pinpoint train)")
       ->required();
   cmd->add_option("--out", opt->out, "Output header, e.g. flight/generated/shipped_weights.hpp");
-  cmd->add_option("--blob", opt->blob, "Also write the float weight blob (raw WeightBlobF32 bytes) for pinpoint eval --weights");
+  cmd->add_option("--blob", opt->blob,
+                  "Also write the float weight blob (raw WeightBlobF32 bytes) for pinpoint eval --weights");
   cmd->add_option("--arith", opt->arith, "Arithmetic checked before writing: float or fixed")->capture_default_str();
   cmd->add_option("--episodes", opt->episodes, "Recorded deterministic episodes for the checks")->capture_default_str();
   cmd->add_option("--fixed-tolerance", opt->fixed_tolerance, "Largest accepted float->fixed action error")
@@ -48,10 +51,15 @@ void add_export_command(CLI::App& app) {
     if (o.episodes < 1) throw InputError("export: --episodes must be >= 1");
     if (o.out.empty() && o.blob.empty()) throw InputError("export: give --out HEADER and/or --blob FILE");
     const train::Checkpoint ck = train::read_checkpoint(o.checkpoint);
-    const std::string command = "pinpoint export --checkpoint " + o.checkpoint + (o.out.empty() ? "" : " --out " + o.out) +
-                                (o.blob.empty() ? "" : " --blob " + o.blob) + " --arith " + o.arith;
+    const std::string command = "pinpoint export --checkpoint " + o.checkpoint +
+                                (o.out.empty() ? "" : " --out " + o.out) + (o.blob.empty() ? "" : " --blob " + o.blob) +
+                                " --arith " + o.arith;
     const train::ExportResult r = train::export_checkpoint(
-        ck, o.checkpoint, [](const Config& c) { return train::training_environment_factory(c, train::Mode::kImage); }, o.episodes, command);
+        ck, o.checkpoint,
+        [](const Config& c) {
+          return train::training_environment_factory(c, train::Mode::kImage, print_world("export"));
+        },
+        o.episodes, command);
     std::printf("export: %ld recorded steps; max action error float %.3g, float->fixed %.3g\n", r.float_errors.steps,
                 r.float_errors.max_error, r.fixed_errors.max_error);
     if (arith == FlightArith::kFloat && !(r.float_errors.max_error <= 1e-5)) {

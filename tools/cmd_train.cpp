@@ -57,13 +57,14 @@ void refuse_existing_run(const std::string& out, bool overwrite) {
 // a mistake (it would be silently ignored), one that agrees is accepted.
 void refuse_resume_conflicts(const std::string& mode, const std::string& config, bool seed_given, std::uint64_t seed,
                              int episodes, const train::Checkpoint& ck, const std::string& ck_path) {
-  const std::string keep = "; --resume continues with the checkpoint's own (drop the option, or train into a new folder)";
+  const std::string keep =
+      "; --resume continues with the checkpoint's own (drop the option, or train into a new folder)";
   if (!mode.empty() && train::mode_name(train::parse_mode(mode, "--mode")) != ck.mode) {
     throw InputError("--mode " + mode + " conflicts with " + ck_path + " (mode " + ck.mode + ")" + keep);
   }
   if (seed_given && seed != ck.seed) {
-    throw InputError("--seed " + std::to_string(seed) + " conflicts with " + ck_path + " (seed " + std::to_string(ck.seed) +
-                     ")" + keep);
+    throw InputError("--seed " + std::to_string(seed) + " conflicts with " + ck_path + " (seed " +
+                     std::to_string(ck.seed) + ")" + keep);
   }
   const train::TrainConfig ck_tc = train::parse_train_config(ck.train_toml, ck_path + " (train)");
   if (episodes > 0 && episodes != ck_tc.episodes_per_update) {
@@ -104,12 +105,15 @@ void add_train_command(CLI::App& app) {
   cmd->add_option("--config", opt->config, "TOML configuration (world tables and [train])");
   cmd->add_option("--out", opt->out, "Output folder: train.csv, checkpoint.bin, config.toml, train.toml")->required();
   cmd->add_flag("--resume", opt->resume, "Continue from OUT/checkpoint.bin");
-  cmd->add_flag("--overwrite", opt->overwrite, "Replace the run in OUT (its checkpoint, best.bin and logs are removed)");
+  cmd->add_flag("--overwrite", opt->overwrite,
+                "Replace the run in OUT (its checkpoint, best.bin and logs are removed)");
   cmd->add_option("--updates", opt->updates, "Stop when this many updates are done in total");
   cmd->add_option("--minutes", opt->minutes, "Wall-time budget of this session");
   cmd->add_option("--episodes-per-update", opt->episodes, "Episodes per PPO update (overrides [train])");
-  cmd->add_option("--threads", opt->threads, "Rollout worker threads (results do not depend on it)")->check(non_negative_integer());
-  CLI::Option* seed_opt = cmd->add_option("--seed", opt->seed, "Master seed")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--threads", opt->threads, "Rollout worker threads (results do not depend on it)")
+      ->check(non_negative_integer());
+  CLI::Option* seed_opt =
+      cmd->add_option("--seed", opt->seed, "Master seed")->capture_default_str()->check(non_negative_integer());
   CLI::Option* updates_opt = cmd->get_option("--updates");
   CLI::Option* minutes_opt = cmd->get_option("--minutes");
   CLI::Option* episodes_opt = cmd->get_option("--episodes-per-update");
@@ -119,7 +123,8 @@ void add_train_command(CLI::App& app) {
       throw InputError("train: give --updates N and/or --minutes M");
     }
     if (updates_opt->count() > 0 && o.updates < 1) {
-      throw InputError("--updates: must be >= 1 (the total number of updates to reach), got " + std::to_string(o.updates));
+      throw InputError("--updates: must be >= 1 (the total number of updates to reach), got " +
+                       std::to_string(o.updates));
     }
     if (minutes_opt->count() > 0 && !(o.minutes > 0.0 && o.minutes < 1e7)) {
       throw InputError("--minutes: must be a positive number of minutes, got " + minutes_opt->as<std::string>());
@@ -128,7 +133,8 @@ void add_train_command(CLI::App& app) {
       throw InputError("train: --threads and --episodes-per-update must be >= 1");
     }
     if (o.threads > 256) throw InputError("train: --threads: at most 256, got " + std::to_string(o.threads));
-    if (o.resume && o.overwrite) throw InputError("train: --resume continues the run in OUT, --overwrite replaces it: give one");
+    if (o.resume && o.overwrite)
+      throw InputError("train: --resume continues the run in OUT, --overwrite replaces it: give one");
     std::unique_ptr<train::Trainer> trainer;
     Processes& procs = processes();
     if (o.resume) {
@@ -138,7 +144,8 @@ void add_train_command(CLI::App& app) {
       // The factory needs the checkpoint's mode (state mode does not render).
       const train::Mode mode = train::parse_mode(ck.mode, "checkpoint mode");
       trainer = train::Trainer::resume(
-          o.out, [mode](const Config& c) { return train::training_environment_factory(c, mode); }, o.threads, &procs);
+          o.out, [mode](const Config& c) { return train::training_environment_factory(c, mode, print_world("train")); },
+          o.threads, &procs);
     } else {
       if (procs.writer()) refuse_existing_run(o.out, o.overwrite);
       const Config config = load_run_config(o.config);
@@ -147,40 +154,47 @@ void add_train_command(CLI::App& app) {
       if (o.episodes > 0) tc.episodes_per_update = o.episodes;
       if (o.threads > 0) tc.threads = o.threads;
       // The state policy never looks at the camera: the factory does not render for it.
-      trainer = std::make_unique<train::Trainer>(config, tc, o.seed, o.out,
-                                                 train::training_environment_factory(config, tc.mode), &procs);
+      trainer = std::make_unique<train::Trainer>(
+          config, tc, o.seed, o.out, train::training_environment_factory(config, tc.mode, print_world("train")),
+          &procs);
     }
     const train::TrainConfig& tc = trainer->train_config();
     if (procs.writer()) {
-      std::fprintf(stderr, "train: mode %s, %d episodes/update, %d process(es) x %d thread(s), seed %llu, from update %lld -> %s\n",
-                   train::mode_name(tc.mode), tc.episodes_per_update, procs.size(), tc.threads,
-                   static_cast<unsigned long long>(trainer->seed()), static_cast<long long>(trainer->updates()),
-                   o.out.c_str());
+      std::fprintf(
+          stderr,
+          "train: mode %s, %d episodes/update, %d process(es) x %d thread(s), seed %llu, from update %lld -> %s\n",
+          train::mode_name(tc.mode), tc.episodes_per_update, procs.size(), tc.threads,
+          static_cast<unsigned long long>(trainer->seed()), static_cast<long long>(trainer->updates()), o.out.c_str());
     }
     const std::int64_t start = trainer->updates();
     const bool by_updates = o.updates >= 0 && (o.minutes < 0);
     ProgressLine progress("train", by_updates ? "upd" : "s", by_updates);
     const auto t0 = std::chrono::steady_clock::now();
-    trainer->run(train::Budget{o.updates, o.minutes}, [&](const train::UpdateRow& r) {
-      char extra[256];
-      std::snprintf(extra, sizeof extra, "upd %lld  ep %lld  %.0f steps/s  pos %.1f m  vel %.2f m/s  ret %.2f  kl %.4f",
-                    static_cast<long long>(r.update), static_cast<long long>(r.episodes), r.steps_per_s, r.pos_mean,
-                    r.vel_mean, r.mean_return, r.diag.kl);
-      if (by_updates) {
-        progress.update(static_cast<size_t>(r.update - start), static_cast<size_t>(o.updates - start), extra);
-      } else {
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double total = 60.0 * o.minutes;
-        progress.update(static_cast<size_t>(std::min(el, total)), static_cast<size_t>(total), extra);
-      }
-    }, [&](const train::EvalRow& e) {
-      char line[256];
-      std::snprintf(line, sizeof line,
-                    "eval @ upd %lld: pos %.2f m (max %.2f)  vel %.2f m/s (max %.2f)  fuel %.1f kg  success %.0f%%%s",
-                    static_cast<long long>(e.update), e.pos_mean, e.pos_max, e.vel_mean, e.vel_max, e.fuel_mean,
-                    100.0 * e.success, e.best ? "  best -> best.bin" : "");
-      progress.note(line);
-    });
+    trainer->run(
+        train::Budget{o.updates, o.minutes},
+        [&](const train::UpdateRow& r) {
+          char extra[256];
+          std::snprintf(extra, sizeof extra,
+                        "upd %lld  ep %lld  %.0f steps/s  pos %.1f m  vel %.2f m/s  ret %.2f  kl %.4f",
+                        static_cast<long long>(r.update), static_cast<long long>(r.episodes), r.steps_per_s, r.pos_mean,
+                        r.vel_mean, r.mean_return, r.diag.kl);
+          if (by_updates) {
+            progress.update(static_cast<size_t>(r.update - start), static_cast<size_t>(o.updates - start), extra);
+          } else {
+            const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const double total = 60.0 * o.minutes;
+            progress.update(static_cast<size_t>(std::min(el, total)), static_cast<size_t>(total), extra);
+          }
+        },
+        [&](const train::EvalRow& e) {
+          char line[256];
+          std::snprintf(
+              line, sizeof line,
+              "eval @ upd %lld: pos %.2f m (max %.2f)  vel %.2f m/s (max %.2f)  fuel %.1f kg  success %.0f%%%s",
+              static_cast<long long>(e.update), e.pos_mean, e.pos_max, e.vel_mean, e.vel_max, e.fuel_mean,
+              100.0 * e.success, e.best ? "  best -> best.bin" : "");
+          progress.note(line);
+        });
     if (!procs.writer()) return;
     progress.finish();
     std::printf("train: %lld updates done; %s, %s\n", static_cast<long long>(trainer->updates()),

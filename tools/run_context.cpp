@@ -20,9 +20,9 @@ std::vector<Scenario> batch_scenarios(const Config& config, const std::string& f
     for (size_t i = 0; i < scenarios.size(); ++i) {
       const double wet = config.vehicle.wet_mass_kg * scenarios[i].m0_scale;
       if (!(wet > config.vehicle.dry_mass_kg)) {
-        throw InputError(file + ": scenario id " + std::to_string(scenarios[i].id) + ": column 'm0_scale' value " + format_double(scenarios[i].m0_scale) +
-                         " gives a wet mass of " + format_double(wet) + " kg, not above vehicle.dry_mass_kg = " +
-                         format_double(config.vehicle.dry_mass_kg) + " kg");
+        throw InputError(file + ": scenario id " + std::to_string(scenarios[i].id) + ": column 'm0_scale' value " +
+                         format_double(scenarios[i].m0_scale) + " gives a wet mass of " + format_double(wet) +
+                         " kg, not above vehicle.dry_mass_kg = " + format_double(config.vehicle.dry_mass_kg) + " kg");
       }
     }
     return scenarios;
@@ -32,7 +32,8 @@ std::vector<Scenario> batch_scenarios(const Config& config, const std::string& f
   // CLI11 turns what does not fit into 64 bits into the largest value).
   constexpr int64_t kMaxEpisodes = 100000000;
   if (episodes > kMaxEpisodes) {
-    throw InputError("--episodes: at most " + std::to_string(kMaxEpisodes) + " per run, got " + std::to_string(episodes));
+    throw InputError("--episodes: at most " + std::to_string(kMaxEpisodes) + " per run, got " +
+                     std::to_string(episodes));
   }
   return sample_scenarios(config, seed, episodes);
 }
@@ -59,12 +60,19 @@ void set_invocation(int argc, char** argv) {
 
 void record_run(const std::string& dir, const Config& config, uint64_t seed, const std::string& guidance) {
   write_file_atomic((std::filesystem::path(dir) / "config.toml").string(), to_toml(config));
-  nlohmann::json j{{"seed", seed}, {"guidance", guidance}, {"command", invocation()}, {"version", "0.1.0"},
+  nlohmann::json j{{"seed", seed},
+                   {"guidance", guidance},
+                   {"command", invocation()},
+                   {"version", "0.1.0"},
                    {"instruction_set", PINPOINT_SIMD_NAME}};
   // A command line may hold bytes that are not UTF-8 (a file name): replaced by U+FFFD
   // in the record rather than refused.
   write_file_atomic((std::filesystem::path(dir) / "run.json").string(),
                     j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+}
+
+std::function<void(const std::string&)> print_world(const std::string& command) {
+  return [command](const std::string& d) { std::fprintf(stderr, "%s: %s\n", command.c_str(), d.c_str()); };
 }
 
 }  // namespace pinpoint

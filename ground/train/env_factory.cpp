@@ -1,7 +1,6 @@
 #include "ground/train/env_factory.hpp"
 
 #include <chrono>
-#include <cstdio>
 
 #include "sim/altimeter.hpp"
 #include "sim/environment.hpp"
@@ -20,12 +19,14 @@ void TimedSensor::measure(const SensorContext& ctx, Rng& rng, Observation& obs) 
   sensor_seconds_this_thread() += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-EnvironmentFactory training_environment_factory(const Config& config, Mode mode) {
+EnvironmentFactory training_environment_factory(const Config& config, Mode mode,
+                                                const std::function<void(const std::string&)>& describe) {
   Config c = config;
   if (mode == Mode::kState) c.camera.enabled = false;  // the state policy never looks at the camera
   const std::shared_ptr<const World> world = make_world(c);
-  const char* const no_camera = mode == Mode::kState ? "; no camera (state mode)" : "; no camera (camera.enabled = false)";
-  std::fprintf(stderr, "train: %s%s\n", world->describe().c_str(), world->renderer ? "" : no_camera);
+  const char* const no_camera =
+      mode == Mode::kState ? "; no camera (state mode)" : "; no camera (camera.enabled = false)";
+  if (describe) describe(world->describe() + (world->renderer ? "" : no_camera));
   return environment_factory(world, [](std::unique_ptr<Sensor> s) -> std::unique_ptr<Sensor> {
     return std::make_unique<TimedSensor>(std::move(s));
   });

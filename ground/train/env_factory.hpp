@@ -7,6 +7,8 @@
 // counter, measured, not estimated (the camera dominates it; the altimeter is a few
 // Embree rays).
 #pragma once
+#include <functional>
+#include <string>
 
 #include <memory>
 
@@ -30,10 +32,12 @@ class TimedSensor final : public Sensor {
   std::unique_ptr<Sensor> inner_;
 };
 
-// Builds the shared terrain (and the camera's renderer) once; prints one line on stderr.
-// State mode never renders: its policy does not look at the camera, so the environments
-// are built with the camera disabled whatever config.camera.enabled says.
-EnvironmentFactory training_environment_factory(const Config& config, Mode mode);
+// Builds the shared terrain (and the camera's renderer) once and hands the one-line
+// description of the world to `describe`, if given (the caller prints it, with its own
+// prefix). State mode never renders: its policy does not look at the camera, so the
+// environments are built with the camera disabled whatever config.camera.enabled says.
+EnvironmentFactory training_environment_factory(const Config& config, Mode mode,
+                                                const std::function<void(const std::string&)>& describe = {});
 // Flat ground, altimeter only (tests and quick runs: no terrain to build).
 EnvironmentFactory flat_environment_factory(const Config& config);
 

@@ -28,7 +28,7 @@ def fly(env, steps, action=(0.0, 0.0, 4000.0)):
 def test_spaces_describe_the_observation(env):
     obs, info = env.reset()
     space = env.observation_space
-    assert set(obs) == set(space) == {"frame", "altimeter", "altimeter_valid", "t"}
+    assert set(obs) == set(space) == {"frame", "sun_dir", "altimeter", "altimeter_valid", "t"}
     assert space["frame"] == {"shape": (16, 16), "dtype": "float32", "low": 0.0, "high": 1.0}
     assert obs["frame"].shape == (16, 16) and obs["frame"].dtype == np.float32
     assert obs["altimeter"].shape == (2,) and obs["altimeter"].dtype == np.float64

@@ -72,6 +72,7 @@ def test_bad_observations_raise_value_error(env):
     for broken, message in [
         ({**obs, "frame": np.zeros((16, 8), np.float32)}, "obs.frame"),
         ({**obs, "frame": "pixels"}, "obs.frame"),
+        ({**obs, "sun_dir": np.zeros(2)}, "obs.sun_dir"),
         ({k: v for k, v in obs.items() if k != "altimeter"}, "missing field 'altimeter'"),
         ({**obs, "altimeter": [1.0]}, "obs.altimeter"),
         ({**obs, "t": np.inf}, "obs.t"),

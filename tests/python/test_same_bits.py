@@ -4,6 +4,7 @@
 # exactly (the CSV prints the shortest text that reads back as the same double); and so
 # for the fixed-point twin and for ZEM/ZEV on the true state over a few episodes.
 import csv
+import pathlib
 import subprocess
 
 import numpy as np
@@ -12,12 +13,19 @@ import pytest
 import pinpoint
 
 
-def eval_csv(pinpoint_bin, out_dir, guidance, arith, episodes, seed):
-    out = out_dir / f"eval_{guidance}_{arith}_{episodes}_{seed}"
+# A recorded policy that uses the context (weight format 4): the sun direction must reach
+# the flight module from Python's obs as it does from the command line.
+CONTEXT_CHECKPOINT = pathlib.Path(__file__).resolve().parents[2] / "docs/results/runs/image_context/best.bin"
+
+
+def eval_csv(pinpoint_bin, out_dir, guidance, arith, episodes, seed, weights=None):
+    out = out_dir / f"eval_{guidance}_{arith}_{episodes}_{seed}_{'w' if weights else 'shipped'}"
     cmd = [pinpoint_bin, "eval", "--guidance", guidance, "--episodes", str(episodes), "--seed", str(seed),
            "--optimal", "none", "--threads", "2", "--out", str(out)]
     if guidance == "policy":
         cmd += ["--arith", arith]
+    if weights is not None:
+        cmd += ["--weights", str(weights)]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with open(out / "episodes.csv", newline="") as f:
         return list(csv.DictReader(f))
@@ -63,6 +71,11 @@ def test_policy_float_reproduces_eval_episode_for_episode(pinpoint_bin, out_dir)
 def test_policy_fixed_reproduces_eval(pinpoint_bin, out_dir):
     rows = eval_csv(pinpoint_bin, out_dir, "policy", "fixed", 4, 2)
     assert_same(rows, fly_in_python(pinpoint.FlightModule(arith="fixed"), 4, 2))
+
+
+def test_context_policy_reproduces_eval(pinpoint_bin, out_dir):
+    rows = eval_csv(pinpoint_bin, out_dir, "policy", "float", 4, 1, CONTEXT_CHECKPOINT)
+    assert_same(rows, fly_in_python(pinpoint.FlightModule(weights=CONTEXT_CHECKPOINT), 4, 1))
 
 
 def test_zemzev_reproduces_eval(pinpoint_bin, out_dir):

@@ -1,4 +1,4 @@
-// bridge/guidance_setup.hpp - the guidance a run flies, by the name given on the command
+// app/guidance_setup.hpp - the guidance a run flies, by the name given on the command
 // line: a policy of any origin behind sim/guidance.hpp (the ZEM/ZEV baseline, the shipped
 // header, a training checkpoint, a weight blob), its flight executive configured from the
 // world's configuration (bridge/flight_config.hpp).

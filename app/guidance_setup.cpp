@@ -1,4 +1,4 @@
-#include "bridge/guidance_setup.hpp"
+#include "app/guidance_setup.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -67,7 +67,8 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
   const FlightArith a = parse_flight_arith(arith);
   GuidanceSetup g;
   if (name == "zemzev" || name == "zemzev-informed" || name == "adaptive" || name == "adaptive-informed") {
-    if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
+    if (!weights.empty())
+      throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
     if (name == "zemzev" || name == "zemzev-informed") {
       const ZemZevParams p = zemzev_params(config, name == "zemzev-informed");
       g.make = [p]() { return std::make_unique<ZemZevGuidance>(p); };
@@ -79,8 +80,10 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     return g;
   }
   if (name == "trn-zemzev" || name == "trn-adaptive") {
-    if (!weights.empty()) throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
-    if (!config.camera.enabled) throw InputError("--guidance " + name + ": needs camera frames, but camera.enabled = false");
+    if (!weights.empty())
+      throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
+    if (!config.camera.enabled)
+      throw InputError("--guidance " + name + ": needs camera frames, but camera.enabled = false");
     // ZEM/ZEV or the adaptive guidance on the terrain-relative navigation estimate; the
     // map is built once per run.
     const auto map = nav::reference_map_for(*shared_world(config));
@@ -93,7 +96,10 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     g.needs_camera = true;
     return g;
   }
-  if (name != "policy") throw InputError("--guidance: unknown guidance '" + name + "' (known: zemzev, zemzev-informed, adaptive, adaptive-informed, trn-zemzev, trn-adaptive, policy)");
+  if (name != "policy")
+    throw InputError(
+        "--guidance: unknown guidance '" + name +
+        "' (known: zemzev, zemzev-informed, adaptive, adaptive-informed, trn-zemzev, trn-adaptive, policy)");
   g.needs_camera = true;
   if (weights.empty()) {
     g.make = flight_policy(a, nullptr, config);
@@ -103,8 +109,9 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
   const std::string bytes = read_bytes(weights);
   if (!train::looks_like_checkpoint(bytes)) {
     if (bytes.size() != sizeof(flight::WeightBlobF32)) {
-      throw InputError(weights + ": neither a training checkpoint (no PINPOINT-TRAIN-CHECKPOINT header) nor a float weight blob (" +
-                       std::to_string(bytes.size()) + " bytes, a blob has " + std::to_string(sizeof(flight::WeightBlobF32)) + ")");
+      throw InputError(
+          weights + ": neither a training checkpoint (no PINPOINT-TRAIN-CHECKPOINT header) nor a float weight blob (" +
+          std::to_string(bytes.size()) + " bytes, a blob has " + std::to_string(sizeof(flight::WeightBlobF32)) + ")");
     }
     g.make = flight_policy(a, parse_weight_blob(bytes, weights), config);
     g.label = "policy blob:" + weights + " " + arith;
@@ -118,13 +125,14 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
   const bool state_mode = mode == train::Mode::kState;
   const bool in_process = state_mode || !agent->image_policy.recurrent;
   if (in_process && a == FlightArith::kFixed) {
-    throw InputError(weights + (state_mode ? ": a state-mode checkpoint with --arith fixed: state-mode policies run"
-                                           : ": a feed-forward (recurrent = false) image checkpoint with --arith fixed: "
-                                             "the ablation runs") +
+    throw InputError(weights +
+                     (state_mode ? ": a state-mode checkpoint with --arith fixed: state-mode policies run"
+                                 : ": a feed-forward (recurrent = false) image checkpoint with --arith fixed: "
+                                   "the ablation runs") +
                      " only in the trainer's float arithmetic");
   }
   if (ck.config_toml != to_toml(config)) {
-    std::fprintf(stderr, "eval: %s was trained in another world configuration; it flies this run's (OUT/config.toml)\n",
+    std::fprintf(stderr, "%s: note: trained in another world configuration; it flies this run's (OUT/config.toml)\n",
                  weights.c_str());
   }
   g.label = "policy checkpoint:" + weights + " (" + ck.mode + ", update " + std::to_string(ck.updates) + ") " + arith;
