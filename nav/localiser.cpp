@@ -24,7 +24,8 @@ int footprint_level(const ReferenceMap& map, const PinholeCamera& cam, double he
   return std::clamp(static_cast<int>(std::floor(std::log2(std::max(cells, 1.0)))), 0, map.radiance().levels() - 1);
 }
 
-Localiser::Localiser(std::shared_ptr<const ReferenceMap> map, const PinholeCamera& camera, const LocaliserParams& params)
+Localiser::Localiser(std::shared_ptr<const ReferenceMap> map, const PinholeCamera& camera,
+                     const LocaliserParams& params)
     : map_(std::move(map)), camera_(camera), p_(params) {
   // One core per localisation: the callers run one episode per worker thread, and
   // OpenCV's own pool would oversubscribe them (and hide its threads' time from the
@@ -73,7 +74,8 @@ void Localiser::refine(const cv::Mat& search, int ix, int iy, double& dx, double
       for (int i = 0; i < ps; ++i) out[i] = w00 * q0[i] + w01 * q0[i + 1] + w10 * q1[i] + w11 * q1[i + 1];
     }
     // Sums for the least squares of t~ = M~ + g~ . d: first the map's moments.
-    double sm = 0, smm = 0, sgx = 0, sgy = 0, sxx = 0, sxy = 0, syy = 0, stm = 0, stgx = 0, stgy = 0, smgx = 0, smgy = 0, st = 0;
+    double sm = 0, smm = 0, sgx = 0, sgy = 0, sxx = 0, sxy = 0, syy = 0, stm = 0, stgx = 0, stgy = 0, smgx = 0,
+           smgy = 0, st = 0;
     for (int v = 0; v < tm; ++v) {
       const float* t = templ_.ptr<float>(v);
       const double* pm = patch_.data() + static_cast<size_t>(v) * ps + 1;
@@ -117,36 +119,26 @@ void Localiser::refine(const cv::Mat& search, int ix, int iy, double& dx, double
   dy = py;
 }
 
-Fix Localiser::locate(const CameraFrame& frame, const Vec2& pred, const Mat2& pred_cov, double cam_z_m) {
-  const int n = frame.size;
-  if (n < 4 || static_cast<int>(frame.pixels.size()) != n * n) return no_fix("no frame", -1, 0.0);
-  // Ground size of a frame pixel over the mean ground of the footprint.
-  const double h0 = cam_z_m - map_->ground_z_m(pred.x(), pred.y());
-  const double height_m = cam_z_m - map_->ground_z_m(pred.x(), pred.y(), footprint_level(*map_, camera_, h0));
-  if (!(height_m > 1.0)) return no_fix("below the ground", -1, 0.0);
-  const double s_f = camera_.k() * height_m / n;
-  // The map level nearest the frame's pixel scale, coarser while the window would be
-  // wider than max_search_px.
-  const double ca = pred_cov(0, 0), cd = pred_cov(1, 1), cb = 0.5 * (pred_cov(0, 1) + pred_cov(1, 0));
-  const double sigma_pred = std::sqrt(std::max(0.0, 0.5 * (ca + cd) + std::hypot(0.5 * (ca - cd), cb)));  // largest axis
-  const double radius_m = p_.search_sigmas * sigma_pred;
+int Localiser::match_level(int n, double s_f, double radius_m) const {
   const double post = map_->level(0).res_m;
   // The finest level whose template (the frame on map pixels) has at most
   // max_template_px pixels a side: the cost (NCC, remap, refinement) grows with its area;
   // the Gauss-Newton refinement keeps the sub-pixel fit unbiased down to about one map
-  // pixel per frame pixel.
-  int l = std::clamp(static_cast<int>(std::floor(std::log2(std::max(n * s_f / (p_.max_template_px * post), 1e-9)))) + 1, 0, map_->levels() - 1);
+  // pixel per frame pixel. Coarser while the window would be wider than max_search_px.
+  int l = std::clamp(static_cast<int>(std::floor(std::log2(std::max(n * s_f / (p_.max_template_px * post), 1e-9)))) + 1,
+                     0, map_->levels() - 1);
   while (l + 1 < map_->levels() && radius_m / map_->level(l).res_m > p_.max_search_px) ++l;
-  const MapLevel& m = map_->level(l);
-  const double res = m.res_m;
+  return l;
+}
 
-  // Template: the frame orthorectified onto the map pixels around the predicted nadir
-  // point (each map pixel's ground point, at the map's height there, projected through
-  // the pinhole at the predicted position), so relief parallax and perspective cancel; a
-  // prediction error d shifts the template by d (to first order in d / h), which the
-  // correlation measures. a = frame pixels per map pixel.
-  const double a = res / s_f;
-  const int tm = std::max(4, static_cast<int>(std::floor(n / a + 1e-9)));  // inside the frame
+// Template: the frame orthorectified onto the map pixels around the predicted nadir
+// point (each map pixel's ground point, at the map's height there, projected through
+// the pinhole at the predicted position), so relief parallax and perspective cancel; a
+// prediction error d shifts the template by d (to first order in d / h), which the
+// correlation measures. a = frame pixels per map pixel.
+void Localiser::orthorectify(const CameraFrame& frame, const Vec2& pred, double cam_z_m, int l, double a, int tm) {
+  const int n = frame.size;
+  const double res = map_->level(l).res_m;
   const cv::Mat src(n, n, CV_32F, const_cast<float*>(frame.pixels.data()));
   cv::Mat blurred;
   const cv::Mat* in = &src;
@@ -174,20 +166,71 @@ Fix Localiser::locate(const CameraFrame& frame, const Vec2& pred, const Mat2& pr
     }
   }
   cv::remap(*in, templ_, map_x_, map_y_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+}
 
+Fix Localiser::peak_fix(const cv::Mat& search, double peak, int ax, int ay, int l, const Window& w, int n) {
+  const MapLevel& m = map_->level(l);
+  const double res = m.res_m;
+  auto r = [this, ax, ay](int dx, int dy) { return static_cast<double>(result_.at<float>(ay + dy, ax + dx)); };
+  const double c = r(0, 0);
+  const double hxx = r(1, 0) - 2.0 * c + r(-1, 0);
+  const double hyy = r(0, 1) - 2.0 * c + r(0, -1);
+  const double hxy = 0.25 * (r(1, 1) - r(1, -1) - r(-1, 1) + r(-1, -1));
+  Mat2 neg_h;
+  neg_h << -hxx, -hxy, -hxy, -hyy;
+  if (!(neg_h(0, 0) > 0.0 && neg_h(1, 1) > 0.0 && neg_h.determinant() > 0.0)) return no_fix("flat peak", l, res);
+  double dx = std::clamp(0.5 * (r(-1, 0) - r(1, 0)) / hxx, -0.5, 0.5);
+  double dy = std::clamp(0.5 * (r(0, -1) - r(0, 1)) / hyy, -0.5, 0.5);
+  refine(search, ax, ay, dx, dy);
+
+  Fix f;
+  f.valid = true;
+  f.peak = peak;
+  f.level = l;
+  f.map_res_m = res;
+  f.xy_m = Vec2(m.x0_m + (w.q0 + ax + dx + w.half) * res, m.y0_m + (w.p0 + ay + dy + w.half) * res);
+  // Independent pixels: the frame's, or the template's when it is the coarser.
+  const double n_ind = std::min(static_cast<double>(w.tm) * w.tm, static_cast<double>(n) * n);
+  const double scale2 = p_.fix_sigma_scale * p_.fix_sigma_scale;
+  const Mat2 cov_px = scale2 * std::max(1.0 - peak, 1e-6) / n_ind * neg_h.inverse() +
+                      Mat2::Identity() * p_.fix_sigma_floor_px * p_.fix_sigma_floor_px;
+  f.cov_m2 = cov_px * res * res;
+  return f;
+}
+
+Fix Localiser::locate(const CameraFrame& frame, const Vec2& pred, const Mat2& pred_cov, double cam_z_m) {
+  const int n = frame.size;
+  if (n < 4 || static_cast<int>(frame.pixels.size()) != n * n) return no_fix("no frame", -1, 0.0);
+  // Ground size of a frame pixel over the mean ground of the footprint.
+  const double h0 = cam_z_m - map_->ground_z_m(pred.x(), pred.y());
+  const double height_m = cam_z_m - map_->ground_z_m(pred.x(), pred.y(), footprint_level(*map_, camera_, h0));
+  if (!(height_m > 1.0)) return no_fix("below the ground", -1, 0.0);
+  const double s_f = camera_.k() * height_m / n;
+  const double ca = pred_cov(0, 0), cd = pred_cov(1, 1), cb = 0.5 * (pred_cov(0, 1) + pred_cov(1, 0));
+  const double sigma_pred =
+      std::sqrt(std::max(0.0, 0.5 * (ca + cd) + std::hypot(0.5 * (ca - cd), cb)));  // largest axis
+  const double radius_m = p_.search_sigmas * sigma_pred;
+  const int l = match_level(n, s_f, radius_m);
+  const MapLevel& m = map_->level(l);
+  const double res = m.res_m;
+  const double a = res / s_f;
+  const int tm = std::max(4, static_cast<int>(std::floor(n / a + 1e-9)));  // inside the frame
+  orthorectify(frame, pred, cam_z_m, l, a, tm);
   cv::Scalar t_mean, t_std;
   cv::meanStdDev(templ_, t_mean, t_std);
   if (t_std[0] < p_.min_contrast) return no_fix("texture-less frame", l, res);
 
   // Search window: the template centre sits at x = x0 + (q0 + du + tm / 2) res for a
   // placement du; the predicted centre is at du = w.
+  const double half = 0.5 * tm;
   const int w = std::max(2, static_cast<int>(std::ceil(radius_m / res)) + 1);
   const int q0 = static_cast<int>(std::lround((pred.x() - m.x0_m) / res - half)) - w;
   const int p0 = static_cast<int>(std::lround((pred.y() - m.y0_m) / res - half)) - w;
   const int side = tm + 2 * w;
-  if (q0 < 0 || p0 < 0 || q0 + side > m.image.cols || p0 + side > m.image.rows) return no_fix("window off the map", l, res);
+  if (q0 < 0 || p0 < 0 || q0 + side > m.image.cols || p0 + side > m.image.rows)
+    return no_fix("window off the map", l, res);
   cv::Mat search = m.image(cv::Rect(q0, p0, side, side));
-  if (1.0 / a > 1.5 && true) {
+  if (1.0 / a > 1.5) {
     // The template carries the frame's pixel blur (box of 1 / a map pixels, then bilinear
     // interpolation); give the map the same (about its standard deviation), centred.
     cv::GaussianBlur(search, search_blur_, cv::Size(0, 0), 0.3 / a, 0.0, cv::BORDER_REPLICATE);
@@ -202,32 +245,9 @@ Fix Localiser::locate(const CameraFrame& frame, const Vec2& pred, const Mat2& pr
   cv::Point at;
   cv::minMaxLoc(result_, nullptr, &peak, nullptr, &at);
   if (!(peak >= p_.min_peak)) return no_fix("weak peak", l, res);
-  if (at.x < 1 || at.y < 1 || at.x > result_.cols - 2 || at.y > result_.rows - 2) return no_fix("peak on the window edge", l, res);
-  auto r = [this, &at](int dx, int dy) { return static_cast<double>(result_.at<float>(at.y + dy, at.x + dx)); };
-  const double c = r(0, 0);
-  const double hxx = r(1, 0) - 2.0 * c + r(-1, 0);
-  const double hyy = r(0, 1) - 2.0 * c + r(0, -1);
-  const double hxy = 0.25 * (r(1, 1) - r(1, -1) - r(-1, 1) + r(-1, -1));
-  Mat2 neg_h;
-  neg_h << -hxx, -hxy, -hxy, -hyy;
-  if (!(neg_h(0, 0) > 0.0 && neg_h(1, 1) > 0.0 && neg_h.determinant() > 0.0)) return no_fix("flat peak", l, res);
-  double dx = std::clamp(0.5 * (r(-1, 0) - r(1, 0)) / hxx, -0.5, 0.5);
-  double dy = std::clamp(0.5 * (r(0, -1) - r(0, 1)) / hyy, -0.5, 0.5);
-  refine(search, at.x, at.y, dx, dy);
-
-  Fix f;
-  f.valid = true;
-  f.peak = peak;
-  f.level = l;
-  f.map_res_m = res;
-  f.xy_m = Vec2(m.x0_m + (q0 + at.x + dx + half) * res, m.y0_m + (p0 + at.y + dy + half) * res);
-  // Independent pixels: the frame's, or the template's when it is the coarser.
-  const double n_ind = std::min(static_cast<double>(tm) * tm, static_cast<double>(n) * n);
-  const double scale2 = p_.fix_sigma_scale * p_.fix_sigma_scale;
-  const Mat2 cov_px = scale2 * std::max(1.0 - peak, 1e-6) / n_ind * neg_h.inverse() +
-                      Mat2::Identity() * p_.fix_sigma_floor_px * p_.fix_sigma_floor_px;
-  f.cov_m2 = cov_px * res * res;
-  return f;
+  if (at.x < 1 || at.y < 1 || at.x > result_.cols - 2 || at.y > result_.rows - 2)
+    return no_fix("peak on the window edge", l, res);
+  return peak_fix(search, peak, at.x, at.y, l, Window{q0, p0, half, tm}, n);
 }
 
 }  // namespace pinpoint::nav

@@ -49,9 +49,9 @@ struct Fix {
   bool valid = false;
   Vec2 xy_m = Vec2::Zero();
   Mat2 cov_m2 = Mat2::Identity() * kNoFixVariance;
-  double peak = 0.0;       // NCC at the integer peak
-  int level = -1;          // map level matched
-  double map_res_m = 0.0;  // its pixel size
+  double peak = 0.0;        // NCC at the integer peak
+  int level = -1;           // map level matched
+  double map_res_m = 0.0;   // its pixel size
   const char* reason = "";  // why there is no fix
 };
 
@@ -64,12 +64,23 @@ class Localiser {
   const ReferenceMap& map() const { return *map_; }
 
  private:
+  // The steps of locate(): the map level for the frame's pixel scale and the search
+  // radius; the frame orthorectified onto that level's pixels around the prediction (into
+  // templ_); the fix from the correlation peak at `at` (sub-pixel fit, covariance).
+  int match_level(int n, double s_f, double radius_m) const;
+  void orthorectify(const CameraFrame& frame, const Vec2& pred, double cam_z_m, int l, double a, int tm);
+  struct Window {
+    int q0, p0;   // the search window's corner, map pixels
+    double half;  // half the template side, map pixels
+    int tm;       // template side
+  };
+  Fix peak_fix(const cv::Mat& search, double peak, int ax, int ay, int l, const Window& w, int n);
   void refine(const cv::Mat& search, int ix, int iy, double& dx, double& dy);
   std::shared_ptr<const ReferenceMap> map_;
   PinholeCamera camera_;
   LocaliserParams p_;
   cv::Mat templ_, result_, map_x_, map_y_, search_blur_;  // reused: no allocation per frame once grown
-  std::vector<double> patch_;  // refine(): the interpolated map around the placement
+  std::vector<double> patch_;                             // refine(): the interpolated map around the placement
 };
 
 // Height-pyramid level whose cells are about a quarter of the camera footprint at height

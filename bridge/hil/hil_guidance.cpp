@@ -15,13 +15,17 @@ namespace lk = flight::link;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-const std::pair<LinkFault, const char*> kFaultNames[] = {
-    {LinkFault::kNone, "none"},           {LinkFault::kCrc, "crc"},
-    {LinkFault::kDrop, "drop"},           {LinkFault::kDuplicate, "duplicate"},
-    {LinkFault::kOutOfOrder, "out_of_order"}, {LinkFault::kDelay, "delay"},
-    {LinkFault::kTruncate, "truncate"},   {LinkFault::kNanPayload, "nan_payload"},
-    {LinkFault::kGarbagePayload, "garbage_payload"}, {LinkFault::kStall, "stall"},
-    {LinkFault::kKill, "kill"}};
+const std::pair<LinkFault, const char*> kFaultNames[] = {{LinkFault::kNone, "none"},
+                                                         {LinkFault::kCrc, "crc"},
+                                                         {LinkFault::kDrop, "drop"},
+                                                         {LinkFault::kDuplicate, "duplicate"},
+                                                         {LinkFault::kOutOfOrder, "out_of_order"},
+                                                         {LinkFault::kDelay, "delay"},
+                                                         {LinkFault::kTruncate, "truncate"},
+                                                         {LinkFault::kNanPayload, "nan_payload"},
+                                                         {LinkFault::kGarbagePayload, "garbage_payload"},
+                                                         {LinkFault::kStall, "stall"},
+                                                         {LinkFault::kKill, "kill"}};
 }  // namespace
 
 LinkFault parse_link_fault(const std::string& name) {
@@ -120,16 +124,8 @@ bool HilGuidance::fault_now() const {
   return (step_ - f.start_step) % f.every == 0;
 }
 
-Vec3 HilGuidance::command_n(const Observation& obs) {
+void HilGuidance::corrupt_payload(bool inject, lk::SensorMsg& msg) {
   const FaultPlan& plan = options_.fault;
-  const bool inject = fault_now();
-  ++stats_.steps;
-  ++step_;
-  if (inject) ++stats_.injected;
-
-  lk::SensorMsg msg{};
-  int64_t t_us = 0;
-  observation_to_sensor(obs, msg, &t_us);
   if (inject && plan.kind == LinkFault::kNanPayload) {
     msg.altitude_m = std::numeric_limits<float>::quiet_NaN();
     msg.vertical_velocity_mps = std::numeric_limits<float>::quiet_NaN();
@@ -149,15 +145,10 @@ Vec3 HilGuidance::command_n(const Observation& obs) {
     std::memcpy(&msg.altitude_m, &a, 4);
     std::memcpy(&msg.vertical_velocity_mps, &v, 4);
   }
-  uint8_t payload[lk::kSensorPayloadBytes];
-  lk::encode_sensor(msg, payload);
-  const uint32_t seq = tx_seq_++;
-  const lk::Header h{lk::MsgType::kSensor, 0, static_cast<uint16_t>(lk::kSensorPayloadBytes), seq, t_us};
-  uint8_t frame[lk::kMaxFrameBytes];
-  const size_t n = lk::encode_frame(h, payload, frame, sizeof frame);
+}
 
-  const auto t0 = Clock::now();
-  const auto deadline = t0 + options_.deadline;
+bool HilGuidance::send_sensor(uint8_t* frame, size_t n, bool inject, Clock::time_point deadline) {
+  const FaultPlan& plan = options_.fault;
   if (inject && plan.kind == LinkFault::kStall) stall_left_ = plan.param > 0 ? plan.param : 5;
   if (inject && plan.kind == LinkFault::kKill) {
     link_.kill_process();
@@ -193,27 +184,51 @@ Vec3 HilGuidance::command_n(const Observation& obs) {
     stats_.fc_stuck = true;
   }
   previous_frame_.assign(frame, frame + n);
+  return sent;
+}
 
-  bool answered = false;
-  if (sent) {
-    for (int guard = 0; guard < 64 && !answered; ++guard) {
-      const auto c = link_.receive_command(deadline);
-      if (!c) break;
-      stats_.status_bits |= c->status;
-      stats_.link_bits |= c->link_status;
-      if (c->link_status & (lk::kLinkCrcError | lk::kLinkBadLength | lk::kLinkBadPayload | lk::kLinkSeqOutOfOrder)) {
-        ++stats_.rejected;
-      }
-      if (c->ack_seq != seq) {
-        ++stats_.repeated;  // an answer to an earlier frame, a duplicate, or unsolicited
-        continue;
-      }
-      answered = true;
-      ++stats_.replies;
-      stats_.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-      last_command_ = world_command(c->thrust_n);
+bool HilGuidance::await_answer(uint32_t seq, Clock::time_point t0, Clock::time_point deadline) {
+  for (int guard = 0; guard < 64; ++guard) {
+    const auto c = link_.receive_command(deadline);
+    if (!c) break;
+    stats_.status_bits |= c->status;
+    stats_.link_bits |= c->link_status;
+    if (c->link_status & (lk::kLinkCrcError | lk::kLinkBadLength | lk::kLinkBadPayload | lk::kLinkSeqOutOfOrder)) {
+      ++stats_.rejected;
     }
+    if (c->ack_seq != seq) {
+      ++stats_.repeated;  // an answer to an earlier frame, a duplicate, or unsolicited
+      continue;
+    }
+    ++stats_.replies;
+    stats_.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    last_command_ = world_command(c->thrust_n);
+    return true;
   }
+  return false;
+}
+
+Vec3 HilGuidance::command_n(const Observation& obs) {
+  const bool inject = fault_now();
+  ++stats_.steps;
+  ++step_;
+  if (inject) ++stats_.injected;
+
+  lk::SensorMsg msg{};
+  int64_t t_us = 0;
+  observation_to_sensor(obs, msg, &t_us);
+  corrupt_payload(inject, msg);
+  uint8_t payload[lk::kSensorPayloadBytes];
+  lk::encode_sensor(msg, payload);
+  const uint32_t seq = tx_seq_++;
+  const lk::Header h{lk::MsgType::kSensor, 0, static_cast<uint16_t>(lk::kSensorPayloadBytes), seq, t_us};
+  uint8_t frame[lk::kMaxFrameBytes];
+  const size_t n = lk::encode_frame(h, payload, frame, sizeof frame);
+
+  const auto t0 = Clock::now();
+  const auto deadline = t0 + options_.deadline;
+  const bool sent = send_sensor(frame, n, inject, deadline);
+  const bool answered = sent && await_answer(seq, t0, deadline);
   if (!answered) {
     ++stats_.lost;
     ++stats_.deadline_misses;

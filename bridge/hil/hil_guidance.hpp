@@ -16,16 +16,16 @@ namespace pinpoint {
 
 enum class LinkFault {
   kNone,
-  kCrc,          // one payload byte flipped: the CRC fails
-  kDrop,         // the sensor frame is not sent
-  kDuplicate,    // the sensor frame is sent twice
-  kOutOfOrder,   // after the frame, the previous one is sent again
-  kDelay,        // the frame is sent `param` ms late
-  kTruncate,     // only the first half of the frame is sent
-  kNanPayload,   // altitude and vertical velocity NaN (valid CRC)
+  kCrc,             // one payload byte flipped: the CRC fails
+  kDrop,            // the sensor frame is not sent
+  kDuplicate,       // the sensor frame is sent twice
+  kOutOfOrder,      // after the frame, the previous one is sent again
+  kDelay,           // the frame is sent `param` ms late
+  kTruncate,        // only the first half of the frame is sent
+  kNanPayload,      // altitude and vertical velocity NaN (valid CRC)
   kGarbagePayload,  // pixels and altimeter random bits (valid CRC)
-  kStall,        // nothing is sent for `param` consecutive steps
-  kKill,         // the flight-computer process is killed
+  kStall,           // nothing is sent for `param` consecutive steps
+  kKill,            // the flight-computer process is killed
 };
 LinkFault parse_link_fault(const std::string& name);  // InputError when unknown
 std::string link_fault_name(LinkFault f);
@@ -49,9 +49,9 @@ struct LinkEpisodeStats {
   int64_t rejected = 0;         // replies whose link status reports a discarded frame
   uint32_t status_bits = 0;     // OR of the executive's status words received
   uint32_t link_bits = 0;       // OR of the link status words received
-  bool fc_killed = false;   // by the harness (the kill fault)
-  bool fc_crashed = false;  // gone without being killed: a defect of the flight computer
-  bool fc_stuck = false;    // stopped reading (a send ran past the deadline): killed by the rig
+  bool fc_killed = false;       // by the harness (the kill fault)
+  bool fc_crashed = false;      // gone without being killed: a defect of the flight computer
+  bool fc_stuck = false;        // stopped reading (a send ran past the deadline): killed by the rig
   int fc_restarts = 0;
   std::vector<double> latency_us;
 };
@@ -69,7 +69,7 @@ class LinkStatsSink {
 
 struct HilOptions {
   FlightProcessSpec process;
-  std::chrono::milliseconds deadline{200};       // per guidance step (the period)
+  std::chrono::milliseconds deadline{200};  // per guidance step (the period)
   std::chrono::milliseconds reset_timeout{10000};
   FaultPlan fault;
 };
@@ -83,6 +83,13 @@ class HilGuidance final : public Guidance {
 
  private:
   bool fault_now() const;
+  // The steps of command_n: the sensor message as the planned fault corrupts it, the frame
+  // sent as the fault has it sent (true when it went out), the command answering `seq`
+  // awaited until the deadline (true when it came).
+  void corrupt_payload(bool inject, flight::link::SensorMsg& msg);
+  bool send_sensor(uint8_t* frame, size_t n, bool inject, std::chrono::steady_clock::time_point deadline);
+  bool await_answer(uint32_t seq, std::chrono::steady_clock::time_point t0,
+                    std::chrono::steady_clock::time_point deadline);
   void flush_episode();
 
   HilOptions options_;

@@ -117,15 +117,13 @@ void Collector::set_teacher(const GuidanceFactory& make_teacher) {
 
 namespace {
 
-template <class Policy>
-void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode mode, const FrozenNormalisation& fz,
-                 std::uint64_t base, std::int64_t g, const CollectOptions& opt, double reward_scale, Collection& out,
-                 RecordedEpisode* rec) {
-  const bool deterministic = opt.deterministic;
+// The episode's scenario: drawn from its own stream, and for a training rollout with
+// hard_failure_share > 0, moved onto the vertical axis with that probability.
+Scenario episode_scenario(const Config& cfg, std::uint64_t base, std::int64_t g, const CollectOptions& opt) {
   const std::uint64_t gi = static_cast<std::uint64_t>(g);
   Rng srng(derive_seed(derive_seed(base, kScenarioStream), gi));
   Scenario sc = sample_scenario(cfg, srng, g);
-  if (!deterministic && opt.hard_failure_share > 0.0) {
+  if (!opt.deterministic && opt.hard_failure_share > 0.0) {
     Rng hrng(derive_seed(derive_seed(base, kHardFailureStream), gi));
     if (hrng.uniform() < opt.hard_failure_share) {
       const DispersionParams& d = cfg.dispersion;
@@ -133,16 +131,106 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
       sc.failure_factor = d.failure_factor_min + (d.failure_factor_max - d.failure_factor_min) * hrng.uniform();
     }
   }
+  return sc;
+}
+
+// What the auxiliary head regresses at this step: r, v (scaled), the failed axis one-hot
+// and the lost thrust fraction.
+void aux_targets(const Observation& obs, const Scenario& sc, float aux_t[ppo::kAuxTargets]) {
+  for (int i = 0; i < 3; ++i) {
+    aux_t[i] = static_cast<float>(obs.truth.r_m[i] / ppo::kAuxPosScaleM);
+    aux_t[3 + i] = static_cast<float>(obs.truth.v_mps[i] / ppo::kAuxVelScaleMps);
+    aux_t[6 + i] = sc.failure_axis == i ? 1.0f : 0.0f;
+  }
+  aux_t[9] = static_cast<float>(sc.failure_axis >= 0 ? (1.0 - sc.failure_factor) / ppo::kAuxFailureScale : 0.0);
+}
+
+// The action taken (into w.a, and its log-probability into w.logp when sampled): the
+// mean when deterministic; under imitation the student's mean or, in a teacher episode,
+// the teacher's label, plus exploration noise; else a draw of the Gaussian head.
+void choose_action(Collector::Worker& w, const nn::Mat<float>& mean, bool deterministic, const CollectOptions& opt,
+                   bool teacher_flies, const float label[3], Rng& arng) {
+  if (deterministic) {
+    w.a = mean;
+  } else if (opt.imitation) {
+    w.a = mean;
+    for (int i = 0; i < 3; ++i) {
+      if (teacher_flies) w.a(i, 0) = label[i];
+      w.a(i, 0) += static_cast<float>(opt.imitation_noise * arng.normal());
+    }
+  } else {
+    w.head.sample(mean, arng, w.a);
+    w.head.log_prob(mean, w.a, w.logp);
+  }
+}
+
+// The auxiliary head's read-out of the new hidden state against the truth, into the
+// episode's error bands (and the failure identification, when the head regresses it).
+void score_aux(Collector::Worker& w, const Observation& obs, const Scenario& sc, const float aux_t[ppo::kAuxTargets],
+               AuxBands& ep_aux) {
+  w.aux_y.resize(w.aux.out(), 1);
+  w.aux.forward(w.h_next, w.aux_y);
+  double pe = 0.0, ve = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double dp = (w.aux_y(i, 0) - aux_t[i]) * ppo::kAuxPosScaleM;
+    const double dv = (w.aux_y(3 + i, 0) - aux_t[3 + i]) * ppo::kAuxVelScaleMps;
+    pe += dp * dp;
+    ve += dv * dv;
+  }
+  ep_aux.add_step(obs.truth.r_m.z(), pe, ve);
+  if (w.aux.out() == ppo::kAuxTargets && sc.failure_axis >= 0) {
+    int axis = 0;
+    for (int i = 1; i < 3; ++i) axis = w.aux_y(6 + i, 0) > w.aux_y(6 + axis, 0) ? i : axis;
+    const double factor = 1.0 - w.aux_y(9, 0) * ppo::kAuxFailureScale;
+    ep_aux.failure.add_step(obs.t_s, axis == sc.failure_axis, std::abs(factor - sc.failure_factor));
+  }
+}
+
+// The raw inputs of this step for the running statistics (the frame as the offsets and
+// scales will see it: frame_norm applied).
+void keep_raw_inputs(Mode mode, const FrozenNormalisation& fz, const FlightInputs& fi, const float* st,
+                     Collection& out) {
+  if (mode == Mode::kImage) {
+    float frame[kImagePixels];
+    pinpoint::flight::normalise_frame(fz.image, fi.pixels, frame);
+    out.raw_pixels.insert(out.raw_pixels.end(), frame, frame + kImagePixels);
+    out.raw_vec.push_back(fi.altitude_m);
+    out.raw_vec.push_back(fi.vz_mps);
+  } else {
+    out.raw_state.insert(out.raw_state.end(), st, st + kStateInputs);
+  }
+}
+
+// A time limit or the terrain edge is a limit of the simulation, not an outcome of the
+// descent: such an episode is truncated (and bootstrapped with the critic's value of the
+// state it reached, so that ending early is not itself rewarded: the shaped reward is
+// negative per step). Crossings, glide-slope and propellant violations terminate.
+bool truncated_episode(const EpisodeRecord& r) {
+  const uint32_t v = r.violations;
+  return !r.crossed && (v & (kViolationOffTerrain | kViolationTimeout)) != 0 &&
+         (v & (kViolationGlideSlope | kViolationFuelExhausted)) == 0;
+}
+
+// Whether this training episode is flown by the teacher (DAgger's beta), from its own stream.
+bool teacher_flies_episode(const Guidance* teacher, const CollectOptions& opt, std::uint64_t base, std::int64_t g) {
+  if (teacher == nullptr || !opt.imitation || opt.teacher_share <= 0.0) return false;
+  Rng trng(derive_seed(derive_seed(base, kTeacherStream), static_cast<std::uint64_t>(g)));
+  return trng.uniform() < opt.teacher_share;
+}
+
+template <class Policy>
+void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode mode, const FrozenNormalisation& fz,
+                 std::uint64_t base, std::int64_t g, const CollectOptions& opt, double reward_scale, Collection& out,
+                 RecordedEpisode* rec) {
+  const bool deterministic = opt.deterministic;
+  const std::uint64_t gi = static_cast<std::uint64_t>(g);
+  const Scenario sc = episode_scenario(cfg, base, g, opt);
   Environment& env = *w.env;
   const Observation* obs = &env.reset(sc, derive_seed(derive_seed(base, kNoiseStream), gi));
   Rng arng(derive_seed(derive_seed(base, kActionStream), gi));
   Guidance* teacher = deterministic ? nullptr : w.teacher.get();
   if (teacher != nullptr) teacher->reset(sc);
-  bool teacher_flies = false;
-  if (teacher != nullptr && opt.imitation && opt.teacher_share > 0.0) {
-    Rng trng(derive_seed(derive_seed(base, kTeacherStream), gi));
-    teacher_flies = trng.uniform() < opt.teacher_share;
-  }
+  const bool teacher_flies = teacher_flies_episode(teacher, opt, base, g);
   out.teacher_episodes += teacher_flies ? 1 : 0;
   const int C = fz.critic_inputs;
   auto fill_critic = [&](const Observation& o, float* cr) {
@@ -150,8 +238,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     if (C > kCriticInputs) privileged_inputs(o, sc, cr + kCriticInputs);
     for (int i = 0; i < C; ++i) w.crit_u(i, 0) = (cr[i] - fz.critic_offset[i]) * fz.critic_scale[i];
   };
-  const int P = mode == Mode::kImage ? kImagePixels : kStateInputs;
-  w.in_u.resize(P, 1);
+  w.in_u.resize(mode == Mode::kImage ? kImagePixels : kStateInputs, 1);
   w.vec_u.setZero(pinpoint::flight::kVectorInputs, 1);
   PreviousCommand prev;
   w.crit_u.resize(C, 1);
@@ -172,48 +259,15 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
       const Vec3 t = teacher->command_n(*obs);
       for (int i = 0; i < 3; ++i) label[i] = static_cast<float>(t[i] / tmax);
     }
-    for (int i = 0; i < 3; ++i) {
-      aux_t[i] = static_cast<float>(obs->truth.r_m[i] / ppo::kAuxPosScaleM);
-      aux_t[3 + i] = static_cast<float>(obs->truth.v_mps[i] / ppo::kAuxVelScaleMps);
-      aux_t[6 + i] = sc.failure_axis == i ? 1.0f : 0.0f;
-    }
-    aux_t[9] = static_cast<float>(sc.failure_axis >= 0 ? (1.0 - sc.failure_factor) / ppo::kAuxFailureScale : 0.0);
+    aux_targets(*obs, sc, aux_t);
     const auto t0 = Clock::now();
     fill_critic(*obs, cr);
     normalise_policy_inputs(mode, fz, fi, st, prev.n, tmax, w.in_u.data(), w.vec_u.data());
     const nn::Mat<float>& mean = policy.forward(w.in_u, w.vec_u, w.h, w.keep, 1, 1);
-    if (deterministic) {
-      w.a = mean;
-    } else if (opt.imitation) {
-      w.a = mean;
-      for (int i = 0; i < 3; ++i) {
-        if (teacher_flies) w.a(i, 0) = label[i];
-        w.a(i, 0) += static_cast<float>(opt.imitation_noise * arng.normal());
-      }
-    } else {
-      w.head.sample(mean, arng, w.a);
-      w.head.log_prob(mean, w.a, w.logp);
-    }
+    choose_action(w, mean, deterministic, opt, teacher_flies, label, arng);
     const float value = w.critic.forward(w.crit_u)(0, 0);
     w.h_next = policy.hidden();
-    if (w.has_aux) {
-      w.aux_y.resize(w.aux.out(), 1);
-      w.aux.forward(w.h_next, w.aux_y);
-      double pe = 0.0, ve = 0.0;
-      for (int i = 0; i < 3; ++i) {
-        const double dp = (w.aux_y(i, 0) - aux_t[i]) * ppo::kAuxPosScaleM;
-        const double dv = (w.aux_y(3 + i, 0) - aux_t[3 + i]) * ppo::kAuxVelScaleMps;
-        pe += dp * dp;
-        ve += dv * dv;
-      }
-      ep_aux.add_step(obs->truth.r_m.z(), pe, ve);
-      if (w.aux.out() == ppo::kAuxTargets && sc.failure_axis >= 0) {
-        int axis = 0;
-        for (int i = 1; i < 3; ++i) axis = w.aux_y(6 + i, 0) > w.aux_y(6 + axis, 0) ? i : axis;
-        const double factor = 1.0 - w.aux_y(9, 0) * ppo::kAuxFailureScale;
-        ep_aux.failure.add_step(obs->t_s, axis == sc.failure_axis, std::abs(factor - sc.failure_factor));
-      }
-    }
+    if (w.has_aux) score_aux(w, *obs, sc, aux_t, ep_aux);
     w.inference_s += seconds(t0, Clock::now());
     if (rec != nullptr) {
       RecordedStep rs;
@@ -225,16 +279,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
       for (int i = 0; i < 3; ++i) rs.mean[i] = mean(i, 0);
       rec->push_back(rs);
     }
-    if (mode == Mode::kImage) {
-      // The statistics see the frame as the offsets and scales will (frame_norm applied).
-      float frame[kImagePixels];
-      pinpoint::flight::normalise_frame(fz.image, fi.pixels, frame);
-      out.raw_pixels.insert(out.raw_pixels.end(), frame, frame + kImagePixels);
-      out.raw_vec.push_back(fi.altitude_m);
-      out.raw_vec.push_back(fi.vz_mps);
-    } else {
-      out.raw_state.insert(out.raw_state.end(), st, st + kStateInputs);
-    }
+    keep_raw_inputs(mode, fz, fi, st, out);
     out.raw_critic.insert(out.raw_critic.end(), cr, cr + C);
 
     const float act[3] = {w.a(0, 0), w.a(1, 0), w.a(2, 0)};
@@ -246,19 +291,21 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     const double r_total = res.reward;
     const double r_term = res.info.reward_terms.terminal;
     obs = &env.observation();
-    ppo::StepRecord s{w.in_u.data(), w.vec_u.data(), w.crit_u.data(), w.h.data(), w.a.data(), w.logp(0, 0), value,
-                      static_cast<float>((r_total - r_term) * reward_scale), static_cast<float>(r_term * reward_scale),
-                      teacher != nullptr ? label : nullptr, aux_t};
+    ppo::StepRecord s{w.in_u.data(),
+                      w.vec_u.data(),
+                      w.crit_u.data(),
+                      w.h.data(),
+                      w.a.data(),
+                      w.logp(0, 0),
+                      value,
+                      static_cast<float>((r_total - r_term) * reward_scale),
+                      static_cast<float>(r_term * reward_scale),
+                      teacher != nullptr ? label : nullptr,
+                      aux_t};
     out.storage.add_step(s);
     w.h = w.h_next;
   }
-  // A time limit or the terrain edge is a limit of the simulation, not an outcome of the
-  // descent: such an episode is truncated and bootstrapped with the critic's value of the
-  // state it reached, so that ending early is not itself rewarded (the shaped reward is
-  // negative per step). Crossings, glide-slope and propellant violations terminate.
-  const uint32_t v = env.record().violations;
-  const bool truncated = !env.record().crossed && (v & (kViolationOffTerrain | kViolationTimeout)) != 0 &&
-                         (v & (kViolationGlideSlope | kViolationFuelExhausted)) == 0;
+  const bool truncated = truncated_episode(env.record());
   float boot = 0.0f;
   if (truncated) {
     fill_critic(env.observation(), cr);
