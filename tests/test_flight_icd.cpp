@@ -73,14 +73,14 @@ TEST(FlightIcd, BlobLayoutIsTheStatedOne) {
   EXPECT_EQ(sizeof(fl::ShapeSignature), 48u);
   EXPECT_EQ(offsetof(fl::WeightBlobF32, norm), 56u);
   EXPECT_EQ(offsetof(fl::WeightBlobF32, conv1), 84u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 131616u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 209448u);
-  EXPECT_EQ(sizeof(fl::WeightBlobF32), 209456u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66392u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98368u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105688u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, content_hash), 105888u);
-  EXPECT_EQ(sizeof(fl::WeightBlobQ15), 105896u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 132000u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 209832u);
+  EXPECT_EQ(sizeof(fl::WeightBlobF32), 209840u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66584u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98560u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105880u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, content_hash), 106080u);
+  EXPECT_EQ(sizeof(fl::WeightBlobQ15), 106088u);
 }
 
 TEST(FlightIcd, InitStatusTextsAreConstexpr) {

@@ -139,6 +139,9 @@ TEST(TrainConfig, RecordedRunTrainTomlIsWrittenBackByteForByte) {
   expected.insert(expected.find(before), "aux_failure = false\nhard_failure_share = 0.0\n");
   // Keys added since the run was recorded, at their defaults.
   expected.insert(expected.find(before) + before.size(), "frame_norm = \"none\"\n");
+  const std::string recurrent = "recurrent = true\n";
+  ASSERT_NE(expected.find(recurrent), std::string::npos);
+  expected.insert(expected.find(recurrent) + recurrent.size(), "context_inputs = false\n");
   const std::string teacher = "teacher = \"zemzev\"\n";
   ASSERT_NE(expected.find(teacher), std::string::npos);
   expected.insert(expected.find(teacher) + teacher.size(), "teacher_checksum = \"\"\n");
@@ -148,9 +151,23 @@ TEST(TrainConfig, RecordedRunTrainTomlIsWrittenBackByteForByte) {
 // Property: every [train] key at and beyond its range ends and at the special values is
 // taken or refused with InputError naming the source - never another exception.
 TEST(TrainConfig, EveryKeyAtItsEndsIsAcceptedOrRefusedCleanly) {
-  const std::vector<std::string> values = {"0", "-0.0", "1e308", "-1e308", "nan", "inf", "-inf", "9223372036854775807",
-                                           "-9223372036854775808", "18446744073709551616", "-1", "1e-320", "0.5",
-                                           "\"x\"", "true", "[1, 2]", "\"a\\nb\""};
+  const std::vector<std::string> values = {"0",
+                                           "-0.0",
+                                           "1e308",
+                                           "-1e308",
+                                           "nan",
+                                           "inf",
+                                           "-inf",
+                                           "9223372036854775807",
+                                           "-9223372036854775808",
+                                           "18446744073709551616",
+                                           "-1",
+                                           "1e-320",
+                                           "0.5",
+                                           "\"x\"",
+                                           "true",
+                                           "[1, 2]",
+                                           "\"a\\nb\""};
   int tried = 0, refused = 0;
   std::istringstream in(train_config_toml(TrainConfig{}));
   std::string line;

@@ -29,7 +29,7 @@ std::string pack_collection(const Collection& c) {
   }
   // Per-step arrays, whole (the storage keeps each contiguous in step order).
   floats(w, s.image(0), n * s.pixels());
-  floats(w, s.vec(0), n * 2);
+  floats(w, s.vec(0), n * pinpoint::flight::kVectorInputs);
   floats(w, s.critic(0), n * s.critic_inputs());
   floats(w, s.h_prev(0), n * s.hidden());
   floats(w, s.action(0), n * 3);
@@ -77,8 +77,8 @@ void unpack_collection(const std::string& bytes, Collection& out) {
     boot.push_back(r.f32s().at(0));
   }
   const std::vector<float> image = r.f32s(), vec = r.f32s(), critic = r.f32s(), h = r.f32s(), action = r.f32s(),
-                           teacher = r.f32s(), aux = r.f32s(), logp = r.f32s(), value = r.f32s(),
-                           r_shape = r.f32s(), r_term = r.f32s();
+                           teacher = r.f32s(), aux = r.f32s(), logp = r.f32s(), value = r.f32s(), r_shape = r.f32s(),
+                           r_term = r.f32s();
   const std::size_t P = static_cast<std::size_t>(s.pixels()), C = static_cast<std::size_t>(s.critic_inputs()),
                     H = static_cast<std::size_t>(s.hidden()), n = logp.size();
   if (image.size() != n * P || critic.size() != n * C || h.size() != n * H || aux.size() != n * ppo::kAuxTargets) {
@@ -88,9 +88,9 @@ void unpack_collection(const std::string& bytes, Collection& out) {
   for (std::uint64_t e = 0; e < episodes; ++e) {
     s.begin_episode();
     for (std::int64_t k = 0; k < len[e]; ++k, ++t) {
-      s.add_step({image.data() + t * P, vec.data() + 2 * t, critic.data() + t * C, h.data() + t * H,
-                  action.data() + 3 * t, logp[t], value[t], r_shape[t], r_term[t], teacher.data() + 3 * t,
-                  aux.data() + t * ppo::kAuxTargets});
+      s.add_step({image.data() + t * P, vec.data() + pinpoint::flight::kVectorInputs * t, critic.data() + t * C,
+                  h.data() + t * H, action.data() + 3 * t, logp[t], value[t], r_shape[t], r_term[t],
+                  teacher.data() + 3 * t, aux.data() + t * ppo::kAuxTargets});
     }
     s.end_episode(terminated[e], boot[e]);
   }
@@ -122,8 +122,8 @@ Collection collect_shared(Processes& processes, Collector& collector, const Agen
   if (processes.size() == 1) return collector.collect(agent, seed, family, first, count, options);
   const auto t0 = std::chrono::steady_clock::now();
   const auto [lo, hi] = rank_share(static_cast<std::size_t>(count), processes.rank(), processes.size());
-  const Collection mine = collector.collect(agent, seed, family, first + static_cast<std::int64_t>(lo),
-                                            static_cast<int>(hi - lo), options);
+  const Collection mine =
+      collector.collect(agent, seed, family, first + static_cast<std::int64_t>(lo), static_cast<int>(hi - lo), options);
   Collection all(collector.pixels(), agent.critic_inputs());
   for (const std::string& piece : processes.all_gather(pack_collection(mine))) unpack_collection(piece, all);
   // In episode order, from zero, as Collector::collect adds them.
