@@ -71,6 +71,12 @@ if(NOT PINPOINT_FLIGHT_ONLY)
     # The repository stands alone: no path outside it, only sections docs/specification.md has.
     add_test(NAME docs_self_contained
              COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/check_docs.cmake)
+    # The C++ sources in the checked-in style (.clang-format; clang-format 14 exactly: other
+    # versions format differently).
+    find_program(PINPOINT_CLANG_FORMAT NAMES clang-format-14)
+    add_test(NAME format_check
+             COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DCLANG_FORMAT=${PINPOINT_CLANG_FORMAT}
+                     -P ${PROJECT_SOURCE_DIR}/tests/check_format.cmake)
   endif()
   if(PINPOINT_BUILD_BENCHMARKS)
     find_package(benchmark REQUIRED)

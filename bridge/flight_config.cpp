@@ -10,14 +10,16 @@ namespace pinpoint {
 
 flight::FlightConfig flight_config(const Config& world, const std::string& source) {
   if (world.camera.size != flight::kImageSize) {
-    throw InputError(source + ": camera.size = " + std::to_string(world.camera.size) + ", but the flight module's network takes " +
-                     std::to_string(flight::kImageSize) + " x " + std::to_string(flight::kImageSize) +
+    throw InputError(source + ": camera.size = " + std::to_string(world.camera.size) +
+                     ", but the flight module's network takes " + std::to_string(flight::kImageSize) + " x " +
+                     std::to_string(flight::kImageSize) +
                      " frames (its compiled size): set camera.size = " + std::to_string(flight::kImageSize));
   }
   if (std::llround(world.episode.dt_s * 1e6) != flight::kGuidancePeriodUs) {
     const std::string built = format_double(static_cast<double>(flight::kGuidancePeriodUs) / 1e6);
-    throw InputError(source + ": episode.dt_s = " + format_double(world.episode.dt_s) + " s, but the flight module is built for a " +
-                     built + " s guidance period (the network's time step): set episode.dt_s = " + built);
+    throw InputError(source + ": episode.dt_s = " + format_double(world.episode.dt_s) +
+                     " s, but the flight module is built for a " + built +
+                     " s guidance period (the network's time step): set episode.dt_s = " + built);
   }
   flight::FlightConfig c;
   c.tmax_n = static_cast<float>(world.vehicle.tmax_n);
@@ -26,13 +28,14 @@ flight::FlightConfig flight_config(const Config& world, const std::string& sourc
   c.fallback_thrust_up_n = static_cast<float>(std::min(hover_n, world.vehicle.tmax_n));
   if (!flight::config_valid(c)) {
     throw InputError(source + ": vehicle.tmax_n = " + format_double(world.vehicle.tmax_n) +
-                     " N gives a flight configuration the flight module refuses (" + flight::to_string(flight::InitStatus::kConfig) + ")");
+                     " N gives a flight configuration the flight module refuses (" +
+                     flight::to_string(flight::InitStatus::kConfig) + ")");
   }
   return c;
 }
 
 std::vector<std::string> flight_computer_args(const flight::FlightConfig& c, int image_size) {
-  return {"--tmax-n", format_double(c.tmax_n), "--fallback-n", format_double(c.fallback_thrust_up_n),
+  return {"--tmax-n",    format_double(c.tmax_n),     "--fallback-n", format_double(c.fallback_thrust_up_n),
           "--period-us", std::to_string(c.period_us), "--image-size", std::to_string(image_size)};
 }
 

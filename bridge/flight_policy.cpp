@@ -20,13 +20,15 @@ FlightArith parse_flight_arith(const std::string& name) {
 
 std::string shipped_policy_name() { return flight::shipped::kName; }
 
-std::shared_ptr<const FlightWeights> flight_weights(std::unique_ptr<flight::WeightBlobF32> f32, const std::string& name) {
+std::shared_ptr<const FlightWeights> flight_weights(std::unique_ptr<flight::WeightBlobF32> f32,
+                                                    const std::string& name) {
   auto probe = std::make_unique<flight::GuidanceF32>();
   const flight::InitStatus st = flight::init(*probe, flight::FlightConfig{}, *f32);
   if (st != flight::InitStatus::kOk) {
     std::string what = flight::to_string(st);
     if (st == flight::InitStatus::kBlobVersion) {
-      what += " (" + std::to_string(f32->format_version) + ", expected " + std::to_string(flight::kWeightFormatVersion) + ")";
+      what += " (" + std::to_string(f32->format_version) + ", expected " +
+              std::to_string(flight::kWeightFormatVersion) + ")";
     }
     throw InputError(name + ": weights rejected by the flight module's init(): " + what);
   }
@@ -49,8 +51,8 @@ std::shared_ptr<const FlightWeights> read_weight_blob(const std::string& path) {
 
 std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes, const std::string& name) {
   if (bytes.size() != sizeof(flight::WeightBlobF32)) {
-    throw InputError(name + ": not a float weight blob: " + std::to_string(bytes.size()) + " bytes, a WeightBlobF32 has " +
-                     std::to_string(sizeof(flight::WeightBlobF32)));
+    throw InputError(name + ": not a float weight blob: " + std::to_string(bytes.size()) +
+                     " bytes, a WeightBlobF32 has " + std::to_string(sizeof(flight::WeightBlobF32)));
   }
   auto f32 = std::make_unique<flight::WeightBlobF32>();
   std::memcpy(static_cast<void*>(f32.get()), bytes.data(), sizeof(flight::WeightBlobF32));
@@ -73,8 +75,8 @@ FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith, std::shared_ptr<co
   impl_->weights = std::move(weights);
   const flight::WeightBlobF32& wf = impl_->weights ? *impl_->weights->f32 : flight::shipped::kWeightsF32;
   const flight::WeightBlobQ15& wq = impl_->weights ? *impl_->weights->q15 : flight::shipped::kWeightsQ15;
-  const flight::InitStatus st = arith == FlightArith::kFixed ? flight::init(impl_->q15, config, wq)
-                                                             : flight::init(impl_->f32, config, wf);
+  const flight::InitStatus st =
+      arith == FlightArith::kFixed ? flight::init(impl_->q15, config, wq) : flight::init(impl_->f32, config, wf);
   if (st != flight::InitStatus::kOk) {
     const std::string name =
         impl_->weights ? impl_->weights->name : std::string("shipped weights '") + flight::shipped::kName + "'";
@@ -86,14 +88,17 @@ FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith, std::shared_ptr<co
 FlightPolicyGuidance::~FlightPolicyGuidance() = default;
 
 void FlightPolicyGuidance::reset(const Scenario&) {
-  if (impl_->arith == FlightArith::kFixed) flight::reset(impl_->q15);
-  else flight::reset(impl_->f32);
+  if (impl_->arith == FlightArith::kFixed)
+    flight::reset(impl_->q15);
+  else
+    flight::reset(impl_->f32);
 }
 
 Vec3 FlightPolicyGuidance::command_n(const Observation& obs) {
   int64_t t_us = 0;
   observation_to_sensor(obs, impl_->sensor, &t_us);
-  const flight::FlightAltimeterSample alt{impl_->sensor.altitude_m, impl_->sensor.vertical_velocity_mps, impl_->sensor.altimeter_valid};
+  const flight::FlightAltimeterSample alt{impl_->sensor.altitude_m, impl_->sensor.vertical_velocity_mps,
+                                          impl_->sensor.altimeter_valid};
   impl_->frame.t_us = impl_->sensor.frame_t_us;
   std::memcpy(impl_->frame.pixels, impl_->sensor.pixels, sizeof impl_->frame.pixels);
   std::memcpy(impl_->frame.sun_dir, impl_->sensor.sun_dir, sizeof impl_->frame.sun_dir);

@@ -29,7 +29,8 @@ struct FlightWeights {
 };
 // Checks the float blob with the flight module's init() (InputError naming `name` and the
 // first failure) and makes its quantised twin.
-std::shared_ptr<const FlightWeights> flight_weights(std::unique_ptr<flight::WeightBlobF32> f32, const std::string& name);
+std::shared_ptr<const FlightWeights> flight_weights(std::unique_ptr<flight::WeightBlobF32> f32,
+                                                    const std::string& name);
 
 // The raw weight-blob file of `pinpoint export --blob`: the bytes of one WeightBlobF32 as
 // it lies in memory on the little-endian hosts and targets (sizeof(WeightBlobF32) bytes).

@@ -26,8 +26,8 @@ std::string show_number(double v, const TomlField& f) {
 
 void check_range(double v, const TomlField& f, const std::string& at) {
   if (!std::isfinite(v) || v < f.lo || v > f.hi) {
-    throw InputError(at + ": field '" + name_of(f) + "' = " + show_number(v, f) + " is out of range [" + show_number(f.lo, f) +
-                     ", " + show_number(f.hi, f) + "] (" + f.doc + ")");
+    throw InputError(at + ": field '" + name_of(f) + "' = " + show_number(v, f) + " is out of range [" +
+                     show_number(f.lo, f) + ", " + show_number(f.hi, f) + "] (" + f.doc + ")");
   }
 }
 
@@ -72,7 +72,8 @@ void read_field(const TomlField& f, const toml::node& node, const std::string& a
     }
     case TomlKind::kVector3: {
       const toml::array* arr = node.as_array();
-      if (!arr || arr->size() != 3) throw InputError(at + ": field '" + name + "' must be an array of 3 numbers [x, y, z]");
+      if (!arr || arr->size() != 3)
+        throw InputError(at + ": field '" + name + "' must be an array of 3 numbers [x, y, z]");
       double v[3];
       for (std::size_t i = 0; i < 3; ++i) {
         v[i] = read_number(*arr->get(i), at, name + "[" + std::to_string(i) + "]");
@@ -100,7 +101,8 @@ void toml_parse(const std::vector<TomlField>& fields, const std::string& text, c
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
-    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column << ": TOML syntax error: " << e.description();
+    os << source << ":" << e.source().begin.line << ":" << e.source().begin.column
+       << ": TOML syntax error: " << e.description();
     throw InputError(os.str());
   }
   for (auto&& [sec_key, sec_node] : root) {
@@ -127,13 +129,18 @@ void toml_parse(const std::vector<TomlField>& fields, const std::string& text, c
 void toml_check_ranges(const std::vector<TomlField>& fields, void* object, const std::string& source) {
   for (const TomlField& f : fields) {
     switch (f.kind) {
-      case TomlKind::kReal: check_range(*static_cast<double*>(f.get(object)), f, source); break;
-      case TomlKind::kInteger: check_range(*static_cast<int*>(f.get(object)), f, source); break;
+      case TomlKind::kReal:
+        check_range(*static_cast<double*>(f.get(object)), f, source);
+        break;
+      case TomlKind::kInteger:
+        check_range(*static_cast<int*>(f.get(object)), f, source);
+        break;
       case TomlKind::kVector3:
         for (int i = 0; i < 3; ++i) check_range(static_cast<double*>(f.get(object))[i], f, source);
         break;
       case TomlKind::kBoolean:
-      case TomlKind::kText: break;
+      case TomlKind::kText:
+        break;
     }
   }
 }
@@ -148,9 +155,15 @@ std::string toml_write(const std::vector<TomlField>& fields, void* object, bool 
     }
     os << f.key << " = ";
     switch (f.kind) {
-      case TomlKind::kReal: os << toml_real(*static_cast<double*>(f.get(object))); break;
-      case TomlKind::kInteger: os << *static_cast<int*>(f.get(object)); break;
-      case TomlKind::kBoolean: os << (*static_cast<bool*>(f.get(object)) ? "true" : "false"); break;
+      case TomlKind::kReal:
+        os << toml_real(*static_cast<double*>(f.get(object)));
+        break;
+      case TomlKind::kInteger:
+        os << *static_cast<int*>(f.get(object));
+        break;
+      case TomlKind::kBoolean:
+        os << (*static_cast<bool*>(f.get(object)) ? "true" : "false");
+        break;
       case TomlKind::kText: {
         const std::string v = f.show ? f.show(object) : *static_cast<std::string*>(f.get(object));
         if (quotes == TomlQuotes::kToml) {

@@ -52,23 +52,30 @@ template <class C>
 class TomlTable {
  public:
   void real(std::string section, std::string key, std::function<double&(C&)> f, double lo, double hi, std::string doc) {
-    add(std::move(section), std::move(key), TomlKind::kReal, [f](void* o) -> void* { return &f(obj(o)); }, lo, hi, std::move(doc));
+    add(
+        std::move(section), std::move(key), TomlKind::kReal, [f](void* o) -> void* { return &f(obj(o)); }, lo, hi,
+        std::move(doc));
   }
   void integer(std::string section, std::string key, std::function<int&(C&)> f, double lo, double hi, std::string doc) {
-    add(std::move(section), std::move(key), TomlKind::kInteger, [f](void* o) -> void* { return &f(obj(o)); }, lo, hi,
+    add(
+        std::move(section), std::move(key), TomlKind::kInteger, [f](void* o) -> void* { return &f(obj(o)); }, lo, hi,
         std::move(doc));
   }
   void boolean(std::string section, std::string key, std::function<bool&(C&)> f, std::string doc) {
-    add(std::move(section), std::move(key), TomlKind::kBoolean, [f](void* o) -> void* { return &f(obj(o)); }, 0, 1,
+    add(
+        std::move(section), std::move(key), TomlKind::kBoolean, [f](void* o) -> void* { return &f(obj(o)); }, 0, 1,
         std::move(doc));
   }
   void text(std::string section, std::string key, std::function<std::string&(C&)> f, std::string doc) {
-    add(std::move(section), std::move(key), TomlKind::kText, [f](void* o) -> void* { return &f(obj(o)); }, 0, 0,
+    add(
+        std::move(section), std::move(key), TomlKind::kText, [f](void* o) -> void* { return &f(obj(o)); }, 0, 0,
         std::move(doc));
   }
   // Three doubles (x, y, z), each in [lo, hi].
-  void vector3(std::string section, std::string key, std::function<double*(C&)> f, double lo, double hi, std::string doc) {
-    add(std::move(section), std::move(key), TomlKind::kVector3, [f](void* o) -> void* { return f(obj(o)); }, lo, hi,
+  void vector3(std::string section, std::string key, std::function<double*(C&)> f, double lo, double hi,
+               std::string doc) {
+    add(
+        std::move(section), std::move(key), TomlKind::kVector3, [f](void* o) -> void* { return f(obj(o)); }, lo, hi,
         std::move(doc));
   }
   // A text field read by `set` (InputError starting with `at` for a bad value) and written as show(c).
@@ -98,7 +105,8 @@ class TomlTable {
   static C& obj(void* o) { return *static_cast<C*>(o); }
   void add(std::string section, std::string key, TomlKind kind, std::function<void*(void*)> get, double lo, double hi,
            std::string doc) {
-    fields_.push_back({std::move(section), std::move(key), kind, std::move(get), lo, hi, std::move(doc), nullptr, nullptr});
+    fields_.push_back(
+        {std::move(section), std::move(key), kind, std::move(get), lo, hi, std::move(doc), nullptr, nullptr});
   }
   std::vector<TomlField> fields_;
 };

@@ -43,7 +43,8 @@ void NavFilter::propagate(const Vec3& thrust_cmd_n, double dt) {
   x_.head<3>() += x_.tail<3>() * dt + 0.5 * a * dt * dt;
   x_.tail<3>() += a * dt;
   // P = F P F^T + Q with F = [I dt I; 0 I], written out on the 3 x 3 blocks.
-  const Eigen::Matrix3d prr = P_.topLeftCorner<3, 3>(), prv = P_.topRightCorner<3, 3>(), pvv = P_.bottomRightCorner<3, 3>();
+  const Eigen::Matrix3d prr = P_.topLeftCorner<3, 3>(), prv = P_.topRightCorner<3, 3>(),
+                        pvv = P_.bottomRightCorner<3, 3>();
   const Eigen::Matrix3d nrv = prv + dt * pvv;
   P_.topLeftCorner<3, 3>() = prr + dt * (prv + prv.transpose()) + dt * dt * pvv;
   P_.topRightCorner<3, 3>() = nrv;

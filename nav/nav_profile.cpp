@@ -47,7 +47,8 @@ std::vector<NavBand> NavProfile::bands() const {
     b.steps = a.steps;
     b.fixes = a.fixes;
     b.accepted = a.accepted;
-    const double nf = std::max<double>(1.0, static_cast<double>(a.fixes)), ns = std::max<double>(1.0, static_cast<double>(a.steps));
+    const double nf = std::max<double>(1.0, static_cast<double>(a.fixes)),
+                 ns = std::max<double>(1.0, static_cast<double>(a.steps));
     b.fix_rms_m = a.fixes ? std::sqrt(a.fix_e2 / nf) : std::nan("");
     b.fix_sigma_m = a.fixes ? std::sqrt(a.fix_s2 / nf) : std::nan("");
     b.fix_rms_px = a.fixes ? std::sqrt(a.fix_px2 / nf) : std::nan("");
@@ -69,12 +70,14 @@ std::string f3(double v) {
 
 std::string nav_profile_csv(const std::vector<NavProfile>& profiles) {
   std::ostringstream os;
-  os << "frame_px,alt_lo_m,alt_hi_m,steps,fixes,accepted,fix_rms_m,fix_sigma_m,fix_rms_px,est_rms_m,est_vel_rms_mps,nees\n";
+  os << "frame_px,alt_lo_m,alt_hi_m,steps,fixes,accepted,fix_rms_m,fix_sigma_m,fix_rms_px,est_rms_m,est_vel_rms_mps,"
+        "nees\n";
   for (const NavProfile& p : profiles) {
     for (const NavBand& b : p.bands()) {
-      os << p.frame_size() << ',' << format_double(b.alt_lo_m) << ',' << format_double(b.alt_hi_m) << ',' << b.steps << ',' << b.fixes << ','
-         << b.accepted << ',' << format_double(b.fix_rms_m) << ',' << format_double(b.fix_sigma_m) << ',' << format_double(b.fix_rms_px)
-         << ',' << format_double(b.est_rms_m) << ',' << format_double(b.est_vel_rms_mps) << ',' << format_double(b.nees) << '\n';
+      os << p.frame_size() << ',' << format_double(b.alt_lo_m) << ',' << format_double(b.alt_hi_m) << ',' << b.steps
+         << ',' << b.fixes << ',' << b.accepted << ',' << format_double(b.fix_rms_m) << ','
+         << format_double(b.fix_sigma_m) << ',' << format_double(b.fix_rms_px) << ',' << format_double(b.est_rms_m)
+         << ',' << format_double(b.est_vel_rms_mps) << ',' << format_double(b.nees) << '\n';
     }
   }
   return os.str();
@@ -82,14 +85,16 @@ std::string nav_profile_csv(const std::vector<NavProfile>& profiles) {
 
 std::string nav_profile_table(const std::vector<NavProfile>& profiles) {
   std::ostringstream os;
-  os << "| frame | altitude [m] | steps | fixes (accepted) | fix RMS [m] | fix sigma [m] | fix RMS [px] | estimate RMS [m] | velocity RMS [m/s] | NEES |\n"
+  os << "| frame | altitude [m] | steps | fixes (accepted) | fix RMS [m] | fix sigma [m] | fix RMS [px] | estimate RMS "
+        "[m] | velocity RMS [m/s] | NEES |\n"
      << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const NavProfile& p : profiles) {
     for (const NavBand& b : p.bands()) {
       if (b.steps == 0) continue;
-      os << "| " << p.frame_size() << " px | " << b.alt_lo_m << "-" << b.alt_hi_m << " | " << b.steps << " | " << b.fixes << " ("
-         << b.accepted << ") | " << f3(b.fix_rms_m) << " | " << f3(b.fix_sigma_m) << " | " << f3(b.fix_rms_px) << " | " << f3(b.est_rms_m)
-         << " | " << f3(b.est_vel_rms_mps) << " | " << f3(b.nees) << " |\n";
+      os << "| " << p.frame_size() << " px | " << b.alt_lo_m << "-" << b.alt_hi_m << " | " << b.steps << " | "
+         << b.fixes << " (" << b.accepted << ") | " << f3(b.fix_rms_m) << " | " << f3(b.fix_sigma_m) << " | "
+         << f3(b.fix_rms_px) << " | " << f3(b.est_rms_m) << " | " << f3(b.est_vel_rms_mps) << " | " << f3(b.nees)
+         << " |\n";
     }
   }
   return os.str();
@@ -121,16 +126,18 @@ void write_nav_profile_png(const std::string& path, const std::vector<NavProfile
   const cv::Scalar black(0, 0, 0), grey(200, 200, 200);
   for (double l = l_lo; l <= l_hi; l += 1) {
     cv::line(img, px(alt_lo, std::pow(10, l)), px(alt_hi, std::pow(10, l)), grey, 1);
-    cv::putText(img, f3(std::pow(10, l)) + " m", px(alt_lo, std::pow(10, l)) + cv::Point(-70, 5), cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1);
+    cv::putText(img, f3(std::pow(10, l)) + " m", px(alt_lo, std::pow(10, l)) + cv::Point(-70, 5),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1);
   }
   for (double a = std::ceil(alt_lo / 500) * 500; a <= alt_hi; a += 500) {
     cv::line(img, px(a, std::pow(10, l_lo)), px(a, std::pow(10, l_hi)), grey, 1);
     cv::putText(img, f3(a), px(a, std::pow(10, l_lo)) + cv::Point(-15, 20), cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1);
   }
   cv::putText(img, "height above ground [m]", cv::Point(w / 2 - 100, h - 15), cv::FONT_HERSHEY_SIMPLEX, 0.55, black, 1);
-  cv::putText(img, "horizontal error (RMS): solid = TRN fix, dashed = filter estimate", cv::Point(ml, 25), cv::FONT_HERSHEY_SIMPLEX, 0.55,
-              black, 1);
-  const cv::Scalar colours[] = {cv::Scalar(200, 60, 20), cv::Scalar(30, 140, 30), cv::Scalar(20, 20, 200), cv::Scalar(150, 0, 150)};
+  cv::putText(img, "horizontal error (RMS): solid = TRN fix, dashed = filter estimate", cv::Point(ml, 25),
+              cv::FONT_HERSHEY_SIMPLEX, 0.55, black, 1);
+  const cv::Scalar colours[] = {cv::Scalar(200, 60, 20), cv::Scalar(30, 140, 30), cv::Scalar(20, 20, 200),
+                                cv::Scalar(150, 0, 150)};
   int k = 0;
   for (const NavProfile& p : profiles) {
     const cv::Scalar c = colours[k % 4];
@@ -143,11 +150,12 @@ void write_nav_profile_png(const std::string& path, const std::vector<NavProfile
     for (size_t i = 1; i < fix.size(); ++i) cv::line(img, fix[i - 1], fix[i], c, 2, cv::LINE_AA);
     for (size_t i = 1; i < est.size(); ++i) {
       const cv::Point d = est[i] - est[i - 1];
-      for (int s = 0; s < 10; s += 2) cv::line(img, est[i - 1] + d * (s / 10.0), est[i - 1] + d * ((s + 1) / 10.0), c, 2, cv::LINE_AA);
+      for (int s = 0; s < 10; s += 2)
+        cv::line(img, est[i - 1] + d * (s / 10.0), est[i - 1] + d * ((s + 1) / 10.0), c, 2, cv::LINE_AA);
     }
     for (const cv::Point& q : fix) cv::circle(img, q, 3, c, -1);
-    cv::putText(img, std::to_string(p.frame_size()) + " x " + std::to_string(p.frame_size()), cv::Point(w - mr - 110, mt + 20 + 22 * k),
-                cv::FONT_HERSHEY_SIMPLEX, 0.55, c, 2);
+    cv::putText(img, std::to_string(p.frame_size()) + " x " + std::to_string(p.frame_size()),
+                cv::Point(w - mr - 110, mt + 20 + 22 * k), cv::FONT_HERSHEY_SIMPLEX, 0.55, c, 2);
     ++k;
   }
   std::vector<uchar> png;

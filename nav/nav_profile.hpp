@@ -12,14 +12,14 @@ namespace pinpoint::nav {
 struct NavBand {
   double alt_lo_m = 0.0, alt_hi_m = 0.0;
   long steps = 0;
-  long fixes = 0;             // valid fixes
-  long accepted = 0;          // fixes the filter's gate accepted
-  double fix_rms_m = 0.0;     // horizontal error of the valid fixes
-  double fix_sigma_m = 0.0;   // RMS of their predicted 1-sigma (sqrt of half the trace)
-  double fix_rms_px = 0.0;    // fix error in frame pixels
-  double est_rms_m = 0.0;     // horizontal error of the filter's estimate
+  long fixes = 0;            // valid fixes
+  long accepted = 0;         // fixes the filter's gate accepted
+  double fix_rms_m = 0.0;    // horizontal error of the valid fixes
+  double fix_sigma_m = 0.0;  // RMS of their predicted 1-sigma (sqrt of half the trace)
+  double fix_rms_px = 0.0;   // fix error in frame pixels
+  double est_rms_m = 0.0;    // horizontal error of the filter's estimate
   double est_vel_rms_mps = 0.0;
-  double nees = 0.0;          // mean normalised estimation error squared (6 dof)
+  double nees = 0.0;  // mean normalised estimation error squared (6 dof)
 };
 
 class NavProfile {

@@ -54,8 +54,8 @@ std::shared_ptr<const ReferenceMap> reference_map_for(const World& world) {
     CameraParams planned = world.config.camera;
     planned.sun_elevation_deg = nav.map_sun_elevation_deg;
     planned.sun_azimuth_deg = nav.map_sun_azimuth_deg;
-    return std::make_shared<const ReferenceMap>(std::make_shared<const RadianceMap>(world.terrain, Photometry::from(planned)),
-                                                nav.map_levels);
+    return std::make_shared<const ReferenceMap>(
+        std::make_shared<const RadianceMap>(world.terrain, Photometry::from(planned)), nav.map_levels);
   }
   if (const auto* fast = dynamic_cast<const FastRenderer*>(world.renderer.get())) radiance = fast->shared_map();
   if (!radiance) radiance = std::make_shared<const RadianceMap>(world.terrain, Photometry::from(world.config.camera));

@@ -20,9 +20,9 @@
 namespace pinpoint::nav {
 
 struct MapLevel {
-  double res_m = 0.0;  // pixel size
+  double res_m = 0.0;             // pixel size
   double x0_m = 0.0, y0_m = 0.0;  // south-west corner of pixel (0, 0)
-  cv::Mat image;       // CV_32F, rows = y
+  cv::Mat image;                  // CV_32F, rows = y
 };
 
 class ReferenceMap {

@@ -40,12 +40,12 @@ namespace pinpoint::nav {
 // One guidance step as the navigation saw it (for the error-against-altitude profile).
 struct NavStep {
   double t_s = 0.0;
-  double true_alt_m = 0.0;   // true height above the mean ground of the footprint
+  double true_alt_m = 0.0;  // true height above the mean ground of the footprint
   Vec3 r_true_m = Vec3::Zero(), v_true_mps = Vec3::Zero();
   Vec3 r_est_m = Vec3::Zero(), v_est_mps = Vec3::Zero();
   Mat6 P = Mat6::Zero();
-  Fix fix;                   // this step's TRN fix (valid or not)
-  bool fix_accepted = false; // passed the filter's gate
+  Fix fix;                    // this step's TRN fix (valid or not)
+  bool fix_accepted = false;  // passed the filter's gate
 };
 
 // The navigation of both laws: filter propagation with the previous command, altimeter
@@ -88,8 +88,6 @@ class TrnZemZevGuidance final : public Guidance {
   ZemZevParams zz_;
   Vec3 last_cmd_n_ = Vec3::Zero();
 };
-
-
 
 class TrnAdaptiveGuidance final : public Guidance {
  public:

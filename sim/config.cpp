@@ -167,11 +167,13 @@ Config load_config(const std::string& path) {
   return parse_config(read_file(path, "configuration file"), path);
 }
 
-Config with_config_value(const Config& base, const std::string& key, const std::string& value, const std::string& source) {
+Config with_config_value(const Config& base, const std::string& key, const std::string& value,
+                         const std::string& source) {
   const size_t dot = key.find('.');
-  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() || key.find_first_of(" =[]\n\"") != std::string::npos ||
-      value.find('\n') != std::string::npos) {
-    throw InputError(source + ": '" + key + " = " + value + "' is not SECTION.KEY = VALUE (e.g. camera.sun_elevation_deg = 20)");
+  if (dot == std::string::npos || dot == 0 || dot + 1 == key.size() ||
+      key.find_first_of(" =[]\n\"") != std::string::npos || value.find('\n') != std::string::npos) {
+    throw InputError(source + ": '" + key + " = " + value +
+                     "' is not SECTION.KEY = VALUE (e.g. camera.sun_elevation_deg = 20)");
   }
   Config c = base;
   const std::string text = "[" + key.substr(0, dot) + "]\n" + key.substr(dot + 1) + " = " + value + "\n";
@@ -184,51 +186,61 @@ void validate_config(const Config& c, const std::string& source) {
   table().check_ranges(c, source);
   // Consistency between fields.
   if (c.vehicle.dry_mass_kg * 1.0 >= c.vehicle.wet_mass_kg * (1.0 - c.dispersion.mass_frac)) {
-    fail_field(source, "vehicle.dry_mass_kg", "= " + fmt_real(c.vehicle.dry_mass_kg) +
-                                                  " leaves no propellant at the lowest dispersed wet mass " +
-                                                  fmt_real(c.vehicle.wet_mass_kg * (1.0 - c.dispersion.mass_frac)) + " kg");
+    fail_field(source, "vehicle.dry_mass_kg",
+               "= " + fmt_real(c.vehicle.dry_mass_kg) + " leaves no propellant at the lowest dispersed wet mass " +
+                   fmt_real(c.vehicle.wet_mass_kg * (1.0 - c.dispersion.mass_frac)) + " kg");
   }
   if (c.vehicle.tmin_n > c.vehicle.tmax_n) {
-    fail_field(source, "vehicle.tmin_n", "= " + fmt_real(c.vehicle.tmin_n) + " exceeds vehicle.tmax_n = " + fmt_real(c.vehicle.tmax_n));
+    fail_field(source, "vehicle.tmin_n",
+               "= " + fmt_real(c.vehicle.tmin_n) + " exceeds vehicle.tmax_n = " + fmt_real(c.vehicle.tmax_n));
   }
   if (c.dispersion.failure_factor_min > c.dispersion.failure_factor_max) {
     fail_field(source, "dispersion.failure_factor_min",
-               "= " + fmt_real(c.dispersion.failure_factor_min) + " exceeds failure_factor_max = " + fmt_real(c.dispersion.failure_factor_max));
+               "= " + fmt_real(c.dispersion.failure_factor_min) +
+                   " exceeds failure_factor_max = " + fmt_real(c.dispersion.failure_factor_max));
   }
   for (int i = 0; i < 3; ++i) {
-    if (c.initial.r_min_m[i] > c.initial.r_max_m[i]) fail_field(source, "initial.r_min_m", "exceeds initial.r_max_m on axis " + std::to_string(i));
-    if (c.initial.v_min_mps[i] > c.initial.v_max_mps[i]) fail_field(source, "initial.v_min_mps", "exceeds initial.v_max_mps on axis " + std::to_string(i));
+    if (c.initial.r_min_m[i] > c.initial.r_max_m[i])
+      fail_field(source, "initial.r_min_m", "exceeds initial.r_max_m on axis " + std::to_string(i));
+    if (c.initial.v_min_mps[i] > c.initial.v_max_mps[i])
+      fail_field(source, "initial.v_min_mps", "exceeds initial.v_max_mps on axis " + std::to_string(i));
   }
   if (c.terrain.source != "procedural" && c.terrain.source != "dtm") {
     fail_field(source, "terrain.source", "= \"" + c.terrain.source + "\" is not one of \"procedural\", \"dtm\"");
   }
-  if (c.terrain.source == "dtm" && c.terrain.dtm_path.empty()) fail_field(source, "terrain.dtm_path", "is empty but terrain.source = \"dtm\"");
+  if (c.terrain.source == "dtm" && c.terrain.dtm_path.empty())
+    fail_field(source, "terrain.dtm_path", "is empty but terrain.source = \"dtm\"");
   if (c.camera.renderer != "fast" && c.camera.renderer != "reference") {
     fail_field(source, "camera.renderer", "= \"" + c.camera.renderer + "\" is not one of \"fast\", \"reference\"");
   }
-  if (c.camera.photometry != "lommel-seeliger" && c.camera.photometry != "lambert" && c.camera.photometry != "lunar-lambert") {
+  if (c.camera.photometry != "lommel-seeliger" && c.camera.photometry != "lambert" &&
+      c.camera.photometry != "lunar-lambert") {
     fail_field(source, "camera.photometry",
                "= \"" + c.camera.photometry + "\" is not one of \"lommel-seeliger\", \"lambert\", \"lunar-lambert\"");
   }
   const double el = c.camera.sun_elevation_deg;
   if (el - c.envelope.sun_elevation_below_deg < 0.5 || el + c.envelope.sun_elevation_above_deg > 90.0) {
     fail_field(source, "envelope.sun_elevation_below_deg",
-               "/ sun_elevation_above_deg take the sun to [" + fmt_real(el - c.envelope.sun_elevation_below_deg) + ", " +
-                   fmt_real(el + c.envelope.sun_elevation_above_deg) + "] deg, outside [0.5, 90] around camera.sun_elevation_deg = " + fmt_real(el));
+               "/ sun_elevation_above_deg take the sun to [" + fmt_real(el - c.envelope.sun_elevation_below_deg) +
+                   ", " + fmt_real(el + c.envelope.sun_elevation_above_deg) +
+                   "] deg, outside [0.5, 90] around camera.sun_elevation_deg = " + fmt_real(el));
   }
   // A field of view beyond 90 degrees is no navigation camera, and the terrain sized to
   // its footprint grows without bound (a 1 mm lens: 174 degrees, minutes of terrain).
   if (c.camera.sensor_mm / c.camera.focal_mm > 2.0) {
-    fail_field(source, "camera.focal_mm", "= " + fmt_real(c.camera.focal_mm) + " with camera.sensor_mm = " + fmt_real(c.camera.sensor_mm) +
-                                              " gives a field of view above 90 deg (sensor / focal must be <= 2)");
+    fail_field(source, "camera.focal_mm",
+               "= " + fmt_real(c.camera.focal_mm) + " with camera.sensor_mm = " + fmt_real(c.camera.sensor_mm) +
+                   " gives a field of view above 90 deg (sensor / focal must be <= 2)");
   }
   if (c.initial.r_min_m.z() <= 0.0) {
-    fail_field(source, "initial.r_min_m", "z = " + fmt_real(c.initial.r_min_m.z()) + " must be above the target (z > 0)");
+    fail_field(source, "initial.r_min_m",
+               "z = " + fmt_real(c.initial.r_min_m.z()) + " must be above the target (z > 0)");
   }
 }
 
 std::string to_toml(const Config& config) {
-  return "# pinpoint configuration (complete; every key shown with the value used)\n" + table().write(config, true, TomlQuotes::kToml);
+  return "# pinpoint configuration (complete; every key shown with the value used)\n" +
+         table().write(config, true, TomlQuotes::kToml);
 }
 
 }  // namespace pinpoint

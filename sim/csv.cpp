@@ -75,7 +75,8 @@ void check_readable_file(const std::string& path, const std::string& what) {
 std::string header_problem(const std::string& line, const std::string& expected) {
   if (line.compare(0, 3, "\xEF\xBB\xBF") == 0) {
     return "header starts with a UTF-8 byte-order mark (bytes EF BB BF, invisible in most editors); save the file "
-           "as UTF-8 without BOM (expected '" + expected + "')";
+           "as UTF-8 without BOM (expected '" +
+           expected + "')";
   }
   std::size_t binary = 0;
   for (const char ch : line) {
@@ -83,8 +84,9 @@ std::string header_problem(const std::string& line, const std::string& expected)
     if ((c < 0x20 && c != '\t' && c != '\r') || c == 0x7f) ++binary;
   }
   if (binary > 0) {
-    return "not a text CSV: the first line (" + std::to_string(line.size()) + " bytes) holds " + std::to_string(binary) +
-           " control bytes, starting '" + excerpt(line, 40) + "' (expected the header '" + expected + "')";
+    return "not a text CSV: the first line (" + std::to_string(line.size()) + " bytes) holds " +
+           std::to_string(binary) + " control bytes, starting '" + excerpt(line, 40) + "' (expected the header '" +
+           expected + "')";
   }
   return "header is '" + excerpt(line, 200) + "', expected '" + expected + "'";
 }

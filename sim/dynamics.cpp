@@ -65,7 +65,10 @@ Crossing interpolate_crossing(const State& a, const State& b, double h) {
   for (int it = 0; it < 60; ++it) {
     const double f = hermite(z0, m0, z1, m1, u);
     if (std::abs(f) < 1e-12) break;
-    if ((f > 0.0) == (z0 > 0.0)) lo = u; else hi = u;
+    if ((f > 0.0) == (z0 > 0.0))
+      lo = u;
+    else
+      hi = u;
     const double df = hermite_d(z0, m0, z1, m1, u);
     double next = df != 0.0 ? u - f / df : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);

@@ -67,7 +67,8 @@ void Environment::finish(const State& terminal, double t_s, bool crossed, uint32
   record_.fuel_kg = m0_kg_ - terminal.m_kg;
   record_.tf_s = t_s;
   record_.violations = violations;
-  record_.success = violations == kViolationNone && landing_success(terminal.r_m, terminal.v_mps, crossed, config_.episode);
+  record_.success =
+      violations == kViolationNone && landing_success(terminal.r_m, terminal.v_mps, crossed, config_.episode);
 }
 
 StepResult Environment::step(const Vec3& thrust_command_n) {

@@ -42,8 +42,8 @@ struct EpisodeRecord {
   bool crossed = false;
   Vec3 r_f_m = Vec3::Zero();
   Vec3 v_f_mps = Vec3::Zero();
-  double pos_err_m = 0.0;   // ||r_f||
-  double vel_err_mps = 0.0; // ||v_f - v_target||
+  double pos_err_m = 0.0;    // ||r_f||
+  double vel_err_mps = 0.0;  // ||v_f - v_target||
   double fuel_kg = 0.0;
   double tf_s = 0.0;
   bool success = false;
@@ -76,7 +76,8 @@ struct StepResult {
 
 class Environment {
  public:
-  Environment(const Config& config, std::shared_ptr<const Surface> surface, std::vector<std::unique_ptr<Sensor>> sensors);
+  Environment(const Config& config, std::shared_ptr<const Surface> surface,
+              std::vector<std::unique_ptr<Sensor>> sensors);
 
   const Observation& reset(const Scenario& scenario, uint64_t noise_seed);
   StepResult step(const Vec3& thrust_command_n);

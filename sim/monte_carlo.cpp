@@ -19,7 +19,8 @@ EpisodeRecord fly_episode(Environment& env, Guidance& guidance, const Scenario& 
   const Observation* obs = &env.reset(scenario, noise_seed);
   guidance.reset(scenario);
   // Bounded: the environment ends every episode by its time limit.
-  const auto max_steps = static_cast<int64_t>(std::ceil(env.config().episode.max_time_s / env.config().episode.dt_s)) + 2;
+  const auto max_steps =
+      static_cast<int64_t>(std::ceil(env.config().episode.max_time_s / env.config().episode.dt_s)) + 2;
   for (int64_t k = 0; k < max_steps && !env.done(); ++k) {
     const State before = env.state();
     const double t_before = env.time_s();
@@ -27,13 +28,15 @@ EpisodeRecord fly_episode(Environment& env, Guidance& guidance, const Scenario& 
     const Vec3 cmd = guidance.command_n(*obs);
     const StepResult res = env.step(cmd);
     if (trajectory) {
-      trajectory->push_back({t_before, before.r_m, before.v_mps, before.m_kg, cmd, res.info.thrust_n, res.reward, alt.altitude_m, alt.vz_mps});
+      trajectory->push_back({t_before, before.r_m, before.v_mps, before.m_kg, cmd, res.info.thrust_n, res.reward,
+                             alt.altitude_m, alt.vz_mps});
     }
     obs = &res.obs;
   }
   if (trajectory) {
     const State& s = env.state();
-    trajectory->push_back({env.time_s(), s.r_m, s.v_mps, s.m_kg, Vec3::Zero(), Vec3::Zero(), 0.0, std::nan(""), std::nan("")});
+    trajectory->push_back(
+        {env.time_s(), s.r_m, s.v_mps, s.m_kg, Vec3::Zero(), Vec3::Zero(), 0.0, std::nan(""), std::nan("")});
   }
   EpisodeRecord record = env.record();
   const NavigationError nav = guidance.navigation_error();
@@ -44,11 +47,13 @@ EpisodeRecord fly_episode(Environment& env, Guidance& guidance, const Scenario& 
   return record;
 }
 
-std::vector<EpisodeRecord> run_batch(const std::vector<Scenario>& scenarios, uint64_t seed, const EnvironmentFactory& make_env,
-                                     const GuidanceFactory& make_guidance, const BatchOptions& options) {
+std::vector<EpisodeRecord> run_batch(const std::vector<Scenario>& scenarios, uint64_t seed,
+                                     const EnvironmentFactory& make_env, const GuidanceFactory& make_guidance,
+                                     const BatchOptions& options) {
   std::vector<EpisodeRecord> out(scenarios.size());
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::max(1, std::min<int>(options.threads > 0 ? options.threads : hw, static_cast<int>(scenarios.size())));
+  const int threads =
+      std::max(1, std::min<int>(options.threads > 0 ? options.threads : hw, static_cast<int>(scenarios.size())));
   std::atomic<size_t> next{0};
   std::atomic<size_t> finished{0};
   std::mutex progress_mutex;

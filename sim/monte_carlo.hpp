@@ -41,8 +41,9 @@ struct BatchOptions {
   std::function<void(size_t done, size_t total)> progress;
 };
 
-std::vector<EpisodeRecord> run_batch(const std::vector<Scenario>& scenarios, uint64_t seed, const EnvironmentFactory& make_env,
-                                     const GuidanceFactory& make_guidance, const BatchOptions& options = {});
+std::vector<EpisodeRecord> run_batch(const std::vector<Scenario>& scenarios, uint64_t seed,
+                                     const EnvironmentFactory& make_env, const GuidanceFactory& make_guidance,
+                                     const BatchOptions& options = {});
 
 struct Stats {
   double mean = 0.0;

@@ -73,7 +73,8 @@ void ensure_writable_dir(const std::string& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
-    throw InputError(dir + ": cannot create the output folder" + (ec ? ": " + ec.message() : std::string(" (a file is in the way)")));
+    throw InputError(dir + ": cannot create the output folder" +
+                     (ec ? ": " + ec.message() : std::string(" (a file is in the way)")));
   }
   // The probe's name is unique to this process and removed at once: nothing of the
   // user's can have it.
@@ -91,8 +92,8 @@ void prepare_output_dir(const std::string& dir, const std::vector<std::string>& 
 }
 
 namespace {
-const char* const kRunFiles[] = {"episodes.csv", "summary.json", "config.toml", "run.json", "link.json", "link_episodes.csv",
-                                 "campaign.csv", "optimal.csv", "sweep.csv", "sweep.png"};
+const char* const kRunFiles[] = {"episodes.csv",      "summary.json", "config.toml", "run.json",  "link.json",
+                                 "link_episodes.csv", "campaign.csv", "optimal.csv", "sweep.csv", "sweep.png"};
 
 bool digits_only(const std::string& s) { return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos; }
 
@@ -105,7 +106,8 @@ bool is_file_or_temp(const std::string& name, const std::string& base) {
 bool numbered(const std::string& name, const std::string& prefix, const std::string& suffix) {
   if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0) return false;
   const auto at = name.rfind(suffix);
-  return at != std::string::npos && at >= prefix.size() && digits_only(name.substr(prefix.size(), at - prefix.size())) &&
+  return at != std::string::npos && at >= prefix.size() &&
+         digits_only(name.substr(prefix.size(), at - prefix.size())) &&
          (name.size() == at + suffix.size() || is_file_or_temp(name.substr(at), suffix));
 }
 
@@ -122,10 +124,14 @@ bool run_file(RunPart part, const std::string& e) {
       for (const char* k : kRunFiles) ours = ours || is_file_or_temp(e, k);
       return ours;
     }
-    case RunPart::kTrajectories: return numbered(e, "episode_", ".csv");
-    case RunPart::kFrameEpisode: return numbered(e, "frame_", ".png");
-    case RunPart::kCell: return is_file_or_temp(e, "episodes.csv");
-    default: return false;
+    case RunPart::kTrajectories:
+      return numbered(e, "episode_", ".csv");
+    case RunPart::kFrameEpisode:
+      return numbered(e, "frame_", ".png");
+    case RunPart::kCell:
+      return is_file_or_temp(e, "episodes.csv");
+    default:
+      return false;
   }
 }
 
@@ -133,16 +139,24 @@ bool run_file(RunPart part, const std::string& e) {
 bool run_folder(RunPart part, const fs::path& p, const std::string& e, int depth, RunPart& sub) {
   std::error_code ec;
   if (part == RunPart::kRun) {
-    if (e == "trajectories") sub = RunPart::kTrajectories;
-    else if (e == "frames") sub = RunPart::kFrames;
-    else if (e == "cells") sub = RunPart::kCells;
-    else if (depth == 0 && fs::exists(p / "run.json", ec)) sub = RunPart::kRun;  // a campaign's run
-    else return false;
+    if (e == "trajectories")
+      sub = RunPart::kTrajectories;
+    else if (e == "frames")
+      sub = RunPart::kFrames;
+    else if (e == "cells")
+      sub = RunPart::kCells;
+    else if (depth == 0 && fs::exists(p / "run.json", ec))
+      sub = RunPart::kRun;  // a campaign's run
+    else
+      return false;
     return true;
   }
-  if (part == RunPart::kFrames && numbered(e, "episode_", "")) sub = RunPart::kFrameEpisode;
-  else if (part == RunPart::kCells && digits_only(e)) sub = RunPart::kCell;
-  else return false;
+  if (part == RunPart::kFrames && numbered(e, "episode_", ""))
+    sub = RunPart::kFrameEpisode;
+  else if (part == RunPart::kCells && digits_only(e))
+    sub = RunPart::kCell;
+  else
+    return false;
   return true;
 }
 
@@ -180,7 +194,8 @@ StagedOutputDir::StagedOutputDir(const std::string& dir) : final_(dir) {
     // A folder is replaced only when it holds nothing but an earlier run's results.
     const std::string bad = foreign_entry(p);
     if (!bad.empty()) {
-      throw InputError(final_ + ": the folder holds '" + bad + "', which is not a pinpoint run's result; give a new "
+      throw InputError(final_ + ": the folder holds '" + bad +
+                       "', which is not a pinpoint run's result; give a new "
                        "or empty folder, or move it away (an earlier run's folder is replaced as a whole)");
     }
   }
@@ -201,8 +216,10 @@ StagedOutputDir::StagedOutputDir(const std::string& dir) : final_(dir) {
       fs::remove_all(it->path(), ec);
     } else if (old) {
       std::error_code e2;
-      if (!fs::exists(p, e2)) fs::rename(it->path(), p, e2);
-      else fs::remove_all(it->path(), e2);
+      if (!fs::exists(p, e2))
+        fs::rename(it->path(), p, e2);
+      else
+        fs::remove_all(it->path(), e2);
     }
     ec.clear();
   }
@@ -211,7 +228,8 @@ StagedOutputDir::StagedOutputDir(const std::string& dir) : final_(dir) {
   final_path_ = p.string();
   fs::remove_all(staging_, ec);
   fs::create_directories(staging_, ec);
-  if (ec) throw InputError(final_ + ": cannot create the output folder: " + ec.message() + " (staging " + staging_ + ")");
+  if (ec)
+    throw InputError(final_ + ": cannot create the output folder: " + ec.message() + " (staging " + staging_ + ")");
   ensure_writable_dir(staging_);
 }
 
@@ -226,20 +244,24 @@ void StagedOutputDir::commit() {
   const bool had = fs::exists(final_path_, ec);
   if (had) {
     fs::rename(final_path_, old_, ec);
-    if (ec) throw InputError(final_ + ": cannot move the earlier run aside: " + ec.message() + " (results in " + staging_ + ")");
+    if (ec)
+      throw InputError(final_ + ": cannot move the earlier run aside: " + ec.message() + " (results in " + staging_ +
+                       ")");
   }
   fs::rename(staging_, final_path_, ec);
   if (ec) {
     std::error_code back;
     if (had) fs::rename(old_, final_path_, back);
-    throw InputError(final_ + ": cannot move the results into place: " + ec.message() + " (results in " + staging_ + ")");
+    throw InputError(final_ + ": cannot move the results into place: " + ec.message() + " (results in " + staging_ +
+                     ")");
   }
   committed_ = true;
   if (had) fs::remove_all(old_, ec);
 }
 
 const char* const kEpisodesHeader =
-    "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations,"
+    "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,"
+    "violations,"
     "fuel_opt_kg,fuel_ratio,optimal";
 
 std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
@@ -249,12 +271,14 @@ std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
   for (const auto& r : records) nav = nav || std::isfinite(r.nav_pos_err_m);
   os << kEpisodesHeader << (nav ? ",nav_pos_err_m,nav_vel_err_mps" : "") << "\n";
   for (const auto& r : records) {
-    os << scenario_csv_fields(r.scenario) << ',' << format_double(r.pos_err_m) << ',' << format_double(r.vel_err_mps) << ','
-       << format_double(r.fuel_kg) << ',' << format_double(r.tf_s) << ',' << (r.success ? 1 : 0) << ',' << violation_names(r.violations)
-       << ',';
+    os << scenario_csv_fields(r.scenario) << ',' << format_double(r.pos_err_m) << ',' << format_double(r.vel_err_mps)
+       << ',' << format_double(r.fuel_kg) << ',' << format_double(r.tf_s) << ',' << (r.success ? 1 : 0) << ','
+       << violation_names(r.violations) << ',';
     // The optimum's columns stay empty where it was not computed or has no value.
-    if (std::isfinite(r.fuel_opt_kg)) os << format_double(r.fuel_opt_kg) << ',' << format_double(r.fuel_kg / r.fuel_opt_kg);
-    else os << ',';
+    if (std::isfinite(r.fuel_opt_kg))
+      os << format_double(r.fuel_opt_kg) << ',' << format_double(r.fuel_kg / r.fuel_opt_kg);
+    else
+      os << ',';
     os << ',' << r.optimal_status;
     if (nav) os << ',' << format_double(r.nav_pos_err_m) << ',' << format_double(r.nav_vel_err_mps);
     os << "\n";
@@ -279,7 +303,8 @@ std::string summary_json(const Summary& s, const std::string& guidance, uint64_t
 }
 
 const char* const kTrajectoryHeader =
-    "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,m_kg,tcmd_x_n,tcmd_y_n,tcmd_z_n,t_x_n,t_y_n,t_z_n,reward,alt_meas_m,vz_meas_mps";
+    "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,m_kg,tcmd_x_n,tcmd_y_n,tcmd_z_n,t_x_n,t_y_n,t_z_n,reward,alt_meas_m,vz_meas_"
+    "mps";
 
 std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
   std::ostringstream os;
@@ -291,7 +316,8 @@ std::string trajectory_csv(const std::vector<TrajectoryRow>& rows) {
     os << ',' << format_double(r.m_kg);
     for (int i = 0; i < 3; ++i) os << ',' << format_double(r.thrust_cmd_n[i]);
     for (int i = 0; i < 3; ++i) os << ',' << format_double(r.thrust_n[i]);
-    os << ',' << format_double(r.reward) << ',' << format_double(r.alt_meas_m) << ',' << format_double(r.vz_meas_mps) << "\n";
+    os << ',' << format_double(r.reward) << ',' << format_double(r.alt_meas_m) << ',' << format_double(r.vz_meas_mps)
+       << "\n";
   }
   return os.str();
 }
@@ -319,10 +345,11 @@ std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path) {
       v[i] = parse_csv_number(f[i], at, header[i]);
       // Time, pose, velocity and mass must be finite (a NaN position would reach the
       // renderer); the measured altitude columns are NaN where the altimeter was invalid.
-      if (i < 8 && !std::isfinite(v[i])) throw InputError(at + ": column '" + header[i] + "' value '" + f[i] + "' is not finite");
+      if (i < 8 && !std::isfinite(v[i]))
+        throw InputError(at + ": column '" + header[i] + "' value '" + f[i] + "' is not finite");
     }
-    rows.push_back({v[0], Vec3(v[1], v[2], v[3]), Vec3(v[4], v[5], v[6]), v[7], Vec3(v[8], v[9], v[10]), Vec3(v[11], v[12], v[13]),
-                    v[14], v[15], v[16]});
+    rows.push_back({v[0], Vec3(v[1], v[2], v[3]), Vec3(v[4], v[5], v[6]), v[7], Vec3(v[8], v[9], v[10]),
+                    Vec3(v[11], v[12], v[13]), v[14], v[15], v[16]});
   }
   if (rows.empty()) throw InputError(path + ": no trajectory rows after the header");
   return rows;
@@ -331,13 +358,15 @@ std::vector<TrajectoryRow> read_trajectory_csv(const std::string& path) {
 std::string summary_table(const Summary& s, const std::string& label) {
   std::ostringstream os;
   os << std::fixed;
-  os << "| " << std::left << std::setw(28) << "guidance" << " | pos mean | pos std | pos max | vel mean | vel std | vel max | fuel mean | success | N    |\n";
-  os << "|" << std::string(30, '-') << "|----------|---------|---------|----------|---------|---------|-----------|---------|------|\n";
-  os << "| " << std::setw(28) << label << std::right << " | " << std::setprecision(2) << std::setw(6) << s.pos_err_m.mean << " m | "
-     << std::setw(5) << s.pos_err_m.std << " m | " << std::setw(5) << s.pos_err_m.max << " m | " << std::setw(4) << s.vel_err_mps.mean
-     << " m/s | " << std::setw(3) << s.vel_err_mps.std << " m/s | " << std::setw(3) << s.vel_err_mps.max << " m/s | " << std::setprecision(1)
-     << std::setw(6) << s.fuel_kg.mean << " kg | " << std::setw(6) << 100.0 * s.success_rate << "% | " << std::setw(4) << s.episodes
-     << " |\n";
+  os << "| " << std::left << std::setw(28) << "guidance"
+     << " | pos mean | pos std | pos max | vel mean | vel std | vel max | fuel mean | success | N    |\n";
+  os << "|" << std::string(30, '-')
+     << "|----------|---------|---------|----------|---------|---------|-----------|---------|------|\n";
+  os << "| " << std::setw(28) << label << std::right << " | " << std::setprecision(2) << std::setw(6)
+     << s.pos_err_m.mean << " m | " << std::setw(5) << s.pos_err_m.std << " m | " << std::setw(5) << s.pos_err_m.max
+     << " m | " << std::setw(4) << s.vel_err_mps.mean << " m/s | " << std::setw(3) << s.vel_err_mps.std << " m/s | "
+     << std::setw(3) << s.vel_err_mps.max << " m/s | " << std::setprecision(1) << std::setw(6) << s.fuel_kg.mean
+     << " kg | " << std::setw(6) << 100.0 * s.success_rate << "% | " << std::setw(4) << s.episodes << " |\n";
   return os.str();
 }
 

@@ -72,7 +72,8 @@ void validate_scenario(const Scenario& s, const std::string& where) {
   if (!(s.g_scale > 0.0 && s.g_scale < 10.0)) bad("g_scale", s.g_scale, "must be in (0, 10)");
   if (!(s.m0_scale > 0.0 && s.m0_scale < 10.0)) bad("m0_scale", s.m0_scale, "must be in (0, 10)");
   if (s.failure_axis < -1 || s.failure_axis > 2) bad("failure_axis", s.failure_axis, "must be -1 (none), 0, 1 or 2");
-  if (!(s.failure_factor >= 0.0 && s.failure_factor <= 1.0)) bad("failure_factor", s.failure_factor, "must be in [0, 1]");
+  if (!(s.failure_factor >= 0.0 && s.failure_factor <= 1.0))
+    bad("failure_factor", s.failure_factor, "must be in [0, 1]");
 }
 
 std::string scenario_csv_fields(const Scenario& s) {
@@ -85,14 +86,14 @@ std::string scenario_csv_fields(const Scenario& s) {
   return os.str();
 }
 
-
 std::vector<Scenario> read_scenarios_csv(const std::string& path) {
   check_readable_file(path, "a scenario file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open scenario file");
   std::string line;
   const std::vector<std::string> header = split_csv_line(kScenarioHeader);
-  if (!std::getline(in, line)) throw InputError(path + ":1: empty file, expected the header '" + std::string(kScenarioHeader) + "'");
+  if (!std::getline(in, line))
+    throw InputError(path + ":1: empty file, expected the header '" + std::string(kScenarioHeader) + "'");
   if (split_csv_line(line) != header) throw InputError(path + ":1: " + header_problem(line, kScenarioHeader));
   std::vector<Scenario> out;
   std::set<int64_t> ids;
@@ -103,20 +104,22 @@ std::vector<Scenario> read_scenarios_csv(const std::string& path) {
     const std::vector<std::string> f = split_csv_line(line);
     const std::string at = path + ":" + std::to_string(line_no);
     if (f.size() != header.size()) {
-      throw InputError(at + ": " + std::to_string(f.size()) + " columns, expected " + std::to_string(header.size()) + " (" +
-                       kScenarioHeader + ")");
+      throw InputError(at + ": " + std::to_string(f.size()) + " columns, expected " + std::to_string(header.size()) +
+                       " (" + kScenarioHeader + ")");
     }
     double v[11];
     for (size_t i = 0; i < header.size(); ++i) v[i] = parse_csv_number(f[i], at, header[i]);
     Scenario s;
-    if (v[0] != std::floor(v[0])) throw InputError(at + ": column 'id' value '" + excerpt(f[0]) + "' is not an integer");
+    if (v[0] != std::floor(v[0]))
+      throw InputError(at + ": column 'id' value '" + excerpt(f[0]) + "' is not an integer");
     if (v[0] < 0.0) throw InputError(at + ": column 'id' value '" + excerpt(f[0]) + "' must be >= 0");
     // Ids are exact integers: a value beyond 2^53 has lost digits in the double already,
     // and one beyond 2^63 would not fit the 64-bit id at all.
     if (v[0] > 9007199254740992.0) {
       throw InputError(at + ": column 'id' value '" + excerpt(f[0]) + "' does not fit (ids are integers 0 .. 2^53)");
     }
-    if (v[9] != std::floor(v[9])) throw InputError(at + ": column 'failure_axis' value '" + f[9] + "' is not an integer");
+    if (v[9] != std::floor(v[9]))
+      throw InputError(at + ": column 'failure_axis' value '" + f[9] + "' is not an integer");
     s.id = static_cast<int64_t>(v[0]);
     s.r0_m = Vec3(v[1], v[2], v[3]);
     s.v0_mps = Vec3(v[4], v[5], v[6]);
@@ -129,7 +132,8 @@ std::vector<Scenario> read_scenarios_csv(const std::string& path) {
       throw InputError(at + ": field 'z' = " + format_double(s.r0_m.z()) +
                        " is out of physical bounds (z >= 1 m above the target for a descent)");
     }
-    if (!ids.insert(s.id).second) throw InputError(at + ": column 'id' value '" + f[0] + "' is a duplicate (ids must be unique)");
+    if (!ids.insert(s.id).second)
+      throw InputError(at + ": column 'id' value '" + f[0] + "' is a duplicate (ids must be unique)");
     out.push_back(s);
   }
   if (out.empty()) throw InputError(path + ": no scenario rows after the header");

@@ -17,8 +17,8 @@ struct Scenario {
   int64_t id = 0;
   Vec3 r0_m = Vec3::Zero();
   Vec3 v0_mps = Vec3::Zero();
-  double g_scale = 1.0;         // gravity = g_scale * nominal
-  double m0_scale = 1.0;        // initial mass = m0_scale * wet mass
+  double g_scale = 1.0;   // gravity = g_scale * nominal
+  double m0_scale = 1.0;  // initial mass = m0_scale * wet mass
   int failure_axis = -1;
   double failure_factor = 1.0;
 };

@@ -10,11 +10,11 @@ namespace pinpoint {
 
 std::string World::describe() const {
   char buf[512];
-  int n = std::snprintf(buf, sizeof buf, "terrain: %s; %.2f s + BVH %.2f s", terrain_setup.description.c_str(), terrain_setup.load_s,
-                        terrain_setup.bvh_s);
+  int n = std::snprintf(buf, sizeof buf, "terrain: %s; %.2f s + BVH %.2f s", terrain_setup.description.c_str(),
+                        terrain_setup.load_s, terrain_setup.bvh_s);
   if (renderer && n > 0 && static_cast<size_t>(n) < sizeof buf) {
-    std::snprintf(buf + n, sizeof buf - static_cast<size_t>(n), "; camera %s %dx%d, radiance map %.2f s", renderer->name(),
-                  config.camera.size, config.camera.size, render_setup.radiance_map_s);
+    std::snprintf(buf + n, sizeof buf - static_cast<size_t>(n), "; camera %s %dx%d, radiance map %.2f s",
+                  renderer->name(), config.camera.size, config.camera.size, render_setup.radiance_map_s);
     if (suns.size() > 1 && n > 0 && static_cast<size_t>(n) < sizeof buf) {
       const size_t used = std::strlen(buf);
       std::snprintf(buf + used, sizeof buf - used, " (%zu suns of the envelope)", suns.size());
@@ -72,7 +72,8 @@ EnvironmentFactory environment_factory(std::shared_ptr<const World> world, Senso
     };
     std::vector<std::unique_ptr<Sensor>> sensors;
     add(sensors, std::make_unique<RadarAltimeter>(world->config.altimeter, world->config.envelope));
-    if (world->renderer) add(sensors, std::make_unique<CameraSensor>(world->suns, world->config.camera, world->config.envelope));
+    if (world->renderer)
+      add(sensors, std::make_unique<CameraSensor>(world->suns, world->config.camera, world->config.envelope));
     return std::make_unique<Environment>(world->config, world->terrain, std::move(sensors));
   };
 }

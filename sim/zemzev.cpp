@@ -39,7 +39,10 @@ double zemzev_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2,
   if (!bracketed) return p.tgo_min_s;  // zero gravity and no solution: fall back
   for (int i = 0; i < 60; ++i) {
     const double mid = 0.5 * (lo + hi);
-    if (quartic(mid, c4, c2, c1, c0) > 0.0) hi = mid; else lo = mid;
+    if (quartic(mid, c4, c2, c1, c0) > 0.0)
+      hi = mid;
+    else
+      lo = mid;
   }
   return 0.5 * (lo + hi);
 }

@@ -25,8 +25,8 @@ struct ZemZevParams {
   // remaining profile keeps the failed axis within its cap (below). A privileged teacher,
   // not a flight law; without a failure it is ZEM/ZEV exactly.
   bool informed = false;
-  double tmax_n = 6000.0;       // the engine's thrust (the failed axis's cap = factor x this)
-  double cap_margin = 0.95;     // the profile keeps this share of the cap (the rest: mass, disturbances)
+  double tmax_n = 6000.0;    // the engine's thrust (the failed axis's cap = factor x this)
+  double cap_margin = 0.95;  // the profile keeps this share of the cap (the rest: mass, disturbances)
 };
 
 // ZEM/ZEV's command is the start of the energy-optimal profile for that time to go,

@@ -49,8 +49,8 @@ const World& world() {
     }
     for (size_t k = 0; k < x.path.size(); ++k)
       for (const auto& p : paths) x.interleaved.push_back(p[k % p.size()]);
-    std::fprintf(stderr, "set-up: %s\n  generation %.3f s, BVH %.3f s, radiance map (1 thread) %.3f s\n", x.setup.description.c_str(),
-                 x.setup.load_s, x.setup.bvh_s, x.render_setup.radiance_map_s);
+    std::fprintf(stderr, "set-up: %s\n  generation %.3f s, BVH %.3f s, radiance map (1 thread) %.3f s\n",
+                 x.setup.description.c_str(), x.setup.load_s, x.setup.bvh_s, x.render_setup.radiance_map_s);
     return x;
   }();
   return w;
@@ -131,7 +131,6 @@ static void BM_EnvironmentStepWithCamera(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 BENCHMARK(BM_EnvironmentStepWithCamera)->Unit(benchmark::kMicrosecond);
-
 
 // The fast path without the SAT pyramid (exact level 0 only), for comparison.
 static void BM_Fast16Level0(benchmark::State& st) {

@@ -15,8 +15,8 @@ struct Shape {
   int m, n, k, calls;  // C (m x n) = A (m x k) B (k x n), `calls` times per minibatch
 };
 // W_hh h per step, W_ih x over all steps, W_hh^T dgh per step, W_ih^T dgi, fc1.
-constexpr Shape kShapes[] = {{219, 17, 73, 60}, {219, 1020, 144, 1}, {73, 17, 219, 60}, {144, 1020, 219, 1},
-                             {30, 1020, 73, 1}};
+constexpr Shape kShapes[] = {
+    {219, 17, 73, 60}, {219, 1020, 144, 1}, {73, 17, 219, 60}, {144, 1020, 219, 1}, {30, 1020, 73, 1}};
 
 void BM_GemmEigen(benchmark::State& state) {
   const Shape s = kShapes[state.range(0)];
@@ -26,7 +26,8 @@ void BM_GemmEigen(benchmark::State& state) {
     for (int i = 0; i < s.calls; ++i) pinpoint::nn::gemm(A, B, C, false);
     benchmark::DoNotOptimize(C.data());
   }
-  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * s.m * s.n * s.k * s.calls, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
+  state.counters["GFLOP/s"] = benchmark::Counter(
+      2.0 * s.m * s.n * s.k * s.calls, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
 }
 
 void BM_GemmLibxsmm(benchmark::State& state) {
@@ -51,7 +52,8 @@ void BM_GemmLibxsmm(benchmark::State& state) {
     for (int i = 0; i < s.calls; ++i) kernel(A.data(), B.data(), C.data());
     benchmark::DoNotOptimize(C.data());
   }
-  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * s.m * s.n * s.k * s.calls, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
+  state.counters["GFLOP/s"] = benchmark::Counter(
+      2.0 * s.m * s.n * s.k * s.calls, benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
 }
 
 BENCHMARK(BM_GemmEigen)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);

@@ -57,8 +57,8 @@ void BM_PolicyCriticFwdBwdWindows(benchmark::State& state) {
     s.pass();
     benchmark::DoNotOptimize(s.ps.front().grad[0]);
   }
-  state.counters["samples/s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * s.T * s.B, benchmark::Counter::kIsRate);
+  state.counters["samples/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * s.T * s.B, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PolicyCriticFwdBwdWindows)->Arg(8)->Arg(17)->Arg(67)->Unit(benchmark::kMillisecond);
 

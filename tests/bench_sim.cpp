@@ -44,7 +44,8 @@ static void BM_ZemZevEpisode(benchmark::State& st) {
     benchmark::DoNotOptimize(r.pos_err_m);
   }
   st.SetItemsProcessed(st.iterations());
-  st.counters["steps_per_episode"] = benchmark::Counter(static_cast<double>(steps) / static_cast<double>(st.iterations()));
+  st.counters["steps_per_episode"] =
+      benchmark::Counter(static_cast<double>(steps) / static_cast<double>(st.iterations()));
 }
 BENCHMARK(BM_ZemZevEpisode)->Unit(benchmark::kMillisecond);
 

@@ -149,7 +149,8 @@ struct FixedPolicyErrors {
   double max_unclamped = 0.0;
   double mean = 0.0;
 };
-inline FixedPolicyErrors fixed_policy_errors(const fl::WeightBlobF32& fw, const fl::WeightBlobQ15& qw, std::uint64_t seed) {
+inline FixedPolicyErrors fixed_policy_errors(const fl::WeightBlobF32& fw, const fl::WeightBlobQ15& qw,
+                                             std::uint64_t seed) {
   const auto clamp1 = [](double v) { return v > 1.0 ? 1.0 : (v < -1.0 ? -1.0 : v); };
   auto nf = std::make_unique<Net<fl::ArithF32>>();
   auto nq = std::make_unique<Net<fl::ArithQ15>>();

@@ -114,8 +114,8 @@ inline double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
 // PyTorch Conv2d(in_c, out_c, 3, stride, padding=1) + tanh on CHW tensors.
 template <class Layer>
-std::vector<double> conv3x3_tanh(const Layer& p, const std::vector<double>& in, int c, int h,
-                                 int w, int out_c, int stride) {
+std::vector<double> conv3x3_tanh(const Layer& p, const std::vector<double>& in, int c, int h, int w, int out_c,
+                                 int stride) {
   const int ho = (h + 2 - 3) / stride + 1;
   const int wo = (w + 2 - 3) / stride + 1;
   std::vector<double> out(static_cast<std::size_t>(out_c * ho * wo));
@@ -178,8 +178,8 @@ void gru(const Ih& ih, const Hh& hh, const std::vector<double>& x, std::vector<d
 }
 
 // The whole policy; h (73) carried by the caller.
-inline std::array<double, 3> policy(const fl::WeightBlobF32& w, const float* pixels, float alt,
-                                    float vz, const fl::PolicyContext& ctx, std::vector<double>& h) {
+inline std::array<double, 3> policy(const fl::WeightBlobF32& w, const float* pixels, float alt, float vz,
+                                    const fl::PolicyContext& ctx, std::vector<double>& h) {
   const int n = fl::kImageSize;
   std::vector<double> img(static_cast<std::size_t>(n * n));
   // Frame standardisation in plain double (mean, variance, sqrt).
@@ -192,8 +192,7 @@ inline std::array<double, 3> policy(const fl::WeightBlobF32& w, const float* pix
     gain = 1.0 / std::sqrt(var / (n * n) + 1.0 / 65536.0);
   }
   for (int i = 0; i < n * n; ++i) {
-    img[static_cast<std::size_t>(i)] =
-        ((double{pixels[i]} - mean) * gain - w.norm.image_offset) * w.norm.image_scale;
+    img[static_cast<std::size_t>(i)] = ((double{pixels[i]} - mean) * gain - w.norm.image_offset) * w.norm.image_scale;
   }
   std::vector<double> a = conv3x3_tanh(w.conv1, img, 1, n, n, 4, 1);
   a = conv3x3_tanh(w.conv2, a, 4, n, n, 4, 2);
@@ -225,9 +224,8 @@ std::int32_t finish(const Layer& p, std::int64_t acc, int o, int input_frac) {
 }
 
 template <class Layer>
-std::vector<std::int16_t> conv3x3_tanh(const Layer& p, int input_frac,
-                                       const std::vector<std::int16_t>& in, int c, int h, int w,
-                                       int out_c, int stride) {
+std::vector<std::int16_t> conv3x3_tanh(const Layer& p, int input_frac, const std::vector<std::int16_t>& in, int c,
+                                       int h, int w, int out_c, int stride) {
   const int ho = (h + 2 - 3) / stride + 1;
   const int wo = (w + 2 - 3) / stride + 1;
   std::vector<std::int16_t> out(static_cast<std::size_t>(out_c * ho * wo));
@@ -248,8 +246,7 @@ std::vector<std::int16_t> conv3x3_tanh(const Layer& p, int input_frac,
             }
           }
         }
-        out[static_cast<std::size_t>((o * ho + oy) * wo + ox)] =
-            fx::tanh_q15(finish(p, acc, o, input_frac));
+        out[static_cast<std::size_t>((o * ho + oy) * wo + ox)] = fx::tanh_q15(finish(p, acc, o, input_frac));
       }
     }
   }
@@ -257,8 +254,8 @@ std::vector<std::int16_t> conv3x3_tanh(const Layer& p, int input_frac,
 }
 
 template <class Layer>
-std::vector<std::int32_t> linear(const Layer& p, int input_frac,
-                                 const std::vector<std::int16_t>& in, int n_in, int n_out) {
+std::vector<std::int32_t> linear(const Layer& p, int input_frac, const std::vector<std::int16_t>& in, int n_in,
+                                 int n_out) {
   std::vector<std::int32_t> out(static_cast<std::size_t>(n_out));
   for (int o = 0; o < n_out; ++o) {
     std::int64_t acc = 0;
@@ -277,8 +274,7 @@ inline std::vector<std::int16_t> tanh_all(const std::vector<std::int32_t>& v) {
 }
 
 template <class Ih, class Hh>
-void gru(const Ih& ih, const Hh& hh, const std::vector<std::int16_t>& x,
-         std::vector<std::int16_t>& h) {
+void gru(const Ih& ih, const Hh& hh, const std::vector<std::int16_t>& x, std::vector<std::int16_t>& h) {
   const int n_in = static_cast<int>(x.size());
   const int H = static_cast<int>(h.size());
   const std::vector<std::int32_t> gi = linear(ih, fx::kActFrac, x, n_in, 3 * H);
@@ -286,10 +282,8 @@ void gru(const Ih& ih, const Hh& hh, const std::vector<std::int16_t>& x,
   for (int i = 0; i < H; ++i) {
     const auto u = static_cast<std::size_t>(i);
     const std::int16_t r = fx::sigmoid_q15(fx::saturate_i32(std::int64_t{gi[u]} + gh[u]));
-    const std::int16_t z =
-        fx::sigmoid_q15(fx::saturate_i32(std::int64_t{gi[u + H]} + gh[u + H]));
-    const std::int32_t rg = fx::saturate_i32(
-        fx::rounding_shift_right(std::int64_t{r} * gh[u + 2 * H], fx::kActFrac));
+    const std::int16_t z = fx::sigmoid_q15(fx::saturate_i32(std::int64_t{gi[u + H]} + gh[u + H]));
+    const std::int32_t rg = fx::saturate_i32(fx::rounding_shift_right(std::int64_t{r} * gh[u + 2 * H], fx::kActFrac));
     const std::int16_t n = fx::tanh_q15(fx::saturate_i32(std::int64_t{gi[u + 2 * H]} + rg));
     const std::int64_t zd = fx::rounding_shift_right(std::int64_t{z} * (h[u] - n), fx::kActFrac);
     h[u] = fx::saturate_i16(n + zd);
@@ -297,9 +291,8 @@ void gru(const Ih& ih, const Hh& hh, const std::vector<std::int16_t>& x,
 }
 
 // The whole fixed policy; returns the Q15.16 action.
-inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const float* pixels,
-                                          float alt, float vz, const fl::PolicyContext& ctx,
-                                          std::vector<std::int16_t>& h) {
+inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const float* pixels, float alt, float vz,
+                                          const fl::PolicyContext& ctx, std::vector<std::int16_t>& h) {
   const int n = fl::kImageSize;
   std::vector<std::int16_t> img(static_cast<std::size_t>(n * n));
   // The float stage before quantisation is the flight module's own (its frame
@@ -314,9 +307,8 @@ inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const floa
   a = conv3x3_tanh(w.conv2, fx::kActFrac, a, 4, n, n, 4, 2);
   a = conv3x3_tanh(w.conv3, fx::kActFrac, a, 4, n / 2, n / 2, 8, 1);
   a = conv3x3_tanh(w.conv4, fx::kActFrac, a, 8, n / 2, n / 2, 8, 2);
-  std::vector<std::int16_t> v = {
-      fx::quantise_input((alt - w.norm.altitude_offset) * w.norm.altitude_scale),
-      fx::quantise_input((vz - w.norm.vz_offset) * w.norm.vz_scale)};
+  std::vector<std::int16_t> v = {fx::quantise_input((alt - w.norm.altitude_offset) * w.norm.altitude_scale),
+                                 fx::quantise_input((vz - w.norm.vz_offset) * w.norm.vz_scale)};
   for (float c : ctx.prev_command) v.push_back(fx::quantise_input(c));
   for (float c : ctx.sun_dir) v.push_back(fx::quantise_input(c));
   const std::vector<std::int16_t> vf =

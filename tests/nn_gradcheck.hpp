@@ -31,10 +31,10 @@ inline void fill_params(const ParamList<double>& ps, Rng& rng, double scale) {
 }
 
 struct CheckResult {
-  double max_rel = 0.0;   // max |a - n| / max(|a|, |n|) over entries above kZeroGrad
-  double max_abs = 0.0;   // max |a - n| over all entries
+  double max_rel = 0.0;  // max |a - n| / max(|a|, |n|) over entries above kZeroGrad
+  double max_abs = 0.0;  // max |a - n| over all entries
   long checked = 0;
-  long zeros = 0;         // entries with |a| and |n| below kZeroGrad (judged by max_abs)
+  long zeros = 0;  // entries with |a| and |n| below kZeroGrad (judged by max_abs)
   long worst = -1;
 };
 
@@ -77,8 +77,8 @@ inline void accumulate(CheckResult& r, double a, double n, long index) {
 // Checks `count` entries of value[0..size) (all if count >= size; else evenly strided)
 // against the analytic gradient `grad`.
 template <class F>
-CheckResult check_tensor(double* value, const double* grad, Eigen::Index size, F&& loss,
-                         Eigen::Index count = 1 << 30, double h = 1e-4) {
+CheckResult check_tensor(double* value, const double* grad, Eigen::Index size, F&& loss, Eigen::Index count = 1 << 30,
+                         double h = 1e-4) {
   CheckResult r;
   const Eigen::Index step = count >= size ? 1 : std::max<Eigen::Index>(1, size / count);
   for (Eigen::Index i = 0; i < size; i += step) {
@@ -89,8 +89,8 @@ CheckResult check_tensor(double* value, const double* grad, Eigen::Index size, F
 }
 
 inline void report(const std::string& what, const CheckResult& r) {
-  std::printf("[gradcheck] %-26s checked %6ld (zero %3ld)  max rel %.3e  max abs %.3e\n",
-              what.c_str(), r.checked, r.zeros, r.max_rel, r.max_abs);
+  std::printf("[gradcheck] %-26s checked %6ld (zero %3ld)  max rel %.3e  max abs %.3e\n", what.c_str(), r.checked,
+              r.zeros, r.max_rel, r.max_abs);
 }
 
 }  // namespace pinpoint::nn::test

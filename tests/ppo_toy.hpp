@@ -67,8 +67,8 @@ struct Toy {
           rew -= (acts[t](i, e) - target[i]) * (acts[t](i, e) - target[i]);
         }
         r.add_step(StepRecord{imgs[t].col(e).data(), vecs[t].col(e).data(), cins[t].col(e).data(),
-                              hprev[t].col(e).data(), acts[t].col(e).data(), lps[t](0, e),
-                              vals[t](0, e), static_cast<float>(rew), 0.0f});
+                              hprev[t].col(e).data(), acts[t].col(e).data(), lps[t](0, e), vals[t](0, e),
+                              static_cast<float>(rew), 0.0f});
       }
       r.end_episode(true, 0.0f);
     }

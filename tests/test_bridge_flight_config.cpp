@@ -52,7 +52,8 @@ TEST(FlightConfig, AnotherImageSizeIsRefusedNamingBothSizes) {
   w.camera.size = 32;
   const std::string m = refusal(w);
   EXPECT_NE(m.find("world.toml: camera.size = 32"), std::string::npos) << m;
-  EXPECT_NE(m.find(std::to_string(flight::kImageSize) + " x " + std::to_string(flight::kImageSize)), std::string::npos) << m;
+  EXPECT_NE(m.find(std::to_string(flight::kImageSize) + " x " + std::to_string(flight::kImageSize)), std::string::npos)
+      << m;
 }
 
 TEST(FlightConfig, AnotherGuidancePeriodIsRefusedNamingBothPeriods) {
@@ -69,7 +70,8 @@ TEST(FlightConfig, TheFlightComputerGetsEveryDerivedValue) {
   Config w;
   w.vehicle.tmax_n = 3000.0;
   const std::vector<std::string> a = flight_computer_args(flight_config(w), w.camera.size);
-  const std::vector<std::string> expected = {"--tmax-n", "3000", "--fallback-n", "2430", "--period-us", "200000",
-                                             "--image-size", std::to_string(flight::kImageSize)};
+  const std::vector<std::string> expected = {
+      "--tmax-n",    "3000",   "--fallback-n", "2430",
+      "--period-us", "200000", "--image-size", std::to_string(flight::kImageSize)};
   EXPECT_EQ(a, expected);
 }

@@ -80,16 +80,24 @@ TEST(FlightBridge, WeightBlobBytesRoundTripAndFlyLikeTheHeader) {
 
 TEST(FlightBridge, BadWeightBlobsAreClearErrors) {
   const std::string good = weight_blob_bytes(flight::shipped::kWeightsF32);
-  EXPECT_NE(error_of([&] { parse_weight_blob(good.substr(0, 100), "w.blob"); }).find("w.blob: not a float weight blob: 100 bytes"),
+  EXPECT_NE(error_of([&] {
+              parse_weight_blob(good.substr(0, 100), "w.blob");
+            }).find("w.blob: not a float weight blob: 100 bytes"),
             std::string::npos);
   std::string edited = good;
   edited[offsetof(flight::WeightBlobF32, fc3) + 4] ^= 0x01;  // one weight bit
-  EXPECT_NE(error_of([&] { parse_weight_blob(edited, "w.blob"); }).find("w.blob: weights rejected by the flight module's init(): content hash"),
+  EXPECT_NE(error_of([&] {
+              parse_weight_blob(edited, "w.blob");
+            }).find("w.blob: weights rejected by the flight module's init(): content hash"),
             std::string::npos);
   std::string version = good;
   version[0] = 7;
-  EXPECT_NE(error_of([&] { parse_weight_blob(version, "w.blob"); }).find("format version (7, expected " + std::to_string(flight::kWeightFormatVersion) + ")"), std::string::npos);
-  EXPECT_NE(error_of([] { read_weight_blob("/nonexistent/w.blob"); }).find("/nonexistent/w.blob: cannot open"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              parse_weight_blob(version, "w.blob");
+            }).find("format version (7, expected " + std::to_string(flight::kWeightFormatVersion) + ")"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { read_weight_blob("/nonexistent/w.blob"); }).find("/nonexistent/w.blob: cannot open"),
+            std::string::npos);
 }
 
 // The executive flies the world's configuration: a 3000 N vehicle gets at most 3000 N

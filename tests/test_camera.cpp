@@ -34,7 +34,8 @@ const World& world() {
     x.reference = make_renderer("reference", x.terrain, rp);
     rp.reference_samples = 16;  // a 16x16 pixel spans ~75 x 75 cells: 256 samples keep its noise < 1 %
     x.reference_fine = make_renderer("reference", x.terrain, rp);
-    std::printf("default terrain + radiance map: %.2f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    std::printf("default terrain + radiance map: %.2f s\n",
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return x;
   }();
   return w;
@@ -149,16 +150,16 @@ TEST(Camera, FootprintOffTheTerrainIsAClearError) {
 
 TEST(Camera, FastMatchesReferenceAlongADescent16) {
   const Agreement a = compare_along_descent(16, 8, *world().reference_fine);
-  std::printf("16x16: RMS fast-reference %.4f (raw [0,1]), %.4f (standardised / range), worst frame %.4f\n", a.rms_raw, a.rms_norm,
-              a.worst_frame_raw);
+  std::printf("16x16: RMS fast-reference %.4f (raw [0,1]), %.4f (standardised / range), worst frame %.4f\n", a.rms_raw,
+              a.rms_norm, a.worst_frame_raw);
   EXPECT_LE(a.rms_raw, 0.02);
   EXPECT_LE(a.rms_norm, 0.02);
 }
 
 TEST(Camera, FastMatchesReferenceAlongADescent64) {
   const Agreement a = compare_along_descent(64, 24, *world().reference);
-  std::printf("64x64: RMS fast-reference %.4f (raw [0,1]), %.4f (standardised / range), worst frame %.4f\n", a.rms_raw, a.rms_norm,
-              a.worst_frame_raw);
+  std::printf("64x64: RMS fast-reference %.4f (raw [0,1]), %.4f (standardised / range), worst frame %.4f\n", a.rms_raw,
+              a.rms_norm, a.worst_frame_raw);
   EXPECT_LE(a.rms_raw, 0.02);
   EXPECT_LE(a.rms_norm, 0.02);
 }
@@ -214,7 +215,8 @@ TEST(CameraSensor, EpisodesCarryDeterministicFramesWithoutReallocation) {
     ASSERT_EQ(o1.camera.pixels, o2.camera.pixels) << "step " << steps;
     ASSERT_EQ(o1.camera.pixels.data(), data);
     EXPECT_DOUBLE_EQ(o1.camera.t_s, o1.t_s);
-    EXPECT_NEAR(o1.altimeter.altitude_m, o1.truth.r_m.z() - w.terrain->ground_z_m(o1.truth.r_m.x(), o1.truth.r_m.y()), 1e-9);
+    EXPECT_NEAR(o1.altimeter.altitude_m, o1.truth.r_m.z() - w.terrain->ground_z_m(o1.truth.r_m.x(), o1.truth.r_m.y()),
+                1e-9);
     e1->step(g1.command_n(o1));
     e2->step(g2.command_n(o2));
     ++steps;
@@ -227,8 +229,8 @@ TEST(CameraSensor, EpisodesCarryDeterministicFramesWithoutReallocation) {
 namespace {
 // Frames of the first `steps` guidance steps of one episode under `c`, the camera made
 // from `suns` (one node: the fast renderer at the nominal sun).
-std::vector<std::vector<float>> envelope_frames(const Config& c, std::vector<SunNode> suns, uint64_t noise_seed, int steps,
-                                                CameraConditions* cond = nullptr) {
+std::vector<std::vector<float>> envelope_frames(const Config& c, std::vector<SunNode> suns, uint64_t noise_seed,
+                                                int steps, CameraConditions* cond = nullptr) {
   const World& w = world();
   std::vector<std::unique_ptr<Sensor>> s;
   s.push_back(std::make_unique<RadarAltimeter>(c.altimeter, c.envelope));
@@ -300,8 +302,8 @@ TEST(CameraEnvelope, BoresightShiftsTheFootprintByHeightTimesTangent) {
   const Scenario s = sample_scenarios(c, 3, 1)[0];
   const double h = s.r0_m.z() - world().terrain->ground_z_m(s.r0_m.x(), s.r0_m.y());
   const double rad = 3.14159265358979323846 / 180.0;
-  const Vec3 moved(s.r0_m.x() + h * std::tan(cond.boresight_x_deg * rad), s.r0_m.y() + h * std::tan(cond.boresight_y_deg * rad),
-                   s.r0_m.z());
+  const Vec3 moved(s.r0_m.x() + h * std::tan(cond.boresight_x_deg * rad),
+                   s.r0_m.y() + h * std::tan(cond.boresight_y_deg * rad), s.r0_m.z());
   std::vector<float> expect;
   world().fast->render(moved, PinholeCamera::from(c.camera), expect);
   EXPECT_EQ(frames[0], expect);
@@ -314,7 +316,7 @@ TEST(CameraEnvelope, SunGridPicksTheNearestNode) {
   Config c;
   c.envelope.sun_elevation_below_deg = 20.0;  // 10 .. 45 deg in 8 nodes: 5 deg apart
   c.envelope.sun_elevation_above_deg = 15.0;
-  c.envelope.sun_azimuth_spread_deg = 30.0;   // 120 .. 180 deg in 7 nodes: 10 deg apart
+  c.envelope.sun_azimuth_spread_deg = 30.0;  // 120 .. 180 deg in 7 nodes: 10 deg apart
   const SunGrid g = sun_grid(c.camera, c.envelope);
   ASSERT_EQ(g.size(), 56);
   EXPECT_DOUBLE_EQ(g.elevation(0), 10.0);

@@ -170,9 +170,23 @@ TEST(Config, OneValueSetByKey) {
 // values, is either taken or refused with InputError naming the key - never another
 // exception.
 TEST(Config, EveryKeyAtItsEndsIsAcceptedOrRefusedCleanly) {
-  const std::vector<std::string> values = {"0", "-0.0", "1e308", "-1e308", "nan", "inf", "-inf", "9223372036854775807",
-                                           "-9223372036854775808", "18446744073709551616", "-1", "1e-320", "0.5",
-                                           "\"x\"", "true", "[1, 2]", "\"" + std::string(3000, 'a') + "\""};
+  const std::vector<std::string> values = {"0",
+                                           "-0.0",
+                                           "1e308",
+                                           "-1e308",
+                                           "nan",
+                                           "inf",
+                                           "-inf",
+                                           "9223372036854775807",
+                                           "-9223372036854775808",
+                                           "18446744073709551616",
+                                           "-1",
+                                           "1e-320",
+                                           "0.5",
+                                           "\"x\"",
+                                           "true",
+                                           "[1, 2]",
+                                           "\"" + std::string(3000, 'a') + "\""};
   std::string section;
   int tried = 0, refused = 0;
   std::istringstream in(to_toml(Config{}));

@@ -28,7 +28,8 @@ const char* const kMoonLonLat = "+proj=longlat +R=1737400 +no_defs";
 constexpr double kMoonR = 1737400.0;
 
 std::string tmp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("pinpoint_dtm_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("pinpoint_dtm_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 struct Grid {
@@ -144,12 +145,13 @@ TEST(DtmImport, GeographicGridIsConvertedToMetresAndResampledToSquarePosts) {
   Grid g;
   g.cols = 60;
   g.rows = 50;
-  const double d = 0.001;  // degrees per post, both ways
+  const double d = 0.001;                             // degrees per post, both ways
   const double gt[6] = {3.6, d, 0.0, 26.2, 0.0, -d};  // near Apollo 15, 26 N
   std::copy(gt, gt + 6, g.gt);
   g.proj4 = kMoonLonLat;
   std::vector<float> v(static_cast<size_t>(g.cols) * g.rows);
-  for (size_t k = 0; k < v.size(); ++k) v[k] = static_cast<float>(-2120.0 + 0.5 * std::sin(0.1 * static_cast<double>(k)));
+  for (size_t k = 0; k < v.size(); ++k)
+    v[k] = static_cast<float>(-2120.0 + 0.5 * std::sin(0.1 * static_cast<double>(k)));
   write_tiff(p, g, v);
   DtmInfo info;
   const HeightField f = load_dtm(p, &info);

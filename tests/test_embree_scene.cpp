@@ -20,7 +20,8 @@ HeightField plane(int rows, int cols, double post, double a, double b, double c)
   f.y0_m = -0.5 * (rows - 1) * post;
   f.z_m.resize(static_cast<size_t>(rows) * cols);
   for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < cols; ++j) f.z_m[f.index(i, j)] = static_cast<float>(a * (f.x0_m + j * post) + b * (f.y0_m + i * post) + c);
+    for (int j = 0; j < cols; ++j)
+      f.z_m[f.index(i, j)] = static_cast<float>(a * (f.x0_m + j * post) + b * (f.y0_m + i * post) + c);
   return f;
 }
 }  // namespace
@@ -103,7 +104,7 @@ TEST(EmbreeScene, ARidgeCastsAShadow) {
   HeightField f = plane(41, 41, 1.0, 0.0, 0.0, -1000.0);
   for (int i = 0; i < f.rows; ++i) f.z_m[f.index(i, 25)] = -990.0f;  // 10 m wall at x = 5
   const EmbreeScene scene(f);
-  const Vec3 to_sun = Vec3(1.0, 0.0, 1.0).normalized();  // 45 degrees from +x
-  EXPECT_TRUE(scene.occluded(Vec3(0.0, 0.0, -999.99), to_sun, 0.0, 1e4));   // 5 m in front of the wall
+  const Vec3 to_sun = Vec3(1.0, 0.0, 1.0).normalized();                       // 45 degrees from +x
+  EXPECT_TRUE(scene.occluded(Vec3(0.0, 0.0, -999.99), to_sun, 0.0, 1e4));     // 5 m in front of the wall
   EXPECT_FALSE(scene.occluded(Vec3(-12.0, 0.0, -999.99), to_sun, 0.0, 1e4));  // 17 m: beyond the shadow
 }

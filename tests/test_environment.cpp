@@ -163,7 +163,8 @@ namespace {
 class BoundedGround final : public Surface {
  public:
   double ground_z_m(double x, double) const override {
-    if (std::abs(x) > 100.0) throw OutOfTerrainError("ground at x = " + std::to_string(x) + " m is outside the terrain");
+    if (std::abs(x) > 100.0)
+      throw OutOfTerrainError("ground at x = " + std::to_string(x) + " m is outside the terrain");
     return -1000.0;
   }
 };

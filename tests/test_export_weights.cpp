@@ -45,15 +45,13 @@ TEST(ExportWeights, CommittedHeaderIsWhatTheWriterProduces) {
   auto q = std::make_unique<fl::WeightBlobQ15>();
   fl::quantise_blob(*f, *q);
   const std::string text = we::weights_header_text(
-      *f, *q, "random_seed1",
-      "pinpoint weights --random --seed 1 --out flight/generated/random_seed1.hpp");
+      *f, *q, "random_seed1", "pinpoint weights --random --seed 1 --out flight/generated/random_seed1.hpp");
   EXPECT_EQ(text, read_file(committed))
       << "regenerate: pinpoint weights --random --seed 1 --out flight/generated/random_seed1.hpp";
 }
 
 TEST(ExportWeights, WritesAtomicallyWithTheNamespaceFromTheFileName) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "pinpoint_test_export_weights";
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "pinpoint_test_export_weights";
   std::filesystem::remove_all(dir);
   const std::filesystem::path out = dir / "sub" / "my-set 2.hpp";
   auto f = we::random_weights(9);
@@ -65,8 +63,7 @@ TEST(ExportWeights, WritesAtomicallyWithTheNamespaceFromTheFileName) {
   EXPECT_NE(text.find("// provenance: test"), std::string::npos);
   EXPECT_EQ(we::header_name_for("flight/generated/7up.hpp"), "w_7up");
   std::filesystem::remove_all(dir);
-  EXPECT_THROW(we::write_weights_header("/proc/definitely/not/writable.hpp", *f, "x"),
-               std::exception);
+  EXPECT_THROW(we::write_weights_header("/proc/definitely/not/writable.hpp", *f, "x"), std::exception);
 }
 
 }  // namespace

@@ -22,9 +22,13 @@ using flight_test::Rng;
 template <class A>
 const typename A::Blob& committed();
 template <>
-const fl::WeightBlobF32& committed<fl::ArithF32>() { return gen::kWeightsF32; }
+const fl::WeightBlobF32& committed<fl::ArithF32>() {
+  return gen::kWeightsF32;
+}
 template <>
-const fl::WeightBlobQ15& committed<fl::ArithQ15>() { return gen::kWeightsQ15; }
+const fl::WeightBlobQ15& committed<fl::ArithQ15>() {
+  return gen::kWeightsQ15;
+}
 
 constexpr fl::TimeUs kPeriod = 200000;
 
@@ -100,8 +104,7 @@ TYPED_TEST(FlightExecutive, NominalStepsInferWithinTheThrustCeiling) {
     const fl::StepOutput o = this->run(k);
     ASSERT_EQ(this->faults(o), 0u) << k;
     ASSERT_NE(o.status & fl::kStatusInferred, 0u);
-    const double n = std::sqrt(double{o.thrust_n[0]} * o.thrust_n[0] +
-                               double{o.thrust_n[1]} * o.thrust_n[1] +
+    const double n = std::sqrt(double{o.thrust_n[0]} * o.thrust_n[0] + double{o.thrust_n[1]} * o.thrust_n[1] +
                                double{o.thrust_n[2]} * o.thrust_n[2]);
     ASSERT_LE(n, this->cfg_.tmax_n);
   }
@@ -113,8 +116,7 @@ TYPED_TEST(FlightExecutive, NanAltitude) {
   this->expect_fault(fl::kFaultAltNonFinite, [this] { this->alt_.altitude_m = std::nanf(""); });
 }
 TYPED_TEST(FlightExecutive, InfiniteVerticalVelocity) {
-  this->expect_fault(fl::kFaultAltNonFinite,
-                     [this] { this->alt_.vertical_velocity_mps = -INFINITY; });
+  this->expect_fault(fl::kFaultAltNonFinite, [this] { this->alt_.vertical_velocity_mps = -INFINITY; });
 }
 TYPED_TEST(FlightExecutive, AltitudeOutOfRange) {
   this->expect_fault(fl::kFaultAltRange, [this] { this->alt_.altitude_m = 20000.0f; });
@@ -226,10 +228,10 @@ TYPED_TEST(FlightExecutive, ContextIsThePreviousOutputAndTheFramesSun) {
       const fl::PolicyContext ctx = fl::policy_context(prev, this->cfg_.tmax_n, this->frame_.sun_dir);
       float a[3], a0[3];
       auto other = std::make_unique<fl::PolicyState<A>>(*state);
-      fl::policy_step<A>(*this->blob_, this->frame_.pixels, this->alt_.altitude_m,
-                         this->alt_.vertical_velocity_mps, ctx, *state, *scratch, a);
-      fl::policy_step<A>(*this->blob_, this->frame_.pixels, this->alt_.altitude_m,
-                         this->alt_.vertical_velocity_mps, fl::PolicyContext{}, *other, *scratch, a0);
+      fl::policy_step<A>(*this->blob_, this->frame_.pixels, this->alt_.altitude_m, this->alt_.vertical_velocity_mps,
+                         ctx, *state, *scratch, a);
+      fl::policy_step<A>(*this->blob_, this->frame_.pixels, this->alt_.altitude_m, this->alt_.vertical_velocity_mps,
+                         fl::PolicyContext{}, *other, *scratch, a0);
       const fl::ThrustCommand ref = fl::action_to_thrust(a, this->cfg_.tmax_n);
       for (int i = 0; i < 3; ++i) {
         ASSERT_EQ(o.thrust_n[i], ref.thrust_n[i]) << "step " << k << " axis " << i;
@@ -242,16 +244,28 @@ TYPED_TEST(FlightExecutive, ContextIsThePreviousOutputAndTheFramesSun) {
 }
 
 TYPED_TEST(FlightExecutive, RepeatedCallTimeStamp) {
-  this->expect_fault(fl::kFaultTimeRepeated, [this] { this->t_ = 0; this->frame_.t_us = -15000 + 1; });
+  this->expect_fault(fl::kFaultTimeRepeated, [this] {
+    this->t_ = 0;
+    this->frame_.t_us = -15000 + 1;
+  });
 }
 TYPED_TEST(FlightExecutive, CallTimeGoesBackwards) {
-  this->expect_fault(fl::kFaultTimeBackwards, [this] { this->t_ = -5; this->frame_.t_us = -10; });
+  this->expect_fault(fl::kFaultTimeBackwards, [this] {
+    this->t_ = -5;
+    this->frame_.t_us = -10;
+  });
 }
 TYPED_TEST(FlightExecutive, CallEarlyIsOffRate) {
-  this->expect_fault(fl::kFaultOffRate, [this] { this->t_ -= 50000; this->frame_.t_us -= 50000; });
+  this->expect_fault(fl::kFaultOffRate, [this] {
+    this->t_ -= 50000;
+    this->frame_.t_us -= 50000;
+  });
 }
 TYPED_TEST(FlightExecutive, CallLateIsOffRate) {
-  this->expect_fault(fl::kFaultOffRate, [this] { this->t_ += 20000; this->frame_.t_us += 20000; });
+  this->expect_fault(fl::kFaultOffRate, [this] {
+    this->t_ += 20000;
+    this->frame_.t_us += 20000;
+  });
 }
 TYPED_TEST(FlightExecutive, CallWithinToleranceIsOnRate) {
   this->run(0);
@@ -318,8 +332,7 @@ TYPED_TEST(FlightExecutive, SaturationIsReportedAndCounted) {
   const fl::StepOutput o = this->run(0);
   EXPECT_NE(o.status & fl::kStatusSaturated, 0u);
   EXPECT_EQ(this->g_->telemetry.saturations, 1u);
-  const double n = std::sqrt(double{o.thrust_n[0]} * o.thrust_n[0] +
-                             double{o.thrust_n[1]} * o.thrust_n[1] +
+  const double n = std::sqrt(double{o.thrust_n[0]} * o.thrust_n[0] + double{o.thrust_n[1]} * o.thrust_n[1] +
                              double{o.thrust_n[2]} * o.thrust_n[2]);
   EXPECT_LE(n, this->cfg_.tmax_n);
   EXPECT_GT(n, 0.999 * this->cfg_.tmax_n);
@@ -334,8 +347,7 @@ TYPED_TEST(FlightExecutive, NotInitialisedGivesZeroThrustAndAFault) {
   auto bad = std::make_unique<typename TypeParam::Blob>(committed<TypeParam>());
   bad->format_version = 99;
   ASSERT_NE(fl::init(*g, this->cfg_, *bad), fl::InitStatus::kOk);
-  EXPECT_NE(fl::step(*g, &this->frame_, this->alt_, this->t_).status & fl::kFaultNotInitialised,
-            0u);
+  EXPECT_NE(fl::step(*g, &this->frame_, this->alt_, this->t_).status & fl::kFaultNotInitialised, 0u);
 }
 
 TEST(FlightExecutiveF32, NonFiniteActionIsANumericFaultAndResetsTheState) {
@@ -376,11 +388,15 @@ TEST(FlightExecutiveChecks, AltimeterAndPixelChecksArePure) {
 // broken, is refused.
 TEST(FlightConfigValid, EveryConditionIsChecked) {
   ASSERT_TRUE(fl::config_valid(fl::FlightConfig{}));
-  float fl::FlightConfig::*const floats[] = {
-      &fl::FlightConfig::tmax_n, &fl::FlightConfig::altitude_min_m, &fl::FlightConfig::altitude_max_m,
-      &fl::FlightConfig::vz_min_mps, &fl::FlightConfig::vz_max_mps, &fl::FlightConfig::blank_min_contrast,
-      &fl::FlightConfig::saturated_level, &fl::FlightConfig::saturated_max_fraction,
-      &fl::FlightConfig::fallback_thrust_up_n};
+  float fl::FlightConfig::*const floats[] = {&fl::FlightConfig::tmax_n,
+                                             &fl::FlightConfig::altitude_min_m,
+                                             &fl::FlightConfig::altitude_max_m,
+                                             &fl::FlightConfig::vz_min_mps,
+                                             &fl::FlightConfig::vz_max_mps,
+                                             &fl::FlightConfig::blank_min_contrast,
+                                             &fl::FlightConfig::saturated_level,
+                                             &fl::FlightConfig::saturated_max_fraction,
+                                             &fl::FlightConfig::fallback_thrust_up_n};
   for (auto field : floats) {
     fl::FlightConfig c;
     c.*field = std::numeric_limits<float>::quiet_NaN();
@@ -388,22 +404,21 @@ TEST(FlightConfigValid, EveryConditionIsChecked) {
     c.*field = std::numeric_limits<float>::infinity();
     EXPECT_FALSE(fl::config_valid(c));
   }
-  void (*const broken[])(fl::FlightConfig&) = {
-      [](fl::FlightConfig& c) { c.tmax_n = 0.0f; },
-      [](fl::FlightConfig& c) { c.period_us += 1; },
-      [](fl::FlightConfig& c) { c.period_tolerance_us = -1; },
-      [](fl::FlightConfig& c) { c.period_tolerance_us = c.period_us; },
-      [](fl::FlightConfig& c) { c.max_frame_age_us = -1; },
-      [](fl::FlightConfig& c) { c.altitude_min_m = c.altitude_max_m; },
-      [](fl::FlightConfig& c) { c.vz_min_mps = c.vz_max_mps; },
-      [](fl::FlightConfig& c) { c.blank_min_contrast = -0.01f; },
-      [](fl::FlightConfig& c) { c.saturated_level = 0.0f; },
-      [](fl::FlightConfig& c) { c.saturated_level = 1.01f; },
-      [](fl::FlightConfig& c) { c.saturated_max_fraction = -0.01f; },
-      [](fl::FlightConfig& c) { c.saturated_max_fraction = 1.01f; },
-      [](fl::FlightConfig& c) { c.hold_steps = 1001u; },
-      [](fl::FlightConfig& c) { c.fallback_thrust_up_n = -1.0f; },
-      [](fl::FlightConfig& c) { c.fallback_thrust_up_n = c.tmax_n + 1.0f; }};
+  void (*const broken[])(fl::FlightConfig&) = {[](fl::FlightConfig& c) { c.tmax_n = 0.0f; },
+                                               [](fl::FlightConfig& c) { c.period_us += 1; },
+                                               [](fl::FlightConfig& c) { c.period_tolerance_us = -1; },
+                                               [](fl::FlightConfig& c) { c.period_tolerance_us = c.period_us; },
+                                               [](fl::FlightConfig& c) { c.max_frame_age_us = -1; },
+                                               [](fl::FlightConfig& c) { c.altitude_min_m = c.altitude_max_m; },
+                                               [](fl::FlightConfig& c) { c.vz_min_mps = c.vz_max_mps; },
+                                               [](fl::FlightConfig& c) { c.blank_min_contrast = -0.01f; },
+                                               [](fl::FlightConfig& c) { c.saturated_level = 0.0f; },
+                                               [](fl::FlightConfig& c) { c.saturated_level = 1.01f; },
+                                               [](fl::FlightConfig& c) { c.saturated_max_fraction = -0.01f; },
+                                               [](fl::FlightConfig& c) { c.saturated_max_fraction = 1.01f; },
+                                               [](fl::FlightConfig& c) { c.hold_steps = 1001u; },
+                                               [](fl::FlightConfig& c) { c.fallback_thrust_up_n = -1.0f; },
+                                               [](fl::FlightConfig& c) { c.fallback_thrust_up_n = c.tmax_n + 1.0f; }};
   int k = 0;
   for (auto change : broken) {
     fl::FlightConfig c;

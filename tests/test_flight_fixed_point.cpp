@@ -55,10 +55,8 @@ TEST(FlightFixedPoint, SaturatingOperations) {
   EXPECT_EQ(fx::saturate_i16(-123), -123);
   EXPECT_EQ(fx::saturate_i32(std::int64_t{1} << 40), std::numeric_limits<std::int32_t>::max());
   EXPECT_EQ(fx::saturate_i32(-(std::int64_t{1} << 40)), std::numeric_limits<std::int32_t>::min());
-  EXPECT_EQ(fx::saturating_shift_left(std::int64_t{1} << 40, 30),
-            std::numeric_limits<std::int64_t>::max());
-  EXPECT_EQ(fx::saturating_shift_left(-(std::int64_t{1} << 40), 30),
-            std::numeric_limits<std::int64_t>::min());
+  EXPECT_EQ(fx::saturating_shift_left(std::int64_t{1} << 40, 30), std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(fx::saturating_shift_left(-(std::int64_t{1} << 40), 30), std::numeric_limits<std::int64_t>::min());
   EXPECT_EQ(fx::saturating_shift_left(-5, 3), -40);
   EXPECT_EQ(fx::add_sat_i32(2147483000, 2000), 2147483647);
   EXPECT_EQ(fx::requantise_pre(std::int64_t{3} << 30, 30), 3 << 16);

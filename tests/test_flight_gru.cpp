@@ -47,8 +47,8 @@ TEST(FlightGru, ResetGateActsOnTheHiddenProductOnly) {
   auto w = flight_test::random_blob(12);
   for (float& v : w->gru_ih.weight) v = 0.0f;
   for (int i = 0; i < fl::kGruHidden; ++i) {
-    w->gru_ih.bias[i] = -50.0f;                    // r = 0
-    w->gru_ih.bias[fl::kGruHidden + i] = -50.0f;   // z = 0: h' = n
+    w->gru_ih.bias[i] = -50.0f;                     // r = 0
+    w->gru_ih.bias[fl::kGruHidden + i] = -50.0f;    // z = 0: h' = n
     w->gru_ih.bias[2 * fl::kGruHidden + i] = 0.3f;  // b_in
   }
   float h[fl::kGruHidden];
@@ -76,9 +76,8 @@ TEST(FlightGru, FixedIsBitExactAgainstIntegerReference) {
       fl::gru_step<fl::Gru, fl::ArithQ15>(q->gru_ih, q->gru_hh, x, h, scratch);
       flight_test::refq::gru(q->gru_ih, q->gru_hh, xr, hr);
       const long bad = flight_test::first_mismatch(h, hr.data(), fl::kGruHidden);
-      ASSERT_EQ(bad, -1) << "seed " << seed << " step " << step << ": first mismatching unit "
-                         << bad << " (" << h[bad < 0 ? 0 : bad] << " vs "
-                         << hr[static_cast<std::size_t>(bad < 0 ? 0 : bad)] << ")";
+      ASSERT_EQ(bad, -1) << "seed " << seed << " step " << step << ": first mismatching unit " << bad << " ("
+                         << h[bad < 0 ? 0 : bad] << " vs " << hr[static_cast<std::size_t>(bad < 0 ? 0 : bad)] << ")";
     }
   }
 }
@@ -112,8 +111,7 @@ TEST(FlightGru, FixedTracksFloatPerGateWithinBudget) {
   for (int i = 0; i < fl::kGruHidden; ++i) {
     max_h = std::fmax(max_h, std::fabs(hf[i] - hq[i] / 32768.0));
   }
-  std::printf("GRU fixed vs float, one step: max gate pre-activation error %.3g, max |dh| %.3g\n",
-              max_gate, max_h);
+  std::printf("GRU fixed vs float, one step: max gate pre-activation error %.3g, max |dh| %.3g\n", max_gate, max_h);
   EXPECT_LT(max_gate, 2.0e-3);
   EXPECT_LT(max_h, 2.0e-3);
 }

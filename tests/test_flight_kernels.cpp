@@ -42,8 +42,7 @@ std::vector<std::int16_t> padded_q(const std::vector<std::int16_t>& flat) {
 }
 
 template <class S, class LayerF, class LayerQ>
-void check_conv(const LayerF& lf, const LayerQ& lq, int input_frac, double in_range,
-                std::uint64_t seed) {
+void check_conv(const LayerF& lf, const LayerQ& lq, int input_frac, double in_range, std::uint64_t seed) {
   Rng rng(seed);
   const int n_in = S::kInC * S::kInH * S::kInW;
   for (int trial = 0; trial < 20; ++trial) {
@@ -71,23 +70,20 @@ void check_conv(const LayerF& lf, const LayerQ& lq, int input_frac, double in_ra
     std::vector<std::int16_t> outq(static_cast<std::size_t>(S::kOutSize));
     std::vector<std::int64_t> accq(static_cast<std::size_t>(fl::conv3x3_scratch_size<S>()));
     fl::conv3x3_tanh<S, fl::ArithQ15, false>(lq, input_frac, pq.data(), outq.data(), accq.data());
-    const std::vector<std::int16_t> refq = flight_test::refq::conv3x3_tanh(
-        lq, input_frac, xq, S::kInC, S::kInH, S::kInW, S::kOutC, S::kStride);
-    const long bad = flight_test::first_mismatch(outq.data(), refq.data(),
-                                                 static_cast<long>(outq.size()));
-    ASSERT_EQ(bad, -1) << "first mismatch at " << bad << ": " << outq[static_cast<std::size_t>(bad)]
-                       << " vs " << refq[static_cast<std::size_t>(bad)];
+    const std::vector<std::int16_t> refq =
+        flight_test::refq::conv3x3_tanh(lq, input_frac, xq, S::kInC, S::kInH, S::kInW, S::kOutC, S::kStride);
+    const long bad = flight_test::first_mismatch(outq.data(), refq.data(), static_cast<long>(outq.size()));
+    ASSERT_EQ(bad, -1) << "first mismatch at " << bad << ": " << outq[static_cast<std::size_t>(bad)] << " vs "
+                       << refq[static_cast<std::size_t>(bad)];
     std::vector<std::int16_t> outp(static_cast<std::size_t>(S::kPaddedOutSize), 0);
     fl::conv3x3_tanh<S, fl::ArithQ15, true>(lq, input_frac, pq.data(), outp.data(), accq.data());
     for (int c = 0; c < S::kOutC; ++c)
       for (int y = 0; y < S::kOutH + 2; ++y)
         for (int x = 0; x < S::kOutW + 2; ++x) {
           const bool border = y == 0 || x == 0 || y == S::kOutH + 1 || x == S::kOutW + 1;
-          const std::int16_t v =
-              outp[static_cast<std::size_t>(c * S::kPaddedOutPlane + y * S::kPaddedOutW + x)];
-          const std::int16_t e = border ? std::int16_t{0}
-                                        : refq[static_cast<std::size_t>(
-                                              (c * S::kOutH + y - 1) * S::kOutW + x - 1)];
+          const std::int16_t v = outp[static_cast<std::size_t>(c * S::kPaddedOutPlane + y * S::kPaddedOutW + x)];
+          const std::int16_t e =
+              border ? std::int16_t{0} : refq[static_cast<std::size_t>((c * S::kOutH + y - 1) * S::kOutW + x - 1)];
           ASSERT_EQ(v, e) << "padded output c " << c << " y " << y << " x " << x;
         }
   }
@@ -134,8 +130,7 @@ void check_fc(const LayerF& lf, const LayerQ& lq, int input_frac, std::uint64_t 
     std::int16_t actq[S::kOut];
     fl::fc_pre<S, fl::ArithQ15>(lq, input_frac, xq.data(), preq);
     fl::fc_tanh<S, fl::ArithQ15>(lq, input_frac, xq.data(), actq);
-    const std::vector<std::int32_t> refq =
-        flight_test::refq::linear(lq, input_frac, xq, S::kIn, S::kOut);
+    const std::vector<std::int32_t> refq = flight_test::refq::linear(lq, input_frac, xq, S::kIn, S::kOut);
     const long bad = flight_test::first_mismatch(preq, refq.data(), S::kOut);
     ASSERT_EQ(bad, -1) << "first mismatch at " << bad;
     for (int o = 0; o < S::kOut; ++o) {

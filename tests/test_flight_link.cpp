@@ -29,7 +29,8 @@ std::vector<std::uint8_t> sensor_frame(std::uint32_t seq, float alt) {
 }
 
 // Feeds bytes, drains after discards, returns the sequence numbers of the frames found.
-std::vector<std::uint32_t> feed(Decoder& d, const std::vector<std::uint8_t>& bytes, int* crc = nullptr, int* bad = nullptr) {
+std::vector<std::uint32_t> feed(Decoder& d, const std::vector<std::uint8_t>& bytes, int* crc = nullptr,
+                                int* bad = nullptr) {
   std::vector<std::uint32_t> seqs;
   for (std::uint8_t b : bytes) {
     DecodeResult r = decoder_push(d, b);
@@ -80,7 +81,7 @@ TEST(FlightLink, SensorFlagsRoundTripAndOnlyZeroOrOneIsAccepted) {
   EXPECT_FALSE(back.frame_present);
   EXPECT_FALSE(back.altimeter_valid);
   EXPECT_FALSE(decode_sensor(p.data(), p.size() - 1, &back));  // wrong length
-  p[8] = 2;  // frame_present neither 0 nor 1
+  p[8] = 2;                                                    // frame_present neither 0 nor 1
   EXPECT_FALSE(decode_sensor(p.data(), p.size(), &back));
   p[8] = 1;
   p[9] = 2;  // altimeter_valid neither 0 nor 1
@@ -224,7 +225,9 @@ TEST(FlightLink, RandomBytesNeverCrashAndNeverFakeAFrame) {
   std::uint64_t x = 88172645463325252ULL;
   std::vector<std::uint8_t> bytes(200000);
   for (auto& b : bytes) {
-    x ^= x << 13; x ^= x >> 7; x ^= x << 17;
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
     b = static_cast<std::uint8_t>(x);
     if ((x >> 20) % 97 == 0) b = 0x1D;  // plenty of sync-word starts
   }

@@ -51,8 +51,7 @@ TEST(FlightPolicy, FixedIsBitExactAgainstIntegerReference) {
     fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, o.ctx, net->state, net->scratch, a);
     const std::array<std::int32_t, 3> r = flight_test::refq::policy(*q, o.pixels, o.alt, o.vz, o.ctx, h);
     for (int i = 0; i < 3; ++i) {
-      ASSERT_EQ(a[i], fl::ArithQ15::pre_to_float(r[static_cast<std::size_t>(i)]))
-          << "step " << step << " action " << i;
+      ASSERT_EQ(a[i], fl::ArithQ15::pre_to_float(r[static_cast<std::size_t>(i)])) << "step " << step << " action " << i;
       ASSERT_EQ(net->scratch.out[i], r[static_cast<std::size_t>(i)]) << "step " << step;
     }
     const long bad = flight_test::first_mismatch(net->state.h, h.data(), fl::kGruHidden);
@@ -75,9 +74,10 @@ TEST(FlightPolicy, FixedWithinOnePercentOfFloatOver10000Steps) {
   for (int set = 0; set < 3; ++set) {
     const flight_test::FixedPolicyErrors e =
         flight_test::fixed_policy_errors(*fw[set], *qw[set], 500 + static_cast<std::uint64_t>(set));
-    std::printf("weights %s: fixed vs float over 10000 steps: max action error %.4f %% of full "
-                "scale (unclamped %.4f %%), mean %.5f %%\n",
-                names[set].c_str(), 100.0 * e.max, 100.0 * e.max_unclamped, 100.0 * e.mean);
+    std::printf(
+        "weights %s: fixed vs float over 10000 steps: max action error %.4f %% of full "
+        "scale (unclamped %.4f %%), mean %.5f %%\n",
+        names[set].c_str(), 100.0 * e.max, 100.0 * e.max_unclamped, 100.0 * e.mean);
     EXPECT_LE(e.max, 0.01);
   }
 }
@@ -103,8 +103,7 @@ TEST(FlightThrust, ClampsPerAxisThenLimitsTheNorm) {
     const float a[3] = {static_cast<float>(rng.uniform(-3, 3)), static_cast<float>(rng.uniform(-3, 3)),
                         static_cast<float>(rng.uniform(-3, 3))};
     const fl::ThrustCommand c = fl::action_to_thrust(a, tmax);
-    const double n = std::sqrt(double{c.thrust_n[0]} * c.thrust_n[0] +
-                               double{c.thrust_n[1]} * c.thrust_n[1] +
+    const double n = std::sqrt(double{c.thrust_n[0]} * c.thrust_n[0] + double{c.thrust_n[1]} * c.thrust_n[1] +
                                double{c.thrust_n[2]} * c.thrust_n[2]);
     ASSERT_LE(n, double{tmax}) << k;
     double d[3];
@@ -191,7 +190,8 @@ TEST(FrameNorm, StandardisedFrameHasZeroMeanUnitSpreadAndIgnoresGainAndOffset) {
     worst = std::fmax(worst, std::fabs(zg[i] - z[i]));
     zmax = std::fmax(zmax, std::fabs(z[i]));
   }
-  std::printf("frame variance %.4g: gain 0.7 + offset moves the standardised frame by %.3g (max |z| %.3g)\n", v, worst, zmax);
+  std::printf("frame variance %.4g: gain 0.7 + offset moves the standardised frame by %.3g (max |z| %.3g)\n", v, worst,
+              zmax);
   EXPECT_LE(worst, 0.5 * (1.0 / 0.49 - 1.0) / 65536.0 / v * zmax + 1e-5);
   // Off: the pixels unchanged.
   fl::Normalisation off{};
@@ -216,7 +216,8 @@ TEST(FrameNorm, FloatMatchesDoubleReferenceAndFixedIsBitExact) {
     float a[3], aq[3];
     fl::policy_step<fl::ArithF32>(*w, o.pixels, o.alt, o.vz, o.ctx, net->state, net->scratch, a);
     const std::array<double, 3> r = flight_test::ref::policy(*w, o.pixels, o.alt, o.vz, o.ctx, h);
-    for (std::size_t i = 0; i < 3; ++i) worst = std::fmax(worst, std::fabs(a[i] - r[i]) / std::fmax(std::fabs(r[i]), 1.0));
+    for (std::size_t i = 0; i < 3; ++i)
+      worst = std::fmax(worst, std::fabs(a[i] - r[i]) / std::fmax(std::fabs(r[i]), 1.0));
     fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, o.ctx, netq->state, netq->scratch, aq);
     const std::array<std::int32_t, 3> rq = flight_test::refq::policy(*q, o.pixels, o.alt, o.vz, o.ctx, hq);
     for (int i = 0; i < 3; ++i) ASSERT_EQ(netq->scratch.out[i], rq[static_cast<std::size_t>(i)]) << "step " << step;

@@ -156,9 +156,8 @@ TEST(FlightShape, EveryFieldOfTheSignatureCounts) {
   const fl::ShapeSignature good = fl::kShape;
   EXPECT_TRUE(fl::same_shape(good, fl::kShape));
   std::int32_t fl::ShapeSignature::*const scalars[] = {
-      &fl::ShapeSignature::image_size, &fl::ShapeSignature::vector_inputs,
-      &fl::ShapeSignature::vector_features, &fl::ShapeSignature::gru_inputs,
-      &fl::ShapeSignature::gru_hidden};
+      &fl::ShapeSignature::image_size, &fl::ShapeSignature::vector_inputs, &fl::ShapeSignature::vector_features,
+      &fl::ShapeSignature::gru_inputs, &fl::ShapeSignature::gru_hidden};
   for (auto field : scalars) {
     fl::ShapeSignature b = good;
     b.*field += 1;
@@ -184,9 +183,9 @@ void expect_every_norm_value_checked(const Blob& good) {
     float fl::Normalisation::*value;
     bool scale;
   };
-  const Field fields[] = {{&fl::Normalisation::image_offset, false}, {&fl::Normalisation::image_scale, true},
+  const Field fields[] = {{&fl::Normalisation::image_offset, false},    {&fl::Normalisation::image_scale, true},
                           {&fl::Normalisation::altitude_offset, false}, {&fl::Normalisation::altitude_scale, true},
-                          {&fl::Normalisation::vz_offset, false}, {&fl::Normalisation::vz_scale, true}};
+                          {&fl::Normalisation::vz_offset, false},       {&fl::Normalisation::vz_scale, true}};
   ASSERT_EQ(fl::validate_blob(good), fl::InitStatus::kOk);
   auto b = std::make_unique<Blob>(good);
   for (const Field& f : fields) {
@@ -236,7 +235,12 @@ TEST(FlightWeights, EveryFloatLayerIsCheckedForExponentsAndFiniteValues) {
     expect([](auto& l, int) { l.weight[l.kWeights - 1] = INFINITY; }, fl::InitStatus::kBlobNonFinite);
     expect([](auto& l, int) { l.bias[0] = std::nanf(""); }, fl::InitStatus::kBlobNonFinite);
     // Both faults: the exponent is reported (the first check).
-    expect([](auto& l, int) { l.q.weight_frac = 2; l.weight[0] = -INFINITY; }, fl::InitStatus::kBlobExponent);
+    expect(
+        [](auto& l, int) {
+          l.q.weight_frac = 2;
+          l.weight[0] = -INFINITY;
+        },
+        fl::InitStatus::kBlobExponent);
   }
 }
 

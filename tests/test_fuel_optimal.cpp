@@ -30,8 +30,8 @@ std::pair<double, double> vertical_bang_bang(const DescentProblem& p) {
   auto miss = [&](double tb) {
     const double w1 = m0 - mdot * tb;
     const double dv = -g * tb + ve * std::log(m0 / w1);
-    const double vs = vf - dv;           // velocity when the burn starts
-    const double tc = (v0 - vs) / g;     // coast time to reach it
+    const double vs = vf - dv;        // velocity when the burn starts
+    const double tc = (v0 - vs) / g;  // coast time to reach it
     const double zs = z0 + v0 * tc - 0.5 * g * tc * tc;
     const double burn = vs * tb - 0.5 * g * tb * tb + (ve / mdot) * (m0 - w1 - w1 * std::log(m0 / w1));
     return zs + burn;

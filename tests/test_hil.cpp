@@ -47,7 +47,8 @@ EnvironmentFactory env_factory(const Config& c) {
   return environment_factory(world);
 }
 
-HilOptions options(const std::string& arith, LinkFault fault = LinkFault::kNone, LinkMedium medium = LinkMedium::kPipe) {
+HilOptions options(const std::string& arith, LinkFault fault = LinkFault::kNone,
+                   LinkMedium medium = LinkMedium::kPipe) {
   HilOptions h;
   h.process.argv = {PINPOINT_FLIGHT_COMPUTER, "--arith", arith, "--deadline-ms", "150"};
   h.process.medium = medium;
@@ -67,7 +68,8 @@ RigRun run(const HilOptions& h, const std::vector<Scenario>& scenarios, int thre
   BatchOptions bo;
   bo.threads = threads;
   RigRun r;
-  r.records = run_batch(scenarios, 5, env_factory(c), [h, sink]() { return std::make_unique<HilGuidance>(h, sink); }, bo);
+  r.records = run_batch(
+      scenarios, 5, env_factory(c), [h, sink]() { return std::make_unique<HilGuidance>(h, sink); }, bo);
   r.link = sink->sorted();
   return r;
 }
@@ -93,7 +95,9 @@ TEST(Hil, MatchesTheInProcessRunBitForBit) {
   const auto scenarios = sample_scenarios(c, 5, 3);
   for (const char* arith : {"float", "fixed"}) {
     const FlightArith a = parse_flight_arith(arith);
-    const auto local = run_batch(scenarios, 5, env_factory(c), [a, fc = flight_config(c)]() { return std::make_unique<FlightPolicyGuidance>(a, nullptr, fc); });
+    const auto local = run_batch(scenarios, 5, env_factory(c), [a, fc = flight_config(c)]() {
+      return std::make_unique<FlightPolicyGuidance>(a, nullptr, fc);
+    });
     const RigRun rig = run(options(arith), scenarios, 2);
     EXPECT_EQ(episodes_csv(local), episodes_csv(rig.records)) << arith;
     for (const auto& e : rig.link) {
@@ -127,15 +131,38 @@ TEST_P(HilFault, IsFlaggedAndSurvived) {
   for (const auto& e : r.link) EXPECT_GT(e.injected, 0);
   const uint32_t lb = link_bits(r), sb = status_bits(r);
   switch (f) {
-    case LinkFault::kCrc: EXPECT_TRUE(lb & lk::kLinkCrcError); EXPECT_TRUE(lb & lk::kLinkSeqGap); break;
-    case LinkFault::kTruncate: EXPECT_TRUE(lb & lk::kLinkCrcError); break;
-    case LinkFault::kDrop: EXPECT_TRUE(lb & lk::kLinkSeqGap); EXPECT_GT(r.link[0].lost, 0); break;
-    case LinkFault::kDuplicate: EXPECT_TRUE(lb & lk::kLinkSeqDuplicate); EXPECT_GT(r.link[0].repeated, 0); break;
-    case LinkFault::kOutOfOrder: EXPECT_TRUE(lb & lk::kLinkSeqOutOfOrder); break;
-    case LinkFault::kDelay: EXPECT_GT(*std::max_element(r.link[0].latency_us.begin(), r.link[0].latency_us.end()), 19000.0); EXPECT_EQ(r.link[0].lost, 0); break;
-    case LinkFault::kNanPayload: EXPECT_TRUE(sb & flight::kFaultAltNonFinite); break;
-    case LinkFault::kGarbagePayload: EXPECT_TRUE(sb & (flight::kFaultAltNonFinite | flight::kFaultAltRange)); break;
-    case LinkFault::kStall: EXPECT_TRUE(lb & lk::kLinkTimeout); EXPECT_TRUE(lb & lk::kLinkSeqGap); break;
+    case LinkFault::kCrc:
+      EXPECT_TRUE(lb & lk::kLinkCrcError);
+      EXPECT_TRUE(lb & lk::kLinkSeqGap);
+      break;
+    case LinkFault::kTruncate:
+      EXPECT_TRUE(lb & lk::kLinkCrcError);
+      break;
+    case LinkFault::kDrop:
+      EXPECT_TRUE(lb & lk::kLinkSeqGap);
+      EXPECT_GT(r.link[0].lost, 0);
+      break;
+    case LinkFault::kDuplicate:
+      EXPECT_TRUE(lb & lk::kLinkSeqDuplicate);
+      EXPECT_GT(r.link[0].repeated, 0);
+      break;
+    case LinkFault::kOutOfOrder:
+      EXPECT_TRUE(lb & lk::kLinkSeqOutOfOrder);
+      break;
+    case LinkFault::kDelay:
+      EXPECT_GT(*std::max_element(r.link[0].latency_us.begin(), r.link[0].latency_us.end()), 19000.0);
+      EXPECT_EQ(r.link[0].lost, 0);
+      break;
+    case LinkFault::kNanPayload:
+      EXPECT_TRUE(sb & flight::kFaultAltNonFinite);
+      break;
+    case LinkFault::kGarbagePayload:
+      EXPECT_TRUE(sb & (flight::kFaultAltNonFinite | flight::kFaultAltRange));
+      break;
+    case LinkFault::kStall:
+      EXPECT_TRUE(lb & lk::kLinkTimeout);
+      EXPECT_TRUE(lb & lk::kLinkSeqGap);
+      break;
     case LinkFault::kKill:
       // Killed mid-descent: the episode still ends with its outcome, and the next episode
       // starts a fresh computer.
@@ -144,7 +171,8 @@ TEST_P(HilFault, IsFlaggedAndSurvived) {
       EXPECT_GE(r.link[1].fc_restarts, 1);
       EXPECT_GT(r.link[1].replies, 0);
       break;
-    case LinkFault::kNone: break;
+    case LinkFault::kNone:
+      break;
   }
   // Every faulted step made the computer answer with its safe response or hold, never
   // with silence beyond what was injected.
@@ -239,7 +267,8 @@ ComputerProcess start_computer(int deadline_ms) {
     ::close(in[1]);
     ::close(out[0]);
     const std::string d = std::to_string(deadline_ms);
-    ::execl(PINPOINT_FLIGHT_COMPUTER, PINPOINT_FLIGHT_COMPUTER, "--deadline-ms", d.c_str(), static_cast<char*>(nullptr));
+    ::execl(PINPOINT_FLIGHT_COMPUTER, PINPOINT_FLIGHT_COMPUTER, "--deadline-ms", d.c_str(),
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
   ::close(in[0]);

@@ -45,8 +45,11 @@ TEST(Localiser, KnownPoseRecoveredToATenthOfAPixel) {
       int n;
       Vec3 r;
     };
-    const Case cases[] = {{64, Vec3(13.7, -41.2, 200.0)},  {64, Vec3(-120.3, 88.9, 0.0)}, {64, Vec3(60.1, 20.6, -300.0)},
-                          {16, Vec3(-30.4, 57.3, 200.0)},  {16, Vec3(5.5, -9.8, 0.0)}};
+    const Case cases[] = {{64, Vec3(13.7, -41.2, 200.0)},
+                          {64, Vec3(-120.3, 88.9, 0.0)},
+                          {64, Vec3(60.1, 20.6, -300.0)},
+                          {16, Vec3(-30.4, 57.3, 200.0)},
+                          {16, Vec3(5.5, -9.8, 0.0)}};
     for (const Case& c : cases) {
       nav::Localiser loc(w.map, PinholeCamera{c.n, 50.0, 36.0}, p);
       const CameraFrame f = render(w, c.r, c.n);
@@ -56,7 +59,8 @@ TEST(Localiser, KnownPoseRecoveredToATenthOfAPixel) {
       const nav::Fix fix = loc.locate(f, prior, Mat2::Identity() * 40.0 * 40.0, c.r.z());
       ASSERT_TRUE(fix.valid) << fix.reason << " n=" << c.n << " r=" << c.r.transpose();
       const double err_px = (fix.xy_m - c.r.head<2>()).norm() / px;
-      std::printf("cap %d, n = %d, camera %.0f m above the footprint: error %.3f px, level %d, peak %.3f\n", cap, c.n, h, err_px, fix.level, fix.peak);
+      std::printf("cap %d, n = %d, camera %.0f m above the footprint: error %.3f px, level %d, peak %.3f\n", cap, c.n,
+                  h, err_px, fix.level, fix.peak);
       EXPECT_LT(err_px, 0.1) << "n=" << c.n << " r=" << c.r.transpose() << " level " << fix.level;
       // The reported 1-sigma is finite and covers the error within a few sigmas.
       const double sigma = std::sqrt(0.5 * fix.cov_m2.trace());
@@ -87,4 +91,3 @@ TEST(Localiser, NoFixOutsideTheMapOrWithoutAFrame) {
   EXPECT_FALSE(loc.locate(f, Vec2(5000.0, 0.0), Mat2::Identity() * 100.0, 0.0).valid);
   EXPECT_FALSE(loc.locate(CameraFrame{}, Vec2(0.0, 0.0), Mat2::Identity() * 100.0, 0.0).valid);
 }
-

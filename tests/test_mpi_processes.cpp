@@ -24,7 +24,8 @@ TEST(MpiProcesses, LaunchedByMpirun) {
 TEST(MpiProcesses, AllGatherIsInRankOrderOnEveryRank) {
   MpiProcesses& p = world();
   // Rank r gives r + 1 copies of a byte naming it, rank 1 gives nothing, and a zero byte.
-  std::string mine = p.rank() == 1 ? std::string() : std::string(static_cast<std::size_t>(p.rank() + 1), 'a' + p.rank());
+  std::string mine =
+      p.rank() == 1 ? std::string() : std::string(static_cast<std::size_t>(p.rank() + 1), 'a' + p.rank());
   if (!mine.empty()) mine.push_back('\0');
   const std::vector<std::string> all = p.all_gather(mine);
   ASSERT_EQ(all.size(), static_cast<std::size_t>(p.size()));
@@ -39,7 +40,8 @@ TEST(MpiProcesses, AllGatherIsInRankOrderOnEveryRank) {
 TEST(MpiProcesses, LargePiecesArriveWhole) {
   MpiProcesses& p = world();
   std::string mine(3u << 20, '\0');  // 3 MiB: more than one message of the shared-memory transport
-  for (std::size_t i = 0; i < mine.size(); ++i) mine[i] = static_cast<char>((i * 7 + static_cast<std::size_t>(p.rank())) & 0xFF);
+  for (std::size_t i = 0; i < mine.size(); ++i)
+    mine[i] = static_cast<char>((i * 7 + static_cast<std::size_t>(p.rank())) & 0xFF);
   const std::vector<std::string> all = p.all_gather(mine);
   for (int r = 0; r < p.size(); ++r) {
     const std::string& b = all[static_cast<std::size_t>(r)];

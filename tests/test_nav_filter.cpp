@@ -97,8 +97,8 @@ TEST(NavFilter, NeesWithinItsNinetyFivePercentBounds) {
     inside += (e >= lo && e <= hi) ? 1 : 0;
     total += e;
   }
-  std::printf("average NEES per step: %d of %d steps inside [%.3f, %.3f], mean over the steps %.3f\n", inside, steps, lo, hi,
-              total / steps);
+  std::printf("average NEES per step: %d of %d steps inside [%.3f, %.3f], mean over the steps %.3f\n", inside, steps,
+              lo, hi, total / steps);
   EXPECT_GE(inside, static_cast<int>(0.9 * steps)) << "bounds [" << lo << ", " << hi << "]";
   // The steps' averages are correlated in time, so their mean is held to one step's bounds.
   EXPECT_GE(total / steps, lo);

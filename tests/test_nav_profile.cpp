@@ -43,7 +43,8 @@ TEST(NavProfile, BinsByAltitudeAndWritesTableCsvAndPng) {
   EXPECT_NEAR(b[1].fix_rms_px, 6.0 / (0.72 * 1700.0 / 16), 1e-12);
   const std::string csv = nav::nav_profile_csv({p});
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "frame_px,alt_lo_m,alt_hi_m,steps,fixes,accepted,fix_rms_m,fix_sigma_m,fix_rms_px,est_rms_m,est_vel_rms_mps,nees");
+            "frame_px,alt_lo_m,alt_hi_m,steps,fixes,accepted,fix_rms_m,fix_sigma_m,fix_rms_px,est_rms_m,est_vel_rms_"
+            "mps,nees");
   EXPECT_NE(nav::nav_profile_table({p}).find("| 16 px | 1000-1500 | 3 | 2 (2) |"), std::string::npos);
   const auto dir = std::filesystem::temp_directory_path() / ("pinpoint_nav_profile_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

@@ -80,9 +80,7 @@ void check_conv(int in_c, int hw, int out_c, int stride, int N = 3) {
 }  // namespace
 
 TEST(NnDense, TanhGradientMatchesFiniteDifferences) { check_dense(Activation::kTanh, "dense tanh"); }
-TEST(NnDense, LinearGradientMatchesFiniteDifferences) {
-  check_dense(Activation::kLinear, "dense linear");
-}
+TEST(NnDense, LinearGradientMatchesFiniteDifferences) { check_dense(Activation::kLinear, "dense linear"); }
 
 TEST(NnConv, ForwardMatchesDirectSamePaddingConvolution) {
   for (int stride : {1, 2}) {

@@ -13,8 +13,8 @@ std::atomic<int> g_eigen_failures{0};
   ++g_eigen_failures;
   std::fprintf(stderr, "eigen_assert failed: %s\n", what);
 }
-#define eigen_assert(x)                        \
-  do {                                         \
+#define eigen_assert(x)                         \
+  do {                                          \
     if (!(x)) pinpoint_eigen_assert_failed(#x); \
   } while (0)
 

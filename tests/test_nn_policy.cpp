@@ -185,8 +185,7 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightPolicyStep) {
     alt[t] = static_cast<float>(3300.0 - 20.0 * t + 5.0 * rng.normal());
     vz[t] = static_cast<float>(-25.0 + 2.0 * rng.normal());
     ctx[t] = random_context(rng);
-    fl::normalise_inputs(norm, pixels[t].data(), alt[t], vz[t], ctx[t], img.col(t).data(),
-                         vec.col(t).data());
+    fl::normalise_inputs(norm, pixels[t].data(), alt[t], vz[t], ctx[t], img.col(t).data(), vec.col(t).data());
   }
   const Mat<float> h0 = Mat<float>::Zero(73, 1);
   const Mat<float> keep = Mat<float>::Ones(T, 1);
@@ -208,8 +207,10 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightPolicyStep) {
       max_h_err = std::max(max_h_err, std::fabs(double{state.h[i]} - double{net.hidden()(i, t)}));
     }
   }
-  std::printf("[flight-vs-trainer] %d steps: max |action diff| %.3e (max |action| %.3f), "
-              "max |h diff| %.3e\n", T, max_err, max_abs_action, max_h_err);
+  std::printf(
+      "[flight-vs-trainer] %d steps: max |action diff| %.3e (max |action| %.3f), "
+      "max |h diff| %.3e\n",
+      T, max_err, max_abs_action, max_h_err);
   EXPECT_LE(max_err, 1e-5);
   EXPECT_LE(max_h_err, 1e-5);
   EXPECT_GT(max_abs_action, 0.05);  // a live network, not a trivially zero output
@@ -229,8 +230,7 @@ TEST(NnPolicy, FlightAgreementTestDetectsALayoutError) {
   Mat<float> img(fl::kImagePixels, 1), vec(fl::kVectorInputs, 1);
   const fl::PolicyContext ctx{};
   fl::normalise_inputs(norm, px.data(), 3000.0f, -20.0f, ctx, img.data(), vec.data());
-  const Mat<float> mean =
-      net.forward(img, vec, Mat<float>::Zero(73, 1), Mat<float>::Ones(1, 1), 1, 1);
+  const Mat<float> mean = net.forward(img, vec, Mat<float>::Zero(73, 1), Mat<float>::Ones(1, 1), 1, 1);
   static fl::PolicyState<fl::ArithF32> state;
   static fl::PolicyScratch<fl::ArithF32> scratch;
   fl::policy_reset(state);
@@ -274,8 +274,7 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
     for (int i = 0; i < 3; ++i) frame.sun_dir[i] = sun.sun_dir[i];
     const fl::FlightAltimeterSample alt{static_cast<float>(3200.0 - 15.0 * t), -22.0f, true};
     const fl::PolicyContext ctx = fl::policy_context(prev_n, config.tmax_n, frame.sun_dir);
-    fl::normalise_inputs(norm, frame.pixels, alt.altitude_m, alt.vertical_velocity_mps, ctx,
-                         img.data(), vec.data());
+    fl::normalise_inputs(norm, frame.pixels, alt.altitude_m, alt.vertical_velocity_mps, ctx, img.data(), vec.data());
     const Mat<float> mean = net.forward(img, vec, h, Mat<float>::Ones(1, 1), 1, 1);
     h = net.hidden();
     const float a[3] = {mean(0, 0), mean(1, 0), mean(2, 0)};

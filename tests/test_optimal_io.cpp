@@ -75,8 +75,10 @@ TEST(OptimalIo, BadFilesAreRefusedWithFileLineAndColumn) {
     }
   };
   expect_error(write_temp("hdr.csv", "id,x\n1,2\n"), "hdr.csv:1: not an optimal.csv");
-  expect_error(write_temp("status.csv", head + "0,1,2,3,4,5,6,1,1,-1,1,great,100,50,0,0,3,\n"), "status.csv:2: column 'status' value 'great'");
-  expect_error(write_temp("fuel.csv", head + "0,1,2,3,4,5,6,1,1,-1,1,optimal,x,50,0,0,3,\n"), "fuel.csv:2: column 'fuel_opt_kg' value 'x'");
+  expect_error(write_temp("status.csv", head + "0,1,2,3,4,5,6,1,1,-1,1,great,100,50,0,0,3,\n"),
+               "status.csv:2: column 'status' value 'great'");
+  expect_error(write_temp("fuel.csv", head + "0,1,2,3,4,5,6,1,1,-1,1,optimal,x,50,0,0,3,\n"),
+               "fuel.csv:2: column 'fuel_opt_kg' value 'x'");
   expect_error(write_temp("cols.csv", head + "0,1,2\n"), "cols.csv:2: 3 columns");
   std::vector<EpisodeRecord> rec(1);
   rec[0].scenario.id = 7;

@@ -185,7 +185,8 @@ TEST(Photometry, CraterShadowLengthMatchesGeometry) {
 TEST(Photometry, RadianceMapIsBitIdenticalForAnyThreadCount) {
   TerrainParams tp;
   tp.crater_max_diameter_m = 300.0;
-  const auto t = std::make_shared<const Terrain>(generate_lunar_terrain(tp, Extent{-600.0, 600.0, -400.0, 400.0}, -1000.0));
+  const auto t =
+      std::make_shared<const Terrain>(generate_lunar_terrain(tp, Extent{-600.0, 600.0, -400.0, 400.0}, -1000.0));
   CameraParams p;
   p.sun_elevation_deg = 12.0;  // long shadows
   const Photometry ph = Photometry::from(p);
@@ -215,7 +216,8 @@ TEST(Photometry, RadianceMapIsBitIdenticalForAnyThreadCount) {
 TEST(Photometry, SatPyramidLevelsAreSubsampledLevelZero) {
   TerrainParams tp;
   tp.crater_max_diameter_m = 300.0;
-  const auto t = std::make_shared<const Terrain>(generate_lunar_terrain(tp, Extent{-600.0, 600.0, -400.0, 400.0}, -1000.0));
+  const auto t =
+      std::make_shared<const Terrain>(generate_lunar_terrain(tp, Extent{-600.0, 600.0, -400.0, 400.0}, -1000.0));
   const RadianceMap m(t, Photometry::from(CameraParams{}), 1);
   for (int l = 1; l < m.sat_levels(); ++l) {
     const double step = static_cast<double>(1 << l);
@@ -224,7 +226,8 @@ TEST(Photometry, SatPyramidLevelsAreSubsampledLevelZero) {
         double a[4], b[4];
         m.sat_at(0, gx, gy, a);
         m.sat_at(l, gx, gy, b);
-        for (int c = 0; c < 4; ++c) EXPECT_EQ(a[c], b[c]) << "level " << l << " at (" << gx << ", " << gy << ") channel " << c;
+        for (int c = 0; c < 4; ++c)
+          EXPECT_EQ(a[c], b[c]) << "level " << l << " at (" << gx << ", " << gy << ") channel " << c;
       }
     }
   }

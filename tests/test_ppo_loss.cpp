@@ -69,8 +69,8 @@ TEST(PpoLoss, GradientThrough60StepUnrollMatchesFiniteDifferences) {
   // Window 1 is the last piece of an episode: 25 valid steps, then padding.
   for (int t = 25; t < 60; ++t) f.b.valid(0, t * 2 + 1) = 0.0;
   const LossStats st = f.grads();
-  std::printf("[ppo-loss] total %.4f policy %.4f value %.4f entropy %.4f kl %.4f clip %.3f\n",
-              st.total, st.policy, st.value, st.entropy, st.kl, st.clip_fraction);
+  std::printf("[ppo-loss] total %.4f policy %.4f value %.4f entropy %.4f kl %.4f clip %.3f\n", st.total, st.policy,
+              st.value, st.entropy, st.kl, st.clip_fraction);
   EXPECT_GT(st.clip_fraction, 0.1);  // both branches of the min are exercised
   EXPECT_LT(st.clip_fraction, 0.9);
   auto loss = [&] { return f.loss(); };

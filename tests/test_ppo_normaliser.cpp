@@ -14,7 +14,8 @@ using namespace pinpoint::ppo;
 TEST(PpoNormaliser, MergedBatchesEqualOnePass) {
   Rng rng(3);
   std::vector<float> x(2 * 1000);
-  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>((i % 2 ? 50.0 : -3.0) + (i % 2 ? 7.0 : 0.5) * rng.normal());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    x[i] = static_cast<float>((i % 2 ? 50.0 : -3.0) + (i % 2 ? 7.0 : 0.5) * rng.normal());
   RunningMeanVar a(2), b(2);
   a.update(x.data(), 1000);
   b.update(x.data(), 137);

@@ -11,8 +11,7 @@ using namespace pinpoint::ppo;
 
 namespace {
 struct Ep {
-  std::vector<float> s{0.1f, -0.2f, 0.3f, 0.05f}, term{0.0f, 0.0f, 0.0f, 10.0f},
-      v{1.0f, 2.0f, 0.5f, -1.0f};
+  std::vector<float> s{0.1f, -0.2f, 0.3f, 0.05f}, term{0.0f, 0.0f, 0.0f, 10.0f}, v{1.0f, 2.0f, 0.5f, -1.0f};
   std::vector<float> adv = std::vector<float>(4), ret = std::vector<float>(4);
   EpisodeRewards e() { return EpisodeRewards{s.data(), term.data(), v.data(), 4, true, 0.0f}; }
 };

@@ -30,8 +30,7 @@ RolloutStorage make(const std::vector<int>& lengths) {
       std::fill(cr.begin(), cr.end(), c + 0.5f);
       std::fill(h.begin(), h.end(), t == 0 ? 0.0f : c);
       a = {c, c, c};
-      r.add_step(StepRecord{img.data(), vec.data(), cr.data(), h.data(), a.data(), -c, 0.0f,
-                            1.0f, 0.0f});
+      r.add_step(StepRecord{img.data(), vec.data(), cr.data(), h.data(), a.data(), -c, 0.0f, 1.0f, 0.0f});
     }
     r.end_episode(true, 0.0f);
   }
@@ -61,10 +60,10 @@ TEST(PpoRollout, BatchStartsFromStoredHiddenStateAndMasksPadding) {
   WindowBatch<float> b;
   fill_batch(r, {w[1], w[2], w[3], Window{}}, 60, b);
   ASSERT_EQ(b.B, 4);
-  EXPECT_EQ(b.h0(5, 0), code(0, 60));   // hidden state stored at step 60
+  EXPECT_EQ(b.h0(5, 0), code(0, 60));  // hidden state stored at step 60
   EXPECT_EQ(b.h0(5, 1), code(0, 120));
-  EXPECT_EQ(b.h0(5, 2), 0.0f);          // episode start: zero state
-  EXPECT_EQ(b.h0(5, 3), 0.0f);          // empty window
+  EXPECT_EQ(b.h0(5, 2), 0.0f);  // episode start: zero state
+  EXPECT_EQ(b.h0(5, 3), 0.0f);  // empty window
   // Time-major columns t * B + b.
   EXPECT_EQ(b.image(17, 3 * 4 + 0), code(0, 63));
   EXPECT_EQ(b.action(2, 9 * 4 + 1), code(0, 129));

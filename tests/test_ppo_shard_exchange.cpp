@@ -47,7 +47,8 @@ TEST(ShardExchange, RanksMatchOneProcessWithTheSameShards) {
     for (const int ranks : {2, 3}) {
       if (ranks > shards) continue;
       std::vector<Result> got(static_cast<std::size_t>(ranks));
-      pinpoint::test::run_ranks(ranks, [&](Processes& p) { got[static_cast<std::size_t>(p.rank())] = train_toy(shards, 1, &p); });
+      pinpoint::test::run_ranks(
+          ranks, [&](Processes& p) { got[static_cast<std::size_t>(p.rank())] = train_toy(shards, 1, &p); });
       for (const Result& r : got) {
         EXPECT_EQ(r.params, one.params) << shards << " shards over " << ranks << " ranks";
         EXPECT_EQ(r.diag.kl, one.diag.kl);

@@ -62,9 +62,10 @@ TEST(PpoUpdate, KlEarlyStopEndsTheEpochLoop) {
     RolloutStorage r(nn::PolicyNet<float>::kPixels, 5, nn::PolicyNet<float>::kHidden);
     toy.rollout(r, 4, 30, rng);
     const UpdateDiagnostics d = up.update(r);
-    std::printf("[ppo-early-stop] factor %.1f: epochs %d, steps %d, kl %.4f, stopped %d, "
-                "next clip %.3f\n", stop, d.epochs_run, d.minibatch_steps, d.kl,
-                d.early_stopped ? 1 : 0, d.next_clip);
+    std::printf(
+        "[ppo-early-stop] factor %.1f: epochs %d, steps %d, kl %.4f, stopped %d, "
+        "next clip %.3f\n",
+        stop, d.epochs_run, d.minibatch_steps, d.kl, d.early_stopped ? 1 : 0, d.next_clip);
     if (stop > 0.0) {
       EXPECT_TRUE(d.early_stopped);
       EXPECT_LT(d.minibatch_steps, 12);

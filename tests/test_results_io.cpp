@@ -56,7 +56,8 @@ TEST(ResultsIo, EpisodesCsvHasTheDocumentedColumns) {
   r.success = true;
   const std::string csv = episodes_csv({r});
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations,"
+            "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,"
+            "violations,"
             "fuel_opt_kg,fuel_ratio,optimal");
   // Without an optimum its three columns are empty; with one, fuel / optimum.
   EXPECT_NE(csv.find("\n7,0,0,0,0,0,0,1,1,-1,1,0.5,0.25,150,40,1,none,,,\n"), std::string::npos) << csv;
@@ -74,7 +75,8 @@ TEST(ResultsIo, EpisodesCsvAppendsTheNavigationErrorWhenThereIsOne) {
   r.nav_vel_err_mps = 0.125;
   const std::string csv = episodes_csv({r});
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations,"
+            "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,"
+            "violations,"
             "fuel_opt_kg,fuel_ratio,optimal,nav_pos_err_m,nav_vel_err_mps");
   EXPECT_NE(csv.find(",none,,,,1.5,0.125\n"), std::string::npos) << csv;
 }
@@ -95,9 +97,10 @@ TEST(ResultsIo, TrajectoryCsvRoundTripsAndBadRowsAreNamed) {
   const fs::path dir = fs::temp_directory_path() / "pinpoint_traj_io";
   fs::remove_all(dir);
   ensure_writable_dir(dir.string());
-  std::vector<TrajectoryRow> rows = {
-      {0.0, Vec3(1800, -20.5, 2300), Vec3(-90, 1, -25), 1500, Vec3(10, 20, 30), Vec3(10, 20, 30), -0.5, 3300.25, -25.125},
-      {0.2, Vec3(1782, -20.3, 2295), Vec3(-89.5, 1, -25.2), 1499.8, Vec3::Zero(), Vec3::Zero(), 0.0, std::nan(""), std::nan("")}};
+  std::vector<TrajectoryRow> rows = {{0.0, Vec3(1800, -20.5, 2300), Vec3(-90, 1, -25), 1500, Vec3(10, 20, 30),
+                                      Vec3(10, 20, 30), -0.5, 3300.25, -25.125},
+                                     {0.2, Vec3(1782, -20.3, 2295), Vec3(-89.5, 1, -25.2), 1499.8, Vec3::Zero(),
+                                      Vec3::Zero(), 0.0, std::nan(""), std::nan("")}};
   const std::string path = (dir / "t.csv").string();
   write_file_atomic(path, trajectory_csv(rows));
   const auto back = read_trajectory_csv(path);
@@ -111,7 +114,9 @@ TEST(ResultsIo, TrajectoryCsvRoundTripsAndBadRowsAreNamed) {
     read_trajectory_csv(path);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("t.csv:2: column 'vz_meas_mps' value 'oops' is not a number"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("t.csv:2: column 'vz_meas_mps' value 'oops' is not a number"),
+              std::string::npos)
+        << e.what();
   }
   write_file_atomic(path, "a,b\n1,2\n");
   EXPECT_THROW(read_trajectory_csv(path), InputError);
@@ -157,8 +162,15 @@ TEST(ResultsIo, ReplacingARunFolderRefusesWhatTheUserPutThere) {
   EXPECT_FALSE(fs::exists(out / "episodes.csv"));
   EXPECT_FALSE(fs::exists(out / "cells"));
   // Anything else in it is refused, and stays.
-  const char* const user[] = {".git/HEAD", ".env", "notes.txt", "trajectories/notes.txt", "frames/episode_0/mine.png",
-                              "cells/4/README", "campaign_1/notes.md", "episodes.csv.bak", "episode_3.csv"};
+  const char* const user[] = {".git/HEAD",
+                              ".env",
+                              "notes.txt",
+                              "trajectories/notes.txt",
+                              "frames/episode_0/mine.png",
+                              "cells/4/README",
+                              "campaign_1/notes.md",
+                              "episodes.csv.bak",
+                              "episode_3.csv"};
   for (const char* f : user) {
     fs::remove_all(out);
     put(out / "summary.json", "run");

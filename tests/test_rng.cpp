@@ -37,7 +37,12 @@ TEST(Rng, KnownFirstOutputsPinTheAlgorithm) {
   for (int i = 0; i < 10; ++i) {
     const uint64_t expect = rotl(s[1] * 5, 7) * 9;
     const uint64_t t = s[1] << 17;
-    s[2] ^= s[0]; s[3] ^= s[1]; s[1] ^= s[2]; s[0] ^= s[3]; s[2] ^= t; s[3] = rotl(s[3], 45);
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
     EXPECT_EQ(r.next_u64(), expect);
   }
   // splitmix64 reference value (Vigna's test vector for seed 0 after one increment).

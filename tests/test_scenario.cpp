@@ -42,10 +42,14 @@ TEST(Scenario, DrawsStayInsideTheSpecBoxAndFillIt) {
   double glo = 9, ghi = 0, mlo = 9, mhi = 0;
   int failures = 0, axis_count[3] = {0, 0, 0};
   for (const auto& x : s) {
-    rlo = rlo.cwiseMin(x.r0_m); rhi = rhi.cwiseMax(x.r0_m);
-    vlo = vlo.cwiseMin(x.v0_mps); vhi = vhi.cwiseMax(x.v0_mps);
-    glo = std::min(glo, x.g_scale); ghi = std::max(ghi, x.g_scale);
-    mlo = std::min(mlo, x.m0_scale); mhi = std::max(mhi, x.m0_scale);
+    rlo = rlo.cwiseMin(x.r0_m);
+    rhi = rhi.cwiseMax(x.r0_m);
+    vlo = vlo.cwiseMin(x.v0_mps);
+    vhi = vhi.cwiseMax(x.v0_mps);
+    glo = std::min(glo, x.g_scale);
+    ghi = std::max(ghi, x.g_scale);
+    mlo = std::min(mlo, x.m0_scale);
+    mhi = std::max(mhi, x.m0_scale);
     if (x.failure_axis >= 0) {
       ++failures;
       ++axis_count[x.failure_axis];
@@ -56,16 +60,22 @@ TEST(Scenario, DrawsStayInsideTheSpecBoxAndFillIt) {
     }
   }
   for (int i = 0; i < 3; ++i) {
-    EXPECT_GE(rlo[i], c.initial.r_min_m[i]); EXPECT_LT(rhi[i], c.initial.r_max_m[i]);
-    EXPECT_GE(vlo[i], c.initial.v_min_mps[i]); EXPECT_LT(vhi[i], c.initial.v_max_mps[i]);
+    EXPECT_GE(rlo[i], c.initial.r_min_m[i]);
+    EXPECT_LT(rhi[i], c.initial.r_max_m[i]);
+    EXPECT_GE(vlo[i], c.initial.v_min_mps[i]);
+    EXPECT_LT(vhi[i], c.initial.v_max_mps[i]);
     // filled: within 2 % of the box edges
     const double rw = c.initial.r_max_m[i] - c.initial.r_min_m[i];
     EXPECT_LT(rlo[i] - c.initial.r_min_m[i], 0.02 * rw);
     EXPECT_LT(c.initial.r_max_m[i] - rhi[i], 0.02 * rw);
     EXPECT_NEAR(axis_count[i], failures / 3.0, 0.1 * failures);
   }
-  EXPECT_GE(glo, 0.95); EXPECT_LT(ghi, 1.05); EXPECT_LT(glo, 0.955); EXPECT_GT(ghi, 1.045);
-  EXPECT_GE(mlo, 0.95); EXPECT_LT(mhi, 1.05);
+  EXPECT_GE(glo, 0.95);
+  EXPECT_LT(ghi, 1.05);
+  EXPECT_LT(glo, 0.955);
+  EXPECT_GT(ghi, 1.045);
+  EXPECT_GE(mlo, 0.95);
+  EXPECT_LT(mhi, 1.05);
   EXPECT_NEAR(failures, 2000, 150);
 }
 
@@ -99,7 +109,8 @@ TEST(Scenario, CsvRoundTrip) {
 
 TEST(Scenario, CsvErrorsNameLineColumnAndValue) {
   EXPECT_NE(error_of("id,x,y\n1,2,3\n").find(":1: header"), std::string::npos);
-  EXPECT_NE(error_of(kHeader + "0,1500,0,2300,-90,0,-25,1,1,-1\n").find(":2: 10 columns, expected 11"), std::string::npos);
+  EXPECT_NE(error_of(kHeader + "0,1500,0,2300,-90,0,-25,1,1,-1\n").find(":2: 10 columns, expected 11"),
+            std::string::npos);
   const std::string e = error_of(kHeader + "0,1500,0,2300,-90,0,-25,1,1,-1,1\n1,1500,zero,2300,-90,0,-25,1,1,-1,1\n");
   EXPECT_NE(e.find(":3: column 'y' value 'zero' is not a number"), std::string::npos) << e;
   EXPECT_NE(error_of(kHeader + "0,1500,0,2300,-90,0,-25,1,1,3,1\n").find("failure_axis"), std::string::npos);

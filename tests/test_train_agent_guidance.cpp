@@ -58,8 +58,8 @@ void expect_same_record(const EpisodeRecord& a, const EpisodeRecord& b) {
 
 // Flies episodes 0..count-1 of (seed, family) through fly_episode with AgentGuidance and
 // compares them with the collector's deterministic rollout and recording.
-void expect_reproduces_collector(const Config& world, const EnvironmentFactory& factory, const Agent& agent,
-                                 int count, bool expect_frames) {
+void expect_reproduces_collector(const Config& world, const EnvironmentFactory& factory, const Agent& agent, int count,
+                                 bool expect_frames) {
   const std::uint64_t seed = 11, family = 0x74657374ULL;
   Collector col(world, factory, agent.mode(), 1);
   const Collection c = col.collect(agent, seed, family, 0, count, true);
@@ -82,7 +82,8 @@ void expect_reproduces_collector(const Config& world, const EnvironmentFactory& 
     const RecordedEpisode& re = rec[static_cast<std::size_t>(e)];
     ASSERT_EQ(r.means.size(), re.size()) << "episode " << e;
     for (std::size_t k = 0; k < re.size(); ++k) {
-      for (int i = 0; i < 3; ++i) ASSERT_EQ(r.means[k][static_cast<std::size_t>(i)], re[k].mean[i]) << "episode " << e << " step " << k;
+      for (int i = 0; i < 3; ++i)
+        ASSERT_EQ(r.means[k][static_cast<std::size_t>(i)], re[k].mean[i]) << "episode " << e << " step " << k;
     }
     if (expect_frames) {
       EXPECT_EQ(r.frames, static_cast<int>(re.size()));

@@ -104,8 +104,9 @@ TEST(CollectionWire, TrainerOverTwoRanksMatchesOneProcessWithTheSameShards) {
   pinpoint::test::run_ranks(2, [&](Processes& p) {
     Trainer t(world, tc, 5, b, flat_environment_factory(world), &p);
     t.run(Budget{2, -1.0});
-    for (const auto& v : t.agent().params()) params[static_cast<std::size_t>(p.rank())].insert(
-        params[static_cast<std::size_t>(p.rank())].end(), v.value, v.value + v.size);
+    for (const auto& v : t.agent().params())
+      params[static_cast<std::size_t>(p.rank())].insert(params[static_cast<std::size_t>(p.rank())].end(), v.value,
+                                                        v.value + v.size);
   });
   EXPECT_EQ(params[0], one_params);
   EXPECT_EQ(params[1], one_params);
@@ -116,7 +117,8 @@ TEST(CollectionWire, TrainerOverTwoRanksMatchesOneProcessWithTheSameShards) {
   // More processes than shards is refused, naming the key.
   tc.ppo.shards = 1;
   try {
-    pinpoint::test::run_ranks(2, [&](Processes& p) { Trainer t(world, tc, 5, tmpdir("wire_refused"), flat_environment_factory(world), &p); });
+    pinpoint::test::run_ranks(
+        2, [&](Processes& p) { Trainer t(world, tc, 5, tmpdir("wire_refused"), flat_environment_factory(world), &p); });
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("update_shards = 1 with 2 processes"), std::string::npos) << e.what();

@@ -66,7 +66,7 @@ TEST(Collector, StoresTheHiddenStateEachStepStartedFrom) {
     // Recompute step by step from the stored inputs: h_prev(t+1) is the output of step t.
     StatePolicyNet<float> net = agent.state_policy;
     nn::Mat<float> x(kStateInputs, 1), v = nn::Mat<float>::Zero(2, 1), h = nn::Mat<float>::Zero(H, 1),
-        keep = nn::Mat<float>::Ones(1, 1);
+                                       keep = nn::Mat<float>::Ones(1, 1);
     for (int t = 0; t + 1 < c.storage.episode_length(e); ++t) {
       for (int i = 0; i < kStateInputs; ++i) x(i, 0) = c.storage.image(s0 + t)[i];
       net.forward(x, v, h, keep, 1, 1);

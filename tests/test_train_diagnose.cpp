@@ -69,7 +69,8 @@ TEST(Diagnose, ProfileCoversEveryStepAndMatchesTheTrainersEvaluation) {
 TEST(Diagnose, RefusesACheckpointWithoutAuxiliaryHead) {
   const Checkpoint ck = tiny_checkpoint(0.0, "noaux");
   try {
-    aux_profile(ck, "plain.bin", [](const Config& c) { return flat_environment_factory(c); }, 1, 1);
+    aux_profile(
+        ck, "plain.bin", [](const Config& c) { return flat_environment_factory(c); }, 1, 1);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("plain.bin: the checkpoint has no auxiliary state head"), std::string::npos);

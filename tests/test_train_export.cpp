@@ -29,8 +29,8 @@ TEST(Export, FlightReproducesTrainerActions) {
   Trainer t(world, tc, 3, dir, factory);
   t.run(Budget{1, -1.0});
   const Checkpoint ck = read_checkpoint(t.checkpoint_path());
-  const ExportResult r =
-      export_checkpoint(ck, t.checkpoint_path(), [&](const Config&) { return factory; }, 2, "test export");
+  const ExportResult r = export_checkpoint(
+      ck, t.checkpoint_path(), [&](const Config&) { return factory; }, 2, "test export");
   ASSERT_GT(r.float_errors.steps, 20);
   std::printf("float max action error %.3g, float->fixed %.3g over %ld steps\n", r.float_errors.max_error,
               r.fixed_errors.max_error, r.float_errors.steps);
@@ -73,7 +73,7 @@ TEST(Export, RejectsStateModeCheckpoints) {
   const auto dir = (std::filesystem::temp_directory_path() / "pinpoint_test_train_export_state").string();
   std::filesystem::remove_all(dir);
   Trainer t(world, test::tiny_train(Mode::kState), 3, dir, flat_environment_factory(world));
-  EXPECT_THROW(
-      (void)export_checkpoint(t.checkpoint(), "s", [](const Config& c) { return flat_environment_factory(c); }, 1, ""),
-      InputError);
+  EXPECT_THROW((void)export_checkpoint(
+                   t.checkpoint(), "s", [](const Config& c) { return flat_environment_factory(c); }, 1, ""),
+               InputError);
 }

@@ -300,7 +300,8 @@ TEST(Checkpoint, ChecksumFinitenessAndHugeCountsAreCheckedOnLoad) {
   EXPECT_NE(error(flipped).find("checksum mismatch"), std::string::npos) << error(flipped);
   // A NaN parameter with a valid checksum: refused as non-finite.
   ck.params[3] = std::numeric_limits<float>::quiet_NaN();
-  EXPECT_NE(error(serialise_checkpoint(ck)).find("parameter 3 of"), std::string::npos) << error(serialise_checkpoint(ck));
+  EXPECT_NE(error(serialise_checkpoint(ck)).find("parameter 3 of"), std::string::npos)
+      << error(serialise_checkpoint(ck));
   ck = t.checkpoint();
   ck.critic_stats[1] = std::numeric_limits<double>::infinity();
   EXPECT_NE(error(serialise_checkpoint(ck)).find("infinite"), std::string::npos);
@@ -350,7 +351,8 @@ TEST(TrainerResume, AReplacedTeacherCheckpointIsRefused) {
   EXPECT_NE(ck.train_toml.find("teacher_checksum = \""), std::string::npos);
   EXPECT_EQ(ck.train_toml.find("teacher_checksum = \"\""), std::string::npos) << "not recorded";
   // The same file resumes; another checkpoint under its name is refused.
-  EXPECT_NO_THROW((void)Trainer::resume(run, [](const Config& c) { return flat_environment_factory(c); }, 1));
+  EXPECT_NO_THROW((void)Trainer::resume(
+      run, [](const Config& c) { return flat_environment_factory(c); }, 1));
   {
     const std::string other = tmpdir("teacher_other");
     Trainer t(world, test::tiny_train(Mode::kState), 7, other, flat_environment_factory(world));
@@ -358,9 +360,11 @@ TEST(TrainerResume, AReplacedTeacherCheckpointIsRefused) {
     std::filesystem::copy_file(other + "/checkpoint.bin", teacher, std::filesystem::copy_options::overwrite_existing);
   }
   try {
-    (void)Trainer::resume(run, [](const Config& c) { return flat_environment_factory(c); }, 1);
+    (void)Trainer::resume(
+        run, [](const Config& c) { return flat_environment_factory(c); }, 1);
     FAIL() << "a replaced teacher was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the teacher checkpoint changed since the run started"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the teacher checkpoint changed since the run started"), std::string::npos)
+        << e.what();
   }
 }

@@ -24,7 +24,7 @@ void check_gradients(bool recurrent) {
   nn::test::fill_params(ps, rng, 0.3);
   const int T = 5, B = 2;
   nn::Mat<S> x(train::kStateInputs + 3, T * B), vec = nn::Mat<S>::Zero(2, T * B), h0(net.kHidden, B),
-      keep = nn::Mat<S>::Ones(T, B), w(3, T * B);
+                                                keep = nn::Mat<S>::Ones(T, B), w(3, T * B);
   nn::test::fill_normal(x, rng, 1.0);
   nn::test::fill_normal(h0, rng, 0.5);
   nn::test::fill_normal(w, rng, 1.0);
@@ -56,8 +56,8 @@ TEST(StatePolicy, FeedForwardAblationHasNoMemory) {
                  keep = nn::Mat<float>::Ones(T, B);
   const nn::Mat<float> h0a = nn::Mat<float>::Zero(ff.kHidden, B), h0b = nn::Mat<float>::Constant(ff.kHidden, B, 0.7f);
   const nn::Mat<float> a = ff.forward(x, vec, h0a, keep, T, B);
-  EXPECT_EQ(a, ff.forward(x, vec, h0b, keep, T, B));                       // h0 ignored
-  for (int t = 1; t < T; ++t) EXPECT_EQ(a.col(t), a.col(0));               // same input, same output
+  EXPECT_EQ(a, ff.forward(x, vec, h0b, keep, T, B));          // h0 ignored
+  for (int t = 1; t < T; ++t) EXPECT_EQ(a.col(t), a.col(0));  // same input, same output
   const nn::Mat<float> g = gru.forward(x, vec, h0a, keep, T, B);
   EXPECT_NE(g.col(0), g.col(T - 1));  // while the GRU carries its state along
 }

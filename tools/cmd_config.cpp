@@ -13,7 +13,8 @@ namespace pinpoint {
 
 void add_config_command(CLI::App& app) {
   auto file = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("config", "Print the complete configuration: the embedded defaults, or FILE checked and applied over them");
+  CLI::App* cmd = app.add_subcommand(
+      "config", "Print the complete configuration: the embedded defaults, or FILE checked and applied over them");
   cmd->add_option("--config", *file, "Configuration TOML to check and show");
   cmd->callback([file]() {
     const Config config = load_run_config(*file);

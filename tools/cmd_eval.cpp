@@ -69,7 +69,8 @@ void run_eval(const EvalOptions& o) {
   if (staged) record_run(out, config, o.seed, label);
 
   const auto [first, last] = rank_share(scenarios.size(), procs.rank(), procs.size());
-  const std::vector<Scenario> share(scenarios.begin() + static_cast<long>(first), scenarios.begin() + static_cast<long>(last));
+  const std::vector<Scenario> share(scenarios.begin() + static_cast<long>(first),
+                                    scenarios.begin() + static_cast<long>(last));
   const std::string of_rank0 = procs.size() > 1 ? " (rank 0's share of " + std::to_string(procs.size()) + ")" : "";
   ProgressLine progress("eval " + label + of_rank0, "episodes");
   BatchOptions bo;
@@ -124,8 +125,8 @@ void run_eval(const EvalOptions& o) {
   write_file_atomic((std::filesystem::path(out) / "summary.json").string(), summary_json(summary, label, o.seed));
   staged->commit();
   std::printf("%s", summary_table(summary, label).c_str());
-  std::printf("crossed z=0: %zu/%zu, with constraint violations: %zu; results in %s\n", summary.crossed, summary.episodes,
-              summary.with_violations, o.out.c_str());
+  std::printf("crossed z=0: %zu/%zu, with constraint violations: %zu; results in %s\n", summary.crossed,
+              summary.episodes, summary.with_violations, o.out.c_str());
 }
 
 }  // namespace
@@ -133,25 +134,35 @@ void run_eval(const EvalOptions& o) {
 void add_eval_command(CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* cmd = app.add_subcommand("eval", "Fly a Monte Carlo batch of landings and summarise the terminal errors");
-  cmd->add_option("--guidance", o->guidance,
-                  "Guidance law: zemzev (baseline, true state), adaptive (failure-identifying fuel-optimal re-planning, "
-                  "true state), zemzev-informed / adaptive-informed (the same told the failure: privileged teachers, not "
-                  "flight laws), trn-zemzev / trn-adaptive (ZEM/ZEV / the adaptive guidance on the terrain-relative navigation estimate) or policy (shipped weights or --weights)")
+  cmd->add_option(
+         "--guidance", o->guidance,
+         "Guidance law: zemzev (baseline, true state), adaptive (failure-identifying fuel-optimal re-planning, "
+         "true state), zemzev-informed / adaptive-informed (the same told the failure: privileged teachers, not "
+         "flight laws), trn-zemzev / trn-adaptive (ZEM/ZEV / the adaptive guidance on the terrain-relative navigation "
+         "estimate) or policy (shipped weights or --weights)")
       ->capture_default_str();
   cmd->add_option("--arith", o->arith, "Flight arithmetic of the policy: float or fixed")->capture_default_str();
   cmd->add_option("--weights", o->weights,
                   "Policy weights instead of the shipped header: a training checkpoint (OUT/checkpoint.bin of pinpoint "
-                  "train; image mode through the flight module; state mode and the image feed-forward ablation in the trainer's float forward pass) or a "
+                  "train; image mode through the flight module; state mode and the image feed-forward ablation in the "
+                  "trainer's float forward pass) or a "
                   "float weight blob (pinpoint export --blob)");
-  auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
-  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")->capture_default_str();
+  auto* sc = cmd->add_option("--scenarios", o->scenarios,
+                             "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
+  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")
+                 ->capture_default_str();
   sc->excludes(ep);
-  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->add_option("--config", o->config, "Configuration TOML (defaults: the embedded spec values)");
   cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->add_flag("--trajectories", o->trajectories, "Also write every episode's trajectory to OUT/trajectories/");
-  cmd->add_option("--save-frames", o->save_frames, "Episode ids whose camera frames go to OUT/frames/episode_<id>/frame_<k>.png (e.g. 0,3,5)")
+  cmd->add_option("--save-frames", o->save_frames,
+                  "Episode ids whose camera frames go to OUT/frames/episode_<id>/frame_<k>.png (e.g. 0,3,5)")
       ->delimiter(',');
   cmd->add_option("--optimal", o->optimal,
                   "Fuel optimum of each scenario for the fuel_opt_kg / fuel_ratio columns: compute (solve it here), "

@@ -79,7 +79,8 @@ nlohmann::json link_summary(const std::vector<LinkEpisodeStats>& eps, const HilO
   j["deadline_ms"] = h.deadline.count();
   j["steps"] = steps;
   j["injected"] = injected;
-  j["latency_us"] = {{"median", percentile(lat, 0.5)}, {"p99", percentile(lat, 0.99)},
+  j["latency_us"] = {{"median", percentile(lat, 0.5)},
+                     {"p99", percentile(lat, 0.99)},
                      {"max", lat.empty() ? 0.0 : *std::max_element(lat.begin(), lat.end())}};
   j["deadline_misses"] = misses;
   j["frames_lost"] = lost;
@@ -96,11 +97,13 @@ nlohmann::json link_summary(const std::vector<LinkEpisodeStats>& eps, const HilO
 
 std::string link_episodes_csv(const std::vector<LinkEpisodeStats>& eps) {
   std::ostringstream os;
-  os << "id,steps,injected,replies,lost,deadline_misses,repeated,rejected,status_bits,link_bits,fc_killed,fc_crashed,latency_median_us\n";
+  os << "id,steps,injected,replies,lost,deadline_misses,repeated,rejected,status_bits,link_bits,fc_killed,fc_crashed,"
+        "latency_median_us\n";
   for (const auto& e : eps) {
-    os << e.id << ',' << e.steps << ',' << e.injected << ',' << e.replies << ',' << e.lost << ',' << e.deadline_misses << ','
-       << e.repeated << ',' << e.rejected << ",0x" << std::hex << e.status_bits << ",0x" << e.link_bits << std::dec << ','
-       << (e.fc_killed ? 1 : 0) << ',' << (e.fc_crashed ? 1 : 0) << ',' << format_double(percentile(e.latency_us, 0.5)) << "\n";
+    os << e.id << ',' << e.steps << ',' << e.injected << ',' << e.replies << ',' << e.lost << ',' << e.deadline_misses
+       << ',' << e.repeated << ',' << e.rejected << ",0x" << std::hex << e.status_bits << ",0x" << e.link_bits
+       << std::dec << ',' << (e.fc_killed ? 1 : 0) << ',' << (e.fc_crashed ? 1 : 0) << ','
+       << format_double(percentile(e.latency_us, 0.5)) << "\n";
   }
   return os.str();
 }
@@ -111,7 +114,8 @@ struct RunResult {
 };
 
 RunResult run_one(const HilCliOptions& o, const Config& config, const EnvironmentFactory& make_env,
-                  const std::vector<Scenario>& scenarios, const HilOptions& h, const std::string& out, const std::string& label) {
+                  const std::vector<Scenario>& scenarios, const HilOptions& h, const std::string& out,
+                  const std::string& label) {
   ensure_writable_dir(out);  // inside the run's staging folder (run_hil)
   record_run(out, config, o.seed, "hil:" + label);
   auto sink = std::make_shared<LinkStatsSink>();
@@ -129,12 +133,14 @@ RunResult run_one(const HilCliOptions& o, const Config& config, const Environmen
   const std::string exe = "--flight-exe " + o.flight_exe + (o.runner.empty() ? "" : " (--runner " + o.runner + ")");
   const int64_t steps = r.link["steps"].get<int64_t>();
   if (steps > 0 && r.link["replies"].get<int64_t>() == 0) {
-    throw InputError(exe + ": the flight computer never answered (" + std::to_string(steps) + " of " + std::to_string(steps) +
-                     " steps missed their deadline" + (label == "none" ? "" : ", fault " + label) + ")");
+    throw InputError(exe + ": the flight computer never answered (" + std::to_string(steps) + " of " +
+                     std::to_string(steps) + " steps missed their deadline" +
+                     (label == "none" ? "" : ", fault " + label) + ")");
   }
   std::string bad_ids;
   for (const auto& e : eps) {
-    if (e.fc_crashed || e.fc_stuck) bad_ids += (bad_ids.empty() ? "" : ", ") + std::to_string(e.id) + (e.fc_stuck ? " (stopped reading)" : "");
+    if (e.fc_crashed || e.fc_stuck)
+      bad_ids += (bad_ids.empty() ? "" : ", ") + std::to_string(e.id) + (e.fc_stuck ? " (stopped reading)" : "");
   }
   if (!bad_ids.empty()) {
     throw InputError(exe + ": the flight computer crashed or stopped reading during the run" +
@@ -155,10 +161,12 @@ void run_hil(const HilCliOptions& o) {
   ::signal(SIGCHLD, SIG_DFL);
   const Config config = load_run_config(o.config);
   if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
-  if (o.threads < 1) throw InputError("--threads: must be >= 1 (one flight computer each), got " + std::to_string(o.threads));
+  if (o.threads < 1)
+    throw InputError("--threads: must be >= 1 (one flight computer each), got " + std::to_string(o.threads));
   if (o.deadline_ms <= 0) throw InputError("--deadline-ms: must be positive, got " + std::to_string(o.deadline_ms));
   if (!fs::exists(o.flight_exe)) throw InputError("--flight-exe: " + o.flight_exe + ": no such file");
-  if (fs::is_directory(o.flight_exe)) throw InputError("--flight-exe: " + o.flight_exe + ": is a folder, not a program");
+  if (fs::is_directory(o.flight_exe))
+    throw InputError("--flight-exe: " + o.flight_exe + ": is a folder, not a program");
   if (!fs::is_regular_file(o.flight_exe)) throw InputError("--flight-exe: " + o.flight_exe + ": not a regular file");
   // Under a --runner (qemu) the file is the emulator's input; alone it must be executable.
   if (o.runner.empty() && ::access(o.flight_exe.c_str(), X_OK) != 0) {
@@ -180,12 +188,16 @@ void run_hil(const HilCliOptions& o) {
   for (const std::string& w : flight_computer_args(flight_config(config, source), config.camera.size)) {
     h.process.argv.push_back(w);
   }
-  if (o.medium == "pipe") h.process.medium = LinkMedium::kPipe;
-  else if (o.medium == "pty") h.process.medium = LinkMedium::kPty;
-  else throw InputError("--link: unknown medium '" + o.medium + "' (known: pipe, pty)");
+  if (o.medium == "pipe")
+    h.process.medium = LinkMedium::kPipe;
+  else if (o.medium == "pty")
+    h.process.medium = LinkMedium::kPty;
+  else
+    throw InputError("--link: unknown medium '" + o.medium + "' (known: pipe, pty)");
   h.deadline = std::chrono::milliseconds(o.deadline_ms);
   if (o.inject_start < 0) throw InputError("--inject-start: must be >= 0, got " + std::to_string(o.inject_start));
-  if (o.inject_every < 0) throw InputError("--inject-every: must be >= 0 (0: once), got " + std::to_string(o.inject_every));
+  if (o.inject_every < 0)
+    throw InputError("--inject-every: must be >= 0 (0: once), got " + std::to_string(o.inject_every));
   h.fault = {parse_link_fault(o.inject), o.inject_start, o.inject_every, o.inject_param};
   const EnvironmentFactory make_env = environment_factory(config);  // the world, built once
 
@@ -198,20 +210,26 @@ void run_hil(const HilCliOptions& o) {
     const RunResult r = run_one(o, config, make_env, scenarios, h, staged.path(), link_fault_name(h.fault.kind));
     staged.commit();
     std::printf("%s", summary_table(r.summary, "hil " + o.arith).c_str());
-    std::printf("link: latency median %.0f us, p99 %.0f us, max %.0f us; deadline misses %lld, lost %lld, rejected %lld, repeated %lld -> %s\n",
-                r.link["latency_us"]["median"].get<double>(), r.link["latency_us"]["p99"].get<double>(),
-                r.link["latency_us"]["max"].get<double>(), static_cast<long long>(r.link["deadline_misses"].get<int64_t>()),
-                static_cast<long long>(r.link["frames_lost"].get<int64_t>()), static_cast<long long>(r.link["frames_rejected"].get<int64_t>()),
-                static_cast<long long>(r.link["frames_repeated"].get<int64_t>()), o.out.c_str());
+    std::printf(
+        "link: latency median %.0f us, p99 %.0f us, max %.0f us; deadline misses %lld, lost %lld, rejected %lld, "
+        "repeated %lld -> %s\n",
+        r.link["latency_us"]["median"].get<double>(), r.link["latency_us"]["p99"].get<double>(),
+        r.link["latency_us"]["max"].get<double>(), static_cast<long long>(r.link["deadline_misses"].get<int64_t>()),
+        static_cast<long long>(r.link["frames_lost"].get<int64_t>()),
+        static_cast<long long>(r.link["frames_rejected"].get<int64_t>()),
+        static_cast<long long>(r.link["frames_repeated"].get<int64_t>()), o.out.c_str());
     return;
   }
   // The campaign: a clean run, then every fault kind in turn on the same scenarios.
   std::vector<LinkFault> kinds = {LinkFault::kNone};
   for (LinkFault f : all_link_faults()) kinds.push_back(f);
   std::ostringstream csv;
-  csv << "fault,episodes,crossed,success_rate,pos_err_mean_m,vel_err_mean_ms,injected,frames_lost,frames_rejected,frames_repeated,"
+  csv << "fault,episodes,crossed,success_rate,pos_err_mean_m,vel_err_mean_ms,injected,frames_lost,frames_rejected,"
+         "frames_repeated,"
          "deadline_misses,fc_crashed_episodes,fc_killed_episodes,status_bits_seen,link_bits_seen,latency_median_us\n";
-  std::printf("| fault | episodes | crossed | success | pos mean | vel mean | injected | lost | rejected | repeated | FC crashed | status bits | link bits |\n");
+  std::printf(
+      "| fault | episodes | crossed | success | pos mean | vel mean | injected | lost | rejected | repeated | FC "
+      "crashed | status bits | link bits |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (LinkFault f : kinds) {
     HilOptions hf = h;
@@ -219,17 +237,21 @@ void run_hil(const HilCliOptions& o) {
     const std::string name = link_fault_name(f);
     const RunResult r = run_one(o, config, make_env, scenarios, hf, (fs::path(staged.path()) / name).string(), name);
     const auto& L = r.link;
-    csv << name << ',' << r.summary.episodes << ',' << r.summary.crossed << ',' << format_double(r.summary.success_rate) << ','
-        << format_double(r.summary.pos_err_m.mean) << ',' << format_double(r.summary.vel_err_mps.mean) << ',' << L["injected"] << ','
-        << L["frames_lost"] << ',' << L["frames_rejected"] << ',' << L["frames_repeated"] << ',' << L["deadline_misses"] << ','
-        << L["fc_crashed_episodes"] << ',' << L["fc_killed_episodes"] << ',' << L["status_bits_seen"] << ',' << L["link_bits_seen"]
-        << ',' << format_double(L["latency_us"]["median"].get<double>()) << "\n";
-    std::printf("| %s | %zu | %zu | %.0f%% | %.2f m | %.2f m/s | %lld | %lld | %lld | %lld | %lld | 0x%x | 0x%x |\n", name.c_str(),
-                r.summary.episodes, r.summary.crossed, 100.0 * r.summary.success_rate, r.summary.pos_err_m.mean,
-                r.summary.vel_err_mps.mean, static_cast<long long>(L["injected"].get<int64_t>()),
-                static_cast<long long>(L["frames_lost"].get<int64_t>()), static_cast<long long>(L["frames_rejected"].get<int64_t>()),
-                static_cast<long long>(L["frames_repeated"].get<int64_t>()), static_cast<long long>(L["fc_crashed_episodes"].get<int64_t>()),
-                L["status_bits_seen"].get<uint32_t>(), L["link_bits_seen"].get<uint32_t>());
+    csv << name << ',' << r.summary.episodes << ',' << r.summary.crossed << ',' << format_double(r.summary.success_rate)
+        << ',' << format_double(r.summary.pos_err_m.mean) << ',' << format_double(r.summary.vel_err_mps.mean) << ','
+        << L["injected"] << ',' << L["frames_lost"] << ',' << L["frames_rejected"] << ',' << L["frames_repeated"] << ','
+        << L["deadline_misses"] << ',' << L["fc_crashed_episodes"] << ',' << L["fc_killed_episodes"] << ','
+        << L["status_bits_seen"] << ',' << L["link_bits_seen"] << ','
+        << format_double(L["latency_us"]["median"].get<double>()) << "\n";
+    std::printf("| %s | %zu | %zu | %.0f%% | %.2f m | %.2f m/s | %lld | %lld | %lld | %lld | %lld | 0x%x | 0x%x |\n",
+                name.c_str(), r.summary.episodes, r.summary.crossed, 100.0 * r.summary.success_rate,
+                r.summary.pos_err_m.mean, r.summary.vel_err_mps.mean,
+                static_cast<long long>(L["injected"].get<int64_t>()),
+                static_cast<long long>(L["frames_lost"].get<int64_t>()),
+                static_cast<long long>(L["frames_rejected"].get<int64_t>()),
+                static_cast<long long>(L["frames_repeated"].get<int64_t>()),
+                static_cast<long long>(L["fc_crashed_episodes"].get<int64_t>()), L["status_bits_seen"].get<uint32_t>(),
+                L["link_bits_seen"].get<uint32_t>());
     std::fflush(stdout);
   }
   write_file_atomic((fs::path(staged.path()) / "campaign.csv").string(), csv.str());
@@ -240,25 +262,36 @@ void run_hil(const HilCliOptions& o) {
 
 void add_hil_command(CLI::App& app) {
   auto o = std::make_shared<HilCliOptions>();
-  CLI::App* cmd = app.add_subcommand("hil", "Fly episodes against a separate flight-computer process over the framed link (the rig)");
-  cmd->add_option("--flight-exe", o->flight_exe, "Flight-computer program (build/release/bin/flight_computer, or the aarch64 one)")->required();
-  cmd->add_option("--runner", o->runner, "Emulator command in front of it, e.g. \"qemu-aarch64 -L /usr/aarch64-linux-gnu\"");
+  CLI::App* cmd = app.add_subcommand(
+      "hil", "Fly episodes against a separate flight-computer process over the framed link (the rig)");
+  cmd->add_option("--flight-exe", o->flight_exe,
+                  "Flight-computer program (build/release/bin/flight_computer, or the aarch64 one)")
+      ->required();
+  cmd->add_option("--runner", o->runner,
+                  "Emulator command in front of it, e.g. \"qemu-aarch64 -L /usr/aarch64-linux-gnu\"");
   cmd->add_option("--arith", o->arith, "Flight arithmetic: float or fixed")->capture_default_str();
-  cmd->add_option("--link", o->medium, "Link medium: pipe (stdin/stdout) or pty (pseudo-terminal)")->capture_default_str();
+  cmd->add_option("--link", o->medium, "Link medium: pipe (stdin/stdout) or pty (pseudo-terminal)")
+      ->capture_default_str();
   auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV");
-  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")->capture_default_str();
+  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")
+                 ->capture_default_str();
   sc->excludes(ep);
   cmd->add_option("--seed", o->seed, "Master seed")->capture_default_str()->check(non_negative_integer());
   cmd->add_option("--config", o->config, "Configuration TOML");
   cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads, one flight computer each")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--threads", o->threads, "Worker threads, one flight computer each")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->add_option("--deadline-ms", o->deadline_ms, "Reply deadline per guidance step [ms]")->capture_default_str();
-  cmd->add_option("--inject", o->inject,
-                  "Fault: none, crc, drop, duplicate, out_of_order, delay, truncate, nan_payload, garbage_payload, stall, kill")
+  cmd->add_option(
+         "--inject", o->inject,
+         "Fault: none, crc, drop, duplicate, out_of_order, delay, truncate, nan_payload, garbage_payload, stall, kill")
       ->capture_default_str();
-  cmd->add_option("--inject-start", o->inject_start, "First step of each episode with the fault")->capture_default_str();
+  cmd->add_option("--inject-start", o->inject_start, "First step of each episode with the fault")
+      ->capture_default_str();
   cmd->add_option("--inject-every", o->inject_every, "Then every N steps (0: once)")->capture_default_str();
-  cmd->add_option("--inject-param", o->inject_param, "Delay [ms] or stall length [steps] (0: default 50 ms / 5 steps)")->capture_default_str();
+  cmd->add_option("--inject-param", o->inject_param, "Delay [ms] or stall length [steps] (0: default 50 ms / 5 steps)")
+      ->capture_default_str();
   cmd->add_option("--campaign", o->campaign, "'all': a clean run, then every fault kind in turn; OUT/campaign.csv");
   cmd->callback([o]() { run_hil(*o); });
 }

@@ -79,7 +79,9 @@ void run_nav_profile(const NavProfileOptions& o) {
   const auto map = nav::reference_map_for(*world);
   const std::vector<Scenario> scenarios = sample_scenarios(base, o.seed, o.episodes);
   std::vector<nav::NavProfile> profiles;
-  std::string landing = "| frame | pos mean [m] | vel mean [m/s] | nav pos at touchdown, mean [m] | nav vel at touchdown, mean [m/s] | crossed |\n|---|---|---|---|---|---|\n";
+  std::string landing =
+      "| frame | pos mean [m] | vel mean [m/s] | nav pos at touchdown, mean [m] | nav vel at touchdown, mean [m/s] | "
+      "crossed |\n|---|---|---|---|---|---|\n";
   for (const int n : o.sizes) {
     auto w = std::make_shared<World>(*world);  // same terrain and renderer, frames of n x n
     w->config.camera.size = n;
@@ -91,10 +93,11 @@ void run_nav_profile(const NavProfileOptions& o) {
     bo.threads = o.threads;
     bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
     const auto records = run_batch(
-        scenarios, o.seed, environment_factory(w), [&]() { return std::make_unique<LoggedTrn>(map, c, &logs, &mutex); }, bo);
+        scenarios, o.seed, environment_factory(w), [&]() { return std::make_unique<LoggedTrn>(map, c, &logs, &mutex); },
+        bo);
     progress.finish();
-    nav::NavProfile p(c.target.height_above_ground_m, c.initial.r_max_m.z() + c.target.height_above_ground_m + 250.0, o.band_m, n,
-                      c.camera.sensor_mm / c.camera.focal_mm);
+    nav::NavProfile p(c.target.height_above_ground_m, c.initial.r_max_m.z() + c.target.height_above_ground_m + 250.0,
+                      o.band_m, n, c.camera.sensor_mm / c.camera.focal_mm);
     for (const auto& [id, steps] : logs) {
       for (const nav::NavStep& s : steps) p.add(s);
     }
@@ -109,7 +112,8 @@ void run_nav_profile(const NavProfileOptions& o) {
       crossed += r.crossed ? 1 : 0;
     }
     char buf[256];
-    std::snprintf(buf, sizeof buf, "| %d px | %.2f | %.3f | %.2f | %.3f | %zu/%zu |\n", n, pos, vel, npos, nvel, crossed, records.size());
+    std::snprintf(buf, sizeof buf, "| %d px | %.2f | %.3f | %.2f | %.3f | %zu/%zu |\n", n, pos, vel, npos, nvel,
+                  crossed, records.size());
     landing += buf;
   }
   const std::filesystem::path out(o.out);
@@ -125,14 +129,21 @@ void run_nav_profile(const NavProfileOptions& o) {
 
 void add_nav_profile_command(CLI::App& app) {
   auto o = std::make_shared<NavProfileOptions>();
-  CLI::App* cmd = app.add_subcommand("nav-profile", "Terrain-relative navigation error against altitude (trn-zemzev episodes, several frame sizes)");
-  cmd->add_option("--sizes", o->sizes, "Frame sizes N (N x N pixels), e.g. 16,64,256")->delimiter(',')->capture_default_str();
+  CLI::App* cmd = app.add_subcommand(
+      "nav-profile", "Terrain-relative navigation error against altitude (trn-zemzev episodes, several frame sizes)");
+  cmd->add_option("--sizes", o->sizes, "Frame sizes N (N x N pixels), e.g. 16,64,256")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--episodes", o->episodes, "Episodes per frame size")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->add_option("--band", o->band_m, "Altitude band width [m]")->capture_default_str();
   cmd->add_option("--config", o->config, "Configuration TOML (defaults: the embedded spec values)");
   cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->callback([o]() { run_nav_profile(*o); });
 }
 

@@ -60,13 +60,19 @@ void add_optimal_command(CLI::App& app) {
   auto o = std::make_shared<OptimalCmdOptions>();
   CLI::App* cmd = app.add_subcommand(
       "optimal", "Solve the fuel-optimal descent of every scenario (lossless convexification, GLPK): OUT/optimal.csv");
-  auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
-  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of scenarios drawn from the configuration")->capture_default_str();
+  auto* sc = cmd->add_option("--scenarios", o->scenarios,
+                             "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
+  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of scenarios drawn from the configuration")
+                 ->capture_default_str();
   sc->excludes(ep);
-  cmd->add_option("--seed", o->seed, "Master seed of the scenario draws (as pinpoint eval)")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--seed", o->seed, "Master seed of the scenario draws (as pinpoint eval)")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->add_option("--config", o->config, "Configuration TOML (defaults: the embedded spec values)");
   cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->add_option("--nodes", o->nodes, "Intervals of the discretisation")->capture_default_str();
   cmd->callback([o]() { run_optimal(*o); });
 }

@@ -36,7 +36,8 @@ struct RenderOptions {
 
 void run_render(const RenderOptions& o) {
   Config config = load_run_config(o.config);
-  if (o.size < 0 || o.size > 512) throw InputError("--size: must be in [1, 512] (0: camera.size), got " + std::to_string(o.size));
+  if (o.size < 0 || o.size > 512)
+    throw InputError("--size: must be in [1, 512] (0: camera.size), got " + std::to_string(o.size));
   if (o.companion > 4096) throw InputError("--companion: at most 4096 px, got " + std::to_string(o.companion));
   if (o.scale > 64) throw InputError("--scale: at most 64, got " + std::to_string(o.scale));
   if (o.size > 0) config.camera.size = o.size;
@@ -90,7 +91,8 @@ void run_render(const RenderOptions& o) {
   PinholeCamera hi = cam;
   hi.size = o.companion;
   RenderScratch scratch;
-  std::vector<float> px(static_cast<size_t>(cam.size) * cam.size), px_hi(static_cast<size_t>(std::max(0, o.companion)) * std::max(0, o.companion));
+  std::vector<float> px(static_cast<size_t>(cam.size) * cam.size),
+      px_hi(static_cast<size_t>(std::max(0, o.companion)) * std::max(0, o.companion));
   int written = 0;
   for (size_t k = 0; k < positions.size(); k += static_cast<size_t>(o.every)) {
     char name[32];
@@ -111,14 +113,19 @@ void run_render(const RenderOptions& o) {
 
 void add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* cmd = app.add_subcommand("render", "Render a descent's camera frames (any resolution) and high-resolution companions to PNG");
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render a descent's camera frames (any resolution) and high-resolution companions to PNG");
   cmd->add_option("--config", o->config, "Configuration TOML");
-  cmd->add_option("--guidance", o->guidance, "Guidance law flying the descent: zemzev or policy")->capture_default_str();
+  cmd->add_option("--guidance", o->guidance, "Guidance law flying the descent: zemzev or policy")
+      ->capture_default_str();
   cmd->add_option("--scenarios", o->scenarios, "Scenario CSV to take the episode from (by --id)");
-  cmd->add_option("--id", o->id, "Episode id: index of the seeded draw, or the id in --scenarios")->capture_default_str();
+  cmd->add_option("--id", o->id, "Episode id: index of the seeded draw, or the id in --scenarios")
+      ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Master seed")->capture_default_str()->check(non_negative_integer());
   cmd->add_option("--trajectory", o->trajectory, "Replay a trajectory CSV written by `pinpoint sim` instead of flying");
-  cmd->add_option("--at", o->at, "Render one frame from this position x,y,z [m, target frame]")->delimiter(',')->expected(3);
+  cmd->add_option("--at", o->at, "Render one frame from this position x,y,z [m, target frame]")
+      ->delimiter(',')
+      ->expected(3);
   cmd->add_option("--size", o->size, "Frame size N (default: camera.size of the configuration)");
   cmd->add_option("--companion", o->companion, "Size of the companion frames (0: none)")->capture_default_str();
   cmd->add_option("--renderer", o->renderer, "Render path: fast or reference (default: camera.renderer)");

@@ -43,19 +43,22 @@ void run_sim(const SimOptions& o) {
   std::vector<TrajectoryRow> rows;
   const EpisodeRecord r = fly_episode(*env, *guidance, scenario, episode_noise_seed(o.seed, scenario.id), &rows);
   write_file_atomic(o.out, trajectory_csv(rows));
-  std::printf("episode %lld: pos_err %.3f m, vel_err %.3f m/s, fuel %.2f kg, tf %.2f s, success %d, violations %s -> %s\n",
-              static_cast<long long>(scenario.id), r.pos_err_m, r.vel_err_mps, r.fuel_kg, r.tf_s, r.success ? 1 : 0,
-              violation_names(r.violations).c_str(), o.out.c_str());
+  std::printf(
+      "episode %lld: pos_err %.3f m, vel_err %.3f m/s, fuel %.2f kg, tf %.2f s, success %d, violations %s -> %s\n",
+      static_cast<long long>(scenario.id), r.pos_err_m, r.vel_err_mps, r.fuel_kg, r.tf_s, r.success ? 1 : 0,
+      violation_names(r.violations).c_str(), o.out.c_str());
 }
 
 }  // namespace
 
 void add_sim_command(CLI::App& app) {
   auto o = std::make_shared<SimOptions>();
-  CLI::App* cmd = app.add_subcommand("sim", "Fly one episode and write its trajectory (one row per guidance step) as CSV");
+  CLI::App* cmd =
+      app.add_subcommand("sim", "Fly one episode and write its trajectory (one row per guidance step) as CSV");
   cmd->add_option("--guidance", o->guidance, "Guidance law: zemzev")->capture_default_str();
   cmd->add_option("--scenarios", o->scenarios, "Scenario CSV to take the episode from (by --id)");
-  cmd->add_option("--id", o->id, "Episode id: index of the seeded draw, or the id in --scenarios")->capture_default_str();
+  cmd->add_option("--id", o->id, "Episode id: index of the seeded draw, or the id in --scenarios")
+      ->capture_default_str();
   cmd->add_option("--seed", o->seed, "Master seed")->capture_default_str()->check(non_negative_integer());
   cmd->add_option("--config", o->config, "Configuration TOML");
   cmd->add_option("--out", o->out, "Trajectory CSV to write")->required();

@@ -43,7 +43,8 @@ struct Axis {
 Axis parse_axis(const std::string& text, const char* option) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) {
-    throw InputError(std::string(option) + ": '" + text + "' is not SECTION.KEY=V1,V2,... (e.g. camera.sun_elevation_deg=10,20,30)");
+    throw InputError(std::string(option) + ": '" + text +
+                     "' is not SECTION.KEY=V1,V2,... (e.g. camera.sun_elevation_deg=10,20,30)");
   }
   Axis a{text.substr(0, eq), {}};
   std::stringstream ss(text.substr(eq + 1));
@@ -52,7 +53,8 @@ Axis parse_axis(const std::string& text, const char* option) {
     if (v.empty()) throw InputError(std::string(option) + ": empty value in '" + text + "'");
     a.values.push_back(v);
   }
-  if (a.values.size() > 64) throw InputError(std::string(option) + ": at most 64 values per parameter, got " + std::to_string(a.values.size()));
+  if (a.values.size() > 64)
+    throw InputError(std::string(option) + ": at most 64 values per parameter, got " + std::to_string(a.values.size()));
   return a;
 }
 
@@ -82,18 +84,21 @@ std::vector<Cell> make_cells(const Config& base, const std::vector<Axis>& axes) 
 std::string csv_header(const std::vector<Axis>& axes) {
   std::string h = "cell";
   for (size_t i = 0; i < axes.size(); ++i) h += ",param_" + std::to_string(i + 1) + ",value_" + std::to_string(i + 1);
-  return h + ",episodes,landed,success_rate,pos_err_mean_m,pos_err_max_m,vel_err_mean_mps,vel_err_max_mps,fuel_mean_kg\n";
+  return h +
+         ",episodes,landed,success_rate,pos_err_mean_m,pos_err_max_m,vel_err_mean_mps,vel_err_max_mps,fuel_mean_kg\n";
 }
 
-std::string csv_row(size_t index, const std::vector<Axis>& axes, const Cell& cell, const std::vector<EpisodeRecord>& records) {
+std::string csv_row(size_t index, const std::vector<Axis>& axes, const Cell& cell,
+                    const std::vector<EpisodeRecord>& records) {
   const Summary s = summarize(records);
   size_t landed = 0;
   for (const EpisodeRecord& r : records) landed += r.success ? 1 : 0;
   std::string row = std::to_string(index);
   for (size_t i = 0; i < axes.size(); ++i) row += "," + axes[i].key + "," + cell.values[i];
   row += "," + std::to_string(s.episodes) + "," + std::to_string(landed) + "," + format_double(s.success_rate) + "," +
-         format_double(s.pos_err_m.mean) + "," + format_double(s.pos_err_m.max) + "," + format_double(s.vel_err_mps.mean) + "," +
-         format_double(s.vel_err_mps.max) + "," + format_double(s.fuel_kg.mean) + "\n";
+         format_double(s.pos_err_m.mean) + "," + format_double(s.pos_err_m.max) + "," +
+         format_double(s.vel_err_mps.mean) + "," + format_double(s.vel_err_mps.max) + "," +
+         format_double(s.fuel_kg.mean) + "\n";
   return row;
 }
 
@@ -115,7 +120,8 @@ void draw_figure(const std::string& out) {
   // python3 comes first on the PATH.
   const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out + "/sweep.csv' '" + out + "/sweep.png' >&2";
   if (std::system(cmd.c_str()) != 0) {
-    std::fprintf(stderr, "sweep: no figure (/usr/bin/python3 with matplotlib: python3-matplotlib): run %s\n", cmd.c_str());
+    std::fprintf(stderr, "sweep: no figure (/usr/bin/python3 with matplotlib: python3-matplotlib): run %s\n",
+                 cmd.c_str());
   }
 }
 
@@ -147,31 +153,39 @@ void run_sweep(const SweepOptions& o) {
     const Summary s = summarize(records);
     std::string what;
     for (size_t k = 0; k < axes.size(); ++k) what += (k ? ", " : "") + axes[k].key + " = " + cells[i].values[k];
-    progress.note(what + ": " + format_double(100.0 * s.success_rate) + " % landed, " + format_double(s.pos_err_m.mean) + " m, " +
-                  format_double(s.vel_err_mps.mean) + " m/s");
+    progress.note(what + ": " + format_double(100.0 * s.success_rate) + " % landed, " +
+                  format_double(s.pos_err_m.mean) + " m, " + format_double(s.vel_err_mps.mean) + " m/s");
   }
   progress.finish();
   write_file_atomic((std::filesystem::path(staged.path()) / "sweep.csv").string(), csv);
   staged.commit();
   draw_figure(o.out);
-  std::printf("sweep: %zu cells x %zu episodes; results in %s/sweep.csv\n", cells.size(), scenarios.size(), o.out.c_str());
+  std::printf("sweep: %zu cells x %zu episodes; results in %s/sweep.csv\n", cells.size(), scenarios.size(),
+              o.out.c_str());
 }
 
 }  // namespace
 
 void add_sweep_command(CLI::App& app) {
   auto o = std::make_shared<SweepOptions>();
-  CLI::App* cmd = app.add_subcommand("sweep", "Fly one guidance over a grid of one or two configuration values (the operating envelope)");
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "Fly one guidance over a grid of one or two configuration values (the operating envelope)");
   cmd->add_option("--guidance", o->guidance, "Guidance law, as pinpoint eval --guidance")->capture_default_str();
   cmd->add_option("--arith", o->arith, "Flight arithmetic of the policy: float or fixed")->capture_default_str();
   cmd->add_option("--weights", o->weights, "Policy weights instead of the shipped header (as pinpoint eval)");
-  cmd->add_option("--param", o->params, "A swept key and its values, SECTION.KEY=V1,V2,... (once or twice: a grid)")->required();
+  cmd->add_option("--param", o->params, "A swept key and its values, SECTION.KEY=V1,V2,... (once or twice: a grid)")
+      ->required();
   cmd->add_option("--set", o->sets, "A key fixed in every cell, SECTION.KEY=VALUE (repeatable)");
-  cmd->add_option("--episodes", o->episodes, "Episodes per cell (the same scenarios in every cell)")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--episodes", o->episodes, "Episodes per cell (the same scenarios in every cell)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->add_option("--config", o->config, "Configuration TOML (defaults: the embedded spec values)");
   cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->callback([o]() { run_sweep(*o); });
 }
 

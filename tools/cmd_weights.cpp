@@ -29,10 +29,11 @@ void add_weights_command(CLI::App& app) {
     std::string out, blob;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand(
-      "weights", "Write a flight weight header (float + quantised int16, hashed)");
+  CLI::App* cmd = app.add_subcommand("weights", "Write a flight weight header (float + quantised int16, hashed)");
   cmd->add_flag("--random", opt->random, "Seeded random weights (until trained weights exist)");
-  cmd->add_option("--seed", opt->seed, "Seed of the random weight set")->capture_default_str()->check(non_negative_integer());
+  cmd->add_option("--seed", opt->seed, "Seed of the random weight set")
+      ->capture_default_str()
+      ->check(non_negative_integer());
   cmd->add_option("--out", opt->out, "Output header, e.g. flight/generated/random_seed1.hpp");
   cmd->add_flag("--shipped", opt->shipped, "The shipped weights (flight/generated/shipped_weights.hpp)");
   cmd->add_option("--blob", opt->blob, "With --shipped: write its float weight blob (eval --weights FILE)");
@@ -52,15 +53,15 @@ void add_weights_command(CLI::App& app) {
       throw InputError("weights: give --random --seed S --out HEADER, or --shipped --blob FILE");
     }
     const auto blob = ground::weights_export::random_weights(opt->seed);
-    const std::string provenance = "pinpoint weights --random --seed " +
-                                   std::to_string(opt->seed) + " --out " + opt->out;
+    const std::string provenance =
+        "pinpoint weights --random --seed " + std::to_string(opt->seed) + " --out " + opt->out;
     try {
       ground::weights_export::write_weights_header(opt->out, *blob, provenance);
     } catch (const std::runtime_error& e) {
       throw InputError(e.what());
     }
-    std::printf("weights: wrote %s (namespace pinpoint::flight::generated::%s)\n",
-                opt->out.c_str(), ground::weights_export::header_name_for(opt->out).c_str());
+    std::printf("weights: wrote %s (namespace pinpoint::flight::generated::%s)\n", opt->out.c_str(),
+                ground::weights_export::header_name_for(opt->out).c_str());
   });
 }
 

@@ -12,7 +12,7 @@ build_pkgs=(g++ cmake ninja-build pkg-config libeigen3-dev libembree-dev libopen
 test_pkgs=(g++-aarch64-linux-gnu g++-powerpc-linux-gnu g++-sparc64-linux-gnu g++-12-multilib-sparc64-linux-gnu
   gcc-arm-none-eabi libnewlib-arm-none-eabi
   libstdc++-arm-none-eabi-newlib qemu-user
-  qemu-system-arm valgrind
+  qemu-system-arm valgrind clang-format-14
   python3-dev python3-pybind11 python3-numpy python3-pytest)  # the Python module (python/) and its pytest suites
 pkgs=("${build_pkgs[@]}")
 if [ "$group" = test ]; then pkgs+=("${test_pkgs[@]}"); fi

@@ -33,9 +33,12 @@ std::string argument_mismatch(pinpoint::Processes& procs, int argc, char** argv)
     const std::vector<std::string> a = split(all[0]), b = split(all[r]);
     std::size_t k = 0;
     while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
-    auto arg = [](const std::vector<std::string>& v, std::size_t i) { return i < v.size() ? "'" + v[i] + "'" : std::string("(none)"); };
-    return "rank " + std::to_string(r) + " was started with other arguments than rank 0 (argument " + std::to_string(k + 1) +
-           ": " + arg(b, k) + " against " + arg(a, k) + "); start every rank with the same command";
+    auto arg = [](const std::vector<std::string>& v, std::size_t i) {
+      return i < v.size() ? "'" + v[i] + "'" : std::string("(none)");
+    };
+    return "rank " + std::to_string(r) + " was started with other arguments than rank 0 (argument " +
+           std::to_string(k + 1) + ": " + arg(b, k) + " against " + arg(a, k) +
+           "); start every rank with the same command";
   }
   return "";
 }
@@ -44,8 +47,10 @@ int run(int argc, char** argv) {
   pinpoint::set_invocation(argc, argv);
   pinpoint::Processes& procs = pinpoint::processes();
   if (procs.size() > 1 && (argc < 2 || (std::strcmp(argv[1], "eval") != 0 && std::strcmp(argv[1], "train") != 0))) {
-    std::fprintf(stderr, "pinpoint: error%s: %d processes were started, but only eval and train split their work over "
-                 "MPI ranks; run '%s' as one process\n", pinpoint::rank_suffix(), procs.size(), argc > 1 ? argv[1] : "");
+    std::fprintf(stderr,
+                 "pinpoint: error%s: %d processes were started, but only eval and train split their work over "
+                 "MPI ranks; run '%s' as one process\n",
+                 pinpoint::rank_suffix(), procs.size(), argc > 1 ? argv[1] : "");
     return 2;
   }
   if (procs.size() > 1) {

@@ -8,15 +8,22 @@ namespace pinpoint {
 
 std::string format_duration(double s) {
   char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.0fs", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  else std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s) / 3600, (static_cast<int>(s) % 3600) / 60);
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.0fs", s);
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s) / 3600, (static_cast<int>(s) % 3600) / 60);
   return buf;
 }
 
 ProgressLine::ProgressLine(std::string label, std::string unit, bool show_rate)
-    : label_(std::move(label)), unit_(std::move(unit)), start_(std::chrono::steady_clock::now()), last_draw_(start_),
-      show_rate_(show_rate), tty_(::isatty(STDERR_FILENO) != 0) {}
+    : label_(std::move(label)),
+      unit_(std::move(unit)),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_),
+      show_rate_(show_rate),
+      tty_(::isatty(STDERR_FILENO) != 0) {}
 
 void ProgressLine::update(size_t done, size_t total, const std::string& extra) {
   const auto now = std::chrono::steady_clock::now();
@@ -34,8 +41,8 @@ void ProgressLine::update(size_t done, size_t total, const std::string& extra) {
   char rate_text[64] = "";
   if (show_rate_) std::snprintf(rate_text, sizeof rate_text, "  %.1f %s/s", rate, unit_.c_str());
   std::fprintf(stderr, "%s%s %zu/%zu %s%s  elapsed %s  ETA %s%s%s", tty_ ? "\r\033[K" : "", label_.c_str(), done, total,
-               unit_.c_str(), rate_text, format_duration(elapsed).c_str(), done > 0 ? format_duration(eta).c_str() : "?",
-               extra.empty() ? "" : "  ", extra.c_str());
+               unit_.c_str(), rate_text, format_duration(elapsed).c_str(),
+               done > 0 ? format_duration(eta).c_str() : "?", extra.empty() ? "" : "  ", extra.c_str());
   if (!tty_) std::fprintf(stderr, "\n");
   std::fflush(stderr);
   drawn_ = true;

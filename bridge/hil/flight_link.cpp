@@ -44,7 +44,8 @@ void FlightLink::start() {
   int master = -1;
   std::string slave_name;
   if (spec_.medium == LinkMedium::kPipe) {
-    if (::pipe2(in_pipe, O_CLOEXEC) != 0 || ::pipe2(out_pipe, O_CLOEXEC) != 0) throw InputError(std::string("cannot create pipes: ") + std::strerror(errno));
+    if (::pipe2(in_pipe, O_CLOEXEC) != 0 || ::pipe2(out_pipe, O_CLOEXEC) != 0)
+      throw InputError(std::string("cannot create pipes: ") + std::strerror(errno));
   } else {
     master = ::posix_openpt(O_RDWR | O_NOCTTY);
     if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) {
@@ -56,7 +57,8 @@ void FlightLink::start() {
     // EIO/HUP, which would race with the start of the flight computer.
     const int slave = ::open(slave_name.c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC);
     termios t{};
-    if (slave < 0 || ::tcgetattr(slave, &t) != 0) throw InputError("cannot configure the pseudo-terminal " + slave_name);
+    if (slave < 0 || ::tcgetattr(slave, &t) != 0)
+      throw InputError("cannot configure the pseudo-terminal " + slave_name);
     ::cfmakeraw(&t);
     ::tcsetattr(slave, TCSANOW, &t);
     pty_slave_ = slave;
@@ -76,7 +78,10 @@ void FlightLink::start() {
     if (spec_.medium == LinkMedium::kPipe) {
       ::dup2(in_pipe[0], 0);
       ::dup2(out_pipe[1], 1);
-      ::close(in_pipe[0]); ::close(in_pipe[1]); ::close(out_pipe[0]); ::close(out_pipe[1]);
+      ::close(in_pipe[0]);
+      ::close(in_pipe[1]);
+      ::close(out_pipe[0]);
+      ::close(out_pipe[1]);
     } else {
       ::close(master);
       const int null_fd = ::open("/dev/null", O_RDWR);
@@ -156,7 +161,8 @@ void FlightLink::stop(std::chrono::milliseconds timeout) {
     const lk::Header h{lk::MsgType::kShutdown, 0, 0, 0, 0};
     send_frame(h, nullptr);
     const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until && alive()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    while (std::chrono::steady_clock::now() < until && alive())
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   kill_process();
 }
@@ -175,7 +181,8 @@ bool FlightLink::send_bytes(const uint8_t* data, size_t n, std::chrono::steady_c
         write_timed_out_ = true;
         return false;
       }
-      const int wait_ms = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count()) + 1;
+      const int wait_ms =
+          static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count()) + 1;
       pollfd p{to_fc_, POLLOUT, 0};
       const int ready = ::poll(&p, 1, wait_ms);
       if (ready < 0 && errno != EINTR) return false;
@@ -196,7 +203,8 @@ bool FlightLink::send_frame(const lk::Header& h, const uint8_t* payload, std::ve
   return n > 0 && send_bytes(buf, n);
 }
 
-bool FlightLink::send_frame(const lk::Header& h, const uint8_t* payload, std::chrono::steady_clock::time_point deadline) {
+bool FlightLink::send_frame(const lk::Header& h, const uint8_t* payload,
+                            std::chrono::steady_clock::time_point deadline) {
   uint8_t buf[lk::kMaxFrameBytes];
   const size_t n = lk::encode_frame(h, payload, buf, sizeof buf);
   return n > 0 && send_bytes(buf, n, deadline);
@@ -220,7 +228,8 @@ std::optional<lk::CommandMsg> FlightLink::receive_command(std::chrono::steady_cl
     if (from_fc_ < 0) return std::nullopt;
     const auto now = std::chrono::steady_clock::now();
     if (now >= deadline) return std::nullopt;
-    const int wait_ms = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count()) + 1;
+    const int wait_ms =
+        static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count()) + 1;
     pollfd p{from_fc_, POLLIN, 0};
     const int ready = ::poll(&p, 1, wait_ms);
     if (ready < 0 && errno == EINTR) continue;

@@ -44,7 +44,8 @@ class FlightLink {
   bool send_bytes(const uint8_t* data, size_t n) { return send_bytes(data, n, default_deadline()); }
   // Encodes and sends one frame (the bytes are also returned in `bytes` when given).
   bool send_frame(const flight::link::Header& h, const uint8_t* payload, std::vector<uint8_t>* bytes = nullptr);
-  bool send_frame(const flight::link::Header& h, const uint8_t* payload, std::chrono::steady_clock::time_point deadline);
+  bool send_frame(const flight::link::Header& h, const uint8_t* payload,
+                  std::chrono::steady_clock::time_point deadline);
   // Whether the last failed send ran out of time (the computer stopped reading).
   bool write_timed_out() const { return write_timed_out_; }
   // The computer's side of the link ended (end of stream or an error on reading): it

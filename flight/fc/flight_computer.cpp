@@ -89,8 +89,9 @@ bool write_all(int fd, const std::uint8_t* p, std::size_t n) {
       const std::int64_t left = give_up - now_ms();
       pollfd q{fd, POLLOUT, 0};
       if (left <= 0 || ::poll(&q, 1, static_cast<int>(left)) <= 0) {
-        (void)std::fprintf(stderr, "flight_computer: the link has not taken a command for %d ms: stopping\n",
-                           g_write_timeout_ms);
+        (void)std::fprintf(
+            stderr, "flight_computer: the link has not taken a command for %d ms: stopping\n",
+            g_write_timeout_ms);
         return false;
       }
       continue;
@@ -104,8 +105,8 @@ bool write_all(int fd, const std::uint8_t* p, std::size_t n) {
   return n == 0;
 }
 
-fl::StepOutput run_step(const Session& s, const fl::FlightCameraFrame* frame, const fl::FlightAltimeterSample& alt,
-                        fl::TimeUs t_us) {
+fl::StepOutput run_step(const Session& s, const fl::FlightCameraFrame* frame,
+                        const fl::FlightAltimeterSample& alt, fl::TimeUs t_us) {
   return s.fixed ? fl::step(g_q15, frame, alt, t_us) : fl::step(g_f32, frame, alt, t_us);
 }
 
@@ -130,7 +131,7 @@ bool send_command(Session& s, const fl::StepOutput& o, std::uint32_t ack_seq, fl
   m.seq_faults = s.seq_faults;
   lk::encode_command(m, g_payload);
   const lk::Header h{lk::MsgType::kCommand, 0, static_cast<std::uint16_t>(lk::kCommandPayloadBytes),
-                       s.tx_seq++, t_us};
+                     s.tx_seq++, t_us};
   const std::size_t n = lk::encode_frame(h, g_payload, g_out, sizeof g_out);
   s.link_status = 0;
   return n > 0 && write_all(s.out_fd, g_out, n);
@@ -179,7 +180,7 @@ bool handle_frame(Session& s) {
         s.last_output = run_step(s, nullptr, none, h.t_us);
       } else {
         const fl::FlightAltimeterSample alt{g_sensor.altitude_m, g_sensor.vertical_velocity_mps,
-                                      g_sensor.altimeter_valid};
+                                            g_sensor.altimeter_valid};
         g_frame.t_us = g_sensor.frame_t_us;
         std::memcpy(g_frame.pixels, g_sensor.pixels, sizeof g_frame.pixels);
         std::memcpy(g_frame.sun_dir, g_sensor.sun_dir, sizeof g_frame.sun_dir);
@@ -220,9 +221,10 @@ bool process(Session& s, lk::DecodeResult r) {
 }
 
 int usage() {
-  (void)std::fprintf(stderr,
-                     "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n"
-                     "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n");
+  (void)std::fprintf(
+      stderr,
+      "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n"
+      "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n");
   return 2;
 }
 
@@ -295,7 +297,8 @@ int open_device(const char* path, Session& s) {
   if (::isatty(fd) != 0 && ::tcgetattr(fd, &t) == 0) {
     ::cfmakeraw(&t);
     if (::tcsetattr(fd, TCSANOW, &t) != 0) {
-      (void)std::fprintf(stderr, "flight_computer: cannot set %s to raw mode: %s\n", path, std::strerror(errno));
+      (void)std::fprintf(stderr, "flight_computer: cannot set %s to raw mode: %s\n", path,
+                         std::strerror(errno));
       return 2;
     }
   }
@@ -320,7 +323,8 @@ bool parse_positive_int(const char* a, int* out) {
 }
 
 // One option and its value. Returns 0, or the exit status (after the usage or the reason).
-int parse_option(const char* opt, const char* val, Session& s, fl::FlightConfig& config, long long& image_size) {
+int parse_option(const char* opt, const char* val, Session& s, fl::FlightConfig& config,
+                 long long& image_size) {
   bool ok = false;
   if (std::strcmp(opt, "--arith") == 0) {
     ok = parse_arith(val, &s.fixed);
@@ -345,16 +349,19 @@ int parse_option(const char* opt, const char* val, Session& s, fl::FlightConfig&
 // The configuration checks before the first frame. Returns 0, or the exit status.
 int check_config(const fl::FlightConfig& config, long long image_size) {
   if (image_size != fl::kImageSize) {
-    (void)std::fprintf(stderr, "flight_computer: --image-size %lld: this build takes %d x %d frames\n", image_size,
-                       fl::kImageSize, fl::kImageSize);
+    (void)std::fprintf(stderr,
+                       "flight_computer: --image-size %lld: this build takes %d x %d frames\n",
+                       image_size, fl::kImageSize, fl::kImageSize);
     return 2;
   }
   if (!fl::config_valid(config)) {
-    (void)std::fprintf(stderr,
-                       "flight_computer: configuration refused (tmax %g N, fallback %g N, period %lld us; this build "
-                       "flies a %lld us period with 0 <= fallback <= tmax)\n",
-                       static_cast<double>(config.tmax_n), static_cast<double>(config.fallback_thrust_up_n),
-                       static_cast<long long>(config.period_us), static_cast<long long>(fl::kGuidancePeriodUs));
+    (void)std::fprintf(
+        stderr,
+        "flight_computer: configuration refused (tmax %g N, fallback %g N, period %lld us; this "
+        "build "
+        "flies a %lld us period with 0 <= fallback <= tmax)\n",
+        static_cast<double>(config.tmax_n), static_cast<double>(config.fallback_thrust_up_n),
+        static_cast<long long>(config.period_us), static_cast<long long>(fl::kGuidancePeriodUs));
     return 2;
   }
   return 0;
@@ -371,7 +378,8 @@ int setup_link(Session& s) {
   g_write_timeout_ms = s.deadline_ms;
   const int flags = ::fcntl(s.out_fd, F_GETFL);
   if (flags < 0 || ::fcntl(s.out_fd, F_SETFL, flags | O_NONBLOCK) < 0) {
-    (void)std::fprintf(stderr, "flight_computer: cannot make the link non-blocking: %s\n", std::strerror(errno));
+    (void)std::fprintf(stderr, "flight_computer: cannot make the link non-blocking: %s\n",
+                       std::strerror(errno));
     return 2;
   }
   return 0;
@@ -394,8 +402,9 @@ int main(int argc, char** argv) {
   if (rc != 0) {
     return rc;
   }
-  const fl::InitStatus st = s.fixed ? fl::init(g_q15, config, pinpoint::flight::shipped::kWeightsQ15)
-                                    : fl::init(g_f32, config, pinpoint::flight::shipped::kWeightsF32);
+  const fl::InitStatus st = s.fixed
+                                ? fl::init(g_q15, config, pinpoint::flight::shipped::kWeightsQ15)
+                                : fl::init(g_f32, config, pinpoint::flight::shipped::kWeightsF32);
   if (st != fl::InitStatus::kOk) {
     (void)std::fprintf(stderr, "flight_computer: weight table rejected (init status %u: %s)\n",
                        static_cast<unsigned>(st), fl::to_string(st));

@@ -57,8 +57,8 @@ template <class A>
 StepOutput safe_response(FlightGuidance<A>& g, std::uint32_t faults) {
   StepOutput out{{0.0f, 0.0f, 0.0f}, faults};
   ++g.telemetry.consecutive_faulted;
-  const bool hold = g.exec.has_valid_command &&
-                    g.telemetry.consecutive_faulted <= g.config.hold_steps;
+  const bool hold =
+      g.exec.has_valid_command && g.telemetry.consecutive_faulted <= g.config.hold_steps;
   if (hold) {
     for (int i = 0; i < 3; ++i) {
       out.thrust_n[i] = g.exec.last_command_n[i];
@@ -81,10 +81,10 @@ bool config_valid(const FlightConfig& c) {
                           finite(c.vz_max_mps) && finite(c.blank_min_contrast) &&
                           finite(c.saturated_level) && finite(c.saturated_max_fraction) &&
                           finite(c.fallback_thrust_up_n);
-  return finite_all && c.tmax_n > 0.0f && c.period_us == kGuidancePeriodUs && c.period_tolerance_us >= 0 &&
-         c.period_tolerance_us < c.period_us && c.max_frame_age_us >= 0 &&
-         c.altitude_min_m < c.altitude_max_m && c.vz_min_mps < c.vz_max_mps &&
-         c.blank_min_contrast >= 0.0f && c.saturated_level > 0.0f &&
+  return finite_all && c.tmax_n > 0.0f && c.period_us == kGuidancePeriodUs &&
+         c.period_tolerance_us >= 0 && c.period_tolerance_us < c.period_us &&
+         c.max_frame_age_us >= 0 && c.altitude_min_m < c.altitude_max_m &&
+         c.vz_min_mps < c.vz_max_mps && c.blank_min_contrast >= 0.0f && c.saturated_level > 0.0f &&
          c.saturated_level <= 1.0f && c.saturated_max_fraction >= 0.0f &&
          c.saturated_max_fraction <= 1.0f && c.hold_steps <= 1000u &&
          c.fallback_thrust_up_n >= 0.0f && c.fallback_thrust_up_n <= c.tmax_n;
@@ -190,9 +190,9 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
   if (frame == nullptr) {
     faults |= kFaultFrameMissing;
   } else {
-    const std::uint32_t frame_faults =
-        check_frame_time(g.exec, c, *frame, t_us) | check_frame_pixels(c, frame->pixels) |
-        check_frame_sun(*frame);
+    const std::uint32_t frame_faults = check_frame_time(g.exec, c, *frame, t_us) |
+                                       check_frame_pixels(c, frame->pixels) |
+                                       check_frame_sun(*frame);
     if (frame_faults == 0u) {
       g.exec.has_frame = true;
       g.exec.last_frame_us = frame->t_us;
@@ -206,8 +206,8 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
 
   float action[3] = {0.0f, 0.0f, 0.0f};
   const PolicyContext ctx = policy_context(g.exec.output_n, c.tmax_n, frame->sun_dir);
-  policy_step<A>(*g.weights, frame->pixels, altimeter.altitude_m,
-                 altimeter.vertical_velocity_mps, ctx, g.policy, g.scratch, action);
+  policy_step<A>(*g.weights, frame->pixels, altimeter.altitude_m, altimeter.vertical_velocity_mps,
+                 ctx, g.policy, g.scratch, action);
   ++g.telemetry.inferences;
   const ThrustCommand cmd = action_to_thrust(action, c.tmax_n);
   if (cmd.nonfinite) {
@@ -232,8 +232,8 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
 }  // namespace
 
 template <class A>
-StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame, const FlightAltimeterSample& altimeter,
-                TimeUs t_us) {
+StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
+                const FlightAltimeterSample& altimeter, TimeUs t_us) {
   ++g.telemetry.steps;
   const StepOutput out = checked_step(g, frame, altimeter, t_us);
   for (int i = 0; i < 3; ++i) {
@@ -246,9 +246,9 @@ template InitStatus init<ArithF32>(GuidanceF32&, const FlightConfig&, const Weig
 template InitStatus init<ArithQ15>(GuidanceQ15&, const FlightConfig&, const WeightBlobQ15&);
 template void reset<ArithF32>(GuidanceF32&);
 template void reset<ArithQ15>(GuidanceQ15&);
-template StepOutput step<ArithF32>(GuidanceF32&, const FlightCameraFrame*, const FlightAltimeterSample&,
-                                   TimeUs);
-template StepOutput step<ArithQ15>(GuidanceQ15&, const FlightCameraFrame*, const FlightAltimeterSample&,
-                                   TimeUs);
+template StepOutput step<ArithF32>(GuidanceF32&, const FlightCameraFrame*,
+                                   const FlightAltimeterSample&, TimeUs);
+template StepOutput step<ArithQ15>(GuidanceQ15&, const FlightCameraFrame*,
+                                   const FlightAltimeterSample&, TimeUs);
 
 }  // namespace pinpoint::flight

@@ -77,8 +77,8 @@ void make_inputs(int k, Inputs& in) {
   const int shift = k / 3;
   for (int y = 0; y < fl::kImageSize; ++y) {
     for (int x = 0; x < fl::kImageSize; ++x) {
-      const std::uint32_t cell = mix32(static_cast<std::uint32_t>(((y + shift) / 2) * 977 +
-                                                                  ((x + shift) / 2) * 131));
+      const std::uint32_t cell =
+          mix32(static_cast<std::uint32_t>(((y + shift) / 2) * 977 + ((x + shift) / 2) * 131));
       const std::uint32_t fine = mix32(static_cast<std::uint32_t>(k * 65537 + y * 16 + x));
       const std::uint32_t v = (cell >> 9) + (fine >> 12);  // < 2^23 + 2^20
       in.frame.pixels[y * fl::kImageSize + x] =
@@ -98,10 +98,18 @@ void make_inputs(int k, Inputs& in) {
       std::memcpy(&in.alt.altitude_m, &nan_bits, sizeof nan_bits);
       break;
     }
-    case 51: in.alt.vertical_velocity_mps = 900.0f; break;
-    case 52: in.alt.valid = false; break;
-    case 100: in.frame_present = false; break;
-    case 150: in.frame.t_us = in.t_us - 200000 - 15000; break;  // the previous frame's
+    case 51:
+      in.alt.vertical_velocity_mps = 900.0f;
+      break;
+    case 52:
+      in.alt.valid = false;
+      break;
+    case 100:
+      in.frame_present = false;
+      break;
+    case 150:
+      in.frame.t_us = in.t_us - 200000 - 15000;
+      break;  // the previous frame's
     case 200:
       for (float& p : in.frame.pixels) {
         p = 0.25f;  // blank
@@ -112,9 +120,15 @@ void make_inputs(int k, Inputs& in) {
         p = 1.0f;  // saturated
       }
       break;
-    case 250: in.t_us += 60000; in.frame.t_us += 60000; break;  // off rate
-    case 260: in.frame.sun_dir[2] = 1.5f; break;  // a sun direction out of range
-    default: break;
+    case 250:
+      in.t_us += 60000;
+      in.frame.t_us += 60000;
+      break;  // off rate
+    case 260:
+      in.frame.sun_dir[2] = 1.5f;
+      break;  // a sun direction out of range
+    default:
+      break;
   }
   if (k >= 400 && k < 410) {
     in.frame_present = false;  // a long outage: hold, then fallback
@@ -207,8 +221,8 @@ int flight_hash_main(int argc, char** argv) {
   if (argc == 4 && std::strcmp(argv[1], "count") == 0) {
     const int n = parse_int(argv[3]);
     const bool fixed = std::strcmp(argv[2], "q15") == 0;
-    const std::uint64_t v = fixed ? run<fl::ArithQ15>(gen::kWeightsQ15, n)
-                                  : run<fl::ArithF32>(gen::kWeightsF32, n);
+    const std::uint64_t v =
+        fixed ? run<fl::ArithQ15>(gen::kWeightsQ15, n) : run<fl::ArithF32>(gen::kWeightsF32, n);
     hex64(v, a);
     pinpoint::flight::platform::write(a);
     pinpoint::flight::platform::write("\n");

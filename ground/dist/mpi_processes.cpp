@@ -35,8 +35,8 @@ std::vector<std::string> MpiProcesses::all_gather(const std::string& mine) {
   std::uint64_t total = 0;
   for (std::size_t r = 0; r < sizes.size(); ++r) {
     if (sizes[r] > static_cast<std::uint64_t>(std::numeric_limits<int>::max()) - total) {
-      throw std::runtime_error("MPI all_gather: more than 2 GiB in one exchange (rank " + std::to_string(r) + " gives " +
-                               std::to_string(sizes[r]) + " bytes)");
+      throw std::runtime_error("MPI all_gather: more than 2 GiB in one exchange (rank " + std::to_string(r) +
+                               " gives " + std::to_string(sizes[r]) + " bytes)");
     }
     counts[r] = static_cast<int>(sizes[r]);
     displs[r] = static_cast<int>(total);

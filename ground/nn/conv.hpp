@@ -80,9 +80,9 @@ struct Conv3x3 {
   // for the padding channels: a multiply from memory instead of a broadcast per use), the
   // per-lane weight-gradient and bias-gradient sums, the pre-activation gradient of one block.
   Mat<S> wl_;
-  Mat<S> dw_lanes_;  // (out_cp * kConvBlock) x K
-  Mat<S> db_lanes_;  // (out_cp * kConvBlock) x 1
-  Mat<S> dpre_;      // out_size * kConvBlock
+  Mat<S> dw_lanes_;             // (out_cp * kConvBlock) x K
+  Mat<S> db_lanes_;             // (out_cp * kConvBlock) x 1
+  Mat<S> dpre_;                 // out_size * kConvBlock
   Mat<S> xb_, yb_, dyb_, dxb_;  // blocked copies for the plain API
   // Per tap (ky, kx): the output rows [oy0, oy1) and columns [ox0, ox1) whose input
   // pixel for that tap lies inside the image.
@@ -96,11 +96,20 @@ struct Conv3x3 {
 
   Conv3x3() = default;
   Conv3x3(int inC, int H, int Wd, int outC, int s, std::string layer_name)
-      : in_c(inC), in_h(H), in_w(Wd), out_c(outC), stride(s),
-        out_h((H + s - 1) / s), out_w((Wd + s - 1) / s),
-        W(Mat<S>::Zero(outC, inC * 9)), dW(Mat<S>::Zero(outC, inC * 9)),
-        b(Vec<S>::Zero(outC)), db(Vec<S>::Zero(outC)),
-        name(std::move(layer_name)), w_name(name + ".weight"), b_name(name + ".bias") {
+      : in_c(inC),
+        in_h(H),
+        in_w(Wd),
+        out_c(outC),
+        stride(s),
+        out_h((H + s - 1) / s),
+        out_w((Wd + s - 1) / s),
+        W(Mat<S>::Zero(outC, inC * 9)),
+        dW(Mat<S>::Zero(outC, inC * 9)),
+        b(Vec<S>::Zero(outC)),
+        db(Vec<S>::Zero(outC)),
+        name(std::move(layer_name)),
+        w_name(name + ".weight"),
+        b_name(name + ".bias") {
     for (int ky = 0; ky < 3; ++ky) {
       for (int kx = 0; kx < 3; ++kx) {
         Tap t{0, out_h, 0, out_w};
@@ -164,8 +173,8 @@ struct Conv3x3 {
     db_lanes_.setZero();
     dpre_.resize(static_cast<Eigen::Index>(out_cp()) * out_plane() * kConvBlock, 1);
     for (Eigen::Index j = 0; j < nb; ++j) {
-      backward_block(x + j * in_size() * kConvBlock, y + j * out_size() * kConvBlock,
-                     dy + j * out_size() * kConvBlock, dx != nullptr ? dx + j * in_size() * kConvBlock : nullptr);
+      backward_block(x + j * in_size() * kConvBlock, y + j * out_size() * kConvBlock, dy + j * out_size() * kConvBlock,
+                     dx != nullptr ? dx + j * in_size() * kConvBlock : nullptr);
     }
     // The lanes' sums, added in lane order (a fixed order: the result depends on the
     // block size, never on the batch's split).

@@ -18,8 +18,8 @@ namespace pinpoint::nn {
 inline constexpr Eigen::Index kGemmPanelBytes = 96 * 1024;  // < 128 KiB stack limit
 
 template <class DA, class DB, class DC>
-void gemm(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B,
-          const Eigen::MatrixBase<DC>& C_, bool accumulate) {
+void gemm(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B, const Eigen::MatrixBase<DC>& C_,
+          bool accumulate) {
   using S = typename DC::Scalar;
   auto& C = const_cast<Eigen::MatrixBase<DC>&>(C_);
   const Eigen::Index m = A.rows();
@@ -32,8 +32,7 @@ void gemm(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B,
     return;
   }
   const Eigen::Index elems = kGemmPanelBytes / static_cast<Eigen::Index>(sizeof(S));
-  const Eigen::Index kc =
-      std::min(k, std::max<Eigen::Index>(8, (elems / std::max<Eigen::Index>(m, 1)) / 8 * 8));
+  const Eigen::Index kc = std::min(k, std::max<Eigen::Index>(8, (elems / std::max<Eigen::Index>(m, 1)) / 8 * 8));
   const Eigen::Index nc = std::min(n, std::max<Eigen::Index>(8, elems / kc));
   const Eigen::Index mc = std::min(m, std::max<Eigen::Index>(8, (elems / kc) / 8 * 8));
   for (Eigen::Index m0 = 0; m0 < m; m0 += mc) {

@@ -26,10 +26,10 @@ struct Gru {
   std::string name, n_wih, n_whh, n_bih, n_bhh;
 
   // Forward record (T*B columns) and work buffers.
-  Mat<S> gi_;  // 3H x TB: W_ih x + b_ih
-  Mat<S> gh_;  // 3H x TB: W_hh hp + b_hh
+  Mat<S> gi_;         // 3H x TB: W_ih x + b_ih
+  Mat<S> gh_;         // 3H x TB: W_hh hp + b_hh
   Mat<S> r_, z_, n_;  // H x TB
-  Mat<S> hp_;  // H x TB: the (masked) previous state each step used
+  Mat<S> hp_;         // H x TB: the (masked) previous state each step used
   Mat<S> dgi_, dgh_;  // 3H x TB
   Mat<S> dh_, dhp_;   // H x B
   Mat<S> keep_;       // T x B
@@ -37,13 +37,21 @@ struct Gru {
 
   Gru() = default;
   Gru(int In, int H, std::string layer_name)
-      : in(In), hidden(H),
-        W_ih(Mat<S>::Zero(3 * H, In)), dW_ih(Mat<S>::Zero(3 * H, In)),
-        W_hh(Mat<S>::Zero(3 * H, H)), dW_hh(Mat<S>::Zero(3 * H, H)),
-        b_ih(Vec<S>::Zero(3 * H)), db_ih(Vec<S>::Zero(3 * H)),
-        b_hh(Vec<S>::Zero(3 * H)), db_hh(Vec<S>::Zero(3 * H)),
-        name(std::move(layer_name)), n_wih(name + ".weight_ih"), n_whh(name + ".weight_hh"),
-        n_bih(name + ".bias_ih"), n_bhh(name + ".bias_hh") {}
+      : in(In),
+        hidden(H),
+        W_ih(Mat<S>::Zero(3 * H, In)),
+        dW_ih(Mat<S>::Zero(3 * H, In)),
+        W_hh(Mat<S>::Zero(3 * H, H)),
+        dW_hh(Mat<S>::Zero(3 * H, H)),
+        b_ih(Vec<S>::Zero(3 * H)),
+        db_ih(Vec<S>::Zero(3 * H)),
+        b_hh(Vec<S>::Zero(3 * H)),
+        db_hh(Vec<S>::Zero(3 * H)),
+        name(std::move(layer_name)),
+        n_wih(name + ".weight_ih"),
+        n_whh(name + ".weight_hh"),
+        n_bih(name + ".bias_ih"),
+        n_bhh(name + ".bias_hh") {}
 
   void collect(ParamList<S>& ps) {
     ps.push_back({n_wih.c_str(), W_ih.data(), dW_ih.data(), W_ih.size()});
@@ -53,8 +61,7 @@ struct Gru {
   }
 
   // x: In x TB, h0: H x B, keep: T x B (1 carry, 0 reset), hout: H x TB (written).
-  void forward(const CRef<S>& x, const CRef<S>& h0, const CRef<S>& keep, int T, int B,
-               MRef<S> hout) {
+  void forward(const CRef<S>& x, const CRef<S>& h0, const CRef<S>& keep, int T, int B, MRef<S> hout) {
     T_ = T;
     B_ = B;
     const int H = hidden;
@@ -96,8 +103,7 @@ struct Gru {
       Act<S>::sigmoid_n(z.data(), static_cast<long>(H) * B);
       n.array() = gin.array() + r.array() * ghn.array();
       Act<S>::tanh_n(n.data(), static_cast<long>(H) * B);
-      hout.middleCols(c0, B).array() =
-          n.array() + z.array() * (hp_.middleCols(c0, B).array() - n.array());
+      hout.middleCols(c0, B).array() = n.array() + z.array() * (hp_.middleCols(c0, B).array() - n.array());
     }
   }
 

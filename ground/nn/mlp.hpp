@@ -12,7 +12,7 @@ namespace pinpoint::nn {
 template <class S>
 struct Mlp {
   std::vector<Dense<S>> layers;
-  std::vector<Mat<S>> acts_;  // acts_[i]: output of layer i
+  std::vector<Mat<S>> acts_;   // acts_[i]: output of layer i
   std::vector<Mat<S>> grads_;  // grads_[i]: dL/d output of layer i
   Mat<S> dx_;
 

@@ -34,12 +34,9 @@ struct PolicyNet {
   static constexpr int kActions = fl::kActions;
 
   Conv3x3<S> conv1{1, fl::Conv1::kInH, fl::Conv1::kInW, fl::Conv1::kOutC, 1, "conv1"};
-  Conv3x3<S> conv2{fl::Conv2::kInC, fl::Conv2::kInH, fl::Conv2::kInW, fl::Conv2::kOutC, 2,
-                   "conv2"};
-  Conv3x3<S> conv3{fl::Conv3::kInC, fl::Conv3::kInH, fl::Conv3::kInW, fl::Conv3::kOutC, 1,
-                   "conv3"};
-  Conv3x3<S> conv4{fl::Conv4::kInC, fl::Conv4::kInH, fl::Conv4::kInW, fl::Conv4::kOutC, 2,
-                   "conv4"};
+  Conv3x3<S> conv2{fl::Conv2::kInC, fl::Conv2::kInH, fl::Conv2::kInW, fl::Conv2::kOutC, 2, "conv2"};
+  Conv3x3<S> conv3{fl::Conv3::kInC, fl::Conv3::kInH, fl::Conv3::kInW, fl::Conv3::kOutC, 1, "conv3"};
+  Conv3x3<S> conv4{fl::Conv4::kInC, fl::Conv4::kInH, fl::Conv4::kInW, fl::Conv4::kOutC, 2, "conv4"};
   Dense<S> vec{fl::kAltimeterInputs, fl::kVectorFeatures, Activation::kTanh, "vec"};
   Gru<S> gru{kGruIn, kHidden, "gru"};
   Dense<S> fc1{kHidden, fl::kFc1, Activation::kTanh, "fc1"};
@@ -50,8 +47,7 @@ struct PolicyNet {
 
   PolicyNet() = default;
   explicit PolicyNet(bool is_recurrent, bool context = false)
-      : vec(context ? fl::kVectorInputs : fl::kAltimeterInputs, fl::kVectorFeatures,
-            Activation::kTanh, "vec"),
+      : vec(context ? fl::kVectorInputs : fl::kAltimeterInputs, fl::kVectorFeatures, Activation::kTanh, "vec"),
         ff(is_recurrent ? 1 : kGruIn, is_recurrent ? 1 : kHidden, Activation::kTanh, "ff"),
         recurrent(is_recurrent) {}
   bool context() const { return vec.in() == fl::kVectorInputs; }
@@ -60,8 +56,8 @@ struct PolicyNet {
   // image, conv1..4 outputs and their gradients, samples innermost.
   Mat<S> img_b_, a1_, a2_, a3_, a4_;
   Mat<S> da4_;
-  Mat<S> x_;             // GRU input: [conv4 out; vec features] (144 x TB)
-  Mat<S> h_;             // GRU outputs (73 x TB)
+  Mat<S> x_;  // GRU input: [conv4 out; vec features] (144 x TB)
+  Mat<S> h_;  // GRU outputs (73 x TB)
   Mat<S> f1_, f2_, mean_;
   Mat<S> df2_, df1_, dh_, dx_, da3_, da2_, da1_;
   int h0_cols_ = 0;  // B of the last forward (the ablation's zero dh0)
@@ -86,8 +82,8 @@ struct PolicyNet {
 
   // image: kPixels x TB, vecin: kVectorInputs x TB, h0: 73 x B, keep: T x B (gru.hpp).
   // Returns the action mean (3 x TB); hidden() the GRU outputs (73 x TB).
-  const Mat<S>& forward(const CRef<S>& image, const CRef<S>& vecin, const CRef<S>& h0,
-                        const CRef<S>& keep, int T, int B) {
+  const Mat<S>& forward(const CRef<S>& image, const CRef<S>& vecin, const CRef<S>& h0, const CRef<S>& keep, int T,
+                        int B) {
     const Eigen::Index TB = image.cols();
     h0_cols_ = B;
     pack_blocks<S>(image, img_b_);
@@ -134,8 +130,8 @@ struct PolicyNet {
       ff.backward(x_, h_, dh_, &dx_);
       if (dh0 != nullptr) dh0->setZero(kHidden, h0_cols_);
     }
-    vec.backward(vecin.topRows(vec.in()), x_.bottomRows(fl::kVectorFeatures),
-                 dx_.bottomRows(fl::kVectorFeatures), nullptr);
+    vec.backward(vecin.topRows(vec.in()), x_.bottomRows(fl::kVectorFeatures), dx_.bottomRows(fl::kVectorFeatures),
+                 nullptr);
     pack_blocks<S>(dx_.topRows(fl::kImageFeatures), da4_);
     const Eigen::Index nb = da4_.cols();
     da3_.resize(a3_.rows(), nb);

@@ -24,14 +24,11 @@ struct DiagGaussian {
 
   DiagGaussian() = default;
   DiagGaussian(int dims, double init_log_std)
-      : log_std(Vec<S>::Constant(dims, static_cast<S>(init_log_std))),
-        dlog_std(Vec<S>::Zero(dims)) {}
+      : log_std(Vec<S>::Constant(dims, static_cast<S>(init_log_std))), dlog_std(Vec<S>::Zero(dims)) {}
 
   int dims() const { return static_cast<int>(log_std.size()); }
 
-  void collect(nn::ParamList<S>& ps) {
-    ps.push_back({name.c_str(), log_std.data(), dlog_std.data(), log_std.size()});
-  }
+  void collect(nn::ParamList<S>& ps) { ps.push_back({name.c_str(), log_std.data(), dlog_std.data(), log_std.size()}); }
 
   static S log_2pi() { return static_cast<S>(1.8378770664093454835606594728112); }
 
@@ -49,13 +46,10 @@ struct DiagGaussian {
     }
   }
 
-  S entropy() const {
-    return log_std.sum() + S{0.5} * static_cast<S>(dims()) * (S{1} + log_2pi());
-  }
+  S entropy() const { return log_std.sum() + S{0.5} * static_cast<S>(dims()) * (S{1} + log_2pi()); }
 
   // Given g = dL/dlogp (1 x N): writes dL/dmu (d x N) and accumulates dL/dlog_std.
-  void backward_log_prob(const CRef<S>& mu, const CRef<S>& a, const CRef<S>& g,
-                         Mat<S>& dmu) {
+  void backward_log_prob(const CRef<S>& mu, const CRef<S>& a, const CRef<S>& g, Mat<S>& dmu) {
     dmu.resize(mu.rows(), mu.cols());
     for (Eigen::Index n = 0; n < mu.cols(); ++n) {
       for (int i = 0; i < dims(); ++i) {

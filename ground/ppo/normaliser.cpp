@@ -57,12 +57,9 @@ void RunningMeanVar::update_pooled(const float* x, long n) {
   count_ += static_cast<double>(n);
 }
 
-double RunningMeanVar::scale(int i, double eps) const {
-  return count_ > 0.0 ? 1.0 / std::sqrt(var(i) + eps) : 1.0;
-}
+double RunningMeanVar::scale(int i, double eps) const { return count_ > 0.0 ? 1.0 / std::sqrt(var(i) + eps) : 1.0; }
 
-void RunningMeanVar::restore(double count, const std::vector<double>& mean,
-                             const std::vector<double>& m2) {
+void RunningMeanVar::restore(double count, const std::vector<double>& mean, const std::vector<double>& m2) {
   if (mean.size() != mean_.size() || m2.size() != m2_.size() || !(count >= 0.0)) {
     throw std::invalid_argument("RunningMeanVar::restore: state of another shape");
   }
@@ -71,8 +68,7 @@ void RunningMeanVar::restore(double count, const std::vector<double>& mean,
   m2_ = m2;
 }
 
-void ObservationNormaliser::update(const float* pixels, long n_frames, int pixels_per_frame,
-                                   const float* alt_vz) {
+void ObservationNormaliser::update(const float* pixels, long n_frames, int pixels_per_frame, const float* alt_vz) {
   image.update_pooled(pixels, n_frames * pixels_per_frame);
   vector.update(alt_vz, n_frames);
 }

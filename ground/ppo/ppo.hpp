@@ -48,22 +48,22 @@ namespace pinpoint::ppo {
 struct PpoConfig {
   int epochs = 4;
   int minibatches = 4;
-  int window = 60;                 // GRU unroll (spec: 60)
+  int window = 60;  // GRU unroll (spec: 60)
   double lr = 3e-4;
   AdamConfig adam{};
-  double max_grad_norm = 0.5;      // <= 0: no clipping
+  double max_grad_norm = 0.5;  // <= 0: no clipping
   double clip_init = 0.2;
   bool adaptive_clip = true;
-  double kl_target = 0.008;        // spec section 6
+  double kl_target = 0.008;  // spec section 6
   double clip_min = 0.02;
   double clip_max = 0.3;
   double clip_adapt_above = 2.0;
   double clip_adapt_factor = 1.5;
-  double kl_stop_factor = 4.0;     // <= 0: never stop early
+  double kl_stop_factor = 4.0;  // <= 0: never stop early
   double value_coef = 0.5;
   double entropy_coef = 0.0;
-  int shards = 1;                  // pieces of each minibatch (see above)
-  int threads = 1;                 // threads computing the shards
+  int shards = 1;   // pieces of each minibatch (see above)
+  int threads = 1;  // threads computing the shards
   bool normalise_advantages = true;
   ReturnsConfig returns{};
   std::string validate() const;  // empty if valid
@@ -71,14 +71,14 @@ struct PpoConfig {
 
 // Named diagnostics of one update (written as they are to train.csv).
 struct UpdateDiagnostics {
-  double policy_loss = 0.0;    // means over the minibatches of the last epoch run
+  double policy_loss = 0.0;  // means over the minibatches of the last epoch run
   double value_loss = 0.0;
   double entropy = 0.0;
   double kl = 0.0;
   double clip_fraction = 0.0;
-  double clip = 0.0;           // clip parameter used in this update
-  double next_clip = 0.0;      // after adaptation
-  double grad_norm = 0.0;      // mean pre-clipping gradient norm
+  double clip = 0.0;                // clip parameter used in this update
+  double next_clip = 0.0;           // after adaptation
+  double grad_norm = 0.0;           // mean pre-clipping gradient norm
   double explained_variance = 0.0;  // 1 - Var(R - V_old) / Var(R) over the rollout
   int epochs_run = 0;
   int minibatch_steps = 0;
@@ -104,8 +104,8 @@ template <class Policy>
 class PpoUpdaterOf {
  public:
   // aux (may be null): the auxiliary state head, trained with the same optimiser.
-  PpoUpdaterOf(Policy& policy, DiagGaussian<float>& head, nn::Mlp<float>& critic,
-               const PpoConfig& config, std::uint64_t seed, nn::Dense<float>* aux = nullptr)
+  PpoUpdaterOf(Policy& policy, DiagGaussian<float>& head, nn::Mlp<float>& critic, const PpoConfig& config,
+               std::uint64_t seed, nn::Dense<float>* aux = nullptr)
       : policy_(policy), head_(head), critic_(critic), aux_(aux), c_(config), rng_(seed), clip_(config.clip_init) {
     const std::string err = c_.validate();
     if (!err.empty()) {

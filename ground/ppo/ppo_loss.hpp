@@ -39,18 +39,18 @@ inline constexpr double kAuxFailureScale = 0.5;
 template <class S>
 struct WindowBatch {
   int T = 0, B = 0;
-  Mat<S> image;    // kPixels x TB (normalised)
-  Mat<S> vec;      // kVectorInputs x TB (normalised; flight/shapes.hpp)
-  Mat<S> critic;   // critic inputs x TB (normalised)
-  Mat<S> action;   // 3 x TB
-  Mat<S> teacher;  // 3 x TB: the teacher's action (imitation target)
+  Mat<S> image;       // kPixels x TB (normalised)
+  Mat<S> vec;         // kVectorInputs x TB (normalised; flight/shapes.hpp)
+  Mat<S> critic;      // critic inputs x TB (normalised)
+  Mat<S> action;      // 3 x TB
+  Mat<S> teacher;     // 3 x TB: the teacher's action (imitation target)
   Mat<S> aux_target;  // kAuxTargets x TB
-  Mat<S> logp_old; // 1 x TB
-  Mat<S> adv;      // 1 x TB
-  Mat<S> ret;      // 1 x TB (value targets)
-  Mat<S> valid;    // 1 x TB: 1 valid step, 0 padding
-  Mat<S> h0;       // 73 x B: stored hidden state at each window start
-  Mat<S> keep;     // T x B: 1 carry, 0 reset (see nn/gru.hpp)
+  Mat<S> logp_old;    // 1 x TB
+  Mat<S> adv;         // 1 x TB
+  Mat<S> ret;         // 1 x TB (value targets)
+  Mat<S> valid;       // 1 x TB: 1 valid step, 0 padding
+  Mat<S> h0;          // 73 x B: stored hidden state at each window start
+  Mat<S> keep;        // T x B: 1 carry, 0 reset (see nn/gru.hpp)
 
   void resize(int T_, int B_, int critic_inputs) {
     T = T_;
@@ -72,9 +72,9 @@ struct WindowBatch {
 };
 
 struct LossCoefficients {
-  double clip = 0.2;      // eps (adapted by the updater)
-  double value = 0.5;     // c_v
-  double entropy = 0.0;   // c_H
+  double clip = 0.2;             // eps (adapted by the updater)
+  double value = 0.5;            // c_v
+  double entropy = 0.0;          // c_H
   double policy_gradient = 1.0;  // c_pg
   double imitation = 0.0;        // c_im
   double aux = 0.0;              // c_aux (needs an aux head)
@@ -110,8 +110,7 @@ struct PpoLossWork {
 // backward(vec, dmean, dh0, dh_extra)), such as the trainer's state-mode policy.
 template <class Policy, class S>
 LossStats ppo_loss(Policy& policy, DiagGaussian<S>& head, nn::Mlp<S>& critic, nn::Dense<S>* aux,
-                   const WindowBatch<S>& b, const LossCoefficients& c, bool backward,
-                   PpoLossWork<S>& w) {
+                   const WindowBatch<S>& b, const LossCoefficients& c, bool backward, PpoLossWork<S>& w) {
   LossStats st;
   const Mat<S>& mu = policy.forward(b.image, b.vec, b.h0, b.keep, b.T, b.B);
   head.log_prob(mu, b.action, w.logp);

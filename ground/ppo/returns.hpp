@@ -30,13 +30,12 @@ struct EpisodeRewards {
   const float* terminal = nullptr;  // [T] (normally zero but at T - 1)
   const float* value = nullptr;     // [T] critic values V(s_t) at rollout time
   int T = 0;
-  bool terminated = true;     // false: cut by a step limit, bootstrapped from value_boot
+  bool terminated = true;  // false: cut by a step limit, bootstrapped from value_boot
   float value_boot = 0.0f;
 };
 
 // Writes advantages and value targets ([T] each).
-void compute_returns(const ReturnsConfig& c, const EpisodeRewards& e, float* advantages,
-                     float* returns);
+void compute_returns(const ReturnsConfig& c, const EpisodeRewards& e, float* advantages, float* returns);
 
 // In place over n values: (x - mean) / (std + 1e-8) (population std).
 void normalise_advantages(float* a, long n);

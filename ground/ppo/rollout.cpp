@@ -5,8 +5,7 @@
 
 namespace pinpoint::ppo {
 
-RolloutStorage::RolloutStorage(int pixels, int critic_inputs, int hidden)
-    : P_(pixels), C_(critic_inputs), H_(hidden) {}
+RolloutStorage::RolloutStorage(int pixels, int critic_inputs, int hidden) : P_(pixels), C_(critic_inputs), H_(hidden) {}
 
 void RolloutStorage::begin_episode() {
   if (open_) {
@@ -132,8 +131,7 @@ std::vector<Window> make_windows(const RolloutStorage& r, int T) {
   return w;
 }
 
-std::vector<std::vector<Window>> make_minibatches(std::vector<Window> windows, int minibatches,
-                                                  Rng& rng) {
+std::vector<std::vector<Window>> make_minibatches(std::vector<Window> windows, int minibatches, Rng& rng) {
   const std::size_t n = windows.size();
   for (std::size_t i = n; i > 1; --i) {
     const std::size_t j = static_cast<std::size_t>(rng.uniform_index(i));
@@ -153,8 +151,7 @@ std::vector<std::vector<Window>> make_minibatches(std::vector<Window> windows, i
   return out;
 }
 
-void fill_batch(const RolloutStorage& r, const std::vector<Window>& windows, int T,
-                WindowBatch<float>& b) {
+void fill_batch(const RolloutStorage& r, const std::vector<Window>& windows, int T, WindowBatch<float>& b) {
   const int B = static_cast<int>(windows.size());
   if (b.T != T || b.B != B || b.critic.rows() != r.critic_inputs()) {
     b.resize(T, B, r.critic_inputs());

@@ -101,11 +101,9 @@ std::vector<Window> make_windows(const RolloutStorage& r, int T);
 
 // Shuffles `windows` (Fisher-Yates with rng) and deals them into `minibatches` groups
 // of ceil(n / minibatches) windows, the missing places filled with empty windows.
-std::vector<std::vector<Window>> make_minibatches(std::vector<Window> windows, int minibatches,
-                                                  Rng& rng);
+std::vector<std::vector<Window>> make_minibatches(std::vector<Window> windows, int minibatches, Rng& rng);
 
 // Fills b (resized to T x windows.size(); no allocation when the shape is unchanged).
-void fill_batch(const RolloutStorage& r, const std::vector<Window>& windows, int T,
-                WindowBatch<float>& b);
+void fill_batch(const RolloutStorage& r, const std::vector<Window>& windows, int T, WindowBatch<float>& b);
 
 }  // namespace pinpoint::ppo

@@ -38,7 +38,8 @@ inline void exchange_shards(Processes& p, const std::vector<ShardSlot>& slots) {
   const std::size_t S = slots.size();
   auto pack = [](std::string& b, const ShardSlot& s) {
     b.append(reinterpret_cast<const char*>(s.stats), sizeof(LossStats));
-    for (const auto& v : *s.params) b.append(reinterpret_cast<const char*>(v.grad), sizeof(float) * static_cast<std::size_t>(v.size));
+    for (const auto& v : *s.params)
+      b.append(reinterpret_cast<const char*>(v.grad), sizeof(float) * static_cast<std::size_t>(v.size));
   };
   std::string mine;
   const auto [first, last] = rank_share(S, p.rank(), p.size());
@@ -50,7 +51,8 @@ inline void exchange_shards(Processes& p, const std::vector<ShardSlot>& slots) {
     const std::string& b = all[static_cast<std::size_t>(r)];
     std::size_t pos = 0;
     auto take = [&](void* dst, std::size_t n) {
-      if (n > b.size() - pos) throw std::runtime_error("exchange_shards: rank " + std::to_string(r) + " sent too few bytes");
+      if (n > b.size() - pos)
+        throw std::runtime_error("exchange_shards: rank " + std::to_string(r) + " sent too few bytes");
       std::memcpy(dst, b.data() + pos, n);
       pos += n;
     };
@@ -58,7 +60,8 @@ inline void exchange_shards(Processes& p, const std::vector<ShardSlot>& slots) {
       take(slots[k].stats, sizeof(LossStats));
       for (const auto& v : *slots[k].params) take(v.grad, sizeof(float) * static_cast<std::size_t>(v.size));
     }
-    if (pos != b.size()) throw std::runtime_error("exchange_shards: rank " + std::to_string(r) + " sent a different shape");
+    if (pos != b.size())
+      throw std::runtime_error("exchange_shards: rank " + std::to_string(r) + " sent a different shape");
   }
 }
 

@@ -14,14 +14,14 @@ Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
       state_policy(tc.state_encoder_width, tc.recurrent),
       head(pinpoint::flight::kActions, tc.init_log_std),
       critic({critic_input_count(tc), 60, 17, 5, 1}, "critic"),
-      aux(pinpoint::flight::kGruHidden, tc.aux_failure ? ppo::kAuxTargets : ppo::kAuxStateTargets, nn::Activation::kLinear,
-          "aux"),
+      aux(pinpoint::flight::kGruHidden, tc.aux_failure ? ppo::kAuxTargets : ppo::kAuxStateTargets,
+          nn::Activation::kLinear, "aux"),
       critic_stats(critic_input_count(tc)),
       mode_(tc.mode),
       critic_inputs_(critic_input_count(tc)),
       has_aux_(tc.aux_coef > 0.0),
       frame_norm_(static_cast<std::uint32_t>(tc.frame_norm == "standardise" ? pinpoint::flight::FrameNorm::kStandardise
-                                                                           : pinpoint::flight::FrameNorm::kNone)),
+                                                                            : pinpoint::flight::FrameNorm::kNone)),
       seed_(seed),
       ppo_config_(tc.ppo) {
   ppo_config_.threads = tc.threads;
@@ -40,7 +40,7 @@ Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
     image_updater_ = std::make_unique<ppo::PpoUpdater>(image_policy, head, critic, ppo_config_, shuffle_seed, aux_head);
   } else {
     state_updater_ = std::make_unique<ppo::PpoUpdaterOf<StatePolicyNet<float>>>(state_policy, head, critic, ppo_config_,
-                                                                          shuffle_seed, aux_head);
+                                                                                shuffle_seed, aux_head);
   }
 }
 

@@ -38,7 +38,7 @@ class AgentGuidance final : public Guidance {
   Mode mode_;
   FrozenNormalisation fz_;
   float tmax_n_;
-  nn::PolicyNet<float> image_policy_;  // image mode
+  nn::PolicyNet<float> image_policy_;   // image mode
   StatePolicyNet<float> state_policy_;  // state mode
   nn::Mat<float> in_u_, vec_u_, h_, keep_;
   PreviousCommand prev_;

@@ -93,7 +93,8 @@ std::string non_finite_field(const Checkpoint& ck) {
   if (bad(ck.params)) return "params";
   if (bad(ck.adam_m)) return "adam_m";
   if (bad(ck.adam_v)) return "adam_v";
-  if (bad(ck.image_stats) || bad(ck.vec_stats) || bad(ck.state_stats) || bad(ck.critic_stats)) return "input statistics";
+  if (bad(ck.image_stats) || bad(ck.vec_stats) || bad(ck.state_stats) || bad(ck.critic_stats))
+    return "input statistics";
   if (!std::isfinite(ck.clip)) return "clip";
   return "";
 }
@@ -193,10 +194,12 @@ Checkpoint parse_checkpoint(const std::string& file, const std::string& source) 
   if (!summed) {
     const char* allow = std::getenv("PINPOINT_UNVERIFIED_CHECKPOINTS");
     if (allow == nullptr || std::string(allow) != "1") {
-      throw InputError(source + ": checkpoint without a checksum trailer (cut off, or written before checksums): "
+      throw InputError(source +
+                       ": checkpoint without a checksum trailer (cut off, or written before checksums): "
                        "refused; to read it unverified anyway, set PINPOINT_UNVERIFIED_CHECKPOINTS=1");
     }
-    std::fprintf(stderr, "%s: note: checkpoint without a checksum, read unverified (PINPOINT_UNVERIFIED_CHECKPOINTS=1)\n",
+    std::fprintf(stderr,
+                 "%s: note: checkpoint without a checksum, read unverified (PINPOINT_UNVERIFIED_CHECKPOINTS=1)\n",
                  source.c_str());
   }
   const std::string bytes = summed ? file.substr(0, file.size() - kTrailerBytes) : file;
@@ -245,7 +248,8 @@ Checkpoint read_checkpoint(const std::string& path) {
 void write_checkpoint(const std::string& path, const Checkpoint& ck) {
   // Never over a good one: the caller stops the run first (Trainer), this is the last guard.
   const std::string bad = non_finite_field(ck);
-  if (!bad.empty()) throw InputError(path + ": not written: the " + bad + " hold a non-finite value (the run diverged)");
+  if (!bad.empty())
+    throw InputError(path + ": not written: the " + bad + " hold a non-finite value (the run diverged)");
   write_file_atomic(path, serialise_checkpoint(ck));
 }
 

@@ -49,10 +49,10 @@
 
 namespace pinpoint::train {
 
-inline constexpr std::uint64_t kScenarioStream = 0x7363656eULL;  // "scen"
-inline constexpr std::uint64_t kNoiseStream = 0x6e6f6973ULL;     // "nois"
-inline constexpr std::uint64_t kActionStream = 0x61637469ULL;    // "acti"
-inline constexpr std::uint64_t kTeacherStream = 0x74656163ULL;   // "teac"
+inline constexpr std::uint64_t kScenarioStream = 0x7363656eULL;     // "scen"
+inline constexpr std::uint64_t kNoiseStream = 0x6e6f6973ULL;        // "nois"
+inline constexpr std::uint64_t kActionStream = 0x61637469ULL;       // "acti"
+inline constexpr std::uint64_t kTeacherStream = 0x74656163ULL;      // "teac"
 inline constexpr std::uint64_t kHardFailureStream = 0x68617264ULL;  // "hard"
 
 // The auxiliary head's errors are kept per 100 m bin of height z above the target
@@ -156,8 +156,8 @@ class Collector {
   Collection collect(const Agent& agent, std::uint64_t seed, std::uint64_t family, std::int64_t first, int count,
                      const CollectOptions& options);
   // Deterministic flights of episodes first .. first + count - 1, recorded step by step.
-  std::vector<RecordedEpisode> record(const Agent& agent, std::uint64_t seed, std::uint64_t family,
-                                      std::int64_t first, int count);
+  std::vector<RecordedEpisode> record(const Agent& agent, std::uint64_t seed, std::uint64_t family, std::int64_t first,
+                                      int count);
   int threads() const { return static_cast<int>(workers_.size()); }
   Mode mode() const { return mode_; }
   // Policy input rows per step: kImagePixels (image) or kStateInputs (state).

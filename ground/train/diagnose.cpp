@@ -46,9 +46,9 @@ std::string failure_id_csv(const AuxProfile& p) {
   const FailureId& f = p.aux.failure;
   for (int k = 0; k < kFailureIdBins; ++k) {
     if (f.n[k] <= 0) continue;
-    os << format_double(kFailureIdStartS[k]) << ',' << (k + 1 < kFailureIdBins ? format_double(kFailureIdStartS[k + 1]) : "inf")
-       << ',' << static_cast<long>(f.n[k]) << ',' << format_double(f.axis_right[k] / f.n[k]) << ','
-       << format_double(f.factor_abs_err[k] / f.n[k]) << '\n';
+    os << format_double(kFailureIdStartS[k]) << ','
+       << (k + 1 < kFailureIdBins ? format_double(kFailureIdStartS[k + 1]) : "inf") << ',' << static_cast<long>(f.n[k])
+       << ',' << format_double(f.axis_right[k] / f.n[k]) << ',' << format_double(f.factor_abs_err[k] / f.n[k]) << '\n';
   }
   return os.str();
 }

@@ -22,8 +22,7 @@ struct AuxProfile {
 
 // InputError naming `source` when the checkpoint has no auxiliary head.
 AuxProfile aux_profile(const Checkpoint& ck, const std::string& source,
-                       const std::function<EnvironmentFactory(const Config&)>& make_factory, int episodes,
-                       int threads);
+                       const std::function<EnvironmentFactory(const Config&)>& make_factory, int episodes, int threads);
 
 // CSV: z_lo_m,z_hi_m,steps,pos_rmse_m,vel_rmse_mps (one row per non-empty bin).
 std::string aux_profile_csv(const AuxProfile& p);

@@ -18,8 +18,9 @@ namespace fl = pinpoint::flight;
 
 std::unique_ptr<fl::WeightBlobF32> agent_blob(const Agent& agent) {
   if (agent.mode() == Mode::kImage && !agent.image_policy.recurrent) {
-    throw InputError("a feed-forward (recurrent = false) image policy has no flight blob: the flight module is the CNN-GRU; "
-                     "it flies in-process only (pinpoint eval --weights CHECKPOINT, float)");
+    throw InputError(
+        "a feed-forward (recurrent = false) image policy has no flight blob: the flight module is the CNN-GRU; "
+        "it flies in-process only (pinpoint eval --weights CHECKPOINT, float)");
   }
   auto blob = std::make_unique<fl::WeightBlobF32>();
   nn::to_flight_blob(agent.image_policy, agent.frozen().image, *blob);
@@ -137,12 +138,12 @@ ExportResult export_checkpoint(const Checkpoint& ck, const std::string& source,
   r.fixed_errors = fixed_action_errors(*r.q15, rec);
   std::ostringstream p;
   p << command << "\n// checkpoint: " << source << " (mode image, seed " << ck.seed << ", " << ck.updates
-    << " updates, " << ck.episodes << " episodes, " << ck.env_steps << " environment steps, "
-    << ck.wall_s << " s training wall time)"
-    << "\n// source commit: " << source_commit(PINPOINT_TRAIN_SOURCE_DIR)
-    << "\n// measured on " << r.float_errors.steps << " recorded steps of " << rec.size()
-    << " deterministic episodes (host instruction set " << PINPOINT_SIMD_NAME << "): max action error float " << r.float_errors.max_error << ", float->fixed "
-    << r.fixed_errors.max_error << "\n// training configuration:" << commented(ck.train_toml)
+    << " updates, " << ck.episodes << " episodes, " << ck.env_steps << " environment steps, " << ck.wall_s
+    << " s training wall time)"
+    << "\n// source commit: " << source_commit(PINPOINT_TRAIN_SOURCE_DIR) << "\n// measured on " << r.float_errors.steps
+    << " recorded steps of " << rec.size() << " deterministic episodes (host instruction set " << PINPOINT_SIMD_NAME
+    << "): max action error float " << r.float_errors.max_error << ", float->fixed " << r.fixed_errors.max_error
+    << "\n// training configuration:" << commented(ck.train_toml)
     << "\n// world configuration:" << commented(ck.config_toml);
   r.provenance = p.str();
   return r;

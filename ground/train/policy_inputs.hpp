@@ -25,8 +25,8 @@ void raw_policy_inputs(const Observation& obs, Mode mode, FlightInputs& fi, floa
 // values, then the context (flight::policy_context) of the previous step's command
 // prev_command_n [N] (zero at an episode's start) and the frame's sun direction.
 void normalise_policy_inputs(Mode mode, const FrozenNormalisation& fz, const FlightInputs& fi,
-                             const float st[kStateInputs], const float prev_command_n[3], float tmax_n,
-                             float* in_u, float* vec_u);
+                             const float st[kStateInputs], const float prev_command_n[3], float tmax_n, float* in_u,
+                             float* vec_u);
 
 // The command of the step before, as the flight executive remembers it for the context.
 struct PreviousCommand {

@@ -68,7 +68,8 @@ class ByteReader {
     std::vector<float> out(n);
     for (std::uint64_t i = 0; i < n; ++i) {
       std::uint32_t u = 0;
-      for (int b = 0; b < 4; ++b) u |= static_cast<std::uint32_t>(static_cast<unsigned char>(b_[pos_ + 4 * i + b])) << (8 * b);
+      for (int b = 0; b < 4; ++b)
+        u |= static_cast<std::uint32_t>(static_cast<unsigned char>(b_[pos_ + 4 * i + b])) << (8 * b);
       std::memcpy(&out[i], &u, sizeof u);
     }
     pos_ += n * 4;

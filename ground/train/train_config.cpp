@@ -42,7 +42,9 @@ const TomlTable<TrainConfig>& table() {
     };
     e.choice(
         "train", "mode",
-        [](TrainConfig& c, const std::string& v, const std::string& at) { c.mode = parse_mode(v, at + ": field 'train.mode'"); },
+        [](TrainConfig& c, const std::string& v, const std::string& at) {
+          c.mode = parse_mode(v, at + ": field 'train.mode'");
+        },
         [](const TrainConfig& c) { return std::string(mode_name(c.mode)); }, "image or state");
     // clang-format off
     integer("episodes_per_update", [](TrainConfig& c) -> int& { return c.episodes_per_update; }, 1, 100000, "episodes collected per PPO update");
@@ -132,7 +134,8 @@ TrainConfig parse_train_config(const std::string& toml_text, const std::string& 
   // The world's sections of the same file are sim/config's.
   table().parse(toml_text, source, c, [](const std::string& section) { return section != "train"; });
   if (!c.has_teacher() && (c.imitation_updates > 0 || c.imitation_anneal_updates > 0)) {
-    throw InputError(source + ": [train] imitation_updates / imitation_anneal_updates need a teacher (train.teacher = "
+    throw InputError(source +
+                     ": [train] imitation_updates / imitation_anneal_updates need a teacher (train.teacher = "
                      "\"none\")");
   }
   if (c.aux_failure && c.aux_coef <= 0.0) {

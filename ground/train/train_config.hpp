@@ -22,11 +22,11 @@ Mode parse_mode(const std::string& name, const std::string& where);
 
 struct TrainConfig {
   Mode mode = Mode::kImage;
-  int episodes_per_update = 10;    // paper: 10 episodes per iteration
-  int threads = 1;                 // rollout workers (results depend on nothing but the seed)
+  int episodes_per_update = 10;         // paper: 10 episodes per iteration
+  int threads = 1;                      // rollout workers (results depend on nothing but the seed)
   int normaliser_warmup_episodes = 10;  // rollout before update 0 that only seeds the statistics
-  int state_encoder_width = 64;    // state mode: fc state -> width (tanh) before the GRU
-  bool recurrent = true;           // false = GRU replaced by a feed-forward layer of equal width (ablation; not exportable)
+  int state_encoder_width = 64;         // state mode: fc state -> width (tanh) before the GRU
+  bool recurrent = true;  // false = GRU replaced by a feed-forward layer of equal width (ablation; not exportable)
   // Image mode: the network is given the context of flight::PolicyContext (its previous
   // command and the sun direction) besides the altimeter; false = the networks before.
   bool context_inputs = false;
@@ -35,7 +35,7 @@ struct TrainConfig {
   // about lr per Adam step, so returns of O(100) take thousands of updates to fit at
   // scale 1; O(1) returns fit in tens.
   double reward_scale = 1.0;
-  double init_log_std = -0.5;      // Gaussian head, every axis (actions in [-1, 1])
+  double init_log_std = -0.5;  // Gaussian head, every axis (actions in [-1, 1])
   double critic_hidden_gain = 1.4142135623730951;
   // Learning rate: ppo.lr, then linearly to lr_final over lr_decay_updates updates and
   // constant after (lr_final < 0 or lr_decay_updates = 0: constant ppo.lr).
@@ -94,7 +94,8 @@ struct TrainConfig {
   bool has_teacher() const { return teacher != "none"; }
   // A guidance law named by the teacher key, not a checkpoint file.
   bool builtin_teacher() const {
-    return teacher == "zemzev" || teacher == "zemzev-informed" || teacher == "adaptive" || teacher == "adaptive-informed";
+    return teacher == "zemzev" || teacher == "zemzev-informed" || teacher == "adaptive" ||
+           teacher == "adaptive-informed";
   }
 };
 

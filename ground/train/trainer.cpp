@@ -25,7 +25,6 @@
 
 namespace pinpoint::train {
 
-
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -81,7 +80,9 @@ void add_aux_columns(CsvSchema<Row>& s) {
 }
 
 template <class T>
-std::string n(T v) { return std::to_string(v); }
+std::string n(T v) {
+  return std::to_string(v);
+}
 
 // The counters both files start with.
 template <class Row>
@@ -195,8 +196,8 @@ std::int64_t row_update(const std::string& line, const std::string& source, std:
   std::int64_t u = 0;
   const auto [end, err] = std::from_chars(first.data(), first.data() + first.size(), u);
   if (err != std::errc() || end != first.data() + first.size() || u < 1) {
-    throw InputError(source + ":" + std::to_string(line_no) + ": not a row of this log (update '" + first.substr(0, 40) +
-                     "'): the file was edited or damaged; not resumed");
+    throw InputError(source + ":" + std::to_string(line_no) + ": not a row of this log (update '" +
+                     first.substr(0, 40) + "'): the file was edited or damaged; not resumed");
   }
   return u;
 }
@@ -214,8 +215,8 @@ std::string rows_up_to(const std::string& text, const std::string& header, std::
     if (row_update(line, source, line_no) > last) continue;
     const auto cells = std::count(line.begin(), line.end(), ',') + 1;
     if (cells != columns) {
-      throw InputError(source + ":" + std::to_string(line_no) + ": a row of " + std::to_string(cells) + " columns, the header has " +
-                       std::to_string(columns) + " (cut or edited); not resumed");
+      throw InputError(source + ":" + std::to_string(line_no) + ": a row of " + std::to_string(cells) +
+                       " columns, the header has " + std::to_string(columns) + " (cut or edited); not resumed");
     }
     out += line + "\n";
     if (each) each(line);
@@ -255,7 +256,8 @@ Trainer::Trainer(const Config& config, const TrainConfig& tc, std::uint64_t seed
                      "each minibatch, so update_shards must be >= the process count (a multiple of it balances "
                      "the work; results depend on update_shards, not on the process count)");
   }
-  if (procs_->writer()) prepare_output_dir(dir_, {"checkpoint.bin", "best.bin", "train.csv", "eval.csv", "config.toml", "train.toml"});
+  if (procs_->writer())
+    prepare_output_dir(dir_, {"checkpoint.bin", "best.bin", "train.csv", "eval.csv", "config.toml", "train.toml"});
   agent_ = std::make_unique<Agent>(tc_, seed_);
   if (procs_->size() > 1) agent_->set_processes(procs_);
   collector_ = std::make_unique<Collector>(config_, make_env, tc_.mode, tc_.threads, tc_.reward_scale);
@@ -300,15 +302,17 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const Facto
   const std::size_t pos = eval_csv().index("pos_err_mean_m"), vel = eval_csv().index("vel_err_mean_mps"),
                     success = eval_csv().index("success_rate");
   const std::size_t cells = std::max({pos, vel, success}) + 1;
-  t->eval_csv_ = rows_up_to(read_text(t->eval_csv_path()), eval_csv_header(), ck.updates, t->eval_csv_path(), [&](const std::string& line) {
-    // The score of each row under today's rule (eval_score) from its pos, vel and success
-    // columns, not its score column: a rule changed since keeps one scale.
-    std::vector<double> v;
-    std::istringstream in(line);
-    std::string cell;
-    while (std::getline(in, cell, ',') && v.size() < cells) v.push_back(std::stod(cell));
-    if (v.size() == cells) tp->best_score_ = std::min(tp->best_score_, eval_score(v[pos], v[vel], v[success]));
-  });
+  t->eval_csv_ = rows_up_to(read_text(t->eval_csv_path()), eval_csv_header(), ck.updates, t->eval_csv_path(),
+                            [&](const std::string& line) {
+                              // The score of each row under today's rule (eval_score) from its pos, vel and success
+                              // columns, not its score column: a rule changed since keeps one scale.
+                              std::vector<double> v;
+                              std::istringstream in(line);
+                              std::string cell;
+                              while (std::getline(in, cell, ',') && v.size() < cells) v.push_back(std::stod(cell));
+                              if (v.size() == cells)
+                                tp->best_score_ = std::min(tp->best_score_, eval_score(v[pos], v[vel], v[success]));
+                            });
   if (t->procs_->writer()) {
     if (tc.eval_every > 0) write_file_atomic(t->eval_csv_path(), t->eval_csv_);
     write_file_atomic(t->csv_path(), t->csv_);
@@ -328,8 +332,10 @@ GuidanceFactory Trainer::make_teacher(const TrainConfig& tc, const Config& confi
   }
   const Checkpoint ck = read_checkpoint(tc.teacher);
   if (ck.mode != mode_name(Mode::kState)) {
-    throw InputError(tc.teacher + ": field 'train.teacher': a teacher checkpoint must be state mode (privileged "
-                     "state), this one is '" + ck.mode + "'");
+    throw InputError(tc.teacher +
+                     ": field 'train.teacher': a teacher checkpoint must be state mode (privileged "
+                     "state), this one is '" +
+                     ck.mode + "'");
   }
   std::shared_ptr<const Agent> agent = restore_agent(ck, tc.teacher);
   return agent_guidance_factory(agent, config);
@@ -396,9 +402,12 @@ void Trainer::warm_up() {
 
 namespace {
 std::string non_finite_diagnostic(const ppo::UpdateDiagnostics& d) {
-  const std::pair<const char*, double> terms[] = {{"policy loss", d.policy_loss}, {"value loss", d.value_loss},
-                                                  {"imitation loss", d.imitation_loss}, {"auxiliary loss", d.aux_loss},
-                                                  {"KL", d.kl}, {"gradient norm", d.grad_norm}};
+  const std::pair<const char*, double> terms[] = {{"policy loss", d.policy_loss},
+                                                  {"value loss", d.value_loss},
+                                                  {"imitation loss", d.imitation_loss},
+                                                  {"auxiliary loss", d.aux_loss},
+                                                  {"KL", d.kl},
+                                                  {"gradient norm", d.grad_norm}};
   for (const auto& [name, v] : terms) {
     if (!std::isfinite(v)) return std::string(name) + " = " + format_double(v);
   }
@@ -420,8 +429,9 @@ void Trainer::check_teacher_file(bool fresh) {
   if (fresh && tc_.teacher_checksum.empty()) {
     tc_.teacher_checksum = sum;
   } else if (tc_.teacher_checksum != sum) {
-    throw InputError(tc_.teacher + ": field 'train.teacher': the teacher checkpoint changed since the run started (checksum " +
-                     sum + ", recorded " + tc_.teacher_checksum + "); restore it, or start a new run");
+    throw InputError(tc_.teacher +
+                     ": field 'train.teacher': the teacher checkpoint changed since the run started (checksum " + sum +
+                     ", recorded " + tc_.teacher_checksum + "); restore it, or start a new run");
   }
 }
 
@@ -433,8 +443,8 @@ void Trainer::check_finite(const ppo::UpdateDiagnostics& d, std::int64_t update)
     }
   }
   if (what.empty()) return;
-  throw InputError(dir_ + ": update " + std::to_string(update) + " diverged (" + what + " is not finite); the run stops and " +
-                   "checkpoint.bin keeps update " + std::to_string(update - 1) +
+  throw InputError(dir_ + ": update " + std::to_string(update) + " diverged (" + what +
+                   " is not finite); the run stops and " + "checkpoint.bin keeps update " + std::to_string(update - 1) +
                    ": lower [train] lr, the loss coefficients or reward_scale, or resume with other ones");
 }
 

@@ -107,8 +107,8 @@ class Trainer {
   // The teacher named by tc.teacher ("zemzev" or a state-mode checkpoint path; empty
   // factory for "none"); InputError naming the file for a checkpoint that is not state mode.
   static GuidanceFactory make_teacher(const TrainConfig& tc, const Config& config);
-  static std::unique_ptr<Trainer> resume(const std::string& out_dir, const FactoryMaker& make_factory,
-                                         int threads = 0, Processes* processes = nullptr);
+  static std::unique_ptr<Trainer> resume(const std::string& out_dir, const FactoryMaker& make_factory, int threads = 0,
+                                         Processes* processes = nullptr);
 
   void run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update = {},
            const std::function<void(const EvalRow&)>& on_eval = {});

@@ -31,13 +31,18 @@ SunGrid sun_grid(const CameraParams& c, const EnvelopeParams& e) {
 }
 
 CameraSensor::CameraSensor(std::shared_ptr<const Renderer> renderer, const CameraParams& params)
-    : CameraSensor(std::vector<SunNode>{SunNode{params.sun_elevation_deg, params.sun_azimuth_deg, std::move(renderer)}}, params,
-                   EnvelopeParams{}) {}
+    : CameraSensor(std::vector<SunNode>{SunNode{params.sun_elevation_deg, params.sun_azimuth_deg, std::move(renderer)}},
+                   params, EnvelopeParams{}) {}
 
 CameraSensor::CameraSensor(std::vector<SunNode> suns, const CameraParams& params, const EnvelopeParams& envelope)
-    : suns_(std::move(suns)), grid_(sun_grid(params, envelope)), cam_(PinholeCamera::from(params)), params_(params), env_(envelope) {
+    : suns_(std::move(suns)),
+      grid_(sun_grid(params, envelope)),
+      cam_(PinholeCamera::from(params)),
+      params_(params),
+      env_(envelope) {
   if (static_cast<int>(suns_.size()) != grid_.size()) {
-    throw InputError("camera: " + std::to_string(suns_.size()) + " sun renderers for a sun grid of " + std::to_string(grid_.size()));
+    throw InputError("camera: " + std::to_string(suns_.size()) + " sun renderers for a sun grid of " +
+                     std::to_string(grid_.size()));
   }
   cond_ = CameraConditions{params.sun_elevation_deg, params.sun_azimuth_deg, 1.0, params.noise_sigma, 0.0, 0.0};
   renderer_ = suns_.front().renderer.get();

@@ -32,8 +32,12 @@ struct SunNode {
 struct SunGrid {
   double el_lo = 0.0, el_hi = 0.0, az_lo = 0.0, az_hi = 0.0;
   int el_steps = 1, az_steps = 1;
-  double elevation(int i) const { return el_steps > 1 ? el_lo + (el_hi - el_lo) * i / (el_steps - 1) : 0.5 * (el_lo + el_hi); }
-  double azimuth(int j) const { return az_steps > 1 ? az_lo + (az_hi - az_lo) * j / (az_steps - 1) : 0.5 * (az_lo + az_hi); }
+  double elevation(int i) const {
+    return el_steps > 1 ? el_lo + (el_hi - el_lo) * i / (el_steps - 1) : 0.5 * (el_lo + el_hi);
+  }
+  double azimuth(int j) const {
+    return az_steps > 1 ? az_lo + (az_hi - az_lo) * j / (az_steps - 1) : 0.5 * (az_lo + az_hi);
+  }
   // Index of the node nearest (elevation, azimuth) in grid units.
   int nearest(double elevation_deg, double azimuth_deg) const;
   int size() const { return el_steps * az_steps; }

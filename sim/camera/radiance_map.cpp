@@ -9,8 +9,8 @@ namespace pinpoint {
 namespace {
 
 constexpr double kShadowOffset_m = 0.02;  // shadow rays start this far off the facet
-constexpr int kCellsPerPacket = 8;         // x 2 triangles = one 16-ray packet
-constexpr int kSatLevels = 7;              // level 6: 128 x 128 cells per block
+constexpr int kCellsPerPacket = 8;        // x 2 triangles = one 16-ray packet
+constexpr int kSatLevels = 7;             // level 6: 128 x 128 cells per block
 
 // A triangle's geometry from its height gradient (dz/dx, dz/dy), its centroid and
 // relative albedo: unit normal, mu0 = n . s, and the origin of its shadow ray.

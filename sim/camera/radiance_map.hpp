@@ -113,13 +113,13 @@ class RadianceMap {
     std::vector<float> z;
   };
   struct SatLevel {
-    int rows, cols;     // texels
-    double inv_scale;   // 2^-level: level-0 cell coordinates to this level's
+    int rows, cols;    // texels
+    double inv_scale;  // 2^-level: level-0 cell coordinates to this level's
     std::vector<Texel> t;
   };
   std::shared_ptr<const Terrain> terrain_;
   Photometry photometry_;
-  int rows_ = 0, cols_ = 0;  // level-0 SAT texels = posts
+  int rows_ = 0, cols_ = 0;    // level-0 SAT texels = posts
   std::vector<SatLevel> sat_;  // level 0 = full resolution
   std::array<double, 4> mean_{};
   std::vector<Level> pyramid_;  // levels 1..L (level 0 is the height field itself)
@@ -135,9 +135,10 @@ void RadianceMap::SatView::bilinear(const Split& x, const Split& y, double out[4
   // The same double arithmetic as the loop below, two channels per instruction.
   const __m128 a = _mm_loadu_ps(t0), b = _mm_loadu_ps(t0 + 4), c = _mm_loadu_ps(t1), d = _mm_loadu_ps(t1 + 4);
   const __m128d v00 = _mm_set1_pd(w00), v01 = _mm_set1_pd(w01), v10 = _mm_set1_pd(w10), v11 = _mm_set1_pd(w11);
-  const __m128d lo = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(v00, _mm_cvtps_pd(a)), _mm_mul_pd(v01, _mm_cvtps_pd(b))),
-                                           _mm_mul_pd(v10, _mm_cvtps_pd(c))),
-                                _mm_mul_pd(v11, _mm_cvtps_pd(d)));
+  const __m128d lo =
+      _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(v00, _mm_cvtps_pd(a)), _mm_mul_pd(v01, _mm_cvtps_pd(b))),
+                            _mm_mul_pd(v10, _mm_cvtps_pd(c))),
+                 _mm_mul_pd(v11, _mm_cvtps_pd(d)));
   const __m128d hi = _mm_add_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(v00, _mm_cvtps_pd(_mm_movehl_ps(a, a))),
                                                       _mm_mul_pd(v01, _mm_cvtps_pd(_mm_movehl_ps(b, b)))),
                                            _mm_mul_pd(v10, _mm_cvtps_pd(_mm_movehl_ps(c, c)))),

@@ -82,7 +82,8 @@ struct RenderSetup {
 };
 
 // "fast" or "reference" (CameraParams::renderer); InputError for another name.
-std::shared_ptr<const Renderer> make_renderer(const std::string& kind, std::shared_ptr<const Terrain> terrain, const CameraParams& params,
-                                              RenderSetup* setup = nullptr, int threads = 0);
+std::shared_ptr<const Renderer> make_renderer(const std::string& kind, std::shared_ptr<const Terrain> terrain,
+                                              const CameraParams& params, RenderSetup* setup = nullptr,
+                                              int threads = 0);
 
 }  // namespace pinpoint

@@ -57,7 +57,8 @@ void AdaptiveGuidance::identify(const Observation& obs) {
   const double m_mid = 0.5 * (last_m_ + obs.truth.m_kg);
   const Vec3 delivered = m_mid * ((obs.truth.v_mps - last_v_) / dt - obs.truth.gravity_mps2);
   const double tmax = p_.vehicle.tmax_n;
-  const double tol = p_.identify_tol_frac * tmax;  // true state: far above the estimate's error, far below a failure's effect
+  const double tol =
+      p_.identify_tol_frac * tmax;  // true state: far above the estimate's error, far below a failure's effect
   for (int i = 0; i < 3; ++i) {
     const auto a = static_cast<size_t>(i);
     const double c = std::abs(last_cmd_n_[i]), d = std::abs(delivered[i]);
@@ -74,7 +75,8 @@ void AdaptiveGuidance::identify(const Observation& obs) {
 Vec3 AdaptiveGuidance::limit(const Vec3& t) const {
   Vec3 out = t;
   for (int i = 0; i < 3; ++i) {
-    if (axis_[static_cast<size_t>(i)] == Axis::kFailed) out[i] = std::clamp(out[i], -cap_n_[static_cast<size_t>(i)], cap_n_[static_cast<size_t>(i)]);
+    if (axis_[static_cast<size_t>(i)] == Axis::kFailed)
+      out[i] = std::clamp(out[i], -cap_n_[static_cast<size_t>(i)], cap_n_[static_cast<size_t>(i)]);
   }
   const double n = out.norm();
   if (n > p_.vehicle.tmax_n) out *= p_.vehicle.tmax_n / n;
@@ -172,7 +174,8 @@ Vec3 AdaptiveGuidance::command_n(const Observation& obs) {
     // Re-planned every replan_period_s (also after a failed attempt), at once after a
     // failure is found.
     const bool have = !plan_.r_m.empty();
-    const bool due = t - last_plan_try_s_ >= p_.replan_period_s - 1e-9 && (!have || plan_tf_s_ - t >= p_.min_replan_tgo_s);
+    const bool due =
+        t - last_plan_try_s_ >= p_.replan_period_s - 1e-9 && (!have || plan_tf_s_ - t >= p_.min_replan_tgo_s);
     if (replan_now_ || due) {
       last_plan_try_s_ = t;
       if (!plan(obs, replan_now_ || !have)) plan_ = OptimalTrajectory{};

@@ -36,19 +36,19 @@
 namespace pinpoint {
 
 struct AdaptiveParams {
-  DescentProblem vehicle;        // tmax, tmin, exhaust velocity, dry mass, target, glide, max time
+  DescentProblem vehicle;  // tmax, tmin, exhaust velocity, dry mass, target, glide, max time
   double failure_factor_min = 0.5;
   double failure_factor_max = 0.9;
-  double probe_factor = 0.95;    // probe command on an axis, x Tmax (> failure_factor_max)
+  double probe_factor = 0.95;        // probe command on an axis, x Tmax (> failure_factor_max)
   double identify_tol_frac = 0.005;  // commanded - delivered above this x Tmax: failed (an estimated state needs more)
-  double plan_dt_s = 3.0;        // interval of the plan (about)
+  double plan_dt_s = 3.0;            // interval of the plan (about)
   double replan_period_s = 10.0;
-  double min_replan_tgo_s = 8.0; // below this the last plan is flown to its end
-  double track_omega_rps = 0.5;  // bandwidth of the tracking correction (damping 1)
+  double min_replan_tgo_s = 8.0;     // below this the last plan is flown to its end
+  double track_omega_rps = 0.5;      // bandwidth of the tracking correction (damping 1)
   double plan_thrust_margin = 0.95;  // the plan's thrust bounds, x the identified ones
-  double landing_pos_m = 5.0;    // the success box (episode.r_lim_m, v_lim_mps): a plan
-  double landing_vel_mps = 2.0;  //   missing by a hundredth of it is good enough to fly
-  bool informed = false;         // told the failure at reset (a privileged teacher)
+  double landing_pos_m = 5.0;        // the success box (episode.r_lim_m, v_lim_mps): a plan
+  double landing_vel_mps = 2.0;      //   missing by a hundredth of it is good enough to fly
+  bool informed = false;             // told the failure at reset (a privileged teacher)
   OptimalOptions optimal;
   ZemZevParams fallback;
 };
@@ -83,9 +83,9 @@ class AdaptiveGuidance final : public Guidance {
   double last_t_ = 0.0, last_m_ = 0.0;
   bool replan_now_ = true;
   OptimalTrajectory plan_;
-  double plan_t0_s_ = 0.0;   // time the plan starts
+  double plan_t0_s_ = 0.0;  // time the plan starts
   double last_plan_try_s_ = -1e30;
-  double plan_tf_s_ = 0.0;   // absolute final time of the plan
+  double plan_tf_s_ = 0.0;  // absolute final time of the plan
   int plans_ = 0, fallbacks_ = 0;
 };
 

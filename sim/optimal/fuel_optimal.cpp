@@ -1,6 +1,5 @@
 #include "sim/optimal/fuel_optimal.hpp"
 
-
 #include <glpk.h>
 
 #include <Eigen/Geometry>
@@ -26,11 +25,11 @@ constexpr double kInf = 1e30;
 // penalty (far above the terminal multipliers, ~1e-5 per m), so that a reachable target is
 // reached exactly and an unreachable one gives the smallest miss instead of no answer.
 constexpr double kMissWeight = 0.1;
-constexpr double kReachedM = 1e-3;      // a miss below this (m, m/s per component) is a landing
-constexpr double kConeTol = 2e-4;       // (||u|| - sigma) / max(1, ||u||) the cutting planes leave
-constexpr double kGlideTol = 1e-3;      // glide-slope violation [m] left by them
+constexpr double kReachedM = 1e-3;  // a miss below this (m, m/s per component) is a landing
+constexpr double kConeTol = 2e-4;   // (||u|| - sigma) / max(1, ||u||) the cutting planes leave
+constexpr double kGlideTol = 1e-3;  // glide-slope violation [m] left by them
 constexpr int kMaxCutRounds = 60;
-constexpr int kStartDirections = 26;    // thrust cuts before the first solve
+constexpr int kStartDirections = 26;  // thrust cuts before the first solve
 
 // Variable layout: node k (0..N) holds r (3), v (3), z at 7k..7k+6; interval k (0..N-1)
 // holds u (3), sigma at U + 4k .. U + 4k + 3 with U = 7 (N + 1); then the six elastic
@@ -53,7 +52,8 @@ class DescentLp {
  public:
   // `warm` (may be null): a previous solution with the same N, whose thrust and glide
   // directions seed the cuts (a nearby tf needs nearly the same ones).
-  DescentLp(const DescentProblem& p, double tf, int N, const std::vector<double>* warm) : p_(p), L_{N}, h_(tf / N), warm_(warm) {
+  DescentLp(const DescentProblem& p, double tf, int N, const std::vector<double>* warm)
+      : p_(p), L_{N}, h_(tf / N), warm_(warm) {
     for (int i = 0; i < 3; ++i) {
       if (p_.axis_cap_n[i] < p_.tmax_n) capped_.push_back(i);
     }
@@ -230,7 +230,8 @@ class DescentLp {
       for (size_t a = 0; a < capped_.size(); ++a) {
         const double c = p_.axis_cap_n[capped_[a]] * mu;
         for (int sgn = 0; sgn < 2; ++sgn) {
-          const int r = cap_rows_[a * 2 * static_cast<size_t>(N) + 2 * static_cast<size_t>(k) + static_cast<size_t>(sgn)];
+          const int r =
+              cap_rows_[a * 2 * static_cast<size_t>(N) + 2 * static_cast<size_t>(k) + static_cast<size_t>(sgn)];
           int ind[3] = {0, col(L_.ctrl(k) + capped_[a]), zc};
           double val[3] = {0.0, sgn == 0 ? 1.0 : -1.0, c};
           glp_set_mat_row(lp_, r, 2, ind, val);
@@ -288,9 +289,12 @@ class DescentLp {
 
 const char* optimal_status_name(OptimalStatus s) {
   switch (s) {
-    case OptimalStatus::kOptimal: return "optimal";
-    case OptimalStatus::kInfeasible: return "infeasible";
-    case OptimalStatus::kSolverFailure: return "solver_failure";
+    case OptimalStatus::kOptimal:
+      return "optimal";
+    case OptimalStatus::kInfeasible:
+      return "infeasible";
+    case OptimalStatus::kSolverFailure:
+      return "solver_failure";
   }
   return "?";
 }
@@ -313,7 +317,8 @@ DescentProblem descent_problem(const Config& config, const Scenario& s) {
 }
 
 Vec3 OptimalTrajectory::thrust_n(int k, double exhaust_velocity_mps) const {
-  const double m_mid = m_kg[static_cast<size_t>(k)] * std::exp(-0.5 * h_s * sigma_mps2[static_cast<size_t>(k)] / exhaust_velocity_mps);
+  const double m_mid =
+      m_kg[static_cast<size_t>(k)] * std::exp(-0.5 * h_s * sigma_mps2[static_cast<size_t>(k)] / exhaust_velocity_mps);
   return accel_mps2[static_cast<size_t>(k)] * m_mid;
 }
 
@@ -349,7 +354,8 @@ OptimalTrajectory solve_fixed(const DescentProblem& p, double tf_s, int nodes, c
       if (!why.empty()) {
         if (pass > 0) break;  // keep the previous (feasible, conservative) pass
         t.status = infeasible ? OptimalStatus::kInfeasible : OptimalStatus::kSolverFailure;
-        t.message = (infeasible ? "no feasible descent in " : "solver failure in ") + format_fixed(tf_s, 2) + " s: " + why;
+        t.message =
+            (infeasible ? "no feasible descent in " : "solver failure in ") + format_fixed(tf_s, 2) + " s: " + why;
         return t;
       }
       x = lp.x;
@@ -371,7 +377,8 @@ OptimalTrajectory solve_fixed(const DescentProblem& p, double tf_s, int nodes, c
   t.fuel_kg = p.m0_kg - t.m_kg.back();
   t.miss_pos_m = (t.r_m.back() - p.rf_m).norm();
   t.miss_vel_mps = (t.v_mps.back() - p.vf_mps).norm();
-  t.objective = -std::log(t.m_kg.back()) + kMissWeight * ((t.r_m.back() - p.rf_m).lpNorm<1>() + (t.v_mps.back() - p.vf_mps).lpNorm<1>());
+  t.objective = -std::log(t.m_kg.back()) +
+                kMissWeight * ((t.r_m.back() - p.rf_m).lpNorm<1>() + (t.v_mps.back() - p.vf_mps).lpNorm<1>());
   if (t.miss_pos_m > kReachedM || t.miss_vel_mps > kReachedM) {
     t.status = OptimalStatus::kInfeasible;
     t.message = "no feasible descent in " + format_fixed(tf_s, 2) + " s: the closest misses the target by " +
@@ -395,7 +402,7 @@ struct TfSearch {
     const OptimalTrajectory t = solve_fixed(p, tf, nodes, one, nodes == o.search_nodes ? &warm_coarse : &warm_fine);
     solves += t.solves;
     return t.status == OptimalStatus::kSolverFailure || t.r_m.empty() ? std::numeric_limits<double>::infinity()
-                                                                        : t.objective;
+                                                                      : t.objective;
   }
   double golden(double a, double b, int nodes, double tol) {
     const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
@@ -417,7 +424,6 @@ struct TfSearch {
 };
 
 }  // namespace
-
 
 OptimalTrajectory solve_fixed_time(const DescentProblem& p, double tf_s, int nodes, const OptimalOptions& o) {
   return solve_fixed(p, tf_s, nodes, o, nullptr);

@@ -55,7 +55,7 @@ struct DescentProblem {
   double exhaust_velocity_mps = 225.0 * 9.80665;
   double dry_mass_kg = 1000.0;
   Vec3 axis_cap_n{1e30, 1e30, 1e30};  // |T_i| <= axis_cap_n[i] (>= tmax_n: no cap)
-  double glide_slope_deg = 10.0;       // <= 0: none
+  double glide_slope_deg = 10.0;      // <= 0: none
   double max_time_s = 200.0;
 };
 
@@ -64,13 +64,13 @@ struct DescentProblem {
 DescentProblem descent_problem(const Config& config, const Scenario& scenario);
 
 struct OptimalOptions {
-  int nodes = 50;              // intervals of the final solve
-  int search_nodes = 20;       // intervals of the final-time search
-  double tf_min_s = 5.0;       // lower end of the tf scan
-  double scan_step_s = 20.0;   // tf scan spacing
-  double tf_tol_s = 0.1;       // golden-section bracket width at the end
-  bool refine_tf = true;       // the last golden section on the final grid (else the coarse tf)
-  int passes = 2;              // linearisations of the thrust bound (>= 1)
+  int nodes = 50;             // intervals of the final solve
+  int search_nodes = 20;      // intervals of the final-time search
+  double tf_min_s = 5.0;      // lower end of the tf scan
+  double scan_step_s = 20.0;  // tf scan spacing
+  double tf_tol_s = 0.1;      // golden-section bracket width at the end
+  bool refine_tf = true;      // the last golden section on the final grid (else the coarse tf)
+  int passes = 2;             // linearisations of the thrust bound (>= 1)
 };
 
 enum class OptimalStatus { kOptimal, kInfeasible, kSolverFailure };
@@ -78,12 +78,12 @@ const char* optimal_status_name(OptimalStatus s);
 
 struct OptimalTrajectory {
   OptimalStatus status = OptimalStatus::kSolverFailure;
-  std::string message;       // why not optimal (empty when optimal)
+  std::string message;  // why not optimal (empty when optimal)
   double tf_s = 0.0;
-  double h_s = 0.0;          // interval length
-  double fuel_kg = 0.0;      // m0 - m(tf)
-  int nodes = 0;             // N intervals
-  int solves = 0;            // linear programs solved (with their cut rounds)
+  double h_s = 0.0;      // interval length
+  double fuel_kg = 0.0;  // m0 - m(tf)
+  int nodes = 0;         // N intervals
+  int solves = 0;        // linear programs solved (with their cut rounds)
   // The terminal miss of the trajectory (0 to 1 mm when optimal; the closest approach
   // when infeasible: the terminal state is elastic with an exact penalty), and the
   // penalised objective -ln m(tf) + 0.1 (|r_N - r_f|_1 + |v_N - v_f|_1) the tf search ranks.

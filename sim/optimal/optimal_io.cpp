@@ -41,7 +41,8 @@ std::vector<OptimalTrajectory> solve_scenarios(const Config& config, const std::
 }
 
 const char* const kOptimalHeader =
-    "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,status,fuel_opt_kg,tf_s,miss_pos_m,miss_vel_mps,lps,"
+    "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,status,fuel_opt_kg,tf_s,miss_pos_m,miss_vel_mps,"
+    "lps,"
     "message";
 
 std::string optimal_csv(const std::vector<Scenario>& scenarios, const std::vector<OptimalTrajectory>& optima) {
@@ -86,10 +87,14 @@ std::vector<OptimalRow> read_optimal_csv(const std::string& path) {
     // The scenario the optimum was solved for, to check it against the one flown.
     for (int k = 1; k < 11; ++k) r.scenario_fields += (k > 1 ? "," : "") + f[static_cast<size_t>(k)];
     const std::string& st = f[11];
-    if (st == "optimal") r.status = OptimalStatus::kOptimal;
-    else if (st == "infeasible") r.status = OptimalStatus::kInfeasible;
-    else if (st == "solver_failure") r.status = OptimalStatus::kSolverFailure;
-    else throw InputError(at + ": column 'status' value '" + st + "' is not optimal, infeasible or solver_failure");
+    if (st == "optimal")
+      r.status = OptimalStatus::kOptimal;
+    else if (st == "infeasible")
+      r.status = OptimalStatus::kInfeasible;
+    else if (st == "solver_failure")
+      r.status = OptimalStatus::kSolverFailure;
+    else
+      throw InputError(at + ": column 'status' value '" + st + "' is not optimal, infeasible or solver_failure");
     r.fuel_kg = std::numeric_limits<double>::quiet_NaN();
     if (r.status == OptimalStatus::kOptimal) {
       r.fuel_kg = parse_csv_number(f[12], at, "fuel_opt_kg");
@@ -104,21 +109,23 @@ std::vector<OptimalRow> read_optimal_csv(const std::string& path) {
   return rows;
 }
 
-void attach_optimum(std::vector<EpisodeRecord>& records, const std::vector<OptimalRow>& rows, const std::string& source) {
+void attach_optimum(std::vector<EpisodeRecord>& records, const std::vector<OptimalRow>& rows,
+                    const std::string& source) {
   std::map<int64_t, const OptimalRow*> by_id;
   for (const OptimalRow& r : rows) by_id[r.id] = &r;
   for (EpisodeRecord& e : records) {
     const auto it = by_id.find(e.scenario.id);
     if (it == by_id.end()) {
-      throw InputError(source + ": no optimum for scenario id " + std::to_string(e.scenario.id) +
-                       " (made for other scenarios? run pinpoint optimal with the same --episodes/--seed or --scenarios)");
+      throw InputError(
+          source + ": no optimum for scenario id " + std::to_string(e.scenario.id) +
+          " (made for other scenarios? run pinpoint optimal with the same --episodes/--seed or --scenarios)");
     }
     // Same id, same scenario: every field as optimal.csv writes it (shortest round trip).
     const std::string flown = scenario_csv_fields(e.scenario);
     const std::string solved = std::to_string(e.scenario.id) + "," + it->second->scenario_fields;
     if (flown != solved) {
-      throw InputError(source + ": the optimum of scenario id " + std::to_string(e.scenario.id) + " was solved for (" + solved +
-                       "), but the flown scenario is (" + flown + "): a file made for other scenarios");
+      throw InputError(source + ": the optimum of scenario id " + std::to_string(e.scenario.id) + " was solved for (" +
+                       solved + "), but the flown scenario is (" + flown + "): a file made for other scenarios");
     }
     e.optimal_status = optimal_status_name(it->second->status);
     e.fuel_opt_kg = it->second->fuel_kg;

@@ -35,7 +35,8 @@ std::string optimal_csv(const std::vector<Scenario>& scenarios, const std::vecto
 std::vector<OptimalRow> read_optimal_csv(const std::string& path);
 // Fills fuel_opt_kg and optimal_status of every record from the row of its scenario id;
 // InputError naming `source` and the id when a record has no row.
-void attach_optimum(std::vector<EpisodeRecord>& records, const std::vector<OptimalRow>& rows, const std::string& source);
+void attach_optimum(std::vector<EpisodeRecord>& records, const std::vector<OptimalRow>& rows,
+                    const std::string& source);
 // The same from freshly solved optima (by index).
 void attach_optimum(std::vector<EpisodeRecord>& records, const std::vector<OptimalTrajectory>& optima);
 

@@ -80,12 +80,15 @@ HeightField load_dtm(const std::string& path, DtmInfo* info_out) {
   info.raster_rows = ds->GetRasterYSize();
   if (ds->GetRasterCount() < 1) throw InputError(path + ": raster has no band");
   if (info.raster_cols < 2 || info.raster_rows < 2) {
-    throw InputError(path + ": raster of " + std::to_string(info.raster_cols) + " x " + std::to_string(info.raster_rows) + " posts is too small (need 2 x 2)");
+    throw InputError(path + ": raster of " + std::to_string(info.raster_cols) + " x " +
+                     std::to_string(info.raster_rows) + " posts is too small (need 2 x 2)");
   }
   double gt[6];
   if (ds->GetGeoTransform(gt) != CE_None) throw InputError(path + ": no geotransform (post spacing unknown)");
   if (gt[2] != 0.0 || gt[4] != 0.0) throw InputError(path + ": rotated geotransform is not supported");
-  if (!(gt[1] > 0.0) || !(gt[5] < 0.0)) throw InputError(path + ": geotransform must run east and south (got pixel size " + std::to_string(gt[1]) + ", " + std::to_string(gt[5]) + ")");
+  if (!(gt[1] > 0.0) || !(gt[5] < 0.0))
+    throw InputError(path + ": geotransform must run east and south (got pixel size " + std::to_string(gt[1]) + ", " +
+                     std::to_string(gt[5]) + ")");
 
   const OGRSpatialReference* srs = ds->GetSpatialRef();
   double sx_m = gt[1], sy_m = -gt[5];
@@ -93,7 +96,8 @@ HeightField load_dtm(const std::string& path, DtmInfo* info_out) {
     info.geographic = true;
     const double r_m = srs->GetSemiMajor();
     const double lat_c = gt[3] + gt[5] * 0.5 * info.raster_rows;
-    if (!(r_m > 0.0) || std::abs(lat_c) > 89.0) throw InputError(path + ": geographic grid without a usable body radius or too close to a pole");
+    if (!(r_m > 0.0) || std::abs(lat_c) > 89.0)
+      throw InputError(path + ": geographic grid without a usable body radius or too close to a pole");
     const double deg = M_PI / 180.0;
     sx_m = gt[1] * deg * r_m * std::cos(lat_c * deg);
     sy_m = -gt[5] * deg * r_m;
@@ -121,7 +125,8 @@ HeightField load_dtm(const std::string& path, DtmInfo* info_out) {
   std::vector<unsigned char> valid(raw.size(), 1);
   size_t n_valid = 0;
   for (size_t k = 0; k < raw.size(); ++k) {
-    const bool ok = std::isfinite(raw[k]) && !(has_nodata && static_cast<double>(raw[k]) == static_cast<double>(static_cast<float>(nodata))) &&
+    const bool ok = std::isfinite(raw[k]) &&
+                    !(has_nodata && static_cast<double>(raw[k]) == static_cast<double>(static_cast<float>(nodata))) &&
                     std::abs(raw[k]) < 1e7f;
     valid[k] = ok ? 1 : 0;
     n_valid += ok ? 1 : 0;
@@ -151,7 +156,8 @@ HeightField load_dtm(const std::string& path, DtmInfo* info_out) {
       const int c0 = std::clamp(static_cast<int>(std::floor(rx)), 0, cols - 2);
       const double fx = rx - c0;
       auto v = [&](int r, int c) { return static_cast<double>(raw[static_cast<size_t>(r) * cols + c]); };
-      const double z = (1 - fy) * ((1 - fx) * v(r0, c0) + fx * v(r0, c0 + 1)) + fy * ((1 - fx) * v(r0 + 1, c0) + fx * v(r0 + 1, c0 + 1));
+      const double z = (1 - fy) * ((1 - fx) * v(r0, c0) + fx * v(r0, c0 + 1)) +
+                       fy * ((1 - fx) * v(r0 + 1, c0) + fx * v(r0 + 1, c0 + 1));
       f.z_m[f.index(i, j)] = static_cast<float>(z);
     }
   }

@@ -26,7 +26,7 @@ struct DtmInfo {
   bool geographic = false;
   bool resampled = false;
   size_t nodata_filled = 0;
-  std::string projection;                 // PROJ string or WKT of the CRS
+  std::string projection;  // PROJ string or WKT of the CRS
 };
 
 // Reads the DTM; the returned field has x0 = y0 = 0 at the south-west post (the caller

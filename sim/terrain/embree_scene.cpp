@@ -9,7 +9,8 @@ namespace pinpoint {
 void EmbreeDevice::on_error(void* self, RTCError code, const char* message) {
   auto* d = static_cast<EmbreeDevice*>(self);
   std::lock_guard<std::mutex> lock(d->mutex_);
-  if (d->error_.empty()) d->error_ = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "(no message)");
+  if (d->error_.empty())
+    d->error_ = "Embree error " + std::to_string(static_cast<int>(code)) + ": " + (message ? message : "(no message)");
 }
 
 void EmbreeDevice::throw_if_error(const std::string& what) {
@@ -24,7 +25,9 @@ EmbreeDevice::EmbreeDevice() {
   // One BVH build thread per core would fight the worker threads; Embree's default
   // (all hardware threads) is fine for the one-off build.
   device_ = rtcNewDevice("verbose=0");
-  if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed (error " + std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
+  if (!device_)
+    throw std::runtime_error("Embree: rtcNewDevice failed (error " +
+                             std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
   rtcSetDeviceErrorFunction(device_, &EmbreeDevice::on_error, this);
 }
 
@@ -106,13 +109,16 @@ EmbreeScene::EmbreeScene(const HeightField& f, int max_tile) {
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);  // watertight: no ray slips between triangles
   RTCGeometry geom = rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_GRID);
-  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices_.data(), 0, 3 * sizeof(float), n);
-  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, grids_.data(), 0, sizeof(RTCGrid), grids_.size());
+  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, vertices_.data(), 0, 3 * sizeof(float),
+                             n);
+  rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_GRID, 0, RTC_FORMAT_GRID, grids_.data(), 0, sizeof(RTCGrid),
+                             grids_.size());
   rtcCommitGeometry(geom);
   rtcAttachGeometry(scene_, geom);
   rtcReleaseGeometry(geom);  // the scene holds the reference now
   rtcCommitScene(scene_);
-  device_.throw_if_error("building the Embree scene of a " + std::to_string(f.cols) + " x " + std::to_string(f.rows) + " height field");
+  device_.throw_if_error("building the Embree scene of a " + std::to_string(f.cols) + " x " + std::to_string(f.rows) +
+                         " height field");
 }
 
 EmbreeScene::~EmbreeScene() {

@@ -45,7 +45,7 @@ void set_ray16_lane(RTCRay16& rays, int k, const Vec3& origin_m, const Vec3& dir
 
 struct RayHit {
   bool hit = false;
-  double t_m = 0.0;    // distance along the (unit) direction
+  double t_m = 0.0;             // distance along the (unit) direction
   Vec3 normal = Vec3::UnitZ();  // unit geometric normal facing up (+z)
 };
 

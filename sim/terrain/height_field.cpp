@@ -39,15 +39,18 @@ double HeightField::albedo_at(double x_m, double y_m) const {
 
 void validate_height_field(const HeightField& f, const std::string& what) {
   if (f.rows < 2 || f.cols < 2) {
-    throw InputError(what + ": height field of " + std::to_string(f.cols) + " x " + std::to_string(f.rows) + " posts is too small (need 2 x 2)");
+    throw InputError(what + ": height field of " + std::to_string(f.cols) + " x " + std::to_string(f.rows) +
+                     " posts is too small (need 2 x 2)");
   }
-  if (f.z_m.size() != static_cast<size_t>(f.rows) * static_cast<size_t>(f.cols)) throw InputError(what + ": height field size does not match rows x cols");
-  if (!f.albedo.empty() && f.albedo.size() != f.z_m.size()) throw InputError(what + ": albedo map size does not match the height field");
+  if (f.z_m.size() != static_cast<size_t>(f.rows) * static_cast<size_t>(f.cols))
+    throw InputError(what + ": height field size does not match rows x cols");
+  if (!f.albedo.empty() && f.albedo.size() != f.z_m.size())
+    throw InputError(what + ": albedo map size does not match the height field");
   if (!(f.post_m > 0.0) || !std::isfinite(f.post_m)) throw InputError(what + ": post spacing must be positive");
   for (size_t k = 0; k < f.z_m.size(); ++k) {
     if (!std::isfinite(f.z_m[k])) {
-      throw InputError(what + ": non-finite height at row " + std::to_string(k / static_cast<size_t>(f.cols)) + ", column " +
-                       std::to_string(k % static_cast<size_t>(f.cols)));
+      throw InputError(what + ": non-finite height at row " + std::to_string(k / static_cast<size_t>(f.cols)) +
+                       ", column " + std::to_string(k % static_cast<size_t>(f.cols)));
     }
   }
 }

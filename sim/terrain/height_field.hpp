@@ -28,11 +28,15 @@ struct HeightField {
   std::vector<float> z_m;
   std::vector<float> albedo;  // empty: uniform
 
-  size_t index(int row, int col) const { return static_cast<size_t>(row) * static_cast<size_t>(cols) + static_cast<size_t>(col); }
+  size_t index(int row, int col) const {
+    return static_cast<size_t>(row) * static_cast<size_t>(cols) + static_cast<size_t>(col);
+  }
   float at(int row, int col) const { return z_m[index(row, col)]; }
   double x_max_m() const { return x0_m + (cols - 1) * post_m; }
   double y_max_m() const { return y0_m + (rows - 1) * post_m; }
-  bool contains(double x_m, double y_m) const { return x_m >= x0_m && x_m <= x_max_m() && y_m >= y0_m && y_m <= y_max_m(); }
+  bool contains(double x_m, double y_m) const {
+    return x_m >= x0_m && x_m <= x_max_m() && y_m >= y0_m && y_m <= y_max_m();
+  }
   // Ground z on the triangulated surface; requires contains(x, y).
   double height_at(double x_m, double y_m) const;
   // Relative albedo (bilinear; 1 when uniform); requires contains(x, y).

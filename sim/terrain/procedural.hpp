@@ -36,6 +36,7 @@ struct ProceduralStats {
 
 // Generates the terrain over `extent` with the given post spacing; ground level (mean
 // height) at base_z_m.
-HeightField generate_lunar_terrain(const TerrainParams& p, const Extent& extent, double base_z_m, ProceduralStats* stats = nullptr);
+HeightField generate_lunar_terrain(const TerrainParams& p, const Extent& extent, double base_z_m,
+                                   ProceduralStats* stats = nullptr);
 
 }  // namespace pinpoint

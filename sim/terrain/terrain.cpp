@@ -13,11 +13,13 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-Terrain::Terrain(HeightField field, int max_tile) : field_(std::move(field)), stats_(height_stats(field_)), scene_(field_, max_tile) {}
+Terrain::Terrain(HeightField field, int max_tile)
+    : field_(std::move(field)), stats_(height_stats(field_)), scene_(field_, max_tile) {}
 
 std::string Terrain::extent_text() const {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "x [%.1f, %.1f] m, y [%.1f, %.1f] m", field_.x0_m, field_.x_max_m(), field_.y0_m, field_.y_max_m());
+  std::snprintf(buf, sizeof buf, "x [%.1f, %.1f] m, y [%.1f, %.1f] m", field_.x0_m, field_.x_max_m(), field_.y0_m,
+                field_.y_max_m());
   return buf;
 }
 
@@ -45,15 +47,16 @@ std::shared_ptr<const Terrain> make_terrain(const Config& c, TerrainSetup* setup
     for (float& z : f.z_m) z = static_cast<float>(z - s.mean_m + base_z);
     f.x0_m = -0.5 * (f.cols - 1) * f.post_m - c.terrain.dtm_offset_x_m;
     f.y0_m = -0.5 * (f.rows - 1) * f.post_m - c.terrain.dtm_offset_y_m;
-    std::snprintf(desc, sizeof desc, "DTM %s (%s, %dx%d posts of %.3f x %.3f m%s%s, %zu nodata filled) -> %dx%d posts at %.3f m",
-                  info.path.c_str(), info.driver.c_str(), info.raster_cols, info.raster_rows, info.post_x_m, info.post_y_m,
-                  info.geographic ? ", geographic" : "", info.resampled ? ", resampled to square posts" : "", info.nodata_filled, f.cols,
-                  f.rows, f.post_m);
+    std::snprintf(desc, sizeof desc,
+                  "DTM %s (%s, %dx%d posts of %.3f x %.3f m%s%s, %zu nodata filled) -> %dx%d posts at %.3f m",
+                  info.path.c_str(), info.driver.c_str(), info.raster_cols, info.raster_rows, info.post_x_m,
+                  info.post_y_m, info.geographic ? ", geographic" : "",
+                  info.resampled ? ", resampled to square posts" : "", info.nodata_filled, f.cols, f.rows, f.post_m);
   } else {
     ProceduralStats ps;
     f = generate_lunar_terrain(c.terrain, required_extent(c), base_z, &ps);
-    std::snprintf(desc, sizeof desc, "procedural seed %d: %dx%d posts at %.2f m, %d craters, %d boulders", c.terrain.seed, f.cols, f.rows,
-                  f.post_m, ps.craters, ps.boulders);
+    std::snprintf(desc, sizeof desc, "procedural seed %d: %dx%d posts at %.2f m, %d craters, %d boulders",
+                  c.terrain.seed, f.cols, f.rows, f.post_m, ps.craters, ps.boulders);
   }
   const double load_s = seconds_since(t0);
   const auto t1 = std::chrono::steady_clock::now();

@@ -94,8 +94,10 @@ void install_handlers() {
 }
 
 [[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr, "fuzz driver: %s\nusage: --runs N --seed S --corpus DIR [--corpus DIR2] "
-               "[--max-len L] [--timeout-s T] [--crash-dir D] [FILE...]\n", why);
+  std::fprintf(stderr,
+               "fuzz driver: %s\nusage: --runs N --seed S --corpus DIR [--corpus DIR2] "
+               "[--max-len L] [--timeout-s T] [--crash-dir D] [FILE...]\n",
+               why);
   std::exit(2);
 }
 
@@ -108,14 +110,22 @@ Options parse_options(int argc, char** argv) {
       if (!has_value) usage(("missing value after " + a).c_str());
       return argv[++i];
     };
-    if (a == "--runs") o.runs = std::stoull(value());
-    else if (a == "--seed") o.seed = std::stoull(value());
-    else if (a == "--corpus") o.corpus_dirs.push_back(value());
-    else if (a == "--max-len") o.max_len = std::stoull(value());
-    else if (a == "--timeout-s") o.timeout_s = static_cast<unsigned>(std::stoul(value()));
-    else if (a == "--crash-dir") o.crash_dir = value();
-    else if (a.rfind("--", 0) == 0) usage(("unknown option " + a).c_str());
-    else o.replay.push_back(a);
+    if (a == "--runs")
+      o.runs = std::stoull(value());
+    else if (a == "--seed")
+      o.seed = std::stoull(value());
+    else if (a == "--corpus")
+      o.corpus_dirs.push_back(value());
+    else if (a == "--max-len")
+      o.max_len = std::stoull(value());
+    else if (a == "--timeout-s")
+      o.timeout_s = static_cast<unsigned>(std::stoul(value()));
+    else if (a == "--crash-dir")
+      o.crash_dir = value();
+    else if (a.rfind("--", 0) == 0)
+      usage(("unknown option " + a).c_str());
+    else
+      o.replay.push_back(a);
   }
   if (o.max_len == 0) usage("--max-len must be > 0");
   return o;
@@ -257,11 +267,12 @@ void fuzz(const Options& o, const std::vector<Bytes>& corpus) {
     }
   }
   const double t = seconds_since(t0);
-  std::printf("fuzz done: %llu executions in %.2f s (%.0f exec/s), seed %llu, corpus %zu, max len %zu, "
-              "inputs digest %016llx, 0 findings\n",
-              static_cast<unsigned long long>(st.execs), t, t > 0.0 ? static_cast<double>(st.execs) / t : 0.0,
-              static_cast<unsigned long long>(o.seed), corpus.size(), st.max_len_seen,
-              static_cast<unsigned long long>(st.digest));
+  std::printf(
+      "fuzz done: %llu executions in %.2f s (%.0f exec/s), seed %llu, corpus %zu, max len %zu, "
+      "inputs digest %016llx, 0 findings\n",
+      static_cast<unsigned long long>(st.execs), t, t > 0.0 ? static_cast<double>(st.execs) / t : 0.0,
+      static_cast<unsigned long long>(o.seed), corpus.size(), st.max_len_seen,
+      static_cast<unsigned long long>(st.digest));
 }
 
 }  // namespace

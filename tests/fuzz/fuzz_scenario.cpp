@@ -23,7 +23,7 @@ namespace {
 std::filesystem::path temp_folder() {
   std::error_code ec;
   return std::filesystem::is_directory("/dev/shm", ec) ? std::filesystem::path("/dev/shm")
-                                                        : std::filesystem::temp_directory_path();
+                                                       : std::filesystem::temp_directory_path();
 }
 
 void remove_temp_files();

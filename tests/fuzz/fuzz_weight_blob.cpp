@@ -35,7 +35,8 @@ void apply(Blob& blob, const std::uint8_t* data, std::size_t size, std::vector<P
   auto* bytes = reinterpret_cast<std::uint8_t*>(&blob);
   std::size_t i = 1;
   while (i + 4 <= size) {
-    const std::size_t off = (data[i] | (data[i + 1] << 8) | (static_cast<std::size_t>(data[i + 2]) << 16)) % sizeof(Blob);
+    const std::size_t off =
+        (data[i] | (data[i + 1] << 8) | (static_cast<std::size_t>(data[i + 2]) << 16)) % sizeof(Blob);
     std::size_t n = data[i + 3];
     i += 4;
     n = n < size - i ? n : size - i;

@@ -62,8 +62,9 @@ void link_corpus(const fs::path& dir) {
   put(dir, "reset", frame(lk::MsgType::kReset, 0, nullptr, 0));
   put(dir, "sensor", frame(lk::MsgType::kSensor, 1, sp, sizeof sp));
   put(dir, "command", frame(lk::MsgType::kCommand, 2, cp, sizeof cp));
-  put(dir, "stream", frame(lk::MsgType::kReset, 3, nullptr, 0) + "\x1d\xfc garbage" +
-                         frame(lk::MsgType::kCommand, 4, cp, sizeof cp) + frame(lk::MsgType::kShutdown, 5, nullptr, 0));
+  put(dir, "stream",
+      frame(lk::MsgType::kReset, 3, nullptr, 0) + "\x1d\xfc garbage" + frame(lk::MsgType::kCommand, 4, cp, sizeof cp) +
+          frame(lk::MsgType::kShutdown, 5, nullptr, 0));
 }
 
 // One patch record of fuzz_weight_blob.cpp: 3-byte offset, length, bytes.
@@ -90,10 +91,12 @@ void weight_blob_corpus(const fs::path& dir) {
   put(dir, "q15_fly", "\x05");
   put(dir, "f32_version", Bytes("\x02", 1) + patch(offsetof(fl::WeightBlobF32, format_version), le32(2)));
   put(dir, "f32_norm_fly", "\x06" + patch(offsetof(fl::WeightBlobF32, norm.image_scale), le32(two_bits)));
-  put(dir, "f32_gru_fly", "\x06" + patch(offsetof(fl::WeightBlobF32, gru_hh.weight), le32(0x7f000000u) + le32(0xff000000u)));
+  put(dir, "f32_gru_fly",
+      "\x06" + patch(offsetof(fl::WeightBlobF32, gru_hh.weight), le32(0x7f000000u) + le32(0xff000000u)));
   put(dir, "q15_exponent_fly", "\x07" + patch(offsetof(fl::WeightBlobQ15, conv1.q), le32(14) + le32(20)));
-  put(dir, "q15_weights_fly", "\x07" + patch(offsetof(fl::WeightBlobQ15, fc3.weight), Bytes(60, '\x7f')) +
-                                  patch(offsetof(fl::WeightBlobQ15, fc3.bias), Bytes(12, '\x80')));
+  put(dir, "q15_weights_fly",
+      "\x07" + patch(offsetof(fl::WeightBlobQ15, fc3.weight), Bytes(60, '\x7f')) +
+          patch(offsetof(fl::WeightBlobQ15, fc3.bias), Bytes(12, '\x80')));
 }
 
 tr::Checkpoint small_checkpoint(const std::string& train_toml) {
@@ -119,7 +122,8 @@ tr::Checkpoint small_checkpoint(const std::string& train_toml) {
 
 void checkpoint_corpus(const fs::path& dir) {
   const std::string full = tr::train_config_toml(tr::test::tiny_train(tr::Mode::kState));
-  put(dir, "state_tiny", tr::serialise_checkpoint(small_checkpoint("[train]\nmode = \"state\"\nstate_encoder_width = 16\n")));
+  put(dir, "state_tiny",
+      tr::serialise_checkpoint(small_checkpoint("[train]\nmode = \"state\"\nstate_encoder_width = 16\n")));
   put(dir, "state_full_train_table", tr::serialise_checkpoint(small_checkpoint(full)));
   tr::Checkpoint image = small_checkpoint("[train]\nmode = \"image\"\n");
   image.mode = "image";
@@ -142,8 +146,9 @@ void real_checkpoint(const fs::path& dir) {
 void config_corpus(const fs::path& dir) {
   put(dir, "tiny", "[episode]\nmax_time_s = 3.0\n\n[train]\nepisodes_per_update = 2\nwindow = 6\n");
   put(dir, "defaults", pinpoint::to_toml(pinpoint::Config{}));
-  put(dir, "mixed", "# a comment\n[camera]\nsun_elevation_deg = 30.0\n\n[envelope]\n\n[train]\nmode = \"state\"\n"
-                    "lr = 0.001\n");
+  put(dir, "mixed",
+      "# a comment\n[camera]\nsun_elevation_deg = 30.0\n\n[envelope]\n\n[train]\nmode = \"state\"\n"
+      "lr = 0.001\n");
 }
 
 void scenario_corpus(const fs::path& dir) {

@@ -73,8 +73,7 @@ void write(const char* text) { (void)semihost(kSysWrite0, text); }
 void exit(int code) {
   const std::uintptr_t reason = code == 0 ? kApplicationExit : kRunTimeError;
   (void)semihost(kSysExit, reinterpret_cast<const void*>(reason));
-  for (;;) {
-  }
+  for (;;) {}
 }
 
 }  // namespace pinpoint::flight::platform

@@ -19,7 +19,7 @@
 
 namespace pinpoint::flight {
 
-inline constexpr float kTanhClamp = 9.0f;         // tanh_f32(+-9) = +-1 in float32
+inline constexpr float kTanhClamp = 9.0f;           // tanh_f32(+-9) = +-1 in float32
 inline constexpr float kTanhLinearBelow = 4.0e-4f;  // tanh(x) = x to float precision
 
 // The rational interpolant p(x)/q(x) clamped to [-1, 1], for |x| <= kTanhClamp: the

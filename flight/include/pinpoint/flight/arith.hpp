@@ -49,7 +49,9 @@ struct ArithF32 {
     }
     return ((s0 + s1) + (s2 + s3)) + tail;
   }
-  static pre_t finish(acc_t acc, bias_t b, const TensorExponents& /*q*/, int /*input_frac*/) { return acc + b; }
+  static pre_t finish(acc_t acc, bias_t b, const TensorExponents& /*q*/, int /*input_frac*/) {
+    return acc + b;
+  }
   static act_t tanh(pre_t p) { return tanh_f32(p); }
   static act_t sigmoid(pre_t p) { return sigmoid_f32(p); }
   static pre_t add(pre_t a, pre_t b) { return a + b; }

@@ -36,13 +36,13 @@ inline constexpr TimeUs kGuidancePeriodUs = 200000;
 // The executive's configuration (the host derives it from the world's: docs/icd.md §11).
 // Named Flight* like the other types below, which the simulator has namesakes of.
 struct FlightConfig {
-  float tmax_n = 6000.0f;              // thrust norm ceiling
+  float tmax_n = 6000.0f;                // thrust norm ceiling
   TimeUs period_us = kGuidancePeriodUs;  // guidance period
-  TimeUs period_tolerance_us = 10000;  // |t - t_prev - period| above this: off rate
-  TimeUs max_frame_age_us = 100000;    // frame must satisfy t - age <= t_frame <= t
-  float altitude_min_m = -10.0f;       // accepted altimeter range (above ground)
+  TimeUs period_tolerance_us = 10000;    // |t - t_prev - period| above this: off rate
+  TimeUs max_frame_age_us = 100000;      // frame must satisfy t - age <= t_frame <= t
+  float altitude_min_m = -10.0f;         // accepted altimeter range (above ground)
   float altitude_max_m = 10000.0f;
-  float vz_min_mps = -300.0f;          // accepted vertical velocity range
+  float vz_min_mps = -300.0f;  // accepted vertical velocity range
   float vz_max_mps = 300.0f;
   float blank_min_contrast = 1.0f / 256.0f;  // max - min pixel below this: blank frame
   float saturated_level = 0.999f;            // a pixel >= this is saturated
@@ -92,12 +92,12 @@ inline constexpr int kFaultBitCount = 15;
 inline constexpr std::uint32_t kFaultMask = (1u << kFaultBitCount) - 1u;
 
 struct Telemetry {
-  std::uint32_t steps;        // step() calls since reset
-  std::uint32_t inferences;   // network steps
-  std::uint32_t saturations;  // commands clamped or norm-limited
-  std::uint32_t holds;        // steps that held the last command
-  std::uint32_t fallbacks;    // steps that output the fallback command
-  std::uint32_t consecutive_faulted;   // current run of faulted steps
+  std::uint32_t steps;                         // step() calls since reset
+  std::uint32_t inferences;                    // network steps
+  std::uint32_t saturations;                   // commands clamped or norm-limited
+  std::uint32_t holds;                         // steps that held the last command
+  std::uint32_t fallbacks;                     // steps that output the fallback command
+  std::uint32_t consecutive_faulted;           // current run of faulted steps
   std::uint32_t fault_counts[kFaultBitCount];  // per fault bit, steps that raised it
 };
 
@@ -107,9 +107,9 @@ struct StepOutput {
 };
 
 struct ExecutiveState {
-  bool has_call;          // a previous call exists (since reset)
+  bool has_call;  // a previous call exists (since reset)
   TimeUs last_call_us;
-  bool has_frame;         // a frame was accepted (since reset)
+  bool has_frame;  // a frame was accepted (since reset)
   TimeUs last_frame_us;
   bool has_valid_command;
   float last_command_n[3];  // the last network command (what a hold repeats)

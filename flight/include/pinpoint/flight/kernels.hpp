@@ -22,8 +22,7 @@ template <int FanIn>
 constexpr bool accumulator_fits_i64() {
   constexpr std::int64_t kMaxProduct = std::int64_t{1} << 30;  // 32768 * 32768
   constexpr std::int64_t kMaxBias = std::int64_t{1} << 61;
-  return FanIn > 0 &&
-         static_cast<std::int64_t>(FanIn) <= (INT64_MAX - kMaxBias) / kMaxProduct;
+  return FanIn > 0 && static_cast<std::int64_t>(FanIn) <= (INT64_MAX - kMaxBias) / kMaxProduct;
 }
 
 template <class S>
@@ -39,9 +38,8 @@ constexpr int conv3x3_scratch_size() {
 // Per output the sum runs over (ci, ky, kx) in index order, then the bias is added.
 template <class S, class A, bool OutPadded>
 // NOLINTNEXTLINE(readability-function-cognitive-complexity): the convolution's loop nest (out channel, row, column, in channel, taps) is the kernel; split, it would lose the inlining the cycle budget counts on
-void conv3x3_tanh(const LayerOf<S, typename A::weight_t, typename A::bias_t>& p,
-                  int input_frac, const typename A::act_t* in, typename A::act_t* out,
-                  typename A::acc_t* scratch) {
+void conv3x3_tanh(const LayerOf<S, typename A::weight_t, typename A::bias_t>& p, int input_frac,
+                  const typename A::act_t* in, typename A::act_t* out, typename A::acc_t* scratch) {
   static_assert(accumulator_fits_i64<S::kFanIn>(), "conv accumulator budget");
   using acc_t = typename A::acc_t;
   for (int co = 0; co < S::kOutC; ++co) {
@@ -83,8 +81,8 @@ void fc_pre(const LayerOf<S, typename A::weight_t, typename A::bias_t>& p, int i
             const typename A::act_t* in, typename A::pre_t* out) {
   static_assert(accumulator_fits_i64<S::kFanIn>(), "fc accumulator budget");
   for (int o = 0; o < S::kOut; ++o) {
-    out[o] = A::finish(A::template dot<S::kIn>(p.weight + o * S::kIn, in), p.bias[o], p.q,
-                       input_frac);
+    out[o] =
+        A::finish(A::template dot<S::kIn>(p.weight + o * S::kIn, in), p.bias[o], p.q, input_frac);
   }
 }
 
@@ -94,8 +92,8 @@ void fc_tanh(const LayerOf<S, typename A::weight_t, typename A::bias_t>& p, int 
              const typename A::act_t* in, typename A::act_t* out) {
   static_assert(accumulator_fits_i64<S::kFanIn>(), "fc accumulator budget");
   for (int o = 0; o < S::kOut; ++o) {
-    out[o] = A::tanh(A::finish(A::template dot<S::kIn>(p.weight + o * S::kIn, in), p.bias[o],
-                               p.q, input_frac));
+    out[o] = A::tanh(
+        A::finish(A::template dot<S::kIn>(p.weight + o * S::kIn, in), p.bias[o], p.q, input_frac));
   }
 }
 
@@ -122,8 +120,8 @@ void gru_step(const IhLayer& ih, const HhLayer& hh, const typename A::act_t* x,
                       fx::kActFrac);
   }
   for (int j = 0; j < S::kGates; ++j) {
-    gh[j] = A::finish(A::template dot<S::kHidden>(hh.weight + j * S::kHidden, h), hh.bias[j],
-                      hh.q, fx::kActFrac);
+    gh[j] = A::finish(A::template dot<S::kHidden>(hh.weight + j * S::kHidden, h), hh.bias[j], hh.q,
+                      fx::kActFrac);
   }
   constexpr int kH = S::kHidden;
   for (int i = 0; i < kH; ++i) {

@@ -40,7 +40,8 @@ enum class MsgType : std::uint8_t {
 // direction of the frame x, y, z (3 x f32), then N*N pixels (f32, row-major, row 0 =
 // image top).
 inline constexpr std::size_t kSensorFixedBytes = 8 + 1 + 1 + 2 + 4 + 4 + 3 * 4;
-inline constexpr std::size_t kSensorPayloadBytes = kSensorFixedBytes + std::size_t{4} * kImagePixels;
+inline constexpr std::size_t kSensorPayloadBytes =
+    kSensorFixedBytes + std::size_t{4} * kImagePixels;
 // Command payload: thrust [N] x, y, z (3 x f32), status word (u32, StatusBit of the
 // executive), link status (u32, LinkBit), sequence number of the sensor frame answered
 // (u32), telemetry: steps, inferences, holds, fallbacks, CRC errors, sequence faults
@@ -101,7 +102,7 @@ std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc =
 std::size_t encode_frame(const Header& h, const std::uint8_t* payload, std::uint8_t* out,
                          std::size_t cap);
 
-void encode_sensor(const SensorMsg& m, std::uint8_t* payload);  // kSensorPayloadBytes
+void encode_sensor(const SensorMsg& m, std::uint8_t* payload);    // kSensorPayloadBytes
 void encode_command(const CommandMsg& m, std::uint8_t* payload);  // kCommandPayloadBytes
 // False when the payload has the wrong size (or a wrong image size for a sensor frame).
 bool decode_sensor(const std::uint8_t* payload, std::size_t n, SensorMsg* m);
@@ -116,9 +117,9 @@ enum class DecodeResult : std::uint8_t {
 
 struct Decoder {
   std::uint8_t buf[kMaxFrameBytes];
-  std::size_t have;       // bytes in buf (buf starts with the sync word once have >= 4)
-  std::size_t consumed;   // bytes of the last reported frame, dropped on the next call
-  Header header;          // valid after kFrame
+  std::size_t have;             // bytes in buf (buf starts with the sync word once have >= 4)
+  std::size_t consumed;         // bytes of the last reported frame, dropped on the next call
+  Header header;                // valid after kFrame
   const std::uint8_t* payload;  // valid after kFrame until the next push
   std::uint32_t crc_errors;
   std::uint32_t bad_lengths;

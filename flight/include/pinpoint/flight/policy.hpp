@@ -35,7 +35,7 @@ struct PolicyScratch {
   act_t c1[Conv1::kPaddedOutSize];    // padded, zero border
   act_t c2[Conv2::kPaddedOutSize];
   act_t c3[Conv3::kPaddedOutSize];
-  act_t gru_in[kGruInputs];           // [conv4 flat; vector features]
+  act_t gru_in[kGruInputs];  // [conv4 flat; vector features]
   act_t f1[kFc1];
   act_t f2[kFc2];
   typename A::pre_t gates[gru_scratch_size<Gru>()];
@@ -131,7 +131,8 @@ inline bool standardises(const Normalisation& n) {
 inline FrameStats frame_norm_stats(const Normalisation& n, const float* pixels) {
   return standardises(n) ? frame_stats(pixels) : FrameStats{0.0f, 1.0f};
 }
-inline float normed_pixel(const Normalisation& n, const FrameStats& st, const float* pixels, int i) {
+inline float normed_pixel(const Normalisation& n, const FrameStats& st, const float* pixels,
+                          int i) {
   return standardises(n) ? (pixels[i] - st.mean) * st.gain : pixels[i];
 }
 
@@ -161,7 +162,8 @@ struct PolicyContext {
 };
 // The context from the previous output command [N] and the sun direction: the one
 // definition of the scaling, called by the executive and by the trainer.
-inline PolicyContext policy_context(const float prev_command_n[3], float tmax_n, const float sun_dir[3]) {
+inline PolicyContext policy_context(const float prev_command_n[3], float tmax_n,
+                                    const float sun_dir[3]) {
   PolicyContext c{};
   for (int i = 0; i < 3; ++i) {
     c.prev_command[i] = prev_command_n[i] / tmax_n;
@@ -175,9 +177,8 @@ inline PolicyContext policy_context(const float prev_command_n[3], float tmax_n,
 // sides give the network the same bits. pixel_out(i, u) receives pixel i (row-major) in
 // order; vec_u gets the altitude's and the vertical velocity's, then the context.
 template <class PixelOut>
-void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
-                      float vz_mps, const PolicyContext& ctx, PixelOut&& pixel_out,
-                      float vec_u[kVectorInputs]) {
+void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m, float vz_mps,
+                      const PolicyContext& ctx, PixelOut&& pixel_out, float vec_u[kVectorInputs]) {
   const FrameStats st = frame_norm_stats(n, pixels);
   for (int i = 0; i < kImagePixels; ++i) {
     pixel_out(i, (normed_pixel(n, st, pixels, i) - n.image_offset) * n.image_scale);
@@ -193,25 +194,26 @@ void normalise_inputs(const Normalisation& n, const float* pixels, float altitud
 inline void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
                              float vz_mps, const PolicyContext& ctx, float* image_u,
                              float vec_u[kVectorInputs]) {
-  normalise_inputs(n, pixels, altitude_m, vz_mps, ctx,
-                   [image_u](int i, float u) { image_u[i] = u; }, vec_u);
+  normalise_inputs(
+      n, pixels, altitude_m, vz_mps, ctx, [image_u](int i, float u) { image_u[i] = u; }, vec_u);
 }
 static_assert(kContextInputs == 6, "normalise_inputs writes 3 + 3 context values");
 
 // One network step. pixels: kImagePixels floats, row-major, row 0 = image top.
 // The inputs must be finite (the executive checks them); action: 3 floats out.
 template <class A>
-void policy_step(const typename A::Blob& w, const float* pixels, float altitude_m,
-                 float vz_mps, const PolicyContext& ctx, PolicyState<A>& state,
-                 PolicyScratch<A>& s, float action[3]) {
+void policy_step(const typename A::Blob& w, const float* pixels, float altitude_m, float vz_mps,
+                 const PolicyContext& ctx, PolicyState<A>& state, PolicyScratch<A>& s,
+                 float action[3]) {
   float vec_u[kVectorInputs];
-  normalise_inputs(w.norm, pixels, altitude_m, vz_mps, ctx,
-                   [&s](int i, float u) {
-                     const int y = i / kImageSize;
-                     const int x = i - y * kImageSize;
-                     s.image[(y + 1) * Conv1::kPaddedInW + (x + 1)] = A::input(u);
-                   },
-                   vec_u);
+  normalise_inputs(
+      w.norm, pixels, altitude_m, vz_mps, ctx,
+      [&s](int i, float u) {
+        const int y = i / kImageSize;
+        const int x = i - y * kImageSize;
+        s.image[(y + 1) * Conv1::kPaddedInW + (x + 1)] = A::input(u);
+      },
+      vec_u);
   for (int i = 0; i < kVectorInputs; ++i) {
     s.vec_in[i] = A::input(vec_u[i]);
   }

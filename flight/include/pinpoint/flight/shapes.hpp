@@ -100,9 +100,13 @@ struct ShapeSignature {
   std::int32_t fc[3];
 };
 
-inline constexpr ShapeSignature kShape = {
-    kImageSize, {Conv1::kOutC, Conv2::kOutC, Conv3::kOutC, Conv4::kOutC},
-    kVectorInputs, kVectorFeatures, kGruInputs, kGruHidden, {kFc1, kFc2, kActions}};
+inline constexpr ShapeSignature kShape = {kImageSize,
+                                          {Conv1::kOutC, Conv2::kOutC, Conv3::kOutC, Conv4::kOutC},
+                                          kVectorInputs,
+                                          kVectorFeatures,
+                                          kGruInputs,
+                                          kGruHidden,
+                                          {kFc1, kFc2, kActions}};
 
 constexpr bool same_shape(const ShapeSignature& a, const ShapeSignature& b) {
   bool same = a.image_size == b.image_size && a.vector_inputs == b.vector_inputs &&

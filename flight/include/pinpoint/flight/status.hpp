@@ -20,15 +20,24 @@ enum class InitStatus : std::uint32_t {
 
 constexpr const char* to_string(InitStatus s) {
   switch (s) {
-    case InitStatus::kOk: return "accepted";
-    case InitStatus::kBlobVersion: return "wrong weight format version";
-    case InitStatus::kBlobArithmetic: return "wrong arithmetic field (not a float blob)";
-    case InitStatus::kBlobShape: return "network shape differs from the flight module's";
-    case InitStatus::kBlobNormalisation: return "input normalisation out of range or not finite";
-    case InitStatus::kBlobExponent: return "tensor exponents out of range (zero in float blobs)";
-    case InitStatus::kBlobNonFinite: return "non-finite weights";
-    case InitStatus::kBlobHash: return "content hash mismatch (corrupted or edited)";
-    case InitStatus::kConfig: return "invalid flight configuration";
+    case InitStatus::kOk:
+      return "accepted";
+    case InitStatus::kBlobVersion:
+      return "wrong weight format version";
+    case InitStatus::kBlobArithmetic:
+      return "wrong arithmetic field (not a float blob)";
+    case InitStatus::kBlobShape:
+      return "network shape differs from the flight module's";
+    case InitStatus::kBlobNormalisation:
+      return "input normalisation out of range or not finite";
+    case InitStatus::kBlobExponent:
+      return "tensor exponents out of range (zero in float blobs)";
+    case InitStatus::kBlobNonFinite:
+      return "non-finite weights";
+    case InitStatus::kBlobHash:
+      return "content hash mismatch (corrupted or edited)";
+    case InitStatus::kConfig:
+      return "invalid flight configuration";
   }
   return "unknown init status";
 }

@@ -47,12 +47,12 @@ enum class Arithmetic : std::uint32_t { kF32 = 1, kQ15 = 2 };
 // normalisation (frame_norm). The trainer freezes its running observation statistics
 // into these (offset = mean, scale = 1 / std).
 struct Normalisation {
-  float image_offset;     // pixel units ([0, 1] raw)
+  float image_offset;  // pixel units ([0, 1] raw)
   float image_scale;
-  float altitude_offset;  // m
-  float altitude_scale;   // 1/m
-  float vz_offset;        // m/s
-  float vz_scale;         // s/m
+  float altitude_offset;     // m
+  float altitude_scale;      // 1/m
+  float vz_offset;           // m/s
+  float vz_scale;            // s/m
   std::uint32_t frame_norm;  // FrameNorm
 };
 
@@ -122,8 +122,7 @@ constexpr void for_each_layer(Blob& b, F&& f) {
 
 inline constexpr int kWeightCount = Conv1::kWeights + Conv2::kWeights + Conv3::kWeights +
                                     Conv4::kWeights + VecFc::kWeights + Gru::kWeightsIh +
-                                    Gru::kWeightsHh + Fc1::kWeights + Fc2::kWeights +
-                                    Fc3::kWeights;
+                                    Gru::kWeightsHh + Fc1::kWeights + Fc2::kWeights + Fc3::kWeights;
 inline constexpr int kBiasCount = Conv1::kBiases + Conv2::kBiases + Conv3::kBiases +
                                   Conv4::kBiases + VecFc::kBiases + 2 * Gru::kBiases +
                                   Fc1::kBiases + Fc2::kBiases + Fc3::kBiases;
@@ -180,8 +179,8 @@ std::uint64_t blob_hash(const Blob& b) {
   for (int i = 0; i < 3; ++i) {
     h.add(b.shape.fc[i]);
   }
-  const float norm[6] = {b.norm.image_offset,    b.norm.image_scale, b.norm.altitude_offset,
-                         b.norm.altitude_scale,  b.norm.vz_offset,   b.norm.vz_scale};
+  const float norm[6] = {b.norm.image_offset,   b.norm.image_scale, b.norm.altitude_offset,
+                         b.norm.altitude_scale, b.norm.vz_offset,   b.norm.vz_scale};
   for (float v : norm) {
     h.add(v);
   }
@@ -227,9 +226,8 @@ InitStatus validate_blob(const Blob& b) {
     return InitStatus::kBlobShape;
   }
   const Normalisation& n = b.norm;
-  if (!offset_ok(n.image_offset) || !scale_ok(n.image_scale) ||
-      !offset_ok(n.altitude_offset) || !scale_ok(n.altitude_scale) ||
-      !offset_ok(n.vz_offset) || !scale_ok(n.vz_scale) ||
+  if (!offset_ok(n.image_offset) || !scale_ok(n.image_scale) || !offset_ok(n.altitude_offset) ||
+      !scale_ok(n.altitude_scale) || !offset_ok(n.vz_offset) || !scale_ok(n.vz_scale) ||
       (n.frame_norm != static_cast<std::uint32_t>(FrameNorm::kNone) &&
        n.frame_norm != static_cast<std::uint32_t>(FrameNorm::kStandardise))) {
     return InitStatus::kBlobNormalisation;
