@@ -81,6 +81,7 @@ void check_resume(Mode mode, bool privileged = false, bool shipped = false) {
   tc.lr_decay_updates = 2;
   tc.eval_every = 1;
   tc.eval_episodes = 2;
+  tc.keep_candidates = 2;  // of 3 evaluations: one is pushed out, across the resume in b
   const std::string tag = std::string(mode_name(mode)) + (privileged ? "_priv" : "") + (shipped ? "_shipped" : "");
   const std::string a = tmpdir("a_" + tag);
   const std::string b = tmpdir("b_" + tag);
@@ -110,6 +111,14 @@ void check_resume(Mode mode, bool privileged = false, bool shipped = false) {
   EXPECT_EQ(ea, eval_rows(b + "/eval.csv"));
   EXPECT_TRUE(std::filesystem::exists(a + "/best.bin"));
   EXPECT_TRUE(std::filesystem::exists(b + "/best.bin"));
+  const std::vector<std::int64_t> kept = candidate_updates(a);
+  EXPECT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept, candidate_updates(b));
+  for (const std::int64_t u : kept) {
+    const Checkpoint x = read_checkpoint(a + "/" + candidate_name(u)), y = read_checkpoint(b + "/" + candidate_name(u));
+    EXPECT_EQ(x.updates, u);
+    EXPECT_EQ(x.params, y.params) << u;
+  }
   const Checkpoint ca = read_checkpoint(a + "/checkpoint.bin");
   const Checkpoint cb = read_checkpoint(b + "/checkpoint.bin");
   ASSERT_EQ(ca.params.size(), cb.params.size());

@@ -30,6 +30,7 @@ add_executable(pinpoint
   cmd_optimal.cpp
   cmd_nav_profile.cpp
   cmd_sweep.cpp
+  cmd_select.cpp
 )
 target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_guidance pinpoint_bridge pinpoint_flight_weights pinpoint_export pinpoint_train CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 pinpoint_warnings(pinpoint)
@@ -73,6 +74,11 @@ if(PINPOINT_BUILD_TESTS)
   pinpoint_cli_test(help_diagnose ARGS diagnose --help EXIT 0 REGEX "Usage|OPTIONS|Options")
   pinpoint_cli_test(diagnose_bad_episodes EXIT 2 REGEX "--episodes must be >= 1"
     ARGS diagnose --checkpoint ${PROJECT_SOURCE_DIR}/docs/results/runs/image_privileged/best.bin --episodes 0 --out ${_wo}/d)
+  pinpoint_cli_test(help_select ARGS select --help EXIT 0 REGEX "Usage|OPTIONS|Options")
+  pinpoint_cli_test(select_not_a_run EXIT 2 REGEX "no_run: no candidate checkpoints"
+    ARGS select --run ${_wo}/no_run)
+  pinpoint_cli_test(select_bad_episodes EXIT 2 REGEX "--episodes must be >= 1"
+    ARGS select --run ${PROJECT_SOURCE_DIR}/docs/results/runs/image_privileged --episodes 0)
 endif()
 
 # The shipped header is what its provenance command makes from the committed checkpoint.

@@ -40,6 +40,8 @@ void refuse_existing_run(const std::string& out, bool overwrite) {
     std::error_code ec;
     if (fs::exists(fs::path(out) / f, ec)) found += (found.empty() ? "" : ", ") + std::string(f);
   }
+  const std::size_t candidates = train::candidate_updates(out).size();
+  if (candidates > 0) found += (found.empty() ? "" : ", ") + std::to_string(candidates) + " candidate_<update>.bin";
   if (found.empty()) return;
   if (!overwrite) {
     throw InputError(out + ": holds a training run (" + found +
@@ -50,6 +52,7 @@ void refuse_existing_run(const std::string& out, bool overwrite) {
     fs::remove(fs::path(out) / f, ec);
     if (ec) throw InputError((fs::path(out) / f).string() + ": --overwrite cannot remove it: " + ec.message());
   }
+  train::prune_candidates(out, {});
   std::fprintf(stderr, "train: --overwrite: removed the earlier run's %s in %s\n", found.c_str(), out.c_str());
 }
 

@@ -12,6 +12,7 @@ add_library(pinpoint_train STATIC
   collection_wire.cpp
   checkpoint.cpp
   trainer.cpp
+  candidates.cpp
   export_policy.cpp
   agent_guidance.cpp
   diagnose.cpp
@@ -31,6 +32,7 @@ pinpoint_add_test(NAME test_train_collection_wire SOURCES test_train_collection_
 pinpoint_add_test(NAME test_train_resume SOURCES test_train_resume.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_export SOURCES test_train_export.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_agent_guidance SOURCES test_train_agent_guidance.cpp LIBS pinpoint_train)
+pinpoint_add_test(NAME test_train_candidates SOURCES test_train_candidates.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_diagnose SOURCES test_train_diagnose.cpp LIBS pinpoint_train)
 pinpoint_add_benchmark(NAME bench_train SOURCES bench_train.cpp LIBS pinpoint_train)
 

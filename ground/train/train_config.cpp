@@ -60,6 +60,7 @@ const TomlTable<TrainConfig>& table() {
     integer("lr_decay_updates", [](TrainConfig& c) -> int& { return c.lr_decay_updates; }, 0, 100000000, "updates of the linear lr decay (0: constant lr)");
     integer("eval_every", [](TrainConfig& c) -> int& { return c.eval_every; }, 0, 100000000, "deterministic evaluation every this many updates (0: never)");
     integer("eval_episodes", [](TrainConfig& c) -> int& { return c.eval_episodes; }, 1, 100000, "episodes of each deterministic evaluation");
+    integer("keep_candidates", [](TrainConfig& c) -> int& { return c.keep_candidates; }, 0, 1000, "checkpoints of this many best-scoring evaluations kept as DIR/candidate_<update>.bin for pinpoint select (0: none)");
     integer("epochs", [](TrainConfig& c) -> int& { return c.ppo.epochs; }, 1, 1000, "PPO epochs per update");
     integer("minibatches", [](TrainConfig& c) -> int& { return c.ppo.minibatches; }, 1, 100000, "minibatches per epoch");
     integer("window", [](TrainConfig& c) -> int& { return c.ppo.window; }, 1, 100000, "GRU unroll (steps per training window)");

@@ -47,6 +47,11 @@ struct TrainConfig {
   // + 1000 x the share of episodes that did not land (trainer.hpp eval_score).
   int eval_every = 25;
   int eval_episodes = 20;
+  // The checkpoints of the keep_candidates best-scoring evaluations stay in
+  // DIR/candidate_<update>.bin (0: none): a 40-episode score is noisy (neighbouring
+  // evaluations of one run swing between 0 % and 95 % landed), so the final pick is made by
+  // pinpoint select on a few hundred validation episodes among these, not by best.bin alone.
+  int keep_candidates = 8;
   // Privileged training (training only: nothing of it flies). Defaults = the paper's
   // reward-only PPO. The schedule over updates u = 0, 1, ...:
   //   u < imitation_updates (pure imitation, DAgger): each episode is flown by the teacher

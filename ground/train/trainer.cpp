@@ -300,8 +300,8 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const Facto
   check_rows_complete(t->csv_, ck.updates, t->csv_path());
   Trainer* tp = t.get();
   const std::size_t pos = eval_csv().index("pos_err_mean_m"), vel = eval_csv().index("vel_err_mean_mps"),
-                    success = eval_csv().index("success_rate");
-  const std::size_t cells = std::max({pos, vel, success}) + 1;
+                    success = eval_csv().index("success_rate"), upd = eval_csv().index("update");
+  const std::size_t cells = std::max({pos, vel, success, upd}) + 1;
   t->eval_csv_ = rows_up_to(read_text(t->eval_csv_path()), eval_csv_header(), ck.updates, t->eval_csv_path(),
                             [&](const std::string& line) {
                               // The score of each row under today's rule (eval_score) from its pos, vel and success
@@ -310,10 +310,14 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const Facto
                               std::istringstream in(line);
                               std::string cell;
                               while (std::getline(in, cell, ',') && v.size() < cells) v.push_back(std::stod(cell));
-                              if (v.size() == cells)
-                                tp->best_score_ = std::min(tp->best_score_, eval_score(v[pos], v[vel], v[success]));
+                              if (v.size() != cells) return;
+                              const double score = eval_score(v[pos], v[vel], v[success]);
+                              tp->best_score_ = std::min(tp->best_score_, score);
+                              tp->scores_.push_back({static_cast<std::int64_t>(v[upd]), score});
                             });
   if (t->procs_->writer()) {
+    // Candidates of evaluations past the checkpoint go with their rows.
+    prune_candidates(out_dir, top_candidates(t->scores_, tc.keep_candidates));
     if (tc.eval_every > 0) write_file_atomic(t->eval_csv_path(), t->eval_csv_);
     write_file_atomic(t->csv_path(), t->csv_);
   }
@@ -345,6 +349,14 @@ std::string Trainer::checkpoint_path() const { return path_in(dir_, "checkpoint.
 std::string Trainer::csv_path() const { return path_in(dir_, "train.csv"); }
 std::string Trainer::eval_csv_path() const { return path_in(dir_, "eval.csv"); }
 std::string Trainer::best_path() const { return path_in(dir_, "best.bin"); }
+
+void Trainer::keep_candidate(const Checkpoint& ck) {
+  if (tc_.keep_candidates <= 0) return;
+  const std::vector<std::int64_t> keep = top_candidates(scores_, tc_.keep_candidates);
+  if (std::find(keep.begin(), keep.end(), updates_) != keep.end())
+    write_checkpoint(path_in(dir_, candidate_name(updates_).c_str()), ck);
+  prune_candidates(dir_, keep);
+}
 
 Collection Trainer::collect(std::uint64_t family, std::int64_t first, int count, const CollectOptions& options) {
   return collect_shared(*procs_, *collector_, *agent_, seed_, family, first, count, options);
@@ -519,6 +531,8 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
         best_score_ = ev.score;
         if (writer) write_checkpoint(best_path(), ck);
       }
+      scores_.push_back({updates_, ev.score});
+      if (writer) keep_candidate(ck);
       eval_csv_ += ev.csv() + "\n";
       if (writer) write_file_atomic(eval_csv_path(), eval_csv_);
       if (on_eval && writer) on_eval(ev);

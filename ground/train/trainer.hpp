@@ -8,7 +8,8 @@
 // last six of train.csv). On resume, rows after the checkpoint's update are dropped.
 //
 // train.csv and eval.csv (every eval_every updates; best.bin is the checkpoint of the
-// best-scoring evaluation so far, resume keeps it): their columns are stated once, in the
+// best-scoring evaluation so far, candidate_<update>.bin those of the keep_candidates
+// best, candidates.hpp; resume keeps them): their columns are stated once, in the
 // column tables of trainer.cpp (train_csv / eval_csv: name and value of each), from which
 // the headers below, the rows and the resume's lookups are made. train.csv holds the
 // update's rollout outcomes, the PPO diagnostics, the privileged-training columns, the
@@ -33,6 +34,7 @@
 
 #include "common/processes.hpp"
 #include "ground/train/agent.hpp"
+#include "ground/train/candidates.hpp"
 #include "ground/train/checkpoint.hpp"
 #include "ground/train/collector.hpp"
 #include "ground/train/train_config.hpp"
@@ -138,6 +140,9 @@ class Trainer {
   Collection collect(std::uint64_t family, std::int64_t first, int count, const CollectOptions& options);
   // Rank 0's decision, the same on every rank.
   bool agreed(bool rank0_says);
+  // After an evaluation of this update: its checkpoint ck becomes a candidate file if its
+  // score is among the keep_candidates best, and the files pushed out are removed.
+  void keep_candidate(const Checkpoint& ck);
 
   Config config_;
   TrainConfig tc_;
@@ -150,6 +155,7 @@ class Trainer {
   bool warmed_up_ = false;
   std::string csv_, eval_csv_;
   double best_score_ = 1e300;
+  std::vector<ScoredUpdate> scores_;  // every evaluation so far (eval.csv)
   SingleProcess alone_;
   Processes* procs_;
 };
