@@ -97,12 +97,8 @@ void FlightPolicyGuidance::reset(const Scenario&) {
 Vec3 FlightPolicyGuidance::command_n(const Observation& obs) {
   int64_t t_us = 0;
   observation_to_sensor(obs, impl_->sensor, &t_us);
-  const flight::FlightAltimeterSample alt{impl_->sensor.altitude_m, impl_->sensor.vertical_velocity_mps,
-                                          impl_->sensor.altimeter_valid};
-  impl_->frame.t_us = impl_->sensor.frame_t_us;
-  std::memcpy(impl_->frame.pixels, impl_->sensor.pixels, sizeof impl_->frame.pixels);
-  std::memcpy(impl_->frame.sun_dir, impl_->sensor.sun_dir, sizeof impl_->frame.sun_dir);
-  const flight::FlightCameraFrame* frame = impl_->sensor.frame_present ? &impl_->frame : nullptr;
+  flight::FlightAltimeterSample alt{};
+  const flight::FlightCameraFrame* frame = flight::link::step_inputs(impl_->sensor, impl_->frame, alt);
   const flight::StepOutput o = impl_->arith == FlightArith::kFixed ? flight::step(impl_->q15, frame, alt, t_us)
                                                                    : flight::step(impl_->f32, frame, alt, t_us);
   last_status_ = o.status;

@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "flight_reference.hpp"
+#include "pinpoint/flight/crc32.hpp"
 #include "pinpoint/flight/executive.hpp"
 #include "generated/random_seed1.hpp"
 
@@ -350,6 +351,87 @@ TYPED_TEST(FlightExecutive, NotInitialisedGivesZeroThrustAndAFault) {
   EXPECT_NE(fl::step(*g, &this->frame_, this->alt_, this->t_).status & fl::kFaultNotInitialised, 0u);
 }
 
+// Steps of one full scrub pass at the configured slice.
+template <class A>
+int scrub_pass_steps(const fl::FlightConfig& c) {
+  const auto size = static_cast<int>(sizeof(typename A::Blob));
+  const auto slice = static_cast<int>(c.scrub_bytes_per_step);
+  return (size + slice - 1) / slice;
+}
+
+TYPED_TEST(FlightExecutive, AnUntouchedBlobPassesEveryScrubPass) {
+  const int pass = scrub_pass_steps<TypeParam>(this->cfg_);
+  for (int k = 0; k < 3 * pass + 1; ++k) {
+    const fl::StepOutput o = this->run(k);
+    ASSERT_EQ(o.status & fl::kStatusInferred, fl::kStatusInferred) << k;
+  }
+  EXPECT_EQ(this->g_->scrub.passes, 3u);
+  EXPECT_FALSE(this->g_->scrub.failed);
+  EXPECT_EQ(this->g_->telemetry.fault_counts[15], 0u);
+}
+
+// A single-event upset: one bit of the weight memory flipped after init(), at positions
+// spread over the blob (head, a GRU weight, the last tensor, the content hash itself).
+TYPED_TEST(FlightExecutive, AFlippedWeightBitIsCaughtWithinTwoPassesAndLatches) {
+  const int pass = scrub_pass_steps<TypeParam>(this->cfg_);
+  const std::size_t size = sizeof(typename TypeParam::Blob);
+  for (const std::size_t byte : {std::size_t{9}, size / 3, size - 20, size - 1}) {
+    for (const int bit : {0, 7}) {
+      ASSERT_EQ(fl::init(*this->g_, this->cfg_, *this->blob_), fl::InitStatus::kOk);
+      fl::reset(*this->g_);
+      for (int k = 0; k < 5; ++k) ASSERT_EQ(this->run(k).status & fl::kFaultMask, 0u);
+      auto* bytes = reinterpret_cast<unsigned char*>(this->blob_.get());
+      bytes[byte] ^= static_cast<unsigned char>(1u << bit);
+      int caught = -1;
+      for (int k = 5; k <= 5 + 2 * pass && caught < 0; ++k) {
+        if ((this->run(k).status & fl::kFaultWeights) != 0u) caught = k;
+      }
+      bytes[byte] ^= static_cast<unsigned char>(1u << bit);  // repaired: the latch stays
+      ASSERT_GE(caught, 0) << "byte " << byte << " bit " << bit;
+      // Within two passes of the flip: the pass in progress may have read the byte before.
+      EXPECT_LE(caught - 5, 2 * pass) << "byte " << byte;
+      const fl::StepOutput held = this->run(caught + 1);
+      EXPECT_NE(held.status & fl::kFaultWeights, 0u);
+      EXPECT_EQ(held.status & fl::kStatusInferred, 0u);
+      fl::reset(*this->g_);  // a new episode does not clear it either
+      EXPECT_NE(this->run(caught + 2).status & fl::kFaultWeights, 0u);
+      this->expect_fallback(this->run(caught + 3));
+    }
+  }
+  // A fresh init() on the repaired blob clears the latch.
+  ASSERT_EQ(fl::init(*this->g_, this->cfg_, *this->blob_), fl::InitStatus::kOk);
+  fl::reset(*this->g_);
+  EXPECT_EQ(this->run(0).status & fl::kStatusInferred, fl::kStatusInferred);
+}
+
+TYPED_TEST(FlightExecutive, WithTheScrubOffAFlipIsNotSeenAndOutputsAreUnchanged) {
+  // The scrub reads the weights and never writes: the outputs are the same with it on.
+  fl::FlightConfig off = this->cfg_;
+  off.scrub_bytes_per_step = 0u;
+  auto g2 = std::make_unique<fl::FlightGuidance<TypeParam>>();
+  ASSERT_EQ(fl::init(*g2, off, *this->blob_), fl::InitStatus::kOk);
+  fl::reset(*g2);
+  for (int k = 0; k < 60; ++k) {
+    const fl::StepOutput a = this->run(k);
+    const fl::StepOutput b = fl::step(*g2, &this->frame_, this->alt_, this->t_);
+    ASSERT_EQ(a.status, b.status) << k;
+    for (int i = 0; i < 3; ++i) ASSERT_EQ(a.thrust_n[i], b.thrust_n[i]) << k;
+  }
+  reinterpret_cast<unsigned char*>(this->blob_.get())[sizeof(typename TypeParam::Blob) - 1] ^= 1u;
+  for (int k = 60; k < 200; ++k) {
+    this->clean(k);
+    EXPECT_EQ(fl::step(*g2, &this->frame_, this->alt_, this->t_).status & fl::kFaultWeights, 0u) << k;
+  }
+}
+
+TEST(FlightCrc32, CheckValueAndChaining) {
+  const char* s = "123456789";
+  const auto* b = reinterpret_cast<const std::uint8_t*>(s);
+  EXPECT_EQ(fl::crc32(b, 9), 0xCBF43926u);  // the IEEE CRC-32 check value
+  EXPECT_EQ(fl::crc32(b + 4, 5, fl::crc32(b, 4)), 0xCBF43926u);
+  EXPECT_EQ(fl::crc32(b, 0), 0u);
+}
+
 TEST(FlightExecutiveF32, NonFiniteActionIsANumericFaultAndResetsTheState) {
   auto blob = std::make_unique<fl::WeightBlobF32>(gen::kWeightsF32);
   auto g = std::make_unique<fl::GuidanceF32>();
@@ -404,21 +486,23 @@ TEST(FlightConfigValid, EveryConditionIsChecked) {
     c.*field = std::numeric_limits<float>::infinity();
     EXPECT_FALSE(fl::config_valid(c));
   }
-  void (*const broken[])(fl::FlightConfig&) = {[](fl::FlightConfig& c) { c.tmax_n = 0.0f; },
-                                               [](fl::FlightConfig& c) { c.period_us += 1; },
-                                               [](fl::FlightConfig& c) { c.period_tolerance_us = -1; },
-                                               [](fl::FlightConfig& c) { c.period_tolerance_us = c.period_us; },
-                                               [](fl::FlightConfig& c) { c.max_frame_age_us = -1; },
-                                               [](fl::FlightConfig& c) { c.altitude_min_m = c.altitude_max_m; },
-                                               [](fl::FlightConfig& c) { c.vz_min_mps = c.vz_max_mps; },
-                                               [](fl::FlightConfig& c) { c.blank_min_contrast = -0.01f; },
-                                               [](fl::FlightConfig& c) { c.saturated_level = 0.0f; },
-                                               [](fl::FlightConfig& c) { c.saturated_level = 1.01f; },
-                                               [](fl::FlightConfig& c) { c.saturated_max_fraction = -0.01f; },
-                                               [](fl::FlightConfig& c) { c.saturated_max_fraction = 1.01f; },
-                                               [](fl::FlightConfig& c) { c.hold_steps = 1001u; },
-                                               [](fl::FlightConfig& c) { c.fallback_thrust_up_n = -1.0f; },
-                                               [](fl::FlightConfig& c) { c.fallback_thrust_up_n = c.tmax_n + 1.0f; }};
+  void (*const broken[])(fl::FlightConfig&) = {
+      [](fl::FlightConfig& c) { c.tmax_n = 0.0f; },
+      [](fl::FlightConfig& c) { c.period_us += 1; },
+      [](fl::FlightConfig& c) { c.period_tolerance_us = -1; },
+      [](fl::FlightConfig& c) { c.period_tolerance_us = c.period_us; },
+      [](fl::FlightConfig& c) { c.max_frame_age_us = -1; },
+      [](fl::FlightConfig& c) { c.altitude_min_m = c.altitude_max_m; },
+      [](fl::FlightConfig& c) { c.vz_min_mps = c.vz_max_mps; },
+      [](fl::FlightConfig& c) { c.blank_min_contrast = -0.01f; },
+      [](fl::FlightConfig& c) { c.saturated_level = 0.0f; },
+      [](fl::FlightConfig& c) { c.saturated_level = 1.01f; },
+      [](fl::FlightConfig& c) { c.saturated_max_fraction = -0.01f; },
+      [](fl::FlightConfig& c) { c.saturated_max_fraction = 1.01f; },
+      [](fl::FlightConfig& c) { c.hold_steps = 1001u; },
+      [](fl::FlightConfig& c) { c.fallback_thrust_up_n = -1.0f; },
+      [](fl::FlightConfig& c) { c.fallback_thrust_up_n = c.tmax_n + 1.0f; },
+      [](fl::FlightConfig& c) { c.scrub_bytes_per_step = fl::kMaxScrubBytesPerStep + 1u; }};
   int k = 0;
   for (auto change : broken) {
     fl::FlightConfig c;
@@ -433,6 +517,9 @@ TEST(FlightConfigValid, EveryConditionIsChecked) {
   edge.saturated_max_fraction = 1.0f;
   edge.hold_steps = 1000u;
   edge.fallback_thrust_up_n = edge.tmax_n;
+  edge.scrub_bytes_per_step = fl::kMaxScrubBytesPerStep;
+  EXPECT_TRUE(fl::config_valid(edge));
+  edge.scrub_bytes_per_step = 0u;  // the scrub off
   EXPECT_TRUE(fl::config_valid(edge));
 }
 

@@ -179,12 +179,9 @@ bool handle_frame(Session& s) {
         const fl::FlightAltimeterSample none{0.0f, 0.0f, false};
         s.last_output = run_step(s, nullptr, none, h.t_us);
       } else {
-        const fl::FlightAltimeterSample alt{g_sensor.altitude_m, g_sensor.vertical_velocity_mps,
-                                            g_sensor.altimeter_valid};
-        g_frame.t_us = g_sensor.frame_t_us;
-        std::memcpy(g_frame.pixels, g_sensor.pixels, sizeof g_frame.pixels);
-        std::memcpy(g_frame.sun_dir, g_sensor.sun_dir, sizeof g_frame.sun_dir);
-        s.last_output = run_step(s, g_sensor.frame_present ? &g_frame : nullptr, alt, h.t_us);
+        fl::FlightAltimeterSample alt{};
+        const fl::FlightCameraFrame* frame = lk::step_inputs(g_sensor, g_frame, alt);
+        s.last_output = run_step(s, frame, alt, h.t_us);
       }
       s.last_t_us = h.t_us;
       s.sensor_accepted = true;

@@ -3,6 +3,8 @@
 
 #include <cstdint>
 
+#include "pinpoint/flight/crc32.hpp"
+
 namespace pinpoint::flight {
 namespace {
 
@@ -73,6 +75,33 @@ StepOutput safe_response(FlightGuidance<A>& g, std::uint32_t faults) {
   return out;
 }
 
+template <class A>
+const std::uint8_t* blob_bytes(const FlightGuidance<A>& g) {
+  return reinterpret_cast<const std::uint8_t*>(g.weights);
+}
+
+// One slice of the weight-memory scrub: kFaultWeights once a pass has ended on another CRC
+// than init()'s (and on every step after).
+template <class A>
+std::uint32_t scrub_weights(FlightGuidance<A>& g) {
+  WeightScrub& s = g.scrub;
+  constexpr auto size = static_cast<std::uint32_t>(sizeof(typename A::Blob));
+  if (!s.failed && g.config.scrub_bytes_per_step > 0u) {
+    const std::uint32_t left = size - s.offset;
+    const std::uint32_t n =
+        g.config.scrub_bytes_per_step < left ? g.config.scrub_bytes_per_step : left;
+    s.running = crc32(blob_bytes(g) + s.offset, n, s.running);
+    s.offset += n;
+    if (s.offset == size) {
+      s.failed = s.running != s.reference;
+      ++s.passes;
+      s.running = 0u;
+      s.offset = 0u;
+    }
+  }
+  return s.failed ? std::uint32_t{kFaultWeights} : std::uint32_t{0};
+}
+
 }  // namespace
 
 bool config_valid(const FlightConfig& c) {
@@ -87,7 +116,8 @@ bool config_valid(const FlightConfig& c) {
          c.vz_min_mps < c.vz_max_mps && c.blank_min_contrast >= 0.0f && c.saturated_level > 0.0f &&
          c.saturated_level <= 1.0f && c.saturated_max_fraction >= 0.0f &&
          c.saturated_max_fraction <= 1.0f && c.hold_steps <= 1000u &&
-         c.fallback_thrust_up_n >= 0.0f && c.fallback_thrust_up_n <= c.tmax_n;
+         c.fallback_thrust_up_n >= 0.0f && c.fallback_thrust_up_n <= c.tmax_n &&
+         c.scrub_bytes_per_step <= kMaxScrubBytesPerStep;
 }
 
 std::uint32_t check_altimeter(const FlightConfig& c, const FlightAltimeterSample& a) {
@@ -154,6 +184,7 @@ template <class A>
 InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename A::Blob& weights) {
   g.initialised = false;
   g.weights = nullptr;
+  g.scrub = WeightScrub{0u, 0u, 0u, 0u, false};
   policy_clear_scratch(g.scratch);
   reset(g);
   if (!config_valid(config)) {
@@ -165,6 +196,7 @@ InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename
   }
   g.config = config;
   g.weights = &weights;
+  g.scrub = WeightScrub{crc32(blob_bytes(g), sizeof(weights)), 0u, 0u, 0u, false};
   g.initialised = true;
   return InitStatus::kOk;
 }
@@ -181,7 +213,7 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
     return StepOutput{{0.0f, 0.0f, 0.0f}, kFaultNotInitialised | kStatusFallback};
   }
   const FlightConfig& c = g.config;
-  std::uint32_t faults = check_time(g.exec, c, t_us);
+  std::uint32_t faults = scrub_weights(g) | check_time(g.exec, c, t_us);
   if (faults != kFaultTimeRepeated && faults != kFaultTimeBackwards) {
     g.exec.has_call = true;
     g.exec.last_call_us = t_us;

@@ -7,23 +7,6 @@
 namespace pinpoint::flight::link {
 namespace {
 
-struct CrcTable {
-  std::uint32_t v[256];
-};
-
-constexpr CrcTable make_crc_table() {
-  CrcTable t{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) {
-      c = ((c & 1u) != 0u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
-    }
-    t.v[i] = c;
-  }
-  return t;
-}
-constexpr CrcTable kCrcTable = make_crc_table();
-
 void put_u16(std::uint8_t* p, std::uint16_t v) {
   p[0] = static_cast<std::uint8_t>(v);
   p[1] = static_cast<std::uint8_t>(v >> 8);
@@ -133,14 +116,6 @@ DecodeResult scan(Decoder& d) {
 }
 
 }  // namespace
-
-std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc) {
-  std::uint32_t c = ~crc;
-  for (std::size_t i = 0; i < n; ++i) {
-    c = kCrcTable.v[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
-  }
-  return ~c;
-}
 
 std::size_t encode_frame(const Header& h, const std::uint8_t* payload, std::uint8_t* out,
                          std::size_t cap) {

@@ -11,7 +11,9 @@
 // response are specified in docs/icd.md ("Faults"): on any input fault the network is
 // not stepped (the hidden state keeps the last clean step), the last valid command is
 // held for up to FlightConfig::hold_steps consecutive faulted steps, then the fallback command
-// (0, 0, fallback_thrust_up_n) is output until a clean step.
+// (0, 0, fallback_thrust_up_n) is output until a clean step. A changed weight memory
+// (the scrub below: a single-event upset in the blob) is a fault that latches until the
+// next init().
 #pragma once
 
 #include <cstddef>
@@ -49,6 +51,10 @@ struct FlightConfig {
   float saturated_max_fraction = 0.5f;       // more saturated pixels than this: fault
   std::uint32_t hold_steps = 5;              // faulted steps that hold the last command
   float fallback_thrust_up_n = 2430.0f;      // then (0, 0, this): about hover at 1500 kg
+  // Weight-memory scrub: bytes of the blob added to its running CRC-32 per step (0: off).
+  // 4096 passes the float blob (209 840 B) in 52 steps (10.4 s), the fixed one in 26; a
+  // flip is caught within two passes (the pass in progress may have read the byte before).
+  std::uint32_t scrub_bytes_per_step = 4096;
 };
 
 struct FlightCameraFrame {
@@ -65,7 +71,7 @@ struct FlightAltimeterSample {
   bool valid;                   // the sensor's own validity flag
 };
 
-// Status word bits (StepOutput::status). Bits 0..14 are faults of this step.
+// Status word bits (StepOutput::status). Bits 0..15 are faults of this step.
 enum StatusBit : std::uint32_t {
   kFaultNotInitialised = 1u << 0,  // init() did not succeed: fallback command, no inference
   kFaultAltInvalid = 1u << 1,      // FlightAltimeterSample::valid false
@@ -83,12 +89,14 @@ enum StatusBit : std::uint32_t {
   kFaultOffRate = 1u << 12,        // spacing to the previous call off the period
   kFaultNumeric = 1u << 13,        // the network produced a non-finite action
   kFaultFrameSun = 1u << 14,       // a sun direction component NaN/Inf or outside [-1, 1]
+  kFaultWeights = 1u << 15,        // the weight blob's memory changed since init() (scrub
+                                   // CRC mismatch); latched until the next init()
   kStatusInferred = 1u << 16,      // the network ran and its command is output
   kStatusHold = 1u << 17,          // output = last valid command (held)
   kStatusFallback = 1u << 18,      // output = fallback command
   kStatusSaturated = 1u << 19,     // the command was clamped / norm-limited
 };
-inline constexpr int kFaultBitCount = 15;
+inline constexpr int kFaultBitCount = 16;
 inline constexpr std::uint32_t kFaultMask = (1u << kFaultBitCount) - 1u;
 
 struct Telemetry {
@@ -116,6 +124,17 @@ struct ExecutiveState {
   float output_n[3];        // the last command output, of any kind (the network's context)
 };
 
+// The weight-memory scrub: a CRC-32 of the blob's bytes taken by init() after the blob
+// passed validation, recomputed a slice per step; a pass that ends on another value
+// latches `failed`. reset() leaves it (the weights do not change between episodes).
+struct WeightScrub {
+  std::uint32_t reference;  // CRC-32 of the blob's bytes at init()
+  std::uint32_t running;    // CRC-32 of bytes [0, offset) of this pass
+  std::uint32_t offset;
+  std::uint32_t passes;  // completed passes since init()
+  bool failed;
+};
+
 template <class A>
 struct FlightGuidance {
   FlightConfig config;
@@ -125,6 +144,7 @@ struct FlightGuidance {
   PolicyScratch<A> scratch;
   ExecutiveState exec;
   Telemetry telemetry;
+  WeightScrub scrub;
 };
 
 using GuidanceF32 = FlightGuidance<ArithF32>;
@@ -135,6 +155,8 @@ inline constexpr std::size_t kRamBudgetBytes = std::size_t{32} * 1024;
 static_assert(sizeof(GuidanceF32) <= kRamBudgetBytes, "float guidance state over budget");
 static_assert(sizeof(GuidanceQ15) <= kRamBudgetBytes, "fixed guidance state over budget");
 
+// config_valid's ceiling on FlightConfig::scrub_bytes_per_step (above both blobs' sizes).
+inline constexpr std::uint32_t kMaxScrubBytesPerStep = 262144;
 bool config_valid(const FlightConfig& c);
 
 template <class A>

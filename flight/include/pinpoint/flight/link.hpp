@@ -19,7 +19,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
+#include "pinpoint/flight/crc32.hpp"
+#include "pinpoint/flight/executive.hpp"
 #include "pinpoint/flight/shapes.hpp"
 
 namespace pinpoint::flight::link {
@@ -94,8 +97,8 @@ struct CommandMsg {
   std::uint32_t seq_faults;
 };
 
-// CRC-32 (IEEE) of n bytes, continuing from `crc` (0 for a fresh CRC).
-std::uint32_t crc32(const std::uint8_t* data, std::size_t n, std::uint32_t crc = 0);
+// CRC-32 (IEEE) of n bytes, continuing from `crc` (0 for a fresh CRC): crc32.hpp's.
+using ::pinpoint::flight::crc32;
 
 // Writes a whole frame into out (capacity cap); returns its size, or 0 if it does not fit
 // or the payload is longer than kMaxPayload.
@@ -106,6 +109,20 @@ void encode_sensor(const SensorMsg& m, std::uint8_t* payload);    // kSensorPayl
 void encode_command(const CommandMsg& m, std::uint8_t* payload);  // kCommandPayloadBytes
 // False when the payload has the wrong size (or a wrong image size for a sensor frame).
 bool decode_sensor(const std::uint8_t* payload, std::size_t n, SensorMsg* m);
+
+// The executive's inputs a sensor message carries: fills `frame` (time stamp, sun, pixels)
+// and `altimeter`; returns &frame, or nullptr when the message holds no frame. The one
+// copy of the message into step()'s arguments, for the flight computer and the in-process
+// flight policy alike.
+inline const FlightCameraFrame* step_inputs(const SensorMsg& m, FlightCameraFrame& frame,
+                                            FlightAltimeterSample& altimeter) {
+  altimeter = FlightAltimeterSample{m.altitude_m, m.vertical_velocity_mps, m.altimeter_valid};
+  frame.t_us = m.frame_t_us;
+  // Bytes, not float assignments: a NaN's payload reaches the executive's checks as sent.
+  std::memcpy(frame.sun_dir, m.sun_dir, sizeof frame.sun_dir);
+  std::memcpy(frame.pixels, m.pixels, sizeof frame.pixels);
+  return m.frame_present ? &frame : nullptr;
+}
 bool decode_command(const std::uint8_t* payload, std::size_t n, CommandMsg* m);
 
 enum class DecodeResult : std::uint8_t {
