@@ -1,10 +1,12 @@
 #include "app/checkpoint_selection.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
 #include "app/guidance_setup.hpp"
 #include "common/error.hpp"
+#include "common/file.hpp"
 #include "ground/train/candidates.hpp"
 #include "ground/train/trainer.hpp"
 #include "sim/scenario.hpp"
@@ -17,9 +19,17 @@ std::vector<std::string> run_candidates(const std::string& dir) {
   std::vector<std::string> files;
   for (const std::int64_t u : train::candidate_updates(dir))
     files.push_back((fs::path(dir) / train::candidate_name(u)).string());
+  // best.bin is a copy of one candidate when the run kept candidates: flown once.
+  std::vector<std::string> bytes;
+  for (const std::string& f : files) bytes.push_back(read_file(f, "candidate checkpoint"));
   for (const char* f : {"best.bin", "checkpoint.bin"}) {
     std::error_code ec;
-    if (fs::is_regular_file(fs::path(dir) / f, ec)) files.push_back((fs::path(dir) / f).string());
+    const std::string path = (fs::path(dir) / f).string();
+    if (!fs::is_regular_file(path, ec)) continue;
+    std::string b = read_file(path, "checkpoint");
+    if (std::find(bytes.begin(), bytes.end(), b) != bytes.end()) continue;
+    files.push_back(path);
+    bytes.push_back(std::move(b));
   }
   if (files.empty()) {
     throw InputError(dir +

@@ -42,7 +42,8 @@ struct Selection {
 };
 
 // The candidates of run folder dir: candidate_<update>.bin, best.bin and checkpoint.bin
-// (those present, in that order). InputError naming dir if it holds none.
+// (those present, in that order; best.bin or checkpoint.bin left out when it is a byte copy
+// of one before it). InputError naming dir if it holds none.
 std::vector<std::string> run_candidates(const std::string& dir);
 
 // Flies every file on every world's episodes (the same scenarios and noise for each file).

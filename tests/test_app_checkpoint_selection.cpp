@@ -41,10 +41,21 @@ std::string tiny_run(const Config& world) {
 TEST(CheckpointSelection, RowsAreEvalsOnTheSameScenariosAndThePickIsTheLowestTotal) {
   const Config world = small_world();
   const std::string dir = tiny_run(world);
-  const std::vector<std::string> files = run_candidates(dir);
-  ASSERT_EQ(files.size(), 3u);  // candidate_<u>.bin, best.bin, checkpoint.bin
-  EXPECT_EQ(fs::path(files[1]).filename(), "best.bin");
-  EXPECT_EQ(fs::path(files[2]).filename(), "checkpoint.bin");
+  // keep_candidates = 1: the one candidate is best.bin's update, and best.bin is left out.
+  std::vector<std::string> files = run_candidates(dir);
+  ASSERT_EQ(files.size(), 2u) << files.size();
+  EXPECT_EQ(fs::path(files[1]).filename(), "checkpoint.bin");
+  ASSERT_NE(fs::path(files[0]).filename(), "checkpoint.bin");
+  fs::remove(files[0]);  // without it, best.bin is a candidate of its own
+  files = run_candidates(dir);
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(fs::path(files[0]).filename(), "best.bin");
+  // A third, distinct file: update 1's checkpoint as a candidate.
+  train::Checkpoint ck = train::read_checkpoint(files[1]);
+  ck.params[0] += 0.25;
+  train::write_checkpoint(dir + "/" + train::candidate_name(1), ck);
+  files = run_candidates(dir);
+  ASSERT_EQ(files.size(), 3u);
 
   Config other = world;
   other.camera.sun_elevation_deg = 20.0;
@@ -76,7 +87,7 @@ TEST(CheckpointSelection, RowsAreEvalsOnTheSameScenariosAndThePickIsTheLowestTot
   EXPECT_EQ(via.success_rate, direct.success_rate);
 
   const std::string csv = selection_csv(s);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 10);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 10);  // header + 9 rows
   EXPECT_NE(csv.find(files[s.pick] + ",all,6,"), std::string::npos);
 }
 
