@@ -26,12 +26,13 @@ add_executable(pinpoint
   cmd_weights.cpp
   cmd_train.cpp
   cmd_export.cpp
+  cmd_import.cpp
   cmd_diagnose.cpp
   cmd_optimal.cpp
   cmd_nav_profile.cpp
   cmd_sweep.cpp
 )
-target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_guidance pinpoint_bridge pinpoint_flight_weights pinpoint_export pinpoint_train CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(pinpoint PRIVATE pinpoint_tools pinpoint_guidance pinpoint_bridge pinpoint_flight_weights pinpoint_export pinpoint_train pinpoint_onnx CLI11::CLI11 Threads::Threads nlohmann_json::nlohmann_json)
 pinpoint_warnings(pinpoint)
 # pinpoint sweep draws its figure with tools/report/sweep.py of this source tree.
 target_compile_definitions(pinpoint PRIVATE PINPOINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

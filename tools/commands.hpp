@@ -34,4 +34,5 @@ void add_diagnose_command(CLI::App& app);
 void add_optimal_command(CLI::App& app);
 void add_nav_profile_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
+void add_import_command(CLI::App& app);
 }  // namespace pinpoint

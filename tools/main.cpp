@@ -71,6 +71,7 @@ int run(int argc, char** argv) {
   pinpoint::add_weights_command(app);
   pinpoint::add_train_command(app);
   pinpoint::add_export_command(app);
+  pinpoint::add_import_command(app);
   pinpoint::add_diagnose_command(app);
   pinpoint::add_optimal_command(app);
   pinpoint::add_nav_profile_command(app);
