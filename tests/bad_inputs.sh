@@ -120,6 +120,20 @@ run nav_profile_band_tiny     $P nav-profile --sizes 16 --episodes 1 --band 1e-3
 run nav_profile_band_huge     $P nav-profile --sizes 16 --episodes 1 --band 1e300 --out $B/q15
 printf '[camera]\nfocal_mm = 1.0\n' > $B/focal1.toml
 run config_focal_1mm          $P eval --episodes 1 --config $B/focal1.toml --out $B/q16
+nice -n 15 $P export --checkpoint $B/image/checkpoint.bin --onnx $B/image.onnx --episodes 1 >/dev/null 2>&1 || echo "setup onnx failed"
+mkdir -p $B/onnx && $BUILD/tools/make_bad_onnx $B/onnx $B/image.onnx
+run onnx_truncated            $P import --onnx $B/onnx/truncated.onnx --out $B/o1.bin
+run onnx_unsupported_op       $P import --onnx $B/onnx/relu.onnx --out $B/o2.bin
+run onnx_missing_initializer  $P import --onnx $B/onnx/missing_init.onnx --out $B/o3.bin
+run onnx_wrong_shape          $P import --onnx $B/onnx/wrong_shape.onnx --out $B/o4.bin
+run onnx_no_frame_norm        $P import --onnx $B/onnx/no_frame_norm.onnx --out $B/o5.bin
+run onnx_gru_lbr0             $P import --onnx $B/onnx/lbr0.onnx --out $B/o6.bin
+run onnx_frame_norm_conflict  $P import --onnx $B/image.onnx --frame-norm standardise --out $B/o7.bin
+run onnx_dev_zero             $P import --onnx /dev/zero --out $B/o8.bin
+run onnx_fifo                 $P import --onnx $B/fifo --out $B/o9.bin
+run onnx_csv                  $P import --onnx $D/scenarios_ok.csv --out $B/o10.bin
+run onnx_state_export         $P export --checkpoint $B/state/checkpoint.bin --onnx $B/o11.onnx --episodes 1
+for f in o1.bin o2.bin o3.bin o4.bin o5.bin o6.bin o7.bin o8.bin o9.bin o10.bin o11.onnx; do nofile $B/$f; done
 echo "bad inputs tried: $tried, refused cleanly: $refused, crashes: $crashes, hangs: $hangs, other: $other"
 rm -rf "$B"
 [ $((crashes + hangs + other)) -eq 0 ]

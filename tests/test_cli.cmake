@@ -7,7 +7,7 @@ set(_data ${PROJECT_SOURCE_DIR}/tests/data)
 set(_out ${PROJECT_BINARY_DIR}/cli_test_out)
 
 
-foreach(sub eval sim config render hil train export weights nav-profile sweep)
+foreach(sub eval sim config render hil train export import weights nav-profile sweep)
   pinpoint_cli_test(help_${sub} ARGS ${sub} --help EXIT 0 REGEX "Usage|OPTIONS|Options")
 endforeach()
 pinpoint_cli_test(eval_small ARGS eval --episodes 4 --seed 3 --threads 2 --out ${_out}/small
@@ -261,6 +261,62 @@ pinpoint_cli_test(trajectory_binary_header ARGS render --trajectory ${_bad}/bina
 set_tests_properties(cli.checkpoint_huge_count PROPERTIES ENVIRONMENT PINPOINT_UNVERIFIED_CHECKPOINTS=1)
 set_tests_properties(cli.checkpoint_flipped cli.checkpoint_nan cli.export_nan cli.export_flipped cli.checkpoint_huge_count
   cli.blob_flipped cli.scenario_binary_header cli.trajectory_binary_header PROPERTIES FIXTURES_REQUIRED bad_inputs)
+
+# ONNX out and in (ground/onnx/): the tiny image run's network exported as a graph of one
+# step, imported back into a checkpoint whose blob is the original's byte for byte and
+# which flies; damaged graphs (tests/make_bad_onnx.cpp) refused naming file, tensor, value.
+set(_ox ${_out}/onnx)
+add_test(NAME cli.onnx_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${_ox})
+add_test(NAME cli.onnx_make_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${_ox})
+pinpoint_cli_test(onnx_export EXIT 0 REGEX "wrote [^ ]*image.onnx \\(ONNX graph of one step, opset 13"
+  ARGS export --checkpoint ${_w}/image/checkpoint.bin --onnx ${_ox}/image.onnx --blob ${_ox}/image.blob --episodes 1
+  FILE ${_ox}/image.onnx)
+pinpoint_cli_test(onnx_import EXIT 0 REGEX "import: wrote [^ ]*imported.bin \\(image-mode checkpoint"
+  ARGS import --onnx ${_ox}/image.onnx --out ${_ox}/imported.bin FILE ${_ox}/imported.bin)
+pinpoint_cli_test(onnx_import_exists EXIT 2 REGEX "imported.bin exists; --overwrite replaces it"
+  ARGS import --onnx ${_ox}/image.onnx --out ${_ox}/imported.bin)
+pinpoint_cli_test(onnx_export_imported EXIT 0 REGEX "float weight blob"
+  ARGS export --checkpoint ${_ox}/imported.bin --blob ${_ox}/imported.blob --episodes 1 FILE ${_ox}/imported.blob)
+add_test(NAME cli.onnx_blob_identical COMMAND ${CMAKE_COMMAND} -E compare_files ${_ox}/image.blob ${_ox}/imported.blob)
+pinpoint_cli_test(onnx_eval_imported EXIT 0 REGEX "checkpoint:[^ ]*imported.bin \\(image, update 1\\) float"
+  ARGS eval --guidance policy --weights ${_ox}/imported.bin --config ${_tiny} --episodes 2 --threads 1
+  --out ${_ox}/eval FILE ${_ox}/eval/summary.json)
+pinpoint_cli_test(onnx_export_state EXIT 2 REGEX "'state' mode checkpoint"
+  ARGS export --checkpoint ${_w}/state/checkpoint.bin --onnx ${_ox}/state.onnx --episodes 1 NO_FILE ${_ox}/state.onnx)
+add_executable(make_bad_onnx ${PROJECT_SOURCE_DIR}/tests/make_bad_onnx.cpp)
+target_link_libraries(make_bad_onnx PRIVATE pinpoint_onnx)
+pinpoint_warnings(make_bad_onnx)
+add_test(NAME cli.onnx_bad_write COMMAND make_bad_onnx ${_ox} ${_ox}/image.onnx)
+pinpoint_cli_test(onnx_truncated EXIT 2 REGEX "truncated.onnx: ONNX model: truncated: field 7 declares [0-9]+ bytes"
+  ARGS import --onnx ${_ox}/truncated.onnx --out ${_ox}/b1.bin NO_FILE ${_ox}/b1.bin)
+pinpoint_cli_test(onnx_unsupported_op EXIT 2 REGEX "relu.onnx: ONNX graph.node\\[[0-9]+\\] 'conv2.tanh' \\(Relu\\): unsupported op 'Relu'"
+  ARGS import --onnx ${_ox}/relu.onnx --out ${_ox}/b2.bin NO_FILE ${_ox}/b2.bin)
+pinpoint_cli_test(onnx_missing_initializer EXIT 2 REGEX "missing_init.onnx: ONNX initializer 'fc2.bias': missing"
+  ARGS import --onnx ${_ox}/missing_init.onnx --out ${_ox}/b3.bin NO_FILE ${_ox}/b3.bin)
+pinpoint_cli_test(onnx_wrong_shape EXIT 2 REGEX "wrong_shape.onnx: ONNX initializer 'conv1.weight': shape \\[4, 1, 5, 5\\], expected \\[4, 1, 3, 3\\]"
+  ARGS import --onnx ${_ox}/wrong_shape.onnx --out ${_ox}/b4.bin NO_FILE ${_ox}/b4.bin)
+pinpoint_cli_test(onnx_no_frame_norm EXIT 2 REGEX "no_frame_norm.onnx: ONNX graph without metadata_props 'pinpoint.frame_norm': give --frame-norm"
+  ARGS import --onnx ${_ox}/no_frame_norm.onnx --out ${_ox}/b5.bin NO_FILE ${_ox}/b5.bin)
+pinpoint_cli_test(onnx_frame_norm_given EXIT 0 REGEX "import: wrote"
+  ARGS import --onnx ${_ox}/no_frame_norm.onnx --frame-norm none --out ${_ox}/b6.bin FILE ${_ox}/b6.bin)
+pinpoint_cli_test(onnx_gru_lbr0 EXIT 2 REGEX "lbr0.onnx: ONNX graph.node\\[[0-9]+\\] 'gru' \\(GRU\\): linear_before_reset 0, expected 1"
+  ARGS import --onnx ${_ox}/lbr0.onnx --out ${_ox}/b7.bin NO_FILE ${_ox}/b7.bin)
+pinpoint_cli_test(onnx_not_onnx EXIT 2 REGEX "scenarios_ok.csv: (ONNX|not an ONNX model)"
+  ARGS import --onnx ${_data}/scenarios_ok.csv --out ${_ox}/b8.bin NO_FILE ${_ox}/b8.bin)
+pinpoint_cli_test(onnx_missing_file EXIT 2 REGEX "does_not_exist.onnx"
+  ARGS import --onnx ${_data}/does_not_exist.onnx --out ${_ox}/b9.bin NO_FILE ${_ox}/b9.bin)
+set_tests_properties(cli.onnx_clean PROPERTIES FIXTURES_SETUP onnx_clean)
+set_tests_properties(cli.onnx_make_dir PROPERTIES FIXTURES_REQUIRED onnx_clean FIXTURES_SETUP onnx_dir)
+set_tests_properties(cli.onnx_export PROPERTIES FIXTURES_REQUIRED "weights_image;onnx_dir" FIXTURES_SETUP onnx_graph)
+set_tests_properties(cli.onnx_export_state PROPERTIES FIXTURES_REQUIRED "weights_state;onnx_dir")
+set_tests_properties(cli.onnx_import PROPERTIES FIXTURES_REQUIRED onnx_graph FIXTURES_SETUP onnx_imported)
+set_tests_properties(cli.onnx_import_exists cli.onnx_eval_imported PROPERTIES FIXTURES_REQUIRED onnx_imported)
+set_tests_properties(cli.onnx_export_imported PROPERTIES FIXTURES_REQUIRED onnx_imported FIXTURES_SETUP onnx_reexported)
+set_tests_properties(cli.onnx_blob_identical PROPERTIES FIXTURES_REQUIRED onnx_reexported)
+set_tests_properties(cli.onnx_bad_write PROPERTIES FIXTURES_REQUIRED onnx_graph FIXTURES_SETUP onnx_bad)
+set_tests_properties(cli.onnx_truncated cli.onnx_unsupported_op cli.onnx_missing_initializer cli.onnx_wrong_shape
+  cli.onnx_no_frame_norm cli.onnx_frame_norm_given cli.onnx_gru_lbr0 PROPERTIES FIXTURES_REQUIRED onnx_bad)
+set_tests_properties(cli.onnx_not_onnx cli.onnx_missing_file PROPERTIES FIXTURES_REQUIRED onnx_dir)
 
 # hil: a flight computer that is not one, never answers, crashes or stops reading fails
 # the run with a message (and does not hang it).
