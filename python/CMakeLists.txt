@@ -17,7 +17,7 @@ install(TARGETS pinpoint_python LIBRARY DESTINATION lib/python3/dist-packages)
 if(PINPOINT_BUILD_TESTS)
   set(_py_env PYTHONPATH=${PROJECT_BINARY_DIR}/python PINPOINT_BIN=$<TARGET_FILE:pinpoint>
       PINPOINT_TEST_OUT=${PROJECT_BINARY_DIR}/python_test_out PYTHONDONTWRITEBYTECODE=1)
-  foreach(part env vec_env guidance same_bits)
+  foreach(part env vec_env guidance same_bits onnx)
     add_test(NAME python.${part}
              COMMAND ${CMAKE_COMMAND} -E env ${_py_env}
                      ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python/test_${part}.py)
