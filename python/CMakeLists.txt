@@ -27,4 +27,13 @@ if(PINPOINT_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env ${_py_env}
                    ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/random_rollout.py --envs 3 --steps 40 --threads 2)
   set_tests_properties(python.example_random_rollout PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "steps/s")
+  # Behaviour cloning in PyTorch, through ONNX into a checkpoint flown by pinpoint eval, at
+  # a tiny size; skipped (exit 77) without python3-torch.
+  add_test(NAME python.example_bc_onnx
+           COMMAND ${CMAKE_COMMAND} -E env ${_py_env}
+                   ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/bc_onnx.py --envs 2 --iterations 2
+                   --steps 20 --epochs 2 --eval-episodes 2 --threads 1 --config ${PROJECT_SOURCE_DIR}/tests/data/train_tiny.toml
+                   --pinpoint $<TARGET_FILE:pinpoint> --out ${PROJECT_BINARY_DIR}/python_test_out/bc_onnx)
+  set_tests_properties(python.example_bc_onnx PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
+                       PASS_REGULAR_EXPRESSION "imported and flown by pinpoint eval: 2 episodes")
 endif()
