@@ -13,7 +13,8 @@ test_pkgs=(g++-aarch64-linux-gnu g++-powerpc-linux-gnu g++-sparc64-linux-gnu g++
   gcc-arm-none-eabi libnewlib-arm-none-eabi
   libstdc++-arm-none-eabi-newlib qemu-user
   qemu-system-arm valgrind clang-format-14
-  python3-dev python3-pybind11 python3-numpy python3-pytest)  # the Python module (python/) and its pytest suites
+  python3-dev python3-pybind11 python3-numpy python3-pytest  # the Python module (python/) and its pytest suites
+  python3-onnx)  # python.onnx: onnx's checker on the exported graph (about 12 MB; python3-torch, large, is not installed)
 pkgs=("${build_pkgs[@]}")
 if [ "$group" = test ]; then pkgs+=("${test_pkgs[@]}"); fi
 
