@@ -254,6 +254,26 @@ TEST_F(OnnxBadInput, ContextOffsetsMustBeZero) {
   EXPECT_NE(error().find("element 4 is 0.500000 / 1.000000, expected 0 / 1"), std::string::npos) << error();
 }
 
+TEST_F(OnnxBadInput, ExtraNodesAreCounted) {
+  Node extra = node("norm.image_mul");
+  extra.name = "extra";
+  model.graph.nodes.push_back(extra);
+  EXPECT_NE(error().find("3 Mul node(s), expected 2"), std::string::npos) << error();
+}
+
+TEST_F(OnnxBadInput, AbsurdDimensionsAreRefused) {
+  init("fc1.weight").dims = {std::int64_t{1} << 40, std::int64_t{1} << 40};
+  EXPECT_NE(error().find("'fc1.weight': shape [1099511627776, 1099511627776], expected [30, 73]"), std::string::npos)
+      << error();
+}
+
+TEST_F(OnnxBadInput, MetadataNumbersAreChecked) {
+  for (auto& kv : model.metadata) {
+    if (kv.first == "pinpoint.seed") kv.second = "1e3";
+  }
+  EXPECT_NE(error().find("'pinpoint.seed' = '1e3' is not a non-negative integer"), std::string::npos) << error();
+}
+
 TEST_F(OnnxBadInput, NotOnnxAtAll) {
   EXPECT_NE(import_error("").find("bad.onnx: not an ONNX model"), std::string::npos);
   EXPECT_NE(import_error(std::string(1000, '\0')).find("bad.onnx"), std::string::npos);

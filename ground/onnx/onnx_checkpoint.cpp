@@ -1,10 +1,13 @@
 #include "ground/onnx/onnx_checkpoint.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <type_traits>
 #include <memory>
+#include <stdexcept>
 
 #include "common/error.hpp"
 #include "ground/onnx/policy_graph.hpp"
@@ -30,12 +33,13 @@ T meta_number(const Model& m, const char* key, T dflt, const std::string& source
   char* end = nullptr;
   const double d = std::strtod(s->c_str(), &end);
   const bool integral = std::is_integral_v<T>;
-  if (s->empty() || *end != '\0' || !std::isfinite(d) || (integral && (d < 0.0 || d != std::floor(d)))) {
+  const bool digits = !s->empty() && s->find_first_not_of("0123456789") == std::string::npos && s->size() <= 19;
+  if (s->empty() || *end != '\0' || !std::isfinite(d) || (integral && !digits)) {
     throw InputError(source + ": ONNX metadata_props 'pinpoint." + key + "' = '" + *s + "' is not a " +
                      (integral ? "non-negative integer" : "finite number"));
   }
   if constexpr (std::is_integral_v<T>) {
-    return static_cast<T>(std::strtoull(s->c_str(), nullptr, 0));
+    return static_cast<T>(std::strtoull(s->c_str(), nullptr, 10));
   } else {
     return static_cast<T>(d);
   }
@@ -109,6 +113,18 @@ std::string import_world(const Model& m, const ImportOptions& o, const std::stri
   return to_toml(Config{});
 }
 
+// Every parameter of `from` into `to` (the same architecture: the same list, in order).
+void copy_parameters(nn::PolicyNet<float>& from, nn::PolicyNet<float>& to) {
+  nn::ParamList<float> src, dst;
+  from.collect(src);
+  to.collect(dst);
+  if (src.size() != dst.size()) throw std::logic_error("onnx: the imported and the configured networks differ");
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    if (src[i].size != dst[i].size) throw std::logic_error(std::string("onnx: parameter ") + src[i].name + " differs");
+    std::copy(src[i].value, src[i].value + src[i].size, dst[i].value);
+  }
+}
+
 }  // namespace
 
 std::string checkpoint_onnx(const train::Checkpoint& ck, const std::string& source) {
@@ -151,13 +167,7 @@ train::Checkpoint checkpoint_from_onnx(const std::string& bytes, const std::stri
   ck.wall_s = meta_number<double>(m, "wall_s", 0.0, source);
   ck.warmed_up = meta_number<int>(m, "warmed_up", 1, source) != 0;
   auto agent = std::make_unique<train::Agent>(tc, ck.seed);
-  nn::PolicyNet<float>& p = agent->image_policy;
-  p.conv1.W = w->net.conv1.W, p.conv1.b = w->net.conv1.b, p.conv2.W = w->net.conv2.W, p.conv2.b = w->net.conv2.b;
-  p.conv3.W = w->net.conv3.W, p.conv3.b = w->net.conv3.b, p.conv4.W = w->net.conv4.W, p.conv4.b = w->net.conv4.b;
-  p.vec.W = w->net.vec.W, p.vec.b = w->net.vec.b, p.fc1.W = w->net.fc1.W, p.fc1.b = w->net.fc1.b;
-  p.fc2.W = w->net.fc2.W, p.fc2.b = w->net.fc2.b, p.fc3.W = w->net.fc3.W, p.fc3.b = w->net.fc3.b;
-  p.gru.W_ih = w->net.gru.W_ih, p.gru.W_hh = w->net.gru.W_hh, p.gru.b_ih = w->net.gru.b_ih;
-  p.gru.b_hh = w->net.gru.b_hh;
+  copy_parameters(w->net, agent->image_policy);
   flight::Normalisation norm = w->norm;
   norm.frame_norm = static_cast<std::uint32_t>(frame_norm == "standardise" ? flight::FrameNorm::kStandardise
                                                                            : flight::FrameNorm::kNone);

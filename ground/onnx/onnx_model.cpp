@@ -7,7 +7,10 @@ namespace pinpoint::onnx {
 
 std::int64_t Tensor::elements() const {
   std::int64_t n = 1;
-  for (const std::int64_t d : dims) n *= d;
+  for (const std::int64_t d : dims) {
+    if (d < 0 || (d > 0 && n > (std::int64_t{1} << 40) / d)) return -1;  // no tensor of ours comes near
+    n *= d;
+  }
   return n;
 }
 

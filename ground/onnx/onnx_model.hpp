@@ -28,7 +28,7 @@ struct Tensor {
   std::vector<float> floats;       // FLOAT data
   std::vector<std::int64_t> ints;  // INT64 data
   bool external = false;           // data_location EXTERNAL: the data is in another file
-  std::int64_t elements() const;   // the product of dims (1 for a scalar)
+  std::int64_t elements() const;   // the product of dims (1 for a scalar; -1 if negative or above 2^40)
 };
 
 struct Attribute {

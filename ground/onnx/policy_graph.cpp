@@ -1,6 +1,7 @@
 #include "ground/onnx/policy_graph.hpp"
 
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "common/error.hpp"
@@ -261,28 +262,31 @@ std::string node_text(const Graph& g, const Node& n) {
   return "graph.node[" + std::to_string(&n - g.nodes.data()) + "] '" + n.name + "' (" + n.op_type + ")";
 }
 
-// The op census: only supported ops in the default domain, one GRU, four Conv, seven Tanh.
+// The op census: only supported ops in the default domain, each of the network's as often
+// as it has it (one GRU; 4 Conv; 7 Tanh: conv1..4, vec, fc1, fc2; 4 Gemm; 2 Sub and 2 Mul:
+// the input normalisation; one Concat; at most one Slice: the altimeter of the vector).
 const Node& check_ops(const Graph& g, const std::string& source) {
   const Node* gru = nullptr;
-  int convs = 0, tanhs = 0;
+  std::map<std::string, int> count;
   for (const Node& n : g.nodes) {
     if ((!n.domain.empty() && n.domain != "ai.onnx") || supported_ops().count(n.op_type) == 0) {
       throw InputError(source + ": ONNX " + node_text(g, n) + ": unsupported op '" +
                        (n.domain.empty() ? "" : n.domain + ".") + n.op_type +
                        "' (the flight network uses Conv, Gemm, GRU, Tanh, Sub, Mul and shape ops only)");
     }
-    if (n.op_type == "GRU") {
-      if (gru != nullptr)
-        throw InputError(source + ": ONNX " + node_text(g, n) + ": a second GRU (the network has one)");
-      gru = &n;
-    }
-    convs += n.op_type == "Conv";
-    tanhs += n.op_type == "Tanh";
+    if (n.op_type == "GRU" && gru == nullptr) gru = &n;
+    ++count[n.op_type];
   }
-  if (gru == nullptr) throw InputError(source + ": ONNX graph: no GRU node (the flight network is a CNN-GRU)");
-  if (convs != 4 || tanhs != 7) {
-    throw InputError(source + ": ONNX graph: " + std::to_string(convs) + " Conv and " + std::to_string(tanhs) +
-                     " Tanh nodes, expected 4 and 7 (conv1..conv4, vec, fc1, fc2)");
+  const std::map<std::string, int> want = {{"GRU", 1}, {"Conv", 4}, {"Tanh", 7},  {"Gemm", 4},
+                                           {"Sub", 2}, {"Mul", 2},  {"Concat", 1}};
+  for (const auto& [op, n] : want) {
+    if (count[op] != n) {
+      throw InputError(source + ": ONNX graph: " + std::to_string(count[op]) + " " + op + " node(s), expected " +
+                       std::to_string(n) + " (conv1..conv4, vec, gru, fc1..fc3 and the input normalisation)");
+    }
+  }
+  if (count["Slice"] > 1) {
+    throw InputError(source + ": ONNX graph: " + std::to_string(count["Slice"]) + " Slice nodes, expected at most 1");
   }
   return *gru;
 }
