@@ -150,5 +150,11 @@ TEST(OnnxWire, CorruptWireTypesAndLengthsAreRefused) {
   EXPECT_NE(e.find("(byte 14)"), std::string::npos) << e;
 }
 
+TEST(OnnxWire, NamesAreShownPrintableAndCut) {
+  EXPECT_EQ(printable(std::string("a\x01\xff b", 5)), "a\\x01\\xff b");
+  const std::string shown = printable(std::string(100000, 'n'));
+  EXPECT_EQ(shown, std::string(80, 'n') + "... (100000 bytes)");
+}
+
 }  // namespace
 }  // namespace pinpoint::onnx

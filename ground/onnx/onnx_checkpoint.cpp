@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "common/error.hpp"
+#include "ground/onnx/onnx_model.hpp"
 #include "ground/onnx/policy_graph.hpp"
 #include "ground/train/train_config.hpp"
 #include "sim/config.hpp"
@@ -35,7 +36,7 @@ T meta_number(const Model& m, const char* key, T dflt, const std::string& source
   const bool integral = std::is_integral_v<T>;
   const bool digits = !s->empty() && s->find_first_not_of("0123456789") == std::string::npos && s->size() <= 19;
   if (s->empty() || *end != '\0' || !std::isfinite(d) || (integral && !digits)) {
-    throw InputError(source + ": ONNX metadata_props 'pinpoint." + key + "' = '" + *s + "' is not a " +
+    throw InputError(source + ": ONNX metadata_props 'pinpoint." + key + "' = '" + printable(*s) + "' is not a " +
                      (integral ? "non-negative integer" : "finite number"));
   }
   if constexpr (std::is_integral_v<T>) {

@@ -35,6 +35,21 @@ const std::string* Model::metadata_value(const std::string& key) const {
   return nullptr;
 }
 
+std::string printable(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (out.size() >= 80) return out + "... (" + std::to_string(s.size()) + " bytes)";
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u < 0x7f) {
+      out.push_back(c);
+    } else {
+      const char* hex = "0123456789abcdef";
+      out += std::string("\\x") + hex[u >> 4] + hex[u & 15];
+    }
+  }
+  return out;
+}
+
 namespace {
 
 // ---- writing -------------------------------------------------------------------------

@@ -75,6 +75,10 @@ struct Model {
   const std::string* metadata_value(const std::string& key) const;
 };
 
+// A string of the file as an error message shows it: bytes outside printable ASCII as
+// \xNN, cut after 80 characters (a name may be any bytes, of any length).
+std::string printable(const std::string& s);
+
 std::string serialise_model(const Model& m);
 // Throws InputError naming `source`, the message path and the byte offset when the bytes
 // are not a well-formed ModelProto (truncated, corrupt wire format, no graph).

@@ -235,7 +235,8 @@ void check_io(const Graph& g, const std::string& source) {
     }
     for (std::size_t i = 0; i < want.size(); ++i) {
       const ValueInfo& v = *have[i];
-      const std::string at = source + ": ONNX graph." + what + "[" + std::to_string(i) + "] '" + v.name + "'";
+      const std::string at =
+          source + ": ONNX graph." + what + "[" + std::to_string(i) + "] '" + printable(v.name) + "'";
       if (v.name != want[i].first) throw InputError(at + ": expected the name '" + want[i].first + "'");
       if (v.elem_type != kFloat)
         throw InputError(at + ": element type " + std::to_string(v.elem_type) + ", expected 1 (float)");
@@ -259,7 +260,8 @@ const std::set<std::string>& supported_ops() {
 }
 
 std::string node_text(const Graph& g, const Node& n) {
-  return "graph.node[" + std::to_string(&n - g.nodes.data()) + "] '" + n.name + "' (" + n.op_type + ")";
+  return "graph.node[" + std::to_string(&n - g.nodes.data()) + "] '" + printable(n.name) + "' (" +
+         printable(n.op_type) + ")";
 }
 
 // The op census: only supported ops in the default domain, each of the network's as often
@@ -271,7 +273,7 @@ const Node& check_ops(const Graph& g, const std::string& source) {
   for (const Node& n : g.nodes) {
     if ((!n.domain.empty() && n.domain != "ai.onnx") || supported_ops().count(n.op_type) == 0) {
       throw InputError(source + ": ONNX " + node_text(g, n) + ": unsupported op '" +
-                       (n.domain.empty() ? "" : n.domain + ".") + n.op_type +
+                       printable(n.domain.empty() ? n.op_type : n.domain + "." + n.op_type) +
                        "' (the flight network uses Conv, Gemm, GRU, Tanh, Sub, Mul and shape ops only)");
     }
     if (n.op_type == "GRU" && gru == nullptr) gru = &n;
@@ -296,7 +298,7 @@ const Node& check_ops(const Graph& g, const std::string& source) {
 const Tensor& float_init(const Graph& g, const std::string& name, const std::vector<std::int64_t>& dims,
                          const std::string& source, std::int64_t want_elements = -1) {
   const Tensor* t = g.initializer(name);
-  const std::string at = source + ": ONNX initializer '" + name + "'";
+  const std::string at = source + ": ONNX initializer '" + printable(name) + "'";
   if (t == nullptr) throw InputError(at + ": missing (a float tensor " + dims_text(dims) + ")");
   if (t->external) throw InputError(at + ": its data is in an external file (not supported)");
   if (t->data_type != kFloat) {
@@ -362,9 +364,9 @@ void read_conv(const Graph& g, nn::Conv3x3<float>& c, const std::string& name, c
   expect_attr(g, *node, source, "dilations", {1, 1}, true);
   const Attribute* pad = node->attribute("auto_pad");
   if (int_attr(*node, "group", 1) != 1 || (pad != nullptr && pad->s != "NOTSET")) {
-    throw InputError(source + ": ONNX " + node_text(g, *node) + ": group " +
-                     std::to_string(int_attr(*node, "group", 1)) + (pad ? ", auto_pad " + pad->s : std::string()) +
-                     "; expected group 1 and explicit pads");
+    throw InputError(
+        source + ": ONNX " + node_text(g, *node) + ": group " + std::to_string(int_attr(*node, "group", 1)) +
+        (pad ? ", auto_pad " + printable(pad->s) : std::string()) + "; expected group 1 and explicit pads");
   }
   fill(float_init(g, name + ".weight", {c.out_c, c.in_c, 3, 3}, source).floats, c.W);
   fill(float_init(g, name + ".bias", {c.out_c}, source).floats, c.b);
@@ -400,7 +402,7 @@ void check_gru_node(const Graph& g, const Node& n, const std::string& source) {
   }
   if (int_attr(n, "layout", 0) != 0) bad("layout " + std::to_string(int_attr(n, "layout", 0)) + ", expected 0");
   const Attribute* dir = n.attribute("direction");
-  if (dir != nullptr && dir->s != "forward") bad("direction '" + dir->s + "', expected 'forward'");
+  if (dir != nullptr && dir->s != "forward") bad("direction '" + printable(dir->s) + "', expected 'forward'");
   if (n.attribute("clip") != nullptr) bad("attribute clip is not supported");
   const Attribute* act = n.attribute("activations");
   if (act != nullptr && act->strings != std::vector<std::string>{"Sigmoid", "Tanh"}) {
@@ -481,7 +483,7 @@ std::unique_ptr<PolicyWeights> read_policy_model(const Model& m, const std::stri
   w->norm = read_normalisation(g, source);
   if (const std::string* fn = m.metadata_value(kFrameNormKey)) {
     if (*fn != "none" && *fn != "standardise") {
-      throw InputError(source + ": ONNX metadata_props '" + kFrameNormKey + "' = '" + *fn +
+      throw InputError(source + ": ONNX metadata_props '" + kFrameNormKey + "' = '" + printable(*fn) +
                        "', expected 'none' or 'standardise'");
     }
     w->frame_norm = *fn;
