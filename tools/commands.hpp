@@ -35,4 +35,5 @@ void add_optimal_command(CLI::App& app);
 void add_nav_profile_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_select_command(CLI::App& app);
+void add_import_command(CLI::App& app);
 }  // namespace pinpoint
