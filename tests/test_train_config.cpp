@@ -145,6 +145,9 @@ TEST(TrainConfig, RecordedRunTrainTomlIsWrittenBackByteForByte) {
   const std::string teacher = "teacher = \"zemzev\"\n";
   ASSERT_NE(expected.find(teacher), std::string::npos);
   expected.insert(expected.find(teacher) + teacher.size(), "teacher_checksum = \"\"\n");
+  const std::string eval_episodes = "eval_episodes = 40\n";
+  ASSERT_NE(expected.find(eval_episodes), std::string::npos);
+  expected.insert(expected.find(eval_episodes) + eval_episodes.size(), "keep_candidates = 8\n");
   EXPECT_EQ(train_config_toml(parse_train_config(text, path)), expected);
 }
 
