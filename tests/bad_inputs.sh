@@ -110,6 +110,10 @@ sed '2s/^0,1750,/0,1751,/' $B/opt/optimal.csv > $B/opt_other.csv
 run optimal_other_scenario    $P eval --scenarios $D/scenarios_ok.csv --optimal $B/opt_other.csv --out $B/q13
 touch $B/afile
 run diagnose_out_is_a_file    $P diagnose --checkpoint $B/image/checkpoint.bin --episodes 1 --out $B/afile
+run select_not_a_run          $P select --run $B/foreign
+run select_episodes_0         $P select --run $B/image --episodes 0
+run select_world_missing      $P select --run $B/image --world $B/nothing.toml --episodes 1
+run select_arith_bad          $P select --run $B/image --arith double --episodes 1
 printf '[train]\nmodee = "state"\n' > $B/misspelt.toml
 run config_misspelt_train_key $P config --config $B/misspelt.toml
 cp -r $B/state $B/garbage && printf 'garbage,row\n' >> $B/garbage/train.csv

@@ -48,6 +48,8 @@ void print_selection(const Selection& s) {
 
 void run_select(const SelectOptions& o) {
   if (o.episodes < 1) throw InputError("select: --episodes must be >= 1, not " + std::to_string(o.episodes));
+  if (o.arith != "float" && o.arith != "fixed")
+    throw InputError("select: --arith: unknown arithmetic '" + o.arith + "' (known: float, fixed)");
   const std::vector<std::string> files = run_candidates(o.run);
   prepare_output_dir(o.run, {"selection.csv", "selected.bin"});
   const std::vector<SelectionWorld> worlds = load_worlds(o);
