@@ -49,7 +49,7 @@ def fly_and_compare(blob, step, frame_norm, episodes=2, seed=5):
     env = pinpoint.Env(config=TINY, seed=seed)
     fm = pinpoint.FlightModule(weights=str(blob), config=TINY)
     tmax = env.action_space["high"]
-    from onnx_policy import action_to_thrust, standardise, vector_input
+    from flight_io import action_to_thrust, standardise, vector_input
     worst, compared = 0.0, 0
     for _ in range(episodes):
         obs, info = env.reset()
