@@ -213,11 +213,12 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
     return StepOutput{{0.0f, 0.0f, 0.0f}, kFaultNotInitialised | kStatusFallback};
   }
   const FlightConfig& c = g.config;
-  std::uint32_t faults = scrub_weights(g) | check_time(g.exec, c, t_us);
-  if (faults != kFaultTimeRepeated && faults != kFaultTimeBackwards) {
+  const std::uint32_t time_faults = check_time(g.exec, c, t_us);
+  if (time_faults != kFaultTimeRepeated && time_faults != kFaultTimeBackwards) {
     g.exec.has_call = true;
     g.exec.last_call_us = t_us;
   }
+  std::uint32_t faults = time_faults | scrub_weights(g);
   faults |= check_altimeter(c, altimeter);
   if (frame == nullptr) {
     faults |= kFaultFrameMissing;
