@@ -69,7 +69,9 @@ Selection select_checkpoint(const std::vector<std::string>& files, const std::ve
       BatchOptions bo;
       bo.threads = o.threads;
       const std::string what = files[f] + " on " + worlds[w].name;
-      if (o.progress) bo.progress = [&](std::size_t done, std::size_t total) { o.progress(what, done, total); };
+      const std::size_t before = (f * worlds.size() + w) * static_cast<std::size_t>(o.episodes);
+      const std::size_t total = files.size() * worlds.size() * static_cast<std::size_t>(o.episodes);
+      if (o.progress) bo.progress = [&](std::size_t done, std::size_t) { o.progress(what, before + done, total); };
       const std::vector<EpisodeRecord> rec = run_batch(scenarios[w], o.seed, envs[w], setup.make, bo);
       sel.rows.push_back(row_of(files[f], worlds[w].name, rec));
       all.insert(all.end(), rec.begin(), rec.end());

@@ -25,7 +25,8 @@ struct SelectionOptions {
   std::uint64_t seed = 2;
   int threads = 0;
   std::string arith = "float";
-  // Called after each finished episode: what is being flown, episodes done and in all.
+  // Called after each finished episode: what is being flown, and the episodes of the whole
+  // selection (every file on every world) done and in all.
   std::function<void(const std::string& what, std::size_t done, std::size_t total)> progress;
 };
 

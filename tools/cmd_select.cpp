@@ -58,13 +58,9 @@ void run_select(const SelectOptions& o) {
   so.seed = o.seed;
   so.threads = o.threads;
   so.arith = o.arith;
-  const std::size_t total = files.size() * worlds.size() * static_cast<std::size_t>(o.episodes);
-  std::size_t flown = 0, last_done = 0;
   ProgressLine progress("select", "episodes");
-  so.progress = [&](const std::string& what, std::size_t done, std::size_t) {
-    flown += done < last_done ? done : done - last_done;  // a new batch restarts at 1
-    last_done = done;
-    progress.update(flown, total, std::filesystem::path(what).filename().string());
+  so.progress = [&](const std::string& what, std::size_t done, std::size_t total) {
+    progress.update(done, total, std::filesystem::path(what).filename().string());
   };
   const Selection s = select_checkpoint(files, worlds, so);
   progress.finish();
