@@ -51,13 +51,13 @@ CandidateRow row_of(const std::string& file, const std::string& world, const std
 }  // namespace
 
 Selection select_checkpoint(const std::vector<std::string>& files, const std::vector<SelectionWorld>& worlds,
-                            const SelectionOptions& o) {
+                            const SelectionOptions& o, WorldCache& cache) {
   if (files.empty() || worlds.empty()) throw InputError("select: no candidate checkpoints or no validation world");
   // Each world (terrain, radiance maps of its suns) is built once for all candidates.
   std::vector<EnvironmentFactory> envs;
   std::vector<std::vector<Scenario>> scenarios;
   for (const SelectionWorld& w : worlds) {
-    envs.push_back(environment_factory(shared_world(w.config)));
+    envs.push_back(environment_factory(cache.world(w.config)));
     scenarios.push_back(sample_scenarios(w.config, o.seed, o.episodes));
   }
   Selection sel;
@@ -65,7 +65,7 @@ Selection select_checkpoint(const std::vector<std::string>& files, const std::ve
   for (std::size_t f = 0; f < files.size(); ++f) {
     std::vector<EpisodeRecord> all;
     for (std::size_t w = 0; w < worlds.size(); ++w) {
-      const GuidanceSetup setup = guidance_setup("policy", worlds[w].config, o.arith, files[f]);
+      const GuidanceSetup setup = guidance_setup("policy", worlds[w].config, o.arith, files[f], cache);
       BatchOptions bo;
       bo.threads = o.threads;
       const std::string what = files[f] + " on " + worlds[w].name;

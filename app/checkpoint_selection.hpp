@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "app/world_cache.hpp"
 #include "sim/config.hpp"
 #include "sim/monte_carlo.hpp"
 
@@ -48,9 +49,10 @@ struct Selection {
 std::vector<std::string> run_candidates(const std::string& dir);
 
 // Flies every file on every world's episodes (the same scenarios and noise for each file).
-// InputError naming the file for one the flight module cannot fly.
+// InputError naming the file for one the flight module cannot fly. The worlds come from
+// `cache` (each built once for all files).
 Selection select_checkpoint(const std::vector<std::string>& files, const std::vector<SelectionWorld>& worlds,
-                            const SelectionOptions& options);
+                            const SelectionOptions& options, WorldCache& cache);
 
 // selection.csv: file,world,episodes,success_rate,pos_err_mean_m,pos_err_max_m,
 // vel_err_mean_mps,fuel_mean_kg,score,picked.

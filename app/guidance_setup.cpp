@@ -2,8 +2,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <map>
-#include <mutex>
 
 #include "bridge/flight_config.hpp"
 #include "bridge/flight_policy.hpp"
@@ -20,28 +18,9 @@
 
 namespace pinpoint {
 
-std::shared_ptr<const World> shared_world(const Config& config) {
-  // One world per configuration while anyone holds it: the guidance that navigates on the
-  // terrain (trn-zemzev) and the environments share the terrain and the radiance map.
-  // A world of another camera or sun over the same ground (a sweep's cells) reuses the
-  // terrain of a world still held.
-  static std::mutex mutex;
-  static std::map<std::string, std::weak_ptr<const World>> worlds;
-  static std::map<std::string, std::weak_ptr<const Terrain>> terrains;
-  std::lock_guard<std::mutex> lock(mutex);
-  std::weak_ptr<const World>& slot = worlds[to_toml(config)];
-  std::shared_ptr<const World> w = slot.lock();
-  if (!w) {
-    std::weak_ptr<const Terrain>& ground = terrains[terrain_key(config)];
-    w = make_world(config, ground.lock());
-    slot = w;
-    ground = w->terrain;
-  }
-  return w;
-}
-
-GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith) {
-  return guidance_setup(name, config, arith, "").make;
+GuidanceFactory guidance_factory(const std::string& name, const Config& config, WorldCache& worlds,
+                                 const std::string& arith) {
+  return guidance_setup(name, config, arith, "", worlds).make;
 }
 
 namespace {
@@ -63,7 +42,7 @@ GuidanceFactory flight_policy(FlightArith a, std::shared_ptr<const FlightWeights
 }  // namespace
 
 GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
-                             const std::string& weights) {
+                             const std::string& weights, WorldCache& worlds) {
   const FlightArith a = parse_flight_arith(arith);
   GuidanceSetup g;
   if (name == "zemzev" || name == "zemzev-informed" || name == "adaptive" || name == "adaptive-informed") {
@@ -86,7 +65,7 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
       throw InputError("--guidance " + name + ": needs camera frames, but camera.enabled = false");
     // ZEM/ZEV or the adaptive guidance on the terrain-relative navigation estimate; the
     // map is built once per run.
-    const auto map = nav::reference_map_for(*shared_world(config));
+    const auto map = nav::reference_map_for(*worlds.world(config));
     if (name == "trn-zemzev") {
       g.make = [map, config]() { return std::make_unique<nav::TrnZemZevGuidance>(map, config); };
     } else {

@@ -5,22 +5,21 @@
 #pragma once
 #include <string>
 
+#include "app/world_cache.hpp"
 #include "sim/config.hpp"
 #include "sim/guidance.hpp"
-#include "sim/world.hpp"
 
 namespace pinpoint {
 
-// The world of `config`, shared by everyone who asks while one holder keeps it alive
-// (the environments and a guidance that navigates on the terrain).
-std::shared_ptr<const World> shared_world(const Config& config);
 // "zemzev" (the baseline on the true state), "zemzev-informed" (told the failure: a
 // privileged teacher), "adaptive" (failure-identifying fuel-optimal
 // re-planning on the true state, sim/optimal/), "adaptive-informed" (the same told the
 // failure by the scenario: the privileged teacher, not a flight law), "trn-zemzev" / "trn-adaptive"
 // (ZEM/ZEV / the adaptive guidance on the terrain-relative navigation estimate, nav/) or "policy" (the shipped weights through the
-// flight module, arithmetic "float" or "fixed"); InputError for an unknown name.
-GuidanceFactory guidance_factory(const std::string& name, const Config& config, const std::string& arith = "float");
+// flight module, arithmetic "float" or "fixed"); InputError for an unknown name. The
+// navigating guidance takes its terrain from `worlds` (the run's environments' world).
+GuidanceFactory guidance_factory(const std::string& name, const Config& config, WorldCache& worlds,
+                                 const std::string& arith = "float");
 
 // The guidance a run flies, what its records call it, and whether it needs camera frames.
 struct GuidanceSetup {
@@ -36,5 +35,5 @@ struct GuidanceSetup {
 // it cannot fly (missing, truncated, neither format, rejected by the flight module's
 // init(), a state-mode policy in fixed point); `weights` with "zemzev" is an error.
 GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
-                             const std::string& weights);
+                             const std::string& weights, WorldCache& worlds);
 }  // namespace pinpoint

@@ -82,6 +82,11 @@ py::array_t<double> vec3_array(const Vec3& v) {
 
 }  // namespace
 
+WorldCache& module_worlds() {
+  static WorldCache worlds;  // the module's, for the interpreter's lifetime
+  return worlds;
+}
+
 Config config_from(const py::object& config) {
   if (config.is_none()) return Config{};
   if (py::isinstance<py::dict>(config)) {

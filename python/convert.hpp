@@ -9,6 +9,7 @@
 
 #include <string>
 
+#include "app/world_cache.hpp"
 #include "sim/config.hpp"
 #include "sim/environment.hpp"
 #include "sim/observation.hpp"
@@ -22,6 +23,10 @@ namespace py = pybind11;
 // None: the embedded defaults; a str or os.PathLike: that TOML file (load_config, as
 // `pinpoint eval --config`); a dict {"section.key": value}: those keys over the defaults.
 Config config_from(const py::object& config);
+// The module's worlds: the objects of one interpreter (environments, vector environments,
+// guidance) share the world of a configuration while any of them holds it, as the threads
+// and the navigating guidance of one `pinpoint eval` run do.
+WorldCache& module_worlds();
 
 py::dict scenario_dict(const Scenario& s);
 // A dict with the keys of scenario_dict (id, r0_m, v0_mps, g_scale, m0_scale,

@@ -12,7 +12,7 @@ Env::Env(const py::object& config, const py::object& seed)
     : config_(config_from(config)), seed_(seed_from(seed, "seed")) {
   // The world of `pinpoint eval` (shared with every environment and guidance of the same
   // configuration alive in this process); the camera is kept to report its conditions.
-  world_ = shared_world(config_);
+  world_ = module_worlds().world(config_);
   const CameraSensor** camera = &camera_;
   env_ = environment_factory(world_, [camera](std::unique_ptr<Sensor> s) {
     if (const auto* c = dynamic_cast<const CameraSensor*>(s.get())) *camera = c;

@@ -1,5 +1,5 @@
 // python/env.hpp - the simulator's Environment for Python, one (Env) or a batch stepped
-// in C++ threads (VecEnv), both over the world `pinpoint eval` builds (shared_world:
+// in C++ threads (VecEnv), both over the world `pinpoint eval` builds (module_worlds():
 // terrain, camera, altimeter) and numbering their episodes as it does: under master seed
 // S, episode k is scenario k of `pinpoint eval --episodes N --seed S` (batch_scenario)
 // with the sensor noise of episode_noise_seed(S, k), so a policy flown here episode by

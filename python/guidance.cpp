@@ -34,7 +34,7 @@ std::string weights_path(const py::object& weights) {
 PyGuidance::PyGuidance(const std::string& name, const py::object& config, const py::object& weights,
                        const std::string& arith)
     : config_(config_from(config)) {
-  const GuidanceSetup setup = guidance_setup(name, config_, arith, weights_path(weights));
+  const GuidanceSetup setup = guidance_setup(name, config_, arith, weights_path(weights), module_worlds());
   if (setup.needs_camera && !config_.camera.enabled) {
     throw InputError("config: camera.enabled = false, but " + setup.label + " needs camera frames");
   }

@@ -159,7 +159,7 @@ VecEnv::VecEnv(int n, const py::object& config, const py::object& seed, int thre
   constexpr int kMaxEnvs = 1 << 16;  // a batch beyond this is a mistake (each environment holds its sensors)
   if (n > kMaxEnvs)
     throw InputError("n: at most " + std::to_string(kMaxEnvs) + " environments, got " + std::to_string(n));
-  world_ = shared_world(config_);
+  world_ = module_worlds().world(config_);
   const EnvironmentFactory make = environment_factory(world_);
   for (int i = 0; i < n; ++i) envs_.push_back(make());
   episodes_started_.assign(static_cast<size_t>(n), 0);

@@ -63,7 +63,8 @@ TEST(CheckpointSelection, RowsAreEvalsOnTheSameScenariosAndThePickIsTheLowestTot
   o.episodes = 3;
   o.seed = 5;
   o.threads = 1;
-  const Selection s = select_checkpoint(files, {{"a", world}, {"b", other}}, o);
+  WorldCache cache;
+  const Selection s = select_checkpoint(files, {{"a", world}, {"b", other}}, o, cache);
   ASSERT_EQ(s.rows.size(), 9u);  // 3 files x (2 worlds + all)
   std::size_t argmin = 0;
   for (std::size_t f = 0; f < files.size(); ++f) {
@@ -75,10 +76,10 @@ TEST(CheckpointSelection, RowsAreEvalsOnTheSameScenariosAndThePickIsTheLowestTot
 
   // The last checkpoint on world b: what pinpoint eval flies on those scenarios.
   const std::vector<Scenario> sc = sample_scenarios(other, 5, 3);
-  const GuidanceSetup g = guidance_setup("policy", other, "float", files[2]);
+  const GuidanceSetup g = guidance_setup("policy", other, "float", files[2], cache);
   BatchOptions bo;
   bo.threads = 1;
-  const Summary direct = summarize(run_batch(sc, 5, environment_factory(shared_world(other)), g.make, bo));
+  const Summary direct = summarize(run_batch(sc, 5, environment_factory(cache.world(other)), g.make, bo));
   const Summary& via = s.rows[7].summary;
   EXPECT_EQ(via.episodes, direct.episodes);
   EXPECT_EQ(via.pos_err_m.mean, direct.pos_err_m.mean);

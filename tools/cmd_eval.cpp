@@ -42,7 +42,8 @@ void run_eval(const EvalOptions& o) {
   const Config config = load_run_config(o.config);
   const std::vector<Scenario> scenarios = batch_scenarios(config, o.scenarios, o.episodes, o.seed);
   // What the records call this guidance: the policy names its weights and arithmetic.
-  const GuidanceSetup setup = guidance_setup(o.guidance, config, o.arith, o.weights);
+  WorldCache worlds;  // the environments' world, and the navigating guidance's terrain
+  const GuidanceSetup setup = guidance_setup(o.guidance, config, o.arith, o.weights, worlds);
   const GuidanceFactory& make_guidance = setup.make;
   const std::string& label = setup.label;
   if (setup.needs_camera && !config.camera.enabled) {
@@ -65,7 +66,7 @@ void run_eval(const EvalOptions& o) {
   std::unique_ptr<StagedOutputDir> staged;
   if (procs.writer()) staged = std::make_unique<StagedOutputDir>(o.out);
   const std::string out = staged ? staged->path() : std::string();
-  const EnvironmentFactory make_env = environment_factory(config);
+  const EnvironmentFactory make_env = environment_factory(config, worlds);
   if (staged) record_run(out, config, o.seed, label);
 
   const auto [first, last] = rank_share(scenarios.size(), procs.rank(), procs.size());

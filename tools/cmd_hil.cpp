@@ -199,7 +199,8 @@ void run_hil(const HilCliOptions& o) {
   if (o.inject_every < 0)
     throw InputError("--inject-every: must be >= 0 (0: once), got " + std::to_string(o.inject_every));
   h.fault = {parse_link_fault(o.inject), o.inject_start, o.inject_every, o.inject_param};
-  const EnvironmentFactory make_env = environment_factory(config);  // the world, built once
+  WorldCache worlds;
+  const EnvironmentFactory make_env = environment_factory(config, worlds);  // the world, built once
 
   if (!o.campaign.empty() && o.campaign != "all") {
     throw InputError("--campaign: only 'all' (every fault kind in turn) is known, got '" + o.campaign + "'");

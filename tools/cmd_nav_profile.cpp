@@ -74,7 +74,7 @@ void run_nav_profile(const NavProfileOptions& o) {
   }
   if (!base.camera.enabled) throw InputError("nav-profile: needs camera frames, but camera.enabled = false");
   std::filesystem::create_directories(o.out);
-  const std::shared_ptr<const World> world = shared_world(base);
+  const std::shared_ptr<const World> world = make_world(base);
   std::fprintf(stderr, "%s\n", world->describe().c_str());
   const auto map = nav::reference_map_for(*world);
   const std::vector<Scenario> scenarios = sample_scenarios(base, o.seed, o.episodes);

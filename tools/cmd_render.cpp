@@ -73,12 +73,13 @@ void run_render(const RenderOptions& o) {
       if (!found) throw InputError(o.scenarios + ": no scenario with id " + std::to_string(o.id));
     }
   }
-  const std::shared_ptr<const World> world = make_world(config);
+  WorldCache worlds;
+  const std::shared_ptr<const World> world = worlds.world(config);
   std::fprintf(stderr, "%s\n", world->describe().c_str());
   const std::shared_ptr<const Renderer>& renderer = world->renderer;
   if (positions.empty()) {  // fly the descent
     auto env = environment_factory(world)();
-    auto guidance = guidance_factory(o.guidance, config)();
+    auto guidance = guidance_factory(o.guidance, config, worlds)();
     std::vector<TrajectoryRow> rows;
     fly_episode(*env, *guidance, scenario, episode_noise_seed(o.seed, scenario.id), &rows);
     for (const TrajectoryRow& r : rows) positions.push_back(r.r_m);

@@ -62,7 +62,8 @@ void run_select(const SelectOptions& o) {
   so.progress = [&](const std::string& what, std::size_t done, std::size_t total) {
     progress.update(done, total, std::filesystem::path(what).filename().string());
   };
-  const Selection s = select_checkpoint(files, worlds, so);
+  WorldCache cache;
+  const Selection s = select_checkpoint(files, worlds, so, cache);
   progress.finish();
   write_file_atomic((std::filesystem::path(o.run) / "selection.csv").string(), selection_csv(s));
   write_file_atomic((std::filesystem::path(o.run) / "selected.bin").string(), read_file(files[s.pick], "candidate"));

@@ -38,8 +38,9 @@ void run_sim(const SimOptions& o) {
   }
   const auto parent = std::filesystem::path(o.out).parent_path();
   if (!parent.empty()) prepare_output_dir(parent.string(), {std::filesystem::path(o.out).filename().string()});
-  auto guidance = guidance_factory(o.guidance, config)();
-  auto env = environment_factory(config)();
+  WorldCache worlds;
+  auto guidance = guidance_factory(o.guidance, config, worlds)();
+  auto env = environment_factory(config, worlds)();
   std::vector<TrajectoryRow> rows;
   const EpisodeRecord r = fly_episode(*env, *guidance, scenario, episode_noise_seed(o.seed, scenario.id), &rows);
   write_file_atomic(o.out, trajectory_csv(rows));

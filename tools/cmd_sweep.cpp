@@ -104,9 +104,9 @@ std::string csv_row(size_t index, const std::vector<Axis>& axes, const Cell& cel
 
 // Flies one cell: its own world (terrain and the sun's radiance map), guidance and batch.
 std::vector<EpisodeRecord> fly_cell(const SweepOptions& o, const Cell& cell, const std::vector<Scenario>& scenarios,
-                                    ProgressLine& progress, size_t done_before, size_t total) {
-  const GuidanceSetup setup = guidance_setup(o.guidance, cell.config, o.arith, o.weights);
-  const EnvironmentFactory make_env = environment_factory(cell.config);
+                                    ProgressLine& progress, size_t done_before, size_t total, WorldCache& worlds) {
+  const GuidanceSetup setup = guidance_setup(o.guidance, cell.config, o.arith, o.weights, worlds);
+  const EnvironmentFactory make_env = environment_factory(cell.config, worlds);
   BatchOptions bo;
   bo.threads = o.threads;
   bo.progress = [&progress, done_before, total](size_t done, size_t) { progress.update(done_before + done, total); };
@@ -142,10 +142,12 @@ void run_sweep(const SweepOptions& o) {
   std::string csv = csv_header(axes);
   ProgressLine progress("sweep " + o.guidance + " (" + std::to_string(cells.size()) + " cells)", "episodes");
   const size_t total = cells.size() * scenarios.size();
+  WorldCache worlds;
   std::shared_ptr<const World> held;  // the last cell's world: the next one reuses its terrain
   for (size_t i = 0; i < cells.size(); ++i) {
-    held = shared_world(cells[i].config);  // built while the last one is held; kept for the cell
-    const std::vector<EpisodeRecord> records = fly_cell(o, cells[i], scenarios, progress, i * scenarios.size(), total);
+    held = worlds.world(cells[i].config);  // built while the last one is held; kept for the cell
+    const std::vector<EpisodeRecord> records =
+        fly_cell(o, cells[i], scenarios, progress, i * scenarios.size(), total, worlds);
     const std::filesystem::path dir = std::filesystem::path(staged.path()) / "cells" / std::to_string(i);
     std::filesystem::create_directories(dir);
     write_file_atomic((dir / "episodes.csv").string(), episodes_csv(records));

@@ -38,9 +38,9 @@ std::vector<Scenario> batch_scenarios(const Config& config, const std::string& f
   return sample_scenarios(config, seed, episodes);
 }
 
-EnvironmentFactory environment_factory(const Config& config) {
+EnvironmentFactory environment_factory(const Config& config, WorldCache& worlds) {
   // The terrain (and the camera's radiance map) is built once and shared by all threads.
-  const std::shared_ptr<const World> world = shared_world(config);
+  const std::shared_ptr<const World> world = worlds.world(config);
   std::fprintf(stderr, "%s\n", world->describe().c_str());
   return environment_factory(world);
 }

@@ -19,7 +19,8 @@ Config load_run_config(const std::string& path);
 // The scenarios of a batch: the CSV `file` when given, else `episodes` (> 0, InputError
 // naming --episodes otherwise) drawn under `seed`.
 std::vector<Scenario> batch_scenarios(const Config& config, const std::string& file, int64_t episodes, uint64_t seed);
-EnvironmentFactory environment_factory(const Config& config);
+// The environments of `config`'s world, from the run's cache (its description printed once).
+EnvironmentFactory environment_factory(const Config& config, WorldCache& worlds);
 // The command line of this process, kept by main() for the run records.
 void set_invocation(int argc, char** argv);
 // Prints a world's one-line description on stderr as `command`'s (the line a training

@@ -29,7 +29,7 @@ def pinpoint_bin():
 def default_world():
     """An environment of the embedded defaults held for the whole session: the world
     (terrain, radiance map) is built once per configuration while one holder keeps it
-    (shared_world), instead of once per test."""
+    (the module's world cache), instead of once per test."""
     import pinpoint
 
     return pinpoint.Env()

@@ -1,0 +1,61 @@
+// The run's world cache: one world per configuration while anyone holds it, the terrain
+// shared across cameras and suns over the same ground, nothing shared between caches.
+#include "app/world_cache.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace pinpoint;
+
+namespace {
+// A small world (low start, small box): its terrain builds in well under a second.
+Config small_config() {
+  Config c;
+  c.initial.r_min_m = Vec3(150, -20, 200);
+  c.initial.r_max_m = Vec3(200, 20, 250);
+  c.initial.v_min_mps = Vec3(-10, -3, -5);
+  c.initial.v_max_mps = Vec3(-8, 3, -3);
+  c.target.height_above_ground_m = 100;
+  c.terrain.post_m = 4.0;
+  return c;
+}
+}  // namespace
+
+TEST(WorldCache, OneWorldPerConfigurationWhileHeld) {
+  WorldCache cache;
+  const Config c = small_config();
+  const std::shared_ptr<const World> a = cache.world(c);
+  EXPECT_EQ(cache.world(c).get(), a.get());
+  Config other = c;
+  other.altimeter.alt_sigma_m = 2.0;  // another world over the same ground
+  const std::shared_ptr<const World> b = cache.world(other);
+  EXPECT_NE(b.get(), a.get());
+  EXPECT_EQ(b->terrain.get(), a->terrain.get());
+  EXPECT_EQ(b->config.altimeter.alt_sigma_m, 2.0);
+}
+
+TEST(WorldCache, ReleasedWorldsAreBuiltAgain) {
+  WorldCache cache;
+  const Config c = small_config();
+  std::weak_ptr<const World> first = cache.world(c);
+  EXPECT_TRUE(first.expired());  // the cache does not keep a world alive
+  const std::shared_ptr<const World> again = cache.world(c);
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->terrain->field().rows, make_world(c)->terrain->field().rows);
+}
+
+TEST(WorldCache, CachesShareNothing) {
+  WorldCache one, two;
+  const Config c = small_config();
+  const std::shared_ptr<const World> a = one.world(c), b = two.world(c);
+  EXPECT_NE(a.get(), b.get());
+  EXPECT_NE(a->terrain.get(), b->terrain.get());
+}
+
+TEST(WorldCache, AnotherTerrainIsAnotherGround) {
+  WorldCache cache;
+  const Config c = small_config();
+  Config moved = c;
+  moved.terrain.seed = 2;
+  const std::shared_ptr<const World> a = cache.world(c), b = cache.world(moved);
+  EXPECT_NE(a->terrain.get(), b->terrain.get());
+}
