@@ -11,7 +11,7 @@
 #include "common/error.hpp"
 #include "common/file.hpp"
 #include "nav/trn_guidance.hpp"
-#include "sim/csv.hpp"
+#include "common/csv.hpp"
 #include "sim/world.hpp"
 #include "sim/optimal/adaptive_guidance.hpp"
 #include "sim/zemzev.hpp"

@@ -10,7 +10,7 @@
 
 #include "common/error.hpp"
 #include "common/format.hpp"
-#include "sim/results_io.hpp"
+#include "common/output_files.hpp"
 
 namespace pinpoint::nav {
 

@@ -1,7 +1,6 @@
 # sim/: the world. Dynamics, dispersions, reward, sensors, the environment a guidance
 # law or a trainer drives, the ZEM/ZEV baseline and the Monte Carlo runner.
 add_library(pinpoint_sim STATIC
-  csv.cpp
   config.cpp
   dynamics.cpp
   scenario.cpp
@@ -27,7 +26,6 @@ pinpoint_add_test(NAME test_environment SOURCES test_environment.cpp LIBS pinpoi
 pinpoint_add_test(NAME test_zemzev SOURCES test_zemzev.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_monte_carlo SOURCES test_monte_carlo.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_results_io SOURCES test_results_io.cpp LIBS pinpoint_sim)
-pinpoint_add_test(NAME test_csv SOURCES test_csv.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_record_wire SOURCES test_record_wire.cpp LIBS pinpoint_sim)
 pinpoint_add_benchmark(NAME bench_sim SOURCES bench_sim.cpp LIBS pinpoint_sim)
 

@@ -7,7 +7,7 @@
 #include <set>
 #include <sstream>
 
-#include "sim/csv.hpp"
+#include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/format.hpp"
 

@@ -1,9 +1,11 @@
 // ground/train/candidates: which evaluations keep their checkpoints, the file names, and
 // that pruning touches nothing but candidate files.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "ground/train/candidates.hpp"
 #include "train_tiny.hpp"
@@ -36,14 +38,18 @@ TEST(Candidates, NamesRoundTripAndForeignNamesAreNotCandidates) {
 TEST(Candidates, PruneRemovesOnlyCandidatesOutsideTheKeepSet) {
   const std::filesystem::path d = pinpoint::train::test::tmpdir("candidates_prune");
   std::filesystem::create_directories(d);
-  for (const char* f : {"candidate_25.bin", "candidate_50.bin", "candidate_75.bin", "candidate_75.bin.tmp.1",
-                        "candidate_50.bin.tmp.x", "candidate_notes.txt", "best.bin", "mine.bin"}) {
+  // 999999999: above the kernel's pid_max, a writer that cannot be alive.
+  const std::string live = "candidate_25.bin.tmp." + std::to_string(::getpid());
+  for (const std::string f :
+       {"candidate_25.bin", "candidate_50.bin", "candidate_75.bin", "candidate_75.bin.tmp.999999999",
+        "candidate_50.bin.tmp.x", "candidate_notes.txt", "best.bin", "mine.bin", live.c_str()}) {
     touch(d / f);
   }
   EXPECT_EQ(candidate_updates(d.string()), (std::vector<std::int64_t>{25, 50, 75}));
   prune_candidates(d.string(), {50, 75});
   EXPECT_EQ(candidate_updates(d.string()), (std::vector<std::int64_t>{50, 75}));
-  EXPECT_FALSE(std::filesystem::exists(d / "candidate_75.bin.tmp.1"));  // a temporary of ours
+  EXPECT_FALSE(std::filesystem::exists(d / "candidate_75.bin.tmp.999999999"));  // a dead writer's
+  EXPECT_TRUE(std::filesystem::exists(d / live));                               // a live writer's stays
   for (const char* kept : {"candidate_50.bin.tmp.x", "candidate_notes.txt", "best.bin", "mine.bin"}) {
     EXPECT_TRUE(std::filesystem::exists(d / kept)) << kept;  // not of candidate_name's form
   }

@@ -12,7 +12,7 @@
 #include "ground/train/diagnose.hpp"
 #include "ground/train/env_factory.hpp"
 #include "common/error.hpp"
-#include "sim/results_io.hpp"
+#include "common/output_files.hpp"
 
 namespace pinpoint {
 

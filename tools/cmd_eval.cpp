@@ -18,6 +18,7 @@
 #include "common/error.hpp"
 #include "sim/optimal/optimal_io.hpp"
 #include "sim/record_wire.hpp"
+#include "common/output_files.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint {

@@ -23,7 +23,7 @@
 #include "ground/train/env_factory.hpp"
 #include "ground/train/export_policy.hpp"
 #include "common/error.hpp"
-#include "sim/results_io.hpp"
+#include "common/output_files.hpp"
 #include "weights_header.hpp"
 
 namespace pinpoint {

@@ -21,6 +21,7 @@
 #include "run_context.hpp"
 #include "common/error.hpp"
 #include "common/format.hpp"
+#include "common/output_files.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint {

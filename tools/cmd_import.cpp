@@ -14,7 +14,7 @@
 #include "common/file.hpp"
 #include "ground/onnx/onnx_checkpoint.hpp"
 #include "ground/train/checkpoint.hpp"
-#include "sim/csv.hpp"
+#include "common/csv.hpp"
 
 namespace pinpoint {
 

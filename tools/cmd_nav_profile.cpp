@@ -15,7 +15,7 @@
 #include "progress.hpp"
 #include "run_context.hpp"
 #include "common/error.hpp"
-#include "sim/results_io.hpp"
+#include "common/output_files.hpp"
 
 namespace pinpoint {
 namespace {

@@ -10,7 +10,7 @@
 #include "run_context.hpp"
 #include "common/error.hpp"
 #include "sim/optimal/optimal_io.hpp"
-#include "sim/results_io.hpp"
+#include "common/output_files.hpp"
 
 namespace pinpoint {
 namespace {

@@ -12,7 +12,7 @@
 #include "common/file.hpp"
 #include "progress.hpp"
 #include "run_context.hpp"
-#include "sim/results_io.hpp"
+#include "common/output_files.hpp"
 
 namespace pinpoint {
 namespace {

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "run_context.hpp"
 #include "common/error.hpp"
+#include "common/output_files.hpp"
 #include "sim/results_io.hpp"
 
 namespace pinpoint {

@@ -16,6 +16,7 @@
 #include "common/format.hpp"
 #include "progress.hpp"
 #include "run_context.hpp"
+#include "common/output_files.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"
 

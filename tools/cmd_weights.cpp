@@ -16,7 +16,7 @@
 #include "bridge/flight_policy.hpp"
 #include "generated/shipped_weights.hpp"
 #include "common/error.hpp"
-#include "sim/results_io.hpp"
+#include "common/output_files.hpp"
 #include "weights_header.hpp"
 
 namespace pinpoint {

@@ -6,7 +6,7 @@
 
 #include "common/error.hpp"
 #include "common/format.hpp"
-#include "sim/results_io.hpp"
+#include "common/output_files.hpp"
 #include "sim/world.hpp"
 
 namespace pinpoint {

@@ -2,7 +2,7 @@
 # fixed-point functions, and the generated header under flight/generated/.
 add_library(pinpoint_export STATIC weights_header.cpp)
 target_include_directories(pinpoint_export PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pinpoint_export PUBLIC pinpoint_flight_headers PRIVATE pinpoint_sim)
+target_link_libraries(pinpoint_export PUBLIC pinpoint_flight_headers PRIVATE pinpoint_sim pinpoint_common)
 pinpoint_warnings(pinpoint_export)
 
 pinpoint_add_test(NAME test_export_weights SOURCES test_export_weights.cpp

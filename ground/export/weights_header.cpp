@@ -1,13 +1,11 @@
 #include "weights_header.hpp"
 
+#include "common/output_files.hpp"
 #include "common/rng.hpp"
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
-#include <system_error>
 
 namespace pinpoint::ground::weights_export {
 namespace {
@@ -134,25 +132,10 @@ void write_weights_header(const std::filesystem::path& out, const flight::Weight
   auto q = std::make_unique<flight::WeightBlobQ15>();
   flight::quantise_blob(*f, *q);
   const std::string text = weights_header_text(*f, *q, header_name_for(out), provenance);
-  if (out.has_parent_path()) {
-    std::filesystem::create_directories(out.parent_path());
-  }
-  std::filesystem::path tmp = out;
-  tmp += ".tmp";
-  {
-    std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
-    os << text;
-    os.flush();
-    if (!os) {
-      throw std::runtime_error("weights: cannot write " + tmp.string());
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, out, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("weights: cannot rename " + tmp.string() + " to " + out.string());
-  }
+  // The generated header is written like every output: atomically, through the
+  // temporary name the stale-file sweep knows, with an InputError naming the path.
+  if (out.has_parent_path()) ensure_writable_dir(out.parent_path().string());
+  write_file_atomic(out.string(), text);
 }
 
 }  // namespace pinpoint::ground::weights_export

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "common/error.hpp"
+#include "common/output_files.hpp"
 
 namespace pinpoint::train {
 namespace fs = std::filesystem;
@@ -64,7 +65,9 @@ void prune_candidates(const std::string& dir, const std::vector<std::int64_t>& k
     const std::int64_t u = update_of_file_or_temp(name);
     const bool temp = name.find(".tmp.") != std::string::npos;
     if (u < 0 || !it->is_regular_file()) continue;
-    if (temp || std::find(keep.begin(), keep.end(), u) == keep.end()) doomed.push_back(it->path());
+    // A temporary goes only when its writer died (common/output_files: the same sweep as
+    // every output folder's); a candidate when it is no longer among the best.
+    if (temp ? is_stale_temp(name) : std::find(keep.begin(), keep.end(), u) == keep.end()) doomed.push_back(it->path());
   }
   for (const fs::path& p : doomed) {
     std::error_code rm;

@@ -9,8 +9,8 @@
 #include "ground/train/serial.hpp"
 #include "common/error.hpp"
 #include "common/file.hpp"
-#include "sim/csv.hpp"
-#include "sim/results_io.hpp"
+#include "common/csv.hpp"
+#include "common/output_files.hpp"
 
 namespace pinpoint::train {
 

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <vector>
 
-#include "sim/csv.hpp"
+#include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/file.hpp"
 #include "common/format.hpp"

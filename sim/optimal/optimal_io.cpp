@@ -10,7 +10,7 @@
 #include <sstream>
 #include <thread>
 
-#include "sim/csv.hpp"
+#include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/format.hpp"
 

@@ -1,4 +1,4 @@
-#include "sim/csv.hpp"
+#include "common/csv.hpp"
 
 #include <cerrno>
 #include <cstdio>
