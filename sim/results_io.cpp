@@ -16,15 +16,16 @@
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/format.hpp"
+#include "sim/scenario.hpp"
 
 namespace pinpoint {
 
 namespace fs = std::filesystem;
 
-const char* const kEpisodesHeader =
-    "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,pos_err_m,vel_err_ms,fuel_kg,tf_s,success,"
-    "violations,"
-    "fuel_opt_kg,fuel_ratio,optimal";
+// The scenario's columns (one schema: sim/scenario.hpp), then the episode's outcome.
+const std::string kEpisodesHeader =
+    std::string(kScenarioHeader) +
+    ",pos_err_m,vel_err_ms,fuel_kg,tf_s,success,violations,fuel_opt_kg,fuel_ratio,optimal";
 
 std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
   std::ostringstream os;

@@ -9,7 +9,7 @@
 
 namespace pinpoint {
 
-extern const char* const kEpisodesHeader;
+extern const std::string kEpisodesHeader;  // kScenarioHeader, then the outcome
 std::string episodes_csv(const std::vector<EpisodeRecord>& records);
 std::string summary_json(const Summary& s, const std::string& guidance, uint64_t seed);
 extern const char* const kTrajectoryHeader;

@@ -20,6 +20,7 @@
 #include "sim/record_wire.hpp"
 #include "common/output_files.hpp"
 #include "sim/results_io.hpp"
+#include "sim/scenario.hpp"
 
 namespace pinpoint {
 namespace {
@@ -149,8 +150,7 @@ void add_eval_command(CLI::App& app) {
                   "train; image mode through the flight module; state mode and the image feed-forward ablation in the "
                   "trainer's float forward pass) or a "
                   "float weight blob (pinpoint export --blob)");
-  auto* sc = cmd->add_option("--scenarios", o->scenarios,
-                             "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
+  auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (" + std::string(kScenarioHeader) + ")");
   auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")
                  ->capture_default_str();
   sc->excludes(ep);

@@ -11,6 +11,7 @@
 #include "common/error.hpp"
 #include "sim/optimal/optimal_io.hpp"
 #include "common/output_files.hpp"
+#include "sim/scenario.hpp"
 
 namespace pinpoint {
 namespace {
@@ -60,8 +61,7 @@ void add_optimal_command(CLI::App& app) {
   auto o = std::make_shared<OptimalCmdOptions>();
   CLI::App* cmd = app.add_subcommand(
       "optimal", "Solve the fuel-optimal descent of every scenario (lossless convexification, GLPK): OUT/optimal.csv");
-  auto* sc = cmd->add_option("--scenarios", o->scenarios,
-                             "Scenario CSV (id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor)");
+  auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (" + std::string(kScenarioHeader) + ")");
   auto* ep = cmd->add_option("--episodes", o->episodes, "Number of scenarios drawn from the configuration")
                  ->capture_default_str();
   sc->excludes(ep);

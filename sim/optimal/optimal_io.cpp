@@ -13,6 +13,7 @@
 #include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/format.hpp"
+#include "sim/scenario.hpp"
 
 namespace pinpoint {
 
@@ -40,10 +41,9 @@ std::vector<OptimalTrajectory> solve_scenarios(const Config& config, const std::
   return out;
 }
 
-const char* const kOptimalHeader =
-    "id,x,y,z,vx,vy,vz,g_scale,m0_scale,failure_axis,failure_factor,status,fuel_opt_kg,tf_s,miss_pos_m,miss_vel_mps,"
-    "lps,"
-    "message";
+// The scenario's columns (one schema: sim/scenario.hpp), then the optimum's.
+const std::string kOptimalHeader =
+    std::string(kScenarioHeader) + ",status,fuel_opt_kg,tf_s,miss_pos_m,miss_vel_mps,lps,message";
 
 std::string optimal_csv(const std::vector<Scenario>& scenarios, const std::vector<OptimalTrajectory>& optima) {
   std::ostringstream os;

@@ -26,7 +26,7 @@ struct OptimalRow {
   std::string scenario_fields;  // x .. failure_factor as written (without the id)
 };
 
-extern const char* const kOptimalHeader;
+extern const std::string kOptimalHeader;  // kScenarioHeader, then the optimum
 // One row per scenario: its fields, status, fuel_opt_kg (empty unless optimal), tf_s,
 // the terminal miss of the closest descent, the LP count and the message (commas and
 // line breaks replaced by ';' and ' ', so it stays one cell).
