@@ -53,7 +53,7 @@ if(NOT PINPOINT_FLIGHT_ONLY)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 REQUIRED)
   # Optional: with MPI, `mpirun -np N pinpoint eval|train` splits the work over the ranks
-  # (ground/dist/); without it the same code runs as one process.
+  # (common/mpi_processes); without it the same code runs as one process.
   option(PINPOINT_WITH_MPI "Build the MPI split of eval and train when MPI is found" ON)
   if(PINPOINT_WITH_MPI)
     find_package(MPI COMPONENTS CXX)

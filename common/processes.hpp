@@ -1,6 +1,6 @@
 // common/processes.hpp - the processes of one run (the ranks of `mpirun -np N`, or this
 // process alone) as the data-parallel code sees them: which one this is, how many there
-// are, and one collective operation, all_gather. No MPI here: ground/dist/ implements it
+// are, and one collective operation, all_gather. No MPI here: common/mpi_processes implements it
 // with MPI, SingleProcess without; the eval split, the trainer and the PPO updater only
 // see this interface, so they build and test without MPI.
 //

@@ -1,5 +1,5 @@
 // The communication term of the MPI scaling model (docs/results.md): the wall time of one
-// all_gather (ground/dist) per piece size, median of 30, on every rank at once. Run under
+// all_gather (common/mpi_processes) per piece size, median of 30, on every rank at once. Run under
 // the launcher: mpirun -np 2 build/release/bench/bench_mpi. The sizes: a state-mode and an
 // image-mode gradient of one shard, an image-mode rollout share of 10 episodes.
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "ground/dist/mpi_processes.hpp"
+#include "common/mpi_processes.hpp"
 
 int main(int argc, char** argv) {
   pinpoint::dist::MpiProcesses p(&argc, &argv);

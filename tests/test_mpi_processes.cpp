@@ -1,11 +1,11 @@
-// ground/dist/mpi_processes: run under mpirun (-np 1, 2, 3; ctest mpi.processes_np*):
+// common/mpi_processes: run under mpirun (-np 1, 2, 3; ctest mpi.processes_np*):
 // all_gather gives every rank every rank's bytes in rank order, sizes differing per rank
 // and empty pieces included, and a barrier returns.
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "ground/dist/mpi_processes.hpp"
+#include "common/mpi_processes.hpp"
 
 namespace pinpoint::dist {
 namespace {

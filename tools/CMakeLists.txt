@@ -11,8 +11,8 @@ target_link_libraries(pinpoint_tools PUBLIC pinpoint_app pinpoint_guidance pinpo
 pinpoint_warnings(pinpoint_tools)
 # run.json records the host instruction set (cmake/PinpointSimd.cmake): bits depend on it.
 target_compile_definitions(pinpoint_tools PRIVATE PINPOINT_SIMD_NAME="${PINPOINT_SIMD_EFFECTIVE}")
-if(TARGET pinpoint_dist)
-  target_link_libraries(pinpoint_tools PRIVATE pinpoint_dist)  # run_processes: MPI ranks
+if(TARGET pinpoint_mpi_processes)
+  target_link_libraries(pinpoint_tools PRIVATE pinpoint_mpi_processes)  # run_processes: MPI ranks
 endif()
 
 # The one `pinpoint` executable: thin subcommands over the libraries.

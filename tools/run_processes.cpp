@@ -4,7 +4,7 @@
 #include <string>
 
 #ifdef PINPOINT_HAVE_MPI
-#include "ground/dist/mpi_processes.hpp"
+#include "common/mpi_processes.hpp"
 #endif
 
 namespace pinpoint {

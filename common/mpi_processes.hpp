@@ -1,4 +1,4 @@
-// ground/dist/mpi_processes.hpp - common/processes.hpp over MPI (MPI_COMM_WORLD): the
+// common/mpi_processes.hpp - common/processes.hpp over MPI (MPI_COMM_WORLD): the
 // one module that includes mpi.h, built only when CMake finds MPI (PINPOINT_HAVE_MPI).
 // The constructor initialises MPI (threads allowed, MPI called from the main thread only:
 // the workers never communicate), the destructor finalises it. A process that fails

@@ -1,4 +1,4 @@
-#include "ground/dist/mpi_processes.hpp"
+#include "common/mpi_processes.hpp"
 
 #include <mpi.h>
 
