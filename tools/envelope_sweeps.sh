@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The operating-envelope sweeps of docs/results.md: the shipped policy, the policy that
-# shipped before it (trained at one sun and exposure) and the terrain-relative navigation
+# shipped before it (ZEM/ZEV-taught across the envelope, no context inputs) and the terrain-relative navigation
 # baseline (trn-zemzev, 16 x 16 frames; its reference map shaded for the flight's sun, and
 # for the nominal sun: the fair comparison for a policy that is not told the sun), over
 #   sun elevation x azimuth (10, 20, 30, 45 deg x 120 .. 180 deg in 15 deg steps),
@@ -19,7 +19,7 @@ tools/build_pinpoint.sh >/dev/null
 pp=build/release/bin/pinpoint
 out=out/sweeps
 mkdir -p $out
-old=docs/results/runs/image_privileged/best.bin
+old=docs/results/runs/image_envelope/best.bin
 sun=(--param camera.sun_elevation_deg=10,20,30,45 --param camera.sun_azimuth_deg=120,135,150,165,180)
 nominal_map=(--set nav.map_sun_elevation_deg=30 --set nav.map_sun_azimuth_deg=150)
 run() {  # name, episodes, then the sweep's arguments
@@ -49,7 +49,7 @@ for ((i = 0; i < ${#one[@]}; i += 2)); do
   run ${p}_policy_before "$other" --guidance policy --weights $old --param "$v"
   run ${p}_trn "$other" --guidance trn-zemzev --param "$v"
   /usr/bin/python3 tools/report/sweep.py $out/${p}_policy/sweep.csv $out/${p}_policy_before/sweep.csv $out/${p}_trn/sweep.csv \
-    $out/$p.png --labels "policy (shipped),policy (before: one sun and exposure),TRN + ZEM/ZEV (16 px)"
+    $out/$p.png --labels "policy (shipped),policy (before: ZEM/ZEV-taught),TRN + ZEM/ZEV (16 px)"
 done
 /usr/bin/python3 tools/report/sweep.py $out/sun_policy/sweep.csv $out/sun_policy_before/sweep.csv \
   $out/sun_trn_nominal_map/sweep.csv $out/sun_trn_flight_map/sweep.csv $out/sun.png \
