@@ -41,66 +41,52 @@ GuidanceFactory flight_policy(FlightArith a, std::shared_ptr<const FlightWeights
 }
 }  // namespace
 
-GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
-                             const std::string& weights, WorldCache& worlds) {
-  const FlightArith a = parse_flight_arith(arith);
+namespace {
+void refuse_weights(const std::string& name, const std::string& weights) {
+  if (!weights.empty())
+    throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
+}
+
+// The guidance laws on the true state: ZEM/ZEV and the adaptive guidance, blind to the
+// failure or told it (a privileged teacher).
+GuidanceSetup true_state_law(const std::string& name, const Config& config) {
   GuidanceSetup g;
-  if (name == "zemzev" || name == "zemzev-informed" || name == "adaptive" || name == "adaptive-informed") {
-    if (!weights.empty())
-      throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
-    if (name == "zemzev" || name == "zemzev-informed") {
-      const ZemZevParams p = zemzev_params(config, name == "zemzev-informed");
-      g.make = [p]() { return std::make_unique<ZemZevGuidance>(p); };
-    } else {
-      const AdaptiveParams p = adaptive_params(config, name == "adaptive-informed");
-      g.make = [p]() { return std::make_unique<AdaptiveGuidance>(p); };
-    }
-    g.label = name;
-    return g;
+  if (name == "zemzev" || name == "zemzev-informed") {
+    const ZemZevParams p = zemzev_params(config, name == "zemzev-informed");
+    g.make = [p]() { return std::make_unique<ZemZevGuidance>(p); };
+  } else {
+    const AdaptiveParams p = adaptive_params(config, name == "adaptive-informed");
+    g.make = [p]() { return std::make_unique<AdaptiveGuidance>(p); };
   }
-  if (name == "trn-zemzev" || name == "trn-adaptive") {
-    if (!weights.empty())
-      throw InputError("--weights: only --guidance policy flies weights (got --guidance " + name + ")");
-    if (!config.camera.enabled)
-      throw InputError("--guidance " + name + ": needs camera frames, but camera.enabled = false");
-    // ZEM/ZEV or the adaptive guidance on the terrain-relative navigation estimate; the
-    // map is built once per run.
-    const auto map = nav::reference_map_for(*worlds.world(config));
-    if (name == "trn-zemzev") {
-      g.make = [map, config]() { return std::make_unique<nav::TrnZemZevGuidance>(map, config); };
-    } else {
-      g.make = [map, config]() { return std::make_unique<nav::TrnAdaptiveGuidance>(map, config); };
-    }
-    g.label = name;
-    g.needs_camera = true;
-    return g;
+  g.label = name;
+  return g;
+}
+
+// ZEM/ZEV or the adaptive guidance on the terrain-relative navigation estimate; the map is
+// built once per run, over the world the run's environments fly.
+GuidanceSetup navigating_law(const std::string& name, const Config& config, WorldCache& worlds) {
+  if (!config.camera.enabled)
+    throw InputError("--guidance " + name + ": needs camera frames, but camera.enabled = false");
+  const auto map = nav::reference_map_for(*worlds.world(config));
+  GuidanceSetup g;
+  if (name == "trn-zemzev") {
+    g.make = [map, config]() { return std::make_unique<nav::TrnZemZevGuidance>(map, config); };
+  } else {
+    g.make = [map, config]() { return std::make_unique<nav::TrnAdaptiveGuidance>(map, config); };
   }
-  if (name != "policy")
-    throw InputError(
-        "--guidance: unknown guidance '" + name +
-        "' (known: zemzev, zemzev-informed, adaptive, adaptive-informed, trn-zemzev, trn-adaptive, policy)");
+  g.label = name;
   g.needs_camera = true;
-  if (weights.empty()) {
-    g.make = flight_policy(a, nullptr, config);
-    g.label = "policy " + shipped_policy_name() + " " + arith;
-    return g;
-  }
-  const std::string bytes = read_bytes(weights);
-  if (!train::looks_like_checkpoint(bytes)) {
-    if (bytes.size() != sizeof(flight::WeightBlobF32)) {
-      throw InputError(
-          weights + ": neither a training checkpoint (no PINPOINT-TRAIN-CHECKPOINT header) nor a float weight blob (" +
-          std::to_string(bytes.size()) + " bytes, a blob has " + std::to_string(sizeof(flight::WeightBlobF32)) + ")");
-    }
-    g.make = flight_policy(a, parse_weight_blob(bytes, weights), config);
-    g.label = "policy blob:" + weights + " " + arith;
-    return g;
-  }
+  return g;
+}
+
+// A training checkpoint: the image GRU through the flight executive (its blob with the
+// frozen input statistics); the state policy and the feed-forward ablation, which are not
+// the flight network, in the trainer's float forward pass, in-process.
+GuidanceSetup checkpoint_policy(const std::string& bytes, const std::string& weights, const Config& config,
+                                FlightArith a, const std::string& arith) {
   const train::Checkpoint ck = train::parse_checkpoint(bytes, weights);
   const train::Mode mode = train::parse_mode(ck.mode, weights + " (checkpoint mode)");
   std::shared_ptr<const train::Agent> agent = train::restore_agent(ck, weights);
-  // The state policy and the feed-forward ablation are not the flight network: they fly
-  // in the trainer's float forward pass, in-process.
   const bool state_mode = mode == train::Mode::kState;
   const bool in_process = state_mode || !agent->image_policy.recurrent;
   if (in_process && a == FlightArith::kFixed) {
@@ -114,15 +100,52 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     std::fprintf(stderr, "%s: note: trained in another world configuration; it flies this run's (OUT/config.toml)\n",
                  weights.c_str());
   }
+  GuidanceSetup g;
   g.label = "policy checkpoint:" + weights + " (" + ck.mode + ", update " + std::to_string(ck.updates) + ") " + arith;
-  if (!in_process) {
-    // The flight network: its blob (with the frozen input statistics) through the executive.
-    g.make = flight_policy(a, flight_weights(train::agent_blob(*agent), weights), config);
+  g.needs_camera = !state_mode;
+  g.make = in_process ? train::agent_guidance_factory(agent, config)
+                      : flight_policy(a, flight_weights(train::agent_blob(*agent), weights), config);
+  return g;
+}
+
+// "policy": the shipped header, a checkpoint or a float weight blob.
+GuidanceSetup policy(const Config& config, FlightArith a, const std::string& arith, const std::string& weights) {
+  GuidanceSetup g;
+  g.needs_camera = true;
+  if (weights.empty()) {
+    g.make = flight_policy(a, nullptr, config);
+    g.label = "policy " + shipped_policy_name() + " " + arith;
     return g;
   }
-  g.needs_camera = !state_mode;
-  g.make = train::agent_guidance_factory(agent, config);
+  const std::string bytes = read_bytes(weights);
+  if (train::looks_like_checkpoint(bytes)) return checkpoint_policy(bytes, weights, config, a, arith);
+  if (bytes.size() != sizeof(flight::WeightBlobF32)) {
+    throw InputError(
+        weights + ": neither a training checkpoint (no PINPOINT-TRAIN-CHECKPOINT header) nor a float weight blob (" +
+        std::to_string(bytes.size()) + " bytes, a blob has " + std::to_string(sizeof(flight::WeightBlobF32)) + ")");
+  }
+  g.make = flight_policy(a, parse_weight_blob(bytes, weights), config);
+  g.label = "policy blob:" + weights + " " + arith;
   return g;
+}
+}  // namespace
+
+GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
+                             const std::string& weights, WorldCache& worlds) {
+  const FlightArith a = parse_flight_arith(arith);
+  if (name == "zemzev" || name == "zemzev-informed" || name == "adaptive" || name == "adaptive-informed") {
+    refuse_weights(name, weights);
+    return true_state_law(name, config);
+  }
+  if (name == "trn-zemzev" || name == "trn-adaptive") {
+    refuse_weights(name, weights);
+    return navigating_law(name, config, worlds);
+  }
+  if (name != "policy")
+    throw InputError(
+        "--guidance: unknown guidance '" + name +
+        "' (known: zemzev, zemzev-informed, adaptive, adaptive-informed, trn-zemzev, trn-adaptive, policy)");
+  return policy(config, a, arith, weights);
 }
 
 }  // namespace pinpoint

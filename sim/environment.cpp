@@ -71,6 +71,64 @@ void Environment::finish(const State& terminal, double t_s, bool crossed, uint32
       violations == kViolationNone && landing_success(terminal.r_m, terminal.v_mps, crossed, config_.episode);
 }
 
+namespace {
+struct Propagated {
+  State s;
+  double t = 0.0;
+  bool crossed = false;
+  uint32_t violations = kViolationNone;  // only kViolationFuelExhausted here
+};
+
+// One guidance period under constant thrust from step `step` (0-based) at (s, t): RK4
+// substeps, stopped at the interpolated z = 0 crossing or when the last propellant is
+// burnt; the time of a full period is step + 1 periods (no drift from summing substeps).
+Propagated propagate_period(State s, double t, const Vec3& thrust_n, const DynamicsParams& dyn, double m_dry,
+                            const EpisodeParams& ep, int64_t step) {
+  const double h = ep.dt_s / ep.rk4_substeps;
+  const double mdot = thrust_n.norm() / dyn.exhaust_velocity_mps;
+  Propagated p;
+  for (int k = 0; k < ep.rk4_substeps; ++k) {
+    double hk = h;
+    bool runs_dry = false;
+    if (mdot > 0.0 && s.m_kg - mdot * h <= m_dry) {
+      hk = std::max(0.0, (s.m_kg - m_dry) / mdot);  // burn the last propellant, then abort
+      runs_dry = true;
+    }
+    const State next = rk4_step(s, thrust_n, dyn, hk);
+    if (next.r_m.z() <= 0.0 && s.r_m.z() > 0.0) {
+      const Crossing c = interpolate_crossing(s, next, hk);
+      s = c.state;
+      t += c.t_s;
+      p.crossed = true;
+      break;
+    }
+    s = next;
+    t += hk;
+    if (runs_dry) {
+      s.m_kg = m_dry;
+      p.violations |= kViolationFuelExhausted;
+      break;
+    }
+  }
+  if (!p.crossed && !(p.violations & kViolationFuelExhausted)) t = static_cast<double>(step + 1) * ep.dt_s;
+  p.s = s;
+  p.t = t;
+  return p;
+}
+
+// The path constraints at the end of a period that did not cross: the glide slope (above
+// its minimum height) and the time limit.
+uint32_t path_violations(const State& s, double t, const EpisodeParams& ep) {
+  uint32_t v = kViolationNone;
+  if (ep.glide_slope_deg > 0.0 && s.r_m.z() > ep.glide_slope_min_z_m) {
+    const double horizontal = s.r_m.head<2>().norm();
+    if (s.r_m.z() < std::tan(ep.glide_slope_deg * M_PI / 180.0) * horizontal) v |= kViolationGlideSlope;
+  }
+  if (t >= ep.max_time_s - 1e-9) v |= kViolationTimeout;
+  return v;
+}
+}  // namespace
+
 StepResult Environment::step(const Vec3& thrust_command_n) {
   if (done_) {
     // Stepping a finished episode is a caller bug; answer with the terminal state, no reward.
@@ -80,46 +138,12 @@ StepResult Environment::step(const Vec3& thrust_command_n) {
   const EpisodeParams& ep = config_.episode;
   info_ = StepInfo{};
   info_.thrust_n = saturate_thrust(thrust_command_n, engine_, &info_.saturated);
-  const double h = ep.dt_s / ep.rk4_substeps;
-  const double mdot = info_.thrust_n.norm() / dyn_.exhaust_velocity_mps;
-  const double m_dry = config_.vehicle.dry_mass_kg;
-
-  bool crossed = false;
-  uint32_t violations = kViolationNone;
-  State s = state_;
-  double t = t_s_;
-  for (int k = 0; k < ep.rk4_substeps; ++k) {
-    double hk = h;
-    bool runs_dry = false;
-    if (mdot > 0.0 && s.m_kg - mdot * h <= m_dry) {
-      hk = std::max(0.0, (s.m_kg - m_dry) / mdot);  // burn the last propellant, then abort
-      runs_dry = true;
-    }
-    const State next = rk4_step(s, info_.thrust_n, dyn_, hk);
-    if (next.r_m.z() <= 0.0 && s.r_m.z() > 0.0) {
-      const Crossing c = interpolate_crossing(s, next, hk);
-      s = c.state;
-      t += c.t_s;
-      crossed = true;
-      break;
-    }
-    s = next;
-    t += hk;
-    if (runs_dry) {
-      s.m_kg = m_dry;
-      violations |= kViolationFuelExhausted;
-      break;
-    }
-  }
-  if (!crossed && !(violations & kViolationFuelExhausted)) {
-    t = static_cast<double>(record_.steps + 1) * ep.dt_s;  // no drift from summing substeps
-  }
-
-  if (!crossed && ep.glide_slope_deg > 0.0 && s.r_m.z() > ep.glide_slope_min_z_m) {
-    const double horizontal = s.r_m.head<2>().norm();
-    if (s.r_m.z() < std::tan(ep.glide_slope_deg * M_PI / 180.0) * horizontal) violations |= kViolationGlideSlope;
-  }
-  if (!crossed && t >= ep.max_time_s - 1e-9) violations |= kViolationTimeout;
+  const Propagated p =
+      propagate_period(state_, t_s_, info_.thrust_n, dyn_, config_.vehicle.dry_mass_kg, ep, record_.steps);
+  const State& s = p.s;
+  const double t = p.t;
+  const bool crossed = p.crossed;
+  const uint32_t violations = p.violations | (crossed ? kViolationNone : path_violations(s, t, ep));
   info_.violations = violations;
 
   const bool ends = crossed || (violations & (kViolationFuelExhausted | kViolationTimeout)) ||

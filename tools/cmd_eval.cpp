@@ -40,27 +40,88 @@ struct EvalOptions {
   std::string optimal = "compute";
 };
 
+// An optimum file, read and matched to the scenarios before anything is flown.
+std::vector<OptimalRow> read_matching_optimum(const std::string& path, const std::vector<Scenario>& scenarios) {
+  const std::vector<OptimalRow> rows = read_optimal_csv(path);
+  std::vector<EpisodeRecord> check(scenarios.size());
+  for (size_t i = 0; i < scenarios.size(); ++i) check[i].scenario = scenarios[i];
+  attach_optimum(check, rows, path);
+  return rows;
+}
+
+// This rank's share of the episodes flown (and their fuel optimum when it is computed);
+// the progress lines are rank 0's.
+std::vector<EpisodeRecord> fly_share(const EvalOptions& o, const Config& config, const std::vector<Scenario>& scenarios,
+                                     const EnvironmentFactory& make_env, const GuidanceSetup& setup, Processes& procs) {
+  const auto [first, last] = rank_share(scenarios.size(), procs.rank(), procs.size());
+  const std::vector<Scenario> share(scenarios.begin() + static_cast<long>(first),
+                                    scenarios.begin() + static_cast<long>(last));
+  const std::string of_rank0 = procs.size() > 1 ? " (rank 0's share of " + std::to_string(procs.size()) + ")" : "";
+  ProgressLine progress("eval " + setup.label + of_rank0, "episodes");
+  BatchOptions bo;
+  bo.threads = o.threads;
+  if (procs.writer()) bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
+  std::vector<EpisodeRecord> records = run_batch(share, o.seed, make_env, setup.make, bo);
+  if (procs.writer()) progress.finish();
+  if (o.optimal == "compute") {
+    ProgressLine opt_progress("fuel optimum" + of_rank0, "scenarios");
+    std::function<void(size_t, size_t)> on_solved;
+    if (procs.writer()) on_solved = [&opt_progress](size_t done, size_t total) { opt_progress.update(done, total); };
+    const auto optima = solve_scenarios(config, share, OptimalOptions{}, o.threads, on_solved);
+    if (procs.writer()) opt_progress.finish();
+    attach_optimum(records, optima);
+  }
+  return records;
+}
+
+// --trajectories: every episode flown again (the same bits as in the batch), its rows.
+void write_trajectories(const EvalOptions& o, const std::string& out, const std::vector<Scenario>& scenarios,
+                        const EnvironmentFactory& make_env, const GuidanceFactory& make_guidance) {
+  const std::filesystem::path dir = std::filesystem::path(out) / "trajectories";
+  std::filesystem::create_directories(dir);
+  auto env = make_env();
+  auto guidance = make_guidance();
+  for (const Scenario& s : scenarios) {
+    std::vector<TrajectoryRow> rows;
+    fly_episode(*env, *guidance, s, episode_noise_seed(o.seed, s.id), &rows);
+    write_file_atomic((dir / ("episode_" + std::to_string(s.id) + ".csv")).string(), trajectory_csv(rows));
+  }
+}
+
+// --save-frames: the chosen episodes flown again, the frames the guidance was shown.
+void write_frames(const EvalOptions& o, const std::string& out, const std::vector<Scenario>& scenarios,
+                  const EnvironmentFactory& make_env, const GuidanceFactory& make_guidance) {
+  auto env = make_env();
+  FrameRecorder recorder(make_guidance());
+  for (const int64_t id : o.save_frames) {
+    const Scenario* s = nullptr;
+    for (const Scenario& c : scenarios) s = c.id == id ? &c : s;
+    if (!s) throw InputError("--save-frames: no episode with id " + std::to_string(id));
+    fly_episode(*env, recorder, *s, episode_noise_seed(o.seed, s->id), nullptr);
+    const std::filesystem::path dir = std::filesystem::path(out) / "frames" / ("episode_" + std::to_string(id));
+    std::filesystem::create_directories(dir);
+    for (size_t k = 0; k < recorder.frames().size(); ++k) {
+      const CameraFrame& f = recorder.frames()[k];
+      write_png((dir / ("frame_" + std::to_string(k) + ".png")).string(), f.pixels, f.size);
+    }
+  }
+}
+
 void run_eval(const EvalOptions& o) {
   const Config config = load_run_config(o.config);
   const std::vector<Scenario> scenarios = batch_scenarios(config, o.scenarios, o.episodes, o.seed);
   // What the records call this guidance: the policy names its weights and arithmetic.
   WorldCache worlds;  // the environments' world, and the navigating guidance's terrain
   const GuidanceSetup setup = guidance_setup(o.guidance, config, o.arith, o.weights, worlds);
-  const GuidanceFactory& make_guidance = setup.make;
   const std::string& label = setup.label;
   if (setup.needs_camera && !config.camera.enabled) {
     throw InputError((o.config.empty() ? std::string("configuration") : o.config) +
                      ": camera.enabled = false, but the image-mode policy (" + label +
                      ") needs camera frames; enable [camera] or fly a state-mode policy or zemzev");
   }
-  // An optimum file is read and matched to the scenarios before anything is flown.
-  std::vector<OptimalRow> optimum_rows;
-  if (o.optimal != "compute" && o.optimal != "none") {
-    optimum_rows = read_optimal_csv(o.optimal);
-    std::vector<EpisodeRecord> check(scenarios.size());
-    for (size_t i = 0; i < scenarios.size(); ++i) check[i].scenario = scenarios[i];
-    attach_optimum(check, optimum_rows, o.optimal);
-  }
+  const bool optimum_file = o.optimal != "compute" && o.optimal != "none";
+  const std::vector<OptimalRow> optimum_rows =
+      optimum_file ? read_matching_optimum(o.optimal, scenarios) : std::vector<OptimalRow>{};
   // Before the world is built: a bad folder fails in milliseconds. The run is written in
   // a staging folder and moved into place at the end, replacing an earlier run whole.
   // Rank 0 alone writes (the other ranks only fly their share).
@@ -71,58 +132,11 @@ void run_eval(const EvalOptions& o) {
   const EnvironmentFactory make_env = environment_factory(config, worlds);
   if (staged) record_run(out, config, o.seed, label);
 
-  const auto [first, last] = rank_share(scenarios.size(), procs.rank(), procs.size());
-  const std::vector<Scenario> share(scenarios.begin() + static_cast<long>(first),
-                                    scenarios.begin() + static_cast<long>(last));
-  const std::string of_rank0 = procs.size() > 1 ? " (rank 0's share of " + std::to_string(procs.size()) + ")" : "";
-  ProgressLine progress("eval " + label + of_rank0, "episodes");
-  BatchOptions bo;
-  bo.threads = o.threads;
-  if (procs.writer()) bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
-  std::vector<EpisodeRecord> records = run_batch(share, o.seed, make_env, make_guidance, bo);
-  if (procs.writer()) progress.finish();
-  if (o.optimal == "compute") {
-    ProgressLine opt_progress("fuel optimum" + of_rank0, "scenarios");
-    std::function<void(size_t, size_t)> on_solved;
-    if (procs.writer()) on_solved = [&opt_progress](size_t done, size_t total) { opt_progress.update(done, total); };
-    const auto optima = solve_scenarios(config, share, OptimalOptions{}, o.threads, on_solved);
-    if (procs.writer()) opt_progress.finish();
-    attach_optimum(records, optima);
-  }
-  records = gather_records(procs, records);
+  std::vector<EpisodeRecord> records = gather_records(procs, fly_share(o, config, scenarios, make_env, setup, procs));
   if (!procs.writer()) return;
-  if (o.optimal != "compute" && o.optimal != "none") {
-    attach_optimum(records, optimum_rows, o.optimal);
-  }
-
-  if (o.trajectories) {
-    const std::filesystem::path dir = std::filesystem::path(out) / "trajectories";
-    std::filesystem::create_directories(dir);
-    auto env = make_env();
-    auto guidance = make_guidance();
-    for (const Scenario& s : scenarios) {
-      std::vector<TrajectoryRow> rows;
-      fly_episode(*env, *guidance, s, episode_noise_seed(o.seed, s.id), &rows);
-      write_file_atomic((dir / ("episode_" + std::to_string(s.id) + ".csv")).string(), trajectory_csv(rows));
-    }
-  }
-  if (!o.save_frames.empty()) {
-    // Re-fly the chosen episodes (same bits as in the batch) and keep the frames shown.
-    auto env = make_env();
-    FrameRecorder recorder(make_guidance());
-    for (const int64_t id : o.save_frames) {
-      const Scenario* s = nullptr;
-      for (const Scenario& c : scenarios) s = c.id == id ? &c : s;
-      if (!s) throw InputError("--save-frames: no episode with id " + std::to_string(id));
-      fly_episode(*env, recorder, *s, episode_noise_seed(o.seed, s->id), nullptr);
-      const std::filesystem::path dir = std::filesystem::path(out) / "frames" / ("episode_" + std::to_string(id));
-      std::filesystem::create_directories(dir);
-      for (size_t k = 0; k < recorder.frames().size(); ++k) {
-        const CameraFrame& f = recorder.frames()[k];
-        write_png((dir / ("frame_" + std::to_string(k) + ".png")).string(), f.pixels, f.size);
-      }
-    }
-  }
+  if (optimum_file) attach_optimum(records, optimum_rows, o.optimal);
+  if (o.trajectories) write_trajectories(o, out, scenarios, make_env, setup.make);
+  if (!o.save_frames.empty()) write_frames(o, out, scenarios, make_env, setup.make);
   const Summary summary = summarize(records);
   write_file_atomic((std::filesystem::path(out) / "episodes.csv").string(), episodes_csv(records));
   write_file_atomic((std::filesystem::path(out) / "summary.json").string(), summary_json(summary, label, o.seed));

@@ -155,16 +155,7 @@ RunResult run_one(const HilCliOptions& o, const Config& config, const Environmen
   return r;
 }
 
-void run_hil(const HilCliOptions& o) {
-  ::signal(SIGPIPE, SIG_IGN);  // a dead flight computer is an outcome, not a crash of ours
-  // SIGCHLD may come ignored from the parent (then children are reaped automatically and
-  // their exit is unknown): the rig needs it to see how a flight computer ended.
-  ::signal(SIGCHLD, SIG_DFL);
-  const Config config = load_run_config(o.config);
-  if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
-  if (o.threads < 1)
-    throw InputError("--threads: must be >= 1 (one flight computer each), got " + std::to_string(o.threads));
-  if (o.deadline_ms <= 0) throw InputError("--deadline-ms: must be positive, got " + std::to_string(o.deadline_ms));
+void check_flight_exe(const HilCliOptions& o) {
   if (!fs::exists(o.flight_exe)) throw InputError("--flight-exe: " + o.flight_exe + ": no such file");
   if (fs::is_directory(o.flight_exe))
     throw InputError("--flight-exe: " + o.flight_exe + ": is a folder, not a program");
@@ -173,8 +164,12 @@ void run_hil(const HilCliOptions& o) {
   if (o.runner.empty() && ::access(o.flight_exe.c_str(), X_OK) != 0) {
     throw InputError("--flight-exe: " + o.flight_exe + ": not executable");
   }
-  const std::vector<Scenario> scenarios =
-      o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
+}
+
+// The rig's options from the command line: the flight computer's command (runner, program,
+// arithmetic, its own deadline, the executive's configuration of the world), the link
+// medium, the deadline and the fault to inject.
+HilOptions rig_options(const HilCliOptions& o, const Config& config) {
   HilOptions h;
   h.process.argv = split_words(o.runner);
   h.process.argv.push_back(o.flight_exe);
@@ -184,7 +179,6 @@ void run_hil(const HilCliOptions& o) {
   // The computer's own deadline: three periods without a sensor frame and it steps alone.
   h.process.argv.push_back("--deadline-ms");
   h.process.argv.push_back(std::to_string(3 * o.deadline_ms));
-  // The executive's configuration, the world's, given to the computer at its start.
   const std::string source = o.config.empty() ? std::string("configuration") : o.config;
   for (const std::string& w : flight_computer_args(flight_config(config, source), config.camera.size)) {
     h.process.argv.push_back(w);
@@ -200,35 +194,52 @@ void run_hil(const HilCliOptions& o) {
   if (o.inject_every < 0)
     throw InputError("--inject-every: must be >= 0 (0: once), got " + std::to_string(o.inject_every));
   h.fault = {parse_link_fault(o.inject), o.inject_start, o.inject_every, o.inject_param};
-  WorldCache worlds;
-  const EnvironmentFactory make_env = environment_factory(config, worlds);  // the world, built once
+  return h;
+}
 
-  if (!o.campaign.empty() && o.campaign != "all") {
-    throw InputError("--campaign: only 'all' (every fault kind in turn) is known, got '" + o.campaign + "'");
-  }
-  // Written whole or not at all: a staging folder moved into place at the end.
-  StagedOutputDir staged(o.out);
-  if (o.campaign.empty()) {
-    const RunResult r = run_one(o, config, make_env, scenarios, h, staged.path(), link_fault_name(h.fault.kind));
-    staged.commit();
-    std::printf("%s", summary_table(r.summary, "hil " + o.arith).c_str());
-    std::printf(
-        "link: latency median %.0f us, p99 %.0f us, max %.0f us; deadline misses %lld, lost %lld, rejected %lld, "
-        "repeated %lld -> %s\n",
-        r.link["latency_us"]["median"].get<double>(), r.link["latency_us"]["p99"].get<double>(),
-        r.link["latency_us"]["max"].get<double>(), static_cast<long long>(r.link["deadline_misses"].get<int64_t>()),
-        static_cast<long long>(r.link["frames_lost"].get<int64_t>()),
-        static_cast<long long>(r.link["frames_rejected"].get<int64_t>()),
-        static_cast<long long>(r.link["frames_repeated"].get<int64_t>()), o.out.c_str());
-    return;
-  }
-  // The campaign: a clean run, then every fault kind in turn on the same scenarios.
+void print_link_line(const RunResult& r, const std::string& out) {
+  std::printf(
+      "link: latency median %.0f us, p99 %.0f us, max %.0f us; deadline misses %lld, lost %lld, rejected %lld, "
+      "repeated %lld -> %s\n",
+      r.link["latency_us"]["median"].get<double>(), r.link["latency_us"]["p99"].get<double>(),
+      r.link["latency_us"]["max"].get<double>(), static_cast<long long>(r.link["deadline_misses"].get<int64_t>()),
+      static_cast<long long>(r.link["frames_lost"].get<int64_t>()),
+      static_cast<long long>(r.link["frames_rejected"].get<int64_t>()),
+      static_cast<long long>(r.link["frames_repeated"].get<int64_t>()), out.c_str());
+}
+
+// One campaign row: the CSV line and the terminal table's.
+std::string campaign_row(const std::string& name, const RunResult& r) {
+  const auto& L = r.link;
+  std::ostringstream csv;
+  csv << name << ',' << r.summary.episodes << ',' << r.summary.crossed << ',' << format_double(r.summary.success_rate)
+      << ',' << format_double(r.summary.pos_err_m.mean) << ',' << format_double(r.summary.vel_err_mps.mean) << ','
+      << L["injected"] << ',' << L["frames_lost"] << ',' << L["frames_rejected"] << ',' << L["frames_repeated"] << ','
+      << L["deadline_misses"] << ',' << L["fc_crashed_episodes"] << ',' << L["fc_killed_episodes"] << ','
+      << L["status_bits_seen"] << ',' << L["link_bits_seen"] << ','
+      << format_double(L["latency_us"]["median"].get<double>()) << "\n";
+  std::printf("| %s | %zu | %zu | %.0f%% | %.2f m | %.2f m/s | %lld | %lld | %lld | %lld | %lld | 0x%x | 0x%x |\n",
+              name.c_str(), r.summary.episodes, r.summary.crossed, 100.0 * r.summary.success_rate,
+              r.summary.pos_err_m.mean, r.summary.vel_err_mps.mean,
+              static_cast<long long>(L["injected"].get<int64_t>()),
+              static_cast<long long>(L["frames_lost"].get<int64_t>()),
+              static_cast<long long>(L["frames_rejected"].get<int64_t>()),
+              static_cast<long long>(L["frames_repeated"].get<int64_t>()),
+              static_cast<long long>(L["fc_crashed_episodes"].get<int64_t>()), L["status_bits_seen"].get<uint32_t>(),
+              L["link_bits_seen"].get<uint32_t>());
+  std::fflush(stdout);
+  return csv.str();
+}
+
+// The campaign: a clean run, then every fault kind in turn on the same scenarios.
+void run_campaign(const HilCliOptions& o, const Config& config, const EnvironmentFactory& make_env,
+                  const std::vector<Scenario>& scenarios, const HilOptions& h, StagedOutputDir& staged) {
   std::vector<LinkFault> kinds = {LinkFault::kNone};
   for (LinkFault f : all_link_faults()) kinds.push_back(f);
-  std::ostringstream csv;
-  csv << "fault,episodes,crossed,success_rate,pos_err_mean_m,vel_err_mean_ms,injected,frames_lost,frames_rejected,"
-         "frames_repeated,"
-         "deadline_misses,fc_crashed_episodes,fc_killed_episodes,status_bits_seen,link_bits_seen,latency_median_us\n";
+  std::string csv =
+      "fault,episodes,crossed,success_rate,pos_err_mean_m,vel_err_mean_ms,injected,frames_lost,frames_rejected,"
+      "frames_repeated,deadline_misses,fc_crashed_episodes,fc_killed_episodes,status_bits_seen,link_bits_seen,"
+      "latency_median_us\n";
   std::printf(
       "| fault | episodes | crossed | success | pos mean | vel mean | injected | lost | rejected | repeated | FC "
       "crashed | status bits | link bits |\n");
@@ -237,27 +248,39 @@ void run_hil(const HilCliOptions& o) {
     HilOptions hf = h;
     hf.fault.kind = f;
     const std::string name = link_fault_name(f);
-    const RunResult r = run_one(o, config, make_env, scenarios, hf, (fs::path(staged.path()) / name).string(), name);
-    const auto& L = r.link;
-    csv << name << ',' << r.summary.episodes << ',' << r.summary.crossed << ',' << format_double(r.summary.success_rate)
-        << ',' << format_double(r.summary.pos_err_m.mean) << ',' << format_double(r.summary.vel_err_mps.mean) << ','
-        << L["injected"] << ',' << L["frames_lost"] << ',' << L["frames_rejected"] << ',' << L["frames_repeated"] << ','
-        << L["deadline_misses"] << ',' << L["fc_crashed_episodes"] << ',' << L["fc_killed_episodes"] << ','
-        << L["status_bits_seen"] << ',' << L["link_bits_seen"] << ','
-        << format_double(L["latency_us"]["median"].get<double>()) << "\n";
-    std::printf("| %s | %zu | %zu | %.0f%% | %.2f m | %.2f m/s | %lld | %lld | %lld | %lld | %lld | 0x%x | 0x%x |\n",
-                name.c_str(), r.summary.episodes, r.summary.crossed, 100.0 * r.summary.success_rate,
-                r.summary.pos_err_m.mean, r.summary.vel_err_mps.mean,
-                static_cast<long long>(L["injected"].get<int64_t>()),
-                static_cast<long long>(L["frames_lost"].get<int64_t>()),
-                static_cast<long long>(L["frames_rejected"].get<int64_t>()),
-                static_cast<long long>(L["frames_repeated"].get<int64_t>()),
-                static_cast<long long>(L["fc_crashed_episodes"].get<int64_t>()), L["status_bits_seen"].get<uint32_t>(),
-                L["link_bits_seen"].get<uint32_t>());
-    std::fflush(stdout);
+    csv += campaign_row(name,
+                        run_one(o, config, make_env, scenarios, hf, (fs::path(staged.path()) / name).string(), name));
   }
-  write_file_atomic((fs::path(staged.path()) / "campaign.csv").string(), csv.str());
+  write_file_atomic((fs::path(staged.path()) / "campaign.csv").string(), csv);
   staged.commit();
+}
+
+void run_hil(const HilCliOptions& o) {
+  ::signal(SIGPIPE, SIG_IGN);  // a dead flight computer is an outcome, not a crash of ours
+  // SIGCHLD may come ignored from the parent (then children are reaped automatically and
+  // their exit is unknown): the rig needs it to see how a flight computer ended.
+  ::signal(SIGCHLD, SIG_DFL);
+  const Config config = load_run_config(o.config);
+  if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
+  if (o.threads < 1)
+    throw InputError("--threads: must be >= 1 (one flight computer each), got " + std::to_string(o.threads));
+  if (o.deadline_ms <= 0) throw InputError("--deadline-ms: must be positive, got " + std::to_string(o.deadline_ms));
+  check_flight_exe(o);
+  const std::vector<Scenario> scenarios =
+      o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
+  const HilOptions h = rig_options(o, config);
+  WorldCache worlds;
+  const EnvironmentFactory make_env = environment_factory(config, worlds);  // the world, built once
+  if (!o.campaign.empty() && o.campaign != "all") {
+    throw InputError("--campaign: only 'all' (every fault kind in turn) is known, got '" + o.campaign + "'");
+  }
+  // Written whole or not at all: a staging folder moved into place at the end.
+  StagedOutputDir staged(o.out);
+  if (!o.campaign.empty()) return run_campaign(o, config, make_env, scenarios, h, staged);
+  const RunResult r = run_one(o, config, make_env, scenarios, h, staged.path(), link_fault_name(h.fault.kind));
+  staged.commit();
+  std::printf("%s", summary_table(r.summary, "hil " + o.arith).c_str());
+  print_link_line(r, o.out);
 }
 
 }  // namespace

@@ -34,7 +34,8 @@ struct RenderOptions {
   std::string out;
 };
 
-void run_render(const RenderOptions& o) {
+// The configuration with the command's camera options, checked.
+Config render_config(const RenderOptions& o) {
   Config config = load_run_config(o.config);
   if (o.size < 0 || o.size > 512)
     throw InputError("--size: must be in [1, 512] (0: camera.size), got " + std::to_string(o.size));
@@ -48,11 +49,14 @@ void run_render(const RenderOptions& o) {
   if (o.scale < 0) throw InputError("--scale: must be >= 0, got " + std::to_string(o.scale));
   if (o.id < 0) throw InputError("--id: must be >= 0, got " + std::to_string(o.id));
   config.camera.enabled = true;
+  return config;
+}
 
-  // Positions given on the command line or in a file are read before the world is built,
-  // so that bad input fails at once.
+// Positions given on the command line or in a trajectory file (none: the scenario's
+// descent is flown, `scenario` says which), read before the world is built so that bad
+// input fails at once.
+std::vector<Vec3> given_positions(const RenderOptions& o, const Config& config, Scenario& scenario) {
   std::vector<Vec3> positions;
-  Scenario scenario;
   if (!o.at.empty()) {
     if (o.at.size() != 3) throw InputError("--at: expected x,y,z");
     static const char* axis[] = {"x", "y", "z"};
@@ -73,17 +77,13 @@ void run_render(const RenderOptions& o) {
       if (!found) throw InputError(o.scenarios + ": no scenario with id " + std::to_string(o.id));
     }
   }
-  WorldCache worlds;
-  const std::shared_ptr<const World> world = worlds.world(config);
-  std::fprintf(stderr, "%s\n", world->describe().c_str());
-  const std::shared_ptr<const Renderer>& renderer = world->renderer;
-  if (positions.empty()) {  // fly the descent
-    auto env = environment_factory(world)();
-    auto guidance = guidance_factory(o.guidance, config, worlds)();
-    std::vector<TrajectoryRow> rows;
-    fly_episode(*env, *guidance, scenario, episode_noise_seed(o.seed, scenario.id), &rows);
-    for (const TrajectoryRow& r : rows) positions.push_back(r.r_m);
-  }
+  return positions;
+}
+
+// Every `every`-th position as a PNG (and its companion at the higher resolution); the
+// count written.
+int write_frames(const RenderOptions& o, const Config& config, const Renderer& renderer,
+                 const std::vector<Vec3>& positions) {
   namespace fs = std::filesystem;
   fs::create_directories(o.out);
   if (o.companion > 0) fs::create_directories(fs::path(o.out) / "companion");
@@ -98,16 +98,36 @@ void run_render(const RenderOptions& o) {
   for (size_t k = 0; k < positions.size(); k += static_cast<size_t>(o.every)) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04zu.png", k);
-    renderer->render(positions[k], cam, scratch, px.data());
+    renderer.render(positions[k], cam, scratch, px.data());
     write_png((fs::path(o.out) / name).string(), px, cam.size, scale);
     if (o.companion > 0) {
-      renderer->render(positions[k], hi, scratch, px_hi.data());
+      renderer.render(positions[k], hi, scratch, px_hi.data());
       write_png((fs::path(o.out) / "companion" / name).string(), px_hi, hi.size);
     }
     ++written;
   }
-  std::printf("%d frames of %dx%d (%s path)%s -> %s\n", written, cam.size, cam.size, renderer->name(),
-              o.companion > 0 ? (" + " + std::to_string(o.companion) + " px companions").c_str() : "", o.out.c_str());
+  return written;
+}
+
+void run_render(const RenderOptions& o) {
+  const Config config = render_config(o);
+  Scenario scenario;
+  std::vector<Vec3> positions = given_positions(o, config, scenario);
+  WorldCache worlds;
+  const std::shared_ptr<const World> world = worlds.world(config);
+  std::fprintf(stderr, "%s\n", world->describe().c_str());
+  const std::shared_ptr<const Renderer>& renderer = world->renderer;
+  if (positions.empty()) {  // fly the descent
+    auto env = environment_factory(world)();
+    auto guidance = guidance_factory(o.guidance, config, worlds)();
+    std::vector<TrajectoryRow> rows;
+    fly_episode(*env, *guidance, scenario, episode_noise_seed(o.seed, scenario.id), &rows);
+    for (const TrajectoryRow& r : rows) positions.push_back(r.r_m);
+  }
+  const int written = write_frames(o, config, *renderer, positions);
+  std::printf("%d frames of %dx%d (%s path)%s -> %s\n", written, config.camera.size, config.camera.size,
+              renderer->name(), o.companion > 0 ? (" + " + std::to_string(o.companion) + " px companions").c_str() : "",
+              o.out.c_str());
 }
 
 }  // namespace

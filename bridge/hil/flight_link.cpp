@@ -34,6 +34,54 @@ FlightLink::FlightLink(FlightProcessSpec spec) : spec_(std::move(spec)) {
 
 FlightLink::~FlightLink() { stop(std::chrono::milliseconds(500)); }
 
+namespace {
+struct Pty {
+  int master = -1, slave = -1;
+  std::string slave_name;
+};
+
+// A pseudo-terminal in raw mode (no echo, no line discipline, no CR/LF translation). The
+// harness keeps the slave side open too: without any open slave the master reads
+// EIO/HUP, which would race with the start of the flight computer.
+Pty open_raw_pty() {
+  Pty p;
+  p.master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  if (p.master < 0 || ::grantpt(p.master) != 0 || ::unlockpt(p.master) != 0) {
+    throw InputError(std::string("cannot open a pseudo-terminal: ") + std::strerror(errno));
+  }
+  p.slave_name = ::ptsname(p.master);
+  p.slave = ::open(p.slave_name.c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC);
+  termios t{};
+  if (p.slave < 0 || ::tcgetattr(p.slave, &t) != 0)
+    throw InputError("cannot configure the pseudo-terminal " + p.slave_name);
+  ::cfmakeraw(&t);
+  ::tcsetattr(p.slave, TCSANOW, &t);
+  ::fcntl(p.master, F_SETFD, FD_CLOEXEC);
+  return p;
+}
+
+// The child's side of fork(): its standard streams on the link (pipes) or on /dev/null
+// (the pseudo-terminal is named on its command line), then the program.
+[[noreturn]] void exec_flight_computer(LinkMedium medium, const int in_pipe[2], const int out_pipe[2], int master,
+                                       std::vector<char*>& cargv) {
+  if (medium == LinkMedium::kPipe) {
+    ::dup2(in_pipe[0], 0);
+    ::dup2(out_pipe[1], 1);
+    ::close(in_pipe[0]);
+    ::close(in_pipe[1]);
+    ::close(out_pipe[0]);
+    ::close(out_pipe[1]);
+  } else {
+    ::close(master);
+    const int null_fd = ::open("/dev/null", O_RDWR);
+    ::dup2(null_fd, 0);
+    ::dup2(null_fd, 1);
+  }
+  ::execvp(cargv[0], cargv.data());
+  _exit(127);
+}
+}  // namespace
+
 void FlightLink::start() {
   // A write to a computer that died must fail with EPIPE (send_bytes returns false), not
   // end this process (pinpoint hil does the same; this covers every user of the link).
@@ -41,56 +89,25 @@ void FlightLink::start() {
   kill_process();
   if (spec_.argv.empty()) throw InputError("--flight-exe: no flight-computer program given");
   int in_pipe[2] = {-1, -1}, out_pipe[2] = {-1, -1};
-  int master = -1;
-  std::string slave_name;
+  Pty pty;
   if (spec_.medium == LinkMedium::kPipe) {
     if (::pipe2(in_pipe, O_CLOEXEC) != 0 || ::pipe2(out_pipe, O_CLOEXEC) != 0)
       throw InputError(std::string("cannot create pipes: ") + std::strerror(errno));
   } else {
-    master = ::posix_openpt(O_RDWR | O_NOCTTY);
-    if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) {
-      throw InputError(std::string("cannot open a pseudo-terminal: ") + std::strerror(errno));
-    }
-    slave_name = ::ptsname(master);
-    // Raw bytes both ways: no echo, no line discipline, no CR/LF translation.
-    // The harness keeps the slave side open too: without any open slave the master reads
-    // EIO/HUP, which would race with the start of the flight computer.
-    const int slave = ::open(slave_name.c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC);
-    termios t{};
-    if (slave < 0 || ::tcgetattr(slave, &t) != 0)
-      throw InputError("cannot configure the pseudo-terminal " + slave_name);
-    ::cfmakeraw(&t);
-    ::tcsetattr(slave, TCSANOW, &t);
-    pty_slave_ = slave;
-    ::fcntl(master, F_SETFD, FD_CLOEXEC);
+    pty = open_raw_pty();
+    pty_slave_ = pty.slave;
   }
   std::vector<std::string> args = spec_.argv;
   if (spec_.medium == LinkMedium::kPty) {
     args.push_back("--device");
-    args.push_back(slave_name);
+    args.push_back(pty.slave_name);
   }
   std::vector<char*> cargv;
   for (auto& a : args) cargv.push_back(a.data());
   cargv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) throw InputError(std::string("cannot fork the flight computer: ") + std::strerror(errno));
-  if (pid == 0) {
-    if (spec_.medium == LinkMedium::kPipe) {
-      ::dup2(in_pipe[0], 0);
-      ::dup2(out_pipe[1], 1);
-      ::close(in_pipe[0]);
-      ::close(in_pipe[1]);
-      ::close(out_pipe[0]);
-      ::close(out_pipe[1]);
-    } else {
-      ::close(master);
-      const int null_fd = ::open("/dev/null", O_RDWR);
-      ::dup2(null_fd, 0);
-      ::dup2(null_fd, 1);
-    }
-    ::execvp(cargv[0], cargv.data());
-    _exit(127);
-  }
+  if (pid == 0) exec_flight_computer(spec_.medium, in_pipe, out_pipe, pty.master, cargv);
   pid_ = pid;
   if (spec_.medium == LinkMedium::kPipe) {
     ::close(in_pipe[0]);
@@ -98,8 +115,8 @@ void FlightLink::start() {
     to_fc_ = in_pipe[1];
     from_fc_ = out_pipe[0];
   } else {
-    to_fc_ = master;
-    from_fc_ = ::dup(master);
+    to_fc_ = pty.master;
+    from_fc_ = ::dup(pty.master);
   }
   ::fcntl(from_fc_, F_SETFL, ::fcntl(from_fc_, F_GETFL) | O_NONBLOCK);
   // Writes too: the deadline applies to them (send_bytes polls for room).

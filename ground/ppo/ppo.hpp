@@ -130,67 +130,13 @@ class PpoUpdaterOf {
     UpdateDiagnostics d;
     d.clip = clip_;
     r.compute(c_.returns, c_.normalise_advantages);
-    {  // explained variance of the rollout-time values
-      double mr = 0.0, me = 0.0;
-      const long n = r.steps();
-      for (long t = 0; t < n; ++t) {
-        mr += r.value_target(t);
-        me += r.value_target(t) - r.value(t);
-      }
-      mr /= std::max(1L, n);
-      me /= std::max(1L, n);
-      double vr = 0.0, ve = 0.0;
-      for (long t = 0; t < n; ++t) {
-        vr += (r.value_target(t) - mr) * (r.value_target(t) - mr);
-        const double e = r.value_target(t) - r.value(t) - me;
-        ve += e * e;
-      }
-      d.explained_variance = vr > 0.0 ? 1.0 - ve / vr : 0.0;
-    }
+    d.explained_variance = explained_variance(r);
     const std::vector<Window> windows = make_windows(r, c_.window);
     LossCoefficients lc{clip_, c_.value_coef, c_.entropy_coef, terms.policy_gradient, terms.imitation, terms.aux};
     double gn_sum = 0.0;
     for (int epoch = 0; epoch < c_.epochs && !d.early_stopped; ++epoch) {
-      const auto mbs = make_minibatches(windows, c_.minibatches, rng_);
-      if (batches_.size() < mbs.size()) {
-        batches_.resize(mbs.size());
-      }
-      double pl = 0.0, vl = 0.0, ent = 0.0, kl = 0.0, cf = 0.0, im = 0.0, ax = 0.0;
-      int n = 0;
-      for (std::size_t m = 0; m < mbs.size(); ++m) {
-        WindowBatch<float>& b = batches_[m];
-        nn::zero_grads(params_);
-        LossStats st;
-        if (replicas_.empty()) {
-          fill_batch(r, mbs[m], c_.window, b);
-          st = ppo_loss(policy_, head_, critic_, aux_, b, lc, true, work_);
-        } else {
-          st = sharded_loss(r, mbs[m], lc, b);
-        }
-        pl += st.policy;
-        vl += st.value;
-        ent += st.entropy;
-        kl += st.kl;
-        cf += st.clip_fraction;
-        im += st.imitation;
-        ax += st.aux;
-        ++n;
-        if (pg && c_.kl_stop_factor > 0.0 && st.kl > c_.kl_stop_factor * c_.kl_target) {
-          d.early_stopped = true;  // this minibatch's step is not taken
-          break;
-        }
-        gn_sum += clip_grad_norm(params_, c_.max_grad_norm);
-        adam_.step(c_.lr);
-        ++d.minibatch_steps;
-      }
+      run_epoch(r, windows, lc, pg, d, gn_sum);
       d.epochs_run = epoch + 1;
-      d.policy_loss = pl / n;
-      d.value_loss = vl / n;
-      d.entropy = ent / n;
-      d.kl = kl / n;
-      d.clip_fraction = cf / n;
-      d.imitation_loss = im / n;
-      d.aux_loss = ax / n;
     }
     d.grad_norm = d.minibatch_steps > 0 ? gn_sum / d.minibatch_steps : 0.0;
     if (pg) clip_ = adapt_clip(c_, clip_, d.kl);
@@ -233,6 +179,62 @@ class PpoUpdaterOf {
       }
     }
   };
+
+  // The fraction of the return targets' variance the rollout-time values explain.
+  static double explained_variance(const RolloutStorage& r) {
+    double mr = 0.0, me = 0.0;
+    const long n = r.steps();
+    for (long t = 0; t < n; ++t) {
+      mr += r.value_target(t);
+      me += r.value_target(t) - r.value(t);
+    }
+    mr /= std::max(1L, n);
+    me /= std::max(1L, n);
+    double vr = 0.0, ve = 0.0;
+    for (long t = 0; t < n; ++t) {
+      vr += (r.value_target(t) - mr) * (r.value_target(t) - mr);
+      const double e = r.value_target(t) - r.value(t) - me;
+      ve += e * e;
+    }
+    return vr > 0.0 ? 1.0 - ve / vr : 0.0;
+  }
+
+  // One epoch: a step per minibatch (stopped early, without its step, when the policy
+  // moved too far); its mean loss terms into d, the steps' gradient norms into gn_sum.
+  void run_epoch(const RolloutStorage& r, const std::vector<Window>& windows, const LossCoefficients& lc, bool pg,
+                 UpdateDiagnostics& d, double& gn_sum) {
+    const auto mbs = make_minibatches(windows, c_.minibatches, rng_);
+    if (batches_.size() < mbs.size()) batches_.resize(mbs.size());
+    LossStats sum;
+    int n = 0;
+    for (std::size_t m = 0; m < mbs.size(); ++m) {
+      WindowBatch<float>& b = batches_[m];
+      nn::zero_grads(params_);
+      LossStats st;
+      if (replicas_.empty()) {
+        fill_batch(r, mbs[m], c_.window, b);
+        st = ppo_loss(policy_, head_, critic_, aux_, b, lc, true, work_);
+      } else {
+        st = sharded_loss(r, mbs[m], lc, b);
+      }
+      add_loss_terms(sum, st, true);
+      ++n;
+      if (pg && c_.kl_stop_factor > 0.0 && st.kl > c_.kl_stop_factor * c_.kl_target) {
+        d.early_stopped = true;  // this minibatch's step is not taken
+        break;
+      }
+      gn_sum += clip_grad_norm(params_, c_.max_grad_norm);
+      adam_.step(c_.lr);
+      ++d.minibatch_steps;
+    }
+    d.policy_loss = sum.policy / n;
+    d.value_loss = sum.value / n;
+    d.entropy = sum.entropy / n;
+    d.kl = sum.kl / n;
+    d.clip_fraction = sum.clip_fraction / n;
+    d.imitation_loss = sum.imitation / n;
+    d.aux_loss = sum.aux / n;
+  }
 
   // The loss and gradient (into params_) of one minibatch, split over the replicas.
   LossStats sharded_loss(const RolloutStorage& r, const std::vector<Window>& mb, const LossCoefficients& lc,
@@ -286,12 +288,7 @@ class PpoUpdaterOf {
         const float* gr = rep->params[i].grad;
         for (Eigen::Index j = 0; j < params_[i].size; ++j) g[j] += gr[j];
       }
-      st.policy += rep->st.policy;
-      st.value += rep->st.value;
-      st.kl += rep->st.kl;
-      st.clip_fraction += rep->st.clip_fraction;
-      st.imitation += rep->st.imitation;
-      st.aux += rep->st.aux;
+      add_loss_terms(st, rep->st, false);
     }
     st.valid_steps = n_total;
     st.total = total_loss(c, st);

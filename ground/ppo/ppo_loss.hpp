@@ -91,6 +91,19 @@ struct LossStats {
   double valid_steps = 0.0;
 };
 
+// Adds b's terms to a: the sum over a minibatch's shards (each term is already divided by
+// the whole minibatch's valid steps) and over an epoch's minibatches (then averaged). The
+// entropy only with_entropy: in a sharded minibatch shard 0 carries the whole batch's.
+inline void add_loss_terms(LossStats& a, const LossStats& b, bool with_entropy) {
+  a.policy += b.policy;
+  a.value += b.value;
+  if (with_entropy) a.entropy += b.entropy;
+  a.kl += b.kl;
+  a.clip_fraction += b.clip_fraction;
+  a.imitation += b.imitation;
+  a.aux += b.aux;
+}
+
 // L from its terms (also the sum over the shards of a minibatch, ppo.hpp).
 inline double total_loss(const LossCoefficients& c, const LossStats& st) {
   return c.policy_gradient * st.policy + c.value * st.value - c.entropy * st.entropy + c.imitation * st.imitation +

@@ -218,6 +218,48 @@ bool teacher_flies_episode(const Guidance* teacher, const CollectOptions& opt, s
   return trng.uniform() < opt.teacher_share;
 }
 
+// The worker's per-episode network state: zero hidden state and context, one column.
+void reset_worker(Collector::Worker& w, Mode mode, int critic_inputs) {
+  w.in_u.resize(mode == Mode::kImage ? kImagePixels : kStateInputs, 1);
+  w.vec_u.setZero(pinpoint::flight::kVectorInputs, 1);
+  w.crit_u.resize(critic_inputs, 1);
+  w.h.setZero(pinpoint::flight::kGruHidden, 1);
+  w.keep.setOnes(1, 1);
+  w.logp.setZero(1, 1);
+}
+
+// A step as the flight module would see it (Collector::record: the export's check).
+RecordedStep recorded_step(const FlightInputs& fi, const PreviousCommand& prev, float tmax, Mode mode,
+                           const Observation& obs, const nn::Mat<float>& mean) {
+  RecordedStep rs;
+  rs.inputs = fi;
+  rs.context = pinpoint::flight::policy_context(prev.n, tmax, fi.sun_dir);
+  if (mode != Mode::kImage) flight_inputs(obs, rs.inputs);
+  rs.t_us = std::llround(obs.t_s * 1e6);
+  rs.frame_t_us = std::llround(obs.camera.t_s * 1e6);
+  for (int i = 0; i < 3; ++i) rs.mean[i] = mean(i, 0);
+  return rs;
+}
+
+// The end of an episode: truncated ones bootstrapped with the critic's value of the state
+// reached (fill_critic puts its inputs into w.crit_u), the outcome and the auxiliary bands.
+template <class FillCritic>
+void end_episode(Collector::Worker& w, const Environment& env, FillCritic& fill_critic, float* cr,
+                 const AuxBands& ep_aux, Collection& out) {
+  const bool truncated = truncated_episode(env.record());
+  float boot = 0.0f;
+  if (truncated) {
+    fill_critic(env.observation(), cr);
+    boot = w.critic.forward(w.crit_u)(0, 0);
+  }
+  out.storage.end_episode(!truncated, boot);
+  if (w.has_aux) out.aux_episodes.push_back(ep_aux);
+  EpisodeOutcome o;
+  o.record = env.record();
+  o.out_of_terrain = (o.record.violations & kViolationOffTerrain) != 0;
+  out.episodes.push_back(o);
+}
+
 template <class Policy>
 void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode mode, const FrozenNormalisation& fz,
                  std::uint64_t base, std::int64_t g, const CollectOptions& opt, double reward_scale, Collection& out,
@@ -238,13 +280,8 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     if (C > kCriticInputs) privileged_inputs(o, sc, cr + kCriticInputs);
     for (int i = 0; i < C; ++i) w.crit_u(i, 0) = (cr[i] - fz.critic_offset[i]) * fz.critic_scale[i];
   };
-  w.in_u.resize(mode == Mode::kImage ? kImagePixels : kStateInputs, 1);
-  w.vec_u.setZero(pinpoint::flight::kVectorInputs, 1);
+  reset_worker(w, mode, C);
   PreviousCommand prev;
-  w.crit_u.resize(C, 1);
-  w.h.setZero(pinpoint::flight::kGruHidden, 1);
-  w.keep.setOnes(1, 1);
-  w.logp.setZero(1, 1);
   const float tmax = static_cast<float>(cfg.vehicle.tmax_n);
   out.storage.begin_episode();
   FlightInputs fi{};
@@ -269,16 +306,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     w.h_next = policy.hidden();
     if (w.has_aux) score_aux(w, *obs, sc, aux_t, ep_aux);
     w.inference_s += seconds(t0, Clock::now());
-    if (rec != nullptr) {
-      RecordedStep rs;
-      rs.inputs = fi;
-      rs.context = pinpoint::flight::policy_context(prev.n, tmax, fi.sun_dir);
-      if (mode != Mode::kImage) flight_inputs(*obs, rs.inputs);
-      rs.t_us = std::llround(obs->t_s * 1e6);
-      rs.frame_t_us = std::llround(obs->camera.t_s * 1e6);
-      for (int i = 0; i < 3; ++i) rs.mean[i] = mean(i, 0);
-      rec->push_back(rs);
-    }
+    if (rec != nullptr) rec->push_back(recorded_step(fi, prev, tmax, mode, *obs, mean));
     keep_raw_inputs(mode, fz, fi, st, out);
     out.raw_critic.insert(out.raw_critic.end(), cr, cr + C);
 
@@ -288,35 +316,15 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     const Vec3 thrust = action_thrust_n(act, tmax);
     prev.remember(thrust);
     const StepResult res = env.step(thrust);
-    const double r_total = res.reward;
     const double r_term = res.info.reward_terms.terminal;
     obs = &env.observation();
-    ppo::StepRecord s{w.in_u.data(),
-                      w.vec_u.data(),
-                      w.crit_u.data(),
-                      w.h.data(),
-                      w.a.data(),
-                      w.logp(0, 0),
-                      value,
-                      static_cast<float>((r_total - r_term) * reward_scale),
-                      static_cast<float>(r_term * reward_scale),
-                      teacher != nullptr ? label : nullptr,
-                      aux_t};
-    out.storage.add_step(s);
+    out.storage.add_step(ppo::StepRecord{w.in_u.data(), w.vec_u.data(), w.crit_u.data(), w.h.data(), w.a.data(),
+                                         w.logp(0, 0), value, static_cast<float>((res.reward - r_term) * reward_scale),
+                                         static_cast<float>(r_term * reward_scale),
+                                         teacher != nullptr ? label : nullptr, aux_t});
     w.h = w.h_next;
   }
-  const bool truncated = truncated_episode(env.record());
-  float boot = 0.0f;
-  if (truncated) {
-    fill_critic(env.observation(), cr);
-    boot = w.critic.forward(w.crit_u)(0, 0);
-  }
-  out.storage.end_episode(!truncated, boot);
-  if (w.has_aux) out.aux_episodes.push_back(ep_aux);
-  EpisodeOutcome o;
-  o.record = env.record();
-  o.out_of_terrain = (o.record.violations & kViolationOffTerrain) != 0;
-  out.episodes.push_back(o);
+  end_episode(w, env, fill_critic, cr, ep_aux, out);
 }
 
 }  // namespace
@@ -326,6 +334,38 @@ Collection Collector::collect(const Agent& agent, std::uint64_t seed, std::uint6
   CollectOptions o;
   o.deterministic = deterministic;
   return collect(agent, seed, family, first, count, o);
+}
+
+// A worker's copy of the agent's networks and an empty collection for its share.
+void Collector::load_agent(Worker& w, const Agent& agent, int critic_inputs) const {
+  w.out = std::make_unique<Collection>(pixels(), critic_inputs);
+  w.recorded.clear();
+  w.inference_s = 0.0;
+  if (mode_ == Mode::kImage) {
+    w.image_policy = agent.image_policy;
+  } else {
+    w.state_policy = agent.state_policy;
+  }
+  w.head = agent.head;
+  w.critic = agent.critic;
+  w.has_aux = agent.has_aux();
+  if (w.has_aux) w.aux = agent.aux;
+}
+
+// Appends a worker's share to c in worker order (the same bits for any thread count).
+void Collector::merge_worker(Collection& c, Worker& w) {
+  c.storage.append(w.out->storage);
+  c.episodes.insert(c.episodes.end(), w.out->episodes.begin(), w.out->episodes.end());
+  auto cat = [](std::vector<float>& a, const std::vector<float>& b) { a.insert(a.end(), b.begin(), b.end()); };
+  cat(c.raw_pixels, w.out->raw_pixels);
+  cat(c.raw_vec, w.out->raw_vec);
+  cat(c.raw_state, w.out->raw_state);
+  cat(c.raw_critic, w.out->raw_critic);
+  c.timing.inference_s += w.inference_s;
+  c.timing.render_s += w.render_s;
+  c.aux_episodes.insert(c.aux_episodes.end(), w.out->aux_episodes.begin(), w.out->aux_episodes.end());
+  c.teacher_episodes += w.out->teacher_episodes;
+  w.out.reset();
 }
 
 Collection Collector::collect(const Agent& agent, std::uint64_t seed, std::uint64_t family, std::int64_t first,
@@ -338,18 +378,7 @@ Collection Collector::collect(const Agent& agent, std::uint64_t seed, std::uint6
   auto job = [&](int wi, bool record_steps) {
     Worker& w = *workers_[wi];
     try {
-      w.out = std::make_unique<Collection>(pixels(), fz.critic_inputs);
-      w.recorded.clear();
-      w.inference_s = 0.0;
-      if (mode_ == Mode::kImage) {
-        w.image_policy = agent.image_policy;
-      } else {
-        w.state_policy = agent.state_policy;
-      }
-      w.head = agent.head;
-      w.critic = agent.critic;
-      w.has_aux = agent.has_aux();
-      if (w.has_aux) w.aux = agent.aux;
+      load_agent(w, agent, fz.critic_inputs);
       const double sensor0 = sensor_seconds_this_thread();
       const int lo = static_cast<int>(static_cast<long>(count) * wi / W);
       const int hi = static_cast<int>(static_cast<long>(count) * (wi + 1) / W);
@@ -382,21 +411,7 @@ Collection Collector::collect(const Agent& agent, std::uint64_t seed, std::uint6
     if (e) std::rethrow_exception(e);
   }
   Collection c(pixels(), fz.critic_inputs);
-  for (auto& wp : workers_) {
-    Worker& w = *wp;
-    c.storage.append(w.out->storage);
-    c.episodes.insert(c.episodes.end(), w.out->episodes.begin(), w.out->episodes.end());
-    auto cat = [](std::vector<float>& a, const std::vector<float>& b) { a.insert(a.end(), b.begin(), b.end()); };
-    cat(c.raw_pixels, w.out->raw_pixels);
-    cat(c.raw_vec, w.out->raw_vec);
-    cat(c.raw_state, w.out->raw_state);
-    cat(c.raw_critic, w.out->raw_critic);
-    c.timing.inference_s += w.inference_s;
-    c.timing.render_s += w.render_s;
-    c.aux_episodes.insert(c.aux_episodes.end(), w.out->aux_episodes.begin(), w.out->aux_episodes.end());
-    c.teacher_episodes += w.out->teacher_episodes;
-    w.out.reset();
-  }
+  for (auto& wp : workers_) merge_worker(c, *wp);
   for (const AuxBands& a : c.aux_episodes) c.aux.add(a);
   c.timing.wall_s = seconds(t0, Clock::now());
   return c;

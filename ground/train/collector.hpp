@@ -166,6 +166,8 @@ class Collector {
   struct Worker;
 
  private:
+  void load_agent(Worker& w, const Agent& agent, int critic_inputs) const;
+  static void merge_worker(Collection& c, Worker& w);
   Config config_;
   Mode mode_;
   double reward_scale_ = 1.0;

@@ -367,6 +367,19 @@ bool Trainer::agreed(bool rank0_says) {
   return procs_->all_gather(rank0_says ? "1" : "0").front() == "1";
 }
 
+namespace {
+// The landing statistics both rows report (train.csv's and eval.csv's), one definition.
+template <class Row>
+void put_landing_stats(const EpisodeStats& st, Row& row) {
+  row.pos_mean = st.pos_mean;
+  row.pos_max = st.pos_max;
+  row.vel_mean = st.vel_mean;
+  row.vel_max = st.vel_max;
+  row.fuel_mean = st.fuel_mean;
+  row.success = st.success;
+}
+}  // namespace
+
 EvalRow Trainer::evaluate() {
   CollectOptions deterministic;
   deterministic.deterministic = true;
@@ -376,13 +389,7 @@ EvalRow Trainer::evaluate() {
   row.episodes = episodes_;
   row.env_steps = env_steps_;
   row.wall_s = wall_s_;
-  const EpisodeStats st = episode_stats(c.episodes);
-  row.pos_mean = st.pos_mean;
-  row.pos_max = st.pos_max;
-  row.vel_mean = st.vel_mean;
-  row.vel_max = st.vel_max;
-  row.fuel_mean = st.fuel_mean;
-  row.success = st.success;
+  put_landing_stats(episode_stats(c.episodes), row);
   row.aux = c.aux;
   row.score = eval_score(row.pos_mean, row.vel_mean, row.success);
   return row;
@@ -460,6 +467,51 @@ void Trainer::check_finite(const ppo::UpdateDiagnostics& d, std::int64_t update)
                    ": lower [train] lr, the loss coefficients or reward_scale, or resume with other ones");
 }
 
+namespace {
+// train.csv's row of one update: the episodes' statistics, the update's diagnostics and
+// schedule, and where the time went.
+UpdateRow update_row(const Collection& col, const ppo::UpdateDiagnostics& d, const UpdateSchedule& sched, double lr,
+                     double last_update_s, double update_s) {
+  UpdateRow row;
+  const EpisodeStats st = episode_stats(col.episodes);
+  put_landing_stats(st, row);
+  row.mean_return = st.mean_return;
+  row.out_of_terrain = st.out_of_terrain;
+  row.diag = d;
+  row.lr = lr;
+  row.teacher_share = sched.teacher_share;
+  row.teacher_episodes = col.teacher_episodes;
+  row.imitation_coef = sched.terms.imitation;
+  row.aux = col.aux;
+  row.steps_per_s = last_update_s > 0 ? static_cast<double>(col.steps()) / last_update_s : 0.0;
+  row.rollout_s = col.timing.wall_s;
+  row.render_s = col.timing.render_s;
+  row.inference_s = col.timing.inference_s;
+  row.update_s = update_s;
+  return row;
+}
+}  // namespace
+
+// An evaluation, before the checkpoint (a run killed in between repeats it): best.bin, the
+// candidates and eval.csv.
+void Trainer::evaluate_and_keep(const std::function<void(const EvalRow&)>& on_eval) {
+  const bool writer = procs_->writer();
+  const Checkpoint ck = writer ? checkpoint() : Checkpoint{};
+  const auto te = Clock::now();
+  EvalRow ev = evaluate();
+  wall_s_ += since(te);
+  ev.best = ev.score < best_score_;
+  if (ev.best) {
+    best_score_ = ev.score;
+    if (writer) write_checkpoint(best_path(), ck);
+  }
+  scores_.push_back({updates_, ev.score});
+  if (writer) keep_candidate(ck);
+  eval_csv_ += ev.csv() + "\n";
+  if (writer) write_file_atomic(eval_csv_path(), eval_csv_);
+  if (on_eval && writer) on_eval(ev);
+}
+
 void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow&)>& on_update,
                   const std::function<void(const EvalRow&)>& on_eval) {
   const auto session0 = Clock::now();
@@ -493,55 +545,18 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
     last_update_s = since(t0);
     wall_s_ += last_update_s;
 
-    UpdateRow row;
+    UpdateRow row = update_row(col, d, sched, lr, last_update_s, update_s);
     row.update = updates_;
     row.episodes = episodes_;
     row.env_steps = env_steps_;
-    const EpisodeStats st = episode_stats(col.episodes);
-    row.mean_return = st.mean_return;
-    row.pos_mean = st.pos_mean;
-    row.pos_max = st.pos_max;
-    row.vel_mean = st.vel_mean;
-    row.vel_max = st.vel_max;
-    row.fuel_mean = st.fuel_mean;
-    row.success = st.success;
-    row.out_of_terrain = st.out_of_terrain;
-    row.diag = d;
-    row.lr = lr;
-    row.teacher_share = sched.teacher_share;
-    row.teacher_episodes = col.teacher_episodes;
-    row.imitation_coef = sched.terms.imitation;
-    row.aux = col.aux;
-    row.steps_per_s = last_update_s > 0 ? static_cast<double>(col.steps()) / last_update_s : 0.0;
     row.wall_s = wall_s_;
-    row.rollout_s = col.timing.wall_s;
-    row.render_s = col.timing.render_s;
-    row.inference_s = col.timing.inference_s;
-    row.update_s = update_s;
 
-    // Evaluation before the checkpoint: a run killed in between repeats the evaluation.
-    const bool writer = procs_->writer();
-    if (tc_.eval_every > 0 && updates_ % tc_.eval_every == 0) {
-      const Checkpoint ck = writer ? checkpoint() : Checkpoint{};
-      const auto te = Clock::now();
-      EvalRow ev = evaluate();
-      wall_s_ += since(te);
-      ev.best = ev.score < best_score_;
-      if (ev.best) {
-        best_score_ = ev.score;
-        if (writer) write_checkpoint(best_path(), ck);
-      }
-      scores_.push_back({updates_, ev.score});
-      if (writer) keep_candidate(ck);
-      eval_csv_ += ev.csv() + "\n";
-      if (writer) write_file_atomic(eval_csv_path(), eval_csv_);
-      if (on_eval && writer) on_eval(ev);
-    }
+    if (tc_.eval_every > 0 && updates_ % tc_.eval_every == 0) evaluate_and_keep(on_eval);
     // The log row before the checkpoint: the checkpoint is the commit. A kill in between
     // leaves a row past the checkpoint, which resume drops and the repeated update writes
     // again; the other order would lose the row for good.
     csv_ += row.csv() + "\n";
-    if (!writer) continue;
+    if (!procs_->writer()) continue;
     write_file_atomic(csv_path(), csv_);
     write_checkpoint(checkpoint_path(), checkpoint());
     if (on_update) on_update(row);

@@ -143,6 +143,7 @@ class Trainer {
   // After an evaluation of this update: its checkpoint ck becomes a candidate file if its
   // score is among the keep_candidates best, and the files pushed out are removed.
   void keep_candidate(const Checkpoint& ck);
+  void evaluate_and_keep(const std::function<void(const EvalRow&)>& on_eval);
 
   Config config_;
   TrainConfig tc_;

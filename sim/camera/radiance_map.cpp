@@ -103,13 +103,20 @@ int shade_cells(const HeightField& f, const EmbreeScene& scene, const Photometry
 
 RadianceMap::RadianceMap(std::shared_ptr<const Terrain> terrain, const Photometry& ph, int threads)
     : terrain_(std::move(terrain)), photometry_(ph) {
+  rows_ = terrain_->field().rows;
+  cols_ = terrain_->field().cols;
+  shade_cells_into_sat0(threads);
+  integrate_sat0();
+  build_sat_pyramid();
+  build_height_pyramid();
+}
+
+// Level 0 of the SAT is built in place: cell (i, j) is first stored at texel (i + 1, j + 1),
+// row 0 and column 0 stay zero. Rows are shaded by `threads` workers (0: all cores).
+void RadianceMap::shade_cells_into_sat0(int threads) {
   const HeightField& f = terrain_->field();
   const EmbreeScene& scene = terrain_->scene();
-  rows_ = f.rows;
-  cols_ = f.cols;
   const int crows = rows_ - 1, ccols = cols_ - 1;
-  // Level 0 of the SAT is built in place: cell (i, j) is first stored at texel
-  // (i + 1, j + 1), row 0 and column 0 stay zero.
   sat_.reserve(kSatLevels);
   sat_.push_back(SatLevel{rows_, cols_, 1.0, {}});
   std::vector<Texel>& sat0 = sat_[0].t;
@@ -121,7 +128,7 @@ RadianceMap::RadianceMap(std::shared_ptr<const Terrain> terrain, const Photometr
     for (int i = next_row++; i < crows; i = next_row++) {
       Texel* row = &sat0[static_cast<size_t>(i + 1) * static_cast<size_t>(cols_) + 1];
       for (int j0 = 0; j0 < ccols; j0 += kCellsPerPacket) {
-        local_shadowed += shade_cells(f, scene, ph, i, j0, std::min(kCellsPerPacket, ccols - j0), row + j0);
+        local_shadowed += shade_cells(f, scene, photometry_, i, j0, std::min(kCellsPerPacket, ccols - j0), row + j0);
       }
     }
     shadowed += local_shadowed;
@@ -134,9 +141,13 @@ RadianceMap::RadianceMap(std::shared_ptr<const Terrain> terrain, const Photometr
   for (auto& t : pool) t.join();
   const double n_cells = static_cast<double>(crows) * static_cast<double>(ccols);
   shadow_fraction_ = static_cast<double>(shadowed.load()) / (2.0 * n_cells);
+}
 
-  // Channel means (row-major over the cells), then the SAT of (value - mean),
-  // accumulated in double.
+// Channel means (row-major over the cells), then level 0 overwritten with the SAT of
+// (value - mean), accumulated in double.
+void RadianceMap::integrate_sat0() {
+  std::vector<Texel>& sat0 = sat_[0].t;
+  const double n_cells = static_cast<double>(rows_ - 1) * static_cast<double>(cols_ - 1);
   double sum[4] = {0, 0, 0, 0};
   for (int i = 1; i < rows_; ++i) {
     const Texel* row = &sat0[static_cast<size_t>(i) * static_cast<size_t>(cols_)];
@@ -158,12 +169,17 @@ RadianceMap::RadianceMap(std::shared_ptr<const Terrain> terrain, const Photometr
       }
     }
   }
-  // SAT pyramid: subsampled level 0 (exact block sums), last block clamped to the edge.
+}
+
+// SAT pyramid: subsampled level 0 (exact block sums), last block clamped to the edge.
+void RadianceMap::build_sat_pyramid() {
+  const int crows = rows_ - 1, ccols = cols_ - 1;
   for (int l = 1; l < kSatLevels; ++l) {
     const int step = 1 << l;
     if (step > ccols || step > crows) break;
     SatLevel s{(crows + step - 1) / step + 1, (ccols + step - 1) / step + 1, 1.0 / step, {}};
     s.t.resize(static_cast<size_t>(s.rows) * static_cast<size_t>(s.cols));
+    const std::vector<Texel>& sat0 = sat_[0].t;
     for (int a = 0; a < s.rows; ++a) {
       const size_t src_row = static_cast<size_t>(std::min(a * step, crows)) * static_cast<size_t>(cols_);
       for (int b = 0; b < s.cols; ++b) {
@@ -172,8 +188,12 @@ RadianceMap::RadianceMap(std::shared_ptr<const Terrain> terrain, const Photometr
     }
     sat_.push_back(std::move(s));
   }
+}
 
-  // Height pyramid (reserved: `prev` points into it).
+// Height pyramid: 2 x 2 means, the last row and column clamped (reserved: `prev` points
+// into it).
+void RadianceMap::build_height_pyramid() {
+  const HeightField& f = terrain_->field();
   pyramid_.reserve(16);
   const std::vector<float>* prev = &f.z_m;
   int pr = f.rows, pc = f.cols;

@@ -117,6 +117,11 @@ class RadianceMap {
     double inv_scale;  // 2^-level: level-0 cell coordinates to this level's
     std::vector<Texel> t;
   };
+  // The constructor's steps, in order.
+  void shade_cells_into_sat0(int threads);
+  void integrate_sat0();
+  void build_sat_pyramid();
+  void build_height_pyramid();
   std::shared_ptr<const Terrain> terrain_;
   Photometry photometry_;
   int rows_ = 0, cols_ = 0;    // level-0 SAT texels = posts
