@@ -7,25 +7,12 @@
 
 namespace pinpoint::nav {
 
-LocaliserParams LocaliserParams::from(const NavParams& n) {
-  LocaliserParams p;
-  p.search_sigmas = n.search_sigmas;
-  p.max_search_px = n.max_search_px;
-  p.max_template_px = n.max_template_px;
-  p.min_peak = n.min_peak;
-  p.min_contrast = n.min_contrast;
-  p.fix_sigma_floor_px = n.fix_sigma_floor_px;
-  p.fix_sigma_scale = n.fix_sigma_scale;
-  return p;
-}
-
 int footprint_level(const ReferenceMap& map, const PinholeCamera& cam, double height_m) {
   const double cells = 0.25 * cam.k() * std::max(height_m, 1.0) / map.level(0).res_m;
   return std::clamp(static_cast<int>(std::floor(std::log2(std::max(cells, 1.0)))), 0, map.radiance().levels() - 1);
 }
 
-Localiser::Localiser(std::shared_ptr<const ReferenceMap> map, const PinholeCamera& camera,
-                     const LocaliserParams& params)
+Localiser::Localiser(std::shared_ptr<const ReferenceMap> map, const PinholeCamera& camera, const NavParams& params)
     : map_(std::move(map)), camera_(camera), p_(params) {
   // One core per localisation: the callers run one episode per worker thread, and
   // OpenCV's own pool would oversubscribe them (and hide its threads' time from the

@@ -34,17 +34,6 @@ using Mat2 = Eigen::Matrix2d;
 
 constexpr double kNoFixVariance = 1e12;  // m^2: "no information"
 
-struct LocaliserParams {
-  double search_sigmas = 3.0;
-  int max_search_px = 24;
-  int max_template_px = 64;
-  double min_peak = 0.5;
-  double min_contrast = 2e-3;
-  double fix_sigma_floor_px = 0.1;
-  double fix_sigma_scale = 1.0;
-  static LocaliserParams from(const NavParams& p);
-};
-
 struct Fix {
   bool valid = false;
   Vec2 xy_m = Vec2::Zero();
@@ -57,7 +46,9 @@ struct Fix {
 
 class Localiser {
  public:
-  Localiser(std::shared_ptr<const ReferenceMap> map, const PinholeCamera& camera, const LocaliserParams& params);
+  // The localiser's parameters are the configuration's [nav] table (one definition, its
+  // defaults in sim/config.hpp); the filter's fields there are not read.
+  Localiser(std::shared_ptr<const ReferenceMap> map, const PinholeCamera& camera, const NavParams& params);
   // predicted_xy / predicted_cov: the filter's horizontal estimate; cam_z_m: its camera
   // height (target frame z), which with the map's heights sets the frame's ground scale.
   Fix locate(const CameraFrame& frame, const Vec2& predicted_xy_m, const Mat2& predicted_cov_m2, double cam_z_m);
@@ -78,7 +69,7 @@ class Localiser {
   void refine(const cv::Mat& search, int ix, int iy, double& dx, double& dy);
   std::shared_ptr<const ReferenceMap> map_;
   PinholeCamera camera_;
-  LocaliserParams p_;
+  NavParams p_;
   cv::Mat templ_, result_, map_x_, map_y_, search_blur_;  // reused: no allocation per frame once grown
   std::vector<double> patch_;                             // refine(): the interpolated map around the placement
 };

@@ -24,7 +24,7 @@ Eigen::Vector2d terminal_xy_accel(const Vec3& v_est_mps, const Vec3& v_f_mps) {
 TrnNavigator::TrnNavigator(std::shared_ptr<const ReferenceMap> map, const Config& config)
     : map_(std::move(map)),
       config_(config),
-      localiser_(map_, PinholeCamera::from(config.camera), LocaliserParams::from(config.nav)),
+      localiser_(map_, PinholeCamera::from(config.camera), config.nav),
       filter_(NavFilterParams::from(config)) {}
 
 void TrnNavigator::reset() {

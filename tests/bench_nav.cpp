@@ -60,8 +60,7 @@ void localise_and_update(benchmark::State& st, int which) {
   const Bench& b = bench();
   const std::vector<Sample>& samples = b.by_size[static_cast<size_t>(which)];
   const Config& c = b.world->config;
-  nav::Localiser loc(b.map, PinholeCamera{samples[0].obs.camera.size, c.camera.focal_mm, c.camera.sensor_mm},
-                     nav::LocaliserParams::from(c.nav));
+  nav::Localiser loc(b.map, PinholeCamera{samples[0].obs.camera.size, c.camera.focal_mm, c.camera.sensor_mm}, c.nav);
   nav::NavFilter f(nav::NavFilterParams::from(c));
   nav::Mat6 P0 = nav::Mat6::Zero();
   P0.diagonal() << 25, 25, 25, 0.25, 0.25, 0.25;

@@ -39,8 +39,9 @@ double footprint_height(const nav_test::SmallWorld& w, const Vec3& r, int n) {
 TEST(Localiser, KnownPoseRecoveredToATenthOfAPixel) {
   const auto& w = textured();
   for (const int cap : {64, 128}) {  // the default template cap and a finer level
-    nav::LocaliserParams p;
+    NavParams p;
     p.max_template_px = cap;
+    p.fix_sigma_scale = 1.0;  // the peak's own (Cramer-Rao) sigma, which the check below bounds
     struct Case {
       int n;
       Vec3 r;
@@ -73,7 +74,7 @@ TEST(Localiser, KnownPoseRecoveredToATenthOfAPixel) {
 TEST(Localiser, TexturelessGroundGivesLargeCovarianceNotAWrongFix) {
   const auto w = nav_test::make_small_world(true, 1200.0);
   for (const int n : {16, 64}) {
-    nav::Localiser loc(w.map, PinholeCamera{n, 50.0, 36.0}, nav::LocaliserParams{});
+    nav::Localiser loc(w.map, PinholeCamera{n, 50.0, 36.0}, NavParams{});
     const Vec3 r(10.0, -20.0, 0.0);
     const CameraFrame f = render(w, r, n);
     const nav::Fix fix = loc.locate(f, Vec2(40.0, 10.0), Mat2::Identity() * 900.0, r.z());
@@ -86,7 +87,7 @@ TEST(Localiser, TexturelessGroundGivesLargeCovarianceNotAWrongFix) {
 // A window off the map or an empty frame: no fix.
 TEST(Localiser, NoFixOutsideTheMapOrWithoutAFrame) {
   const auto& w = textured();
-  nav::Localiser loc(w.map, PinholeCamera{16, 50.0, 36.0}, nav::LocaliserParams{});
+  nav::Localiser loc(w.map, PinholeCamera{16, 50.0, 36.0}, NavParams{});
   const CameraFrame f = render(w, Vec3(0, 0, 0), 16);
   EXPECT_FALSE(loc.locate(f, Vec2(5000.0, 0.0), Mat2::Identity() * 100.0, 0.0).valid);
   EXPECT_FALSE(loc.locate(CameraFrame{}, Vec2(0.0, 0.0), Mat2::Identity() * 100.0, 0.0).valid);

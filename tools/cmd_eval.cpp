@@ -164,18 +164,14 @@ void add_eval_command(CLI::App& app) {
                   "train; image mode through the flight module; state mode and the image feed-forward ablation in the "
                   "trainer's float forward pass) or a "
                   "float weight blob (pinpoint export --blob)");
-  auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (" + std::string(kScenarioHeader) + ")");
-  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")
-                 ->capture_default_str();
-  sc->excludes(ep);
-  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")
-      ->capture_default_str()
-      ->check(non_negative_integer());
-  cmd->add_option("--config", o->config, "Configuration TOML (defaults: the embedded spec values)");
-  cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")
-      ->capture_default_str()
-      ->check(non_negative_integer());
+  BatchFlags batch;
+  batch.scenarios = &o->scenarios;
+  batch.episodes = &o->episodes;
+  batch.seed = &o->seed;
+  batch.config = &o->config;
+  batch.out = &o->out;
+  batch.threads = &o->threads;
+  add_batch_options(*cmd, batch);
   cmd->add_flag("--trajectories", o->trajectories, "Also write every episode's trajectory to OUT/trajectories/");
   cmd->add_option("--save-frames", o->save_frames,
                   "Episode ids whose camera frames go to OUT/frames/episode_<id>/frame_<k>.png (e.g. 0,3,5)")

@@ -297,16 +297,15 @@ void add_hil_command(CLI::App& app) {
   cmd->add_option("--arith", o->arith, "Flight arithmetic: float or fixed")->capture_default_str();
   cmd->add_option("--link", o->medium, "Link medium: pipe (stdin/stdout) or pty (pseudo-terminal)")
       ->capture_default_str();
-  auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV");
-  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of episodes drawn from the configuration")
-                 ->capture_default_str();
-  sc->excludes(ep);
-  cmd->add_option("--seed", o->seed, "Master seed")->capture_default_str()->check(non_negative_integer());
-  cmd->add_option("--config", o->config, "Configuration TOML");
-  cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads, one flight computer each")
-      ->capture_default_str()
-      ->check(non_negative_integer());
+  BatchFlags batch;
+  batch.scenarios = &o->scenarios;
+  batch.episodes = &o->episodes;
+  batch.seed = &o->seed;
+  batch.config = &o->config;
+  batch.out = &o->out;
+  batch.threads = &o->threads;
+  batch.threads_help = "Worker threads, one flight computer each";
+  add_batch_options(*cmd, batch);
   cmd->add_option("--deadline-ms", o->deadline_ms, "Reply deadline per guidance step [ms]")->capture_default_str();
   cmd->add_option(
          "--inject", o->inject,

@@ -134,16 +134,15 @@ void add_nav_profile_command(CLI::App& app) {
   cmd->add_option("--sizes", o->sizes, "Frame sizes N (N x N pixels), e.g. 16,64,256")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--episodes", o->episodes, "Episodes per frame size")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")
-      ->capture_default_str()
-      ->check(non_negative_integer());
   cmd->add_option("--band", o->band_m, "Altitude band width [m]")->capture_default_str();
-  cmd->add_option("--config", o->config, "Configuration TOML (defaults: the embedded spec values)");
-  cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")
-      ->capture_default_str()
-      ->check(non_negative_integer());
+  BatchFlags batch;
+  batch.episodes = &o->episodes;
+  batch.seed = &o->seed;
+  batch.config = &o->config;
+  batch.out = &o->out;
+  batch.threads = &o->threads;
+  batch.episodes_help = "Episodes per frame size";
+  add_batch_options(*cmd, batch);
   cmd->callback([o]() { run_nav_profile(*o); });
 }
 

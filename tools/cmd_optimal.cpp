@@ -61,18 +61,16 @@ void add_optimal_command(CLI::App& app) {
   auto o = std::make_shared<OptimalCmdOptions>();
   CLI::App* cmd = app.add_subcommand(
       "optimal", "Solve the fuel-optimal descent of every scenario (lossless convexification, GLPK): OUT/optimal.csv");
-  auto* sc = cmd->add_option("--scenarios", o->scenarios, "Scenario CSV (" + std::string(kScenarioHeader) + ")");
-  auto* ep = cmd->add_option("--episodes", o->episodes, "Number of scenarios drawn from the configuration")
-                 ->capture_default_str();
-  sc->excludes(ep);
-  cmd->add_option("--seed", o->seed, "Master seed of the scenario draws (as pinpoint eval)")
-      ->capture_default_str()
-      ->check(non_negative_integer());
-  cmd->add_option("--config", o->config, "Configuration TOML (defaults: the embedded spec values)");
-  cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")
-      ->capture_default_str()
-      ->check(non_negative_integer());
+  BatchFlags batch;
+  batch.scenarios = &o->scenarios;
+  batch.episodes = &o->episodes;
+  batch.seed = &o->seed;
+  batch.config = &o->config;
+  batch.out = &o->out;
+  batch.threads = &o->threads;
+  batch.episodes_help = "Number of scenarios drawn from the configuration";
+  batch.seed_help = "Master seed of the scenario draws (as pinpoint eval)";
+  add_batch_options(*cmd, batch);
   cmd->add_option("--nodes", o->nodes, "Intervals of the discretisation")->capture_default_str();
   cmd->callback([o]() { run_optimal(*o); });
 }

@@ -179,16 +179,14 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--param", o->params, "A swept key and its values, SECTION.KEY=V1,V2,... (once or twice: a grid)")
       ->required();
   cmd->add_option("--set", o->sets, "A key fixed in every cell, SECTION.KEY=VALUE (repeatable)");
-  cmd->add_option("--episodes", o->episodes, "Episodes per cell (the same scenarios in every cell)")
-      ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Master seed (scenario draws and sensor noise)")
-      ->capture_default_str()
-      ->check(non_negative_integer());
-  cmd->add_option("--config", o->config, "Configuration TOML (defaults: the embedded spec values)");
-  cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores); results do not depend on it")
-      ->capture_default_str()
-      ->check(non_negative_integer());
+  BatchFlags batch;
+  batch.episodes = &o->episodes;
+  batch.seed = &o->seed;
+  batch.config = &o->config;
+  batch.out = &o->out;
+  batch.threads = &o->threads;
+  batch.episodes_help = "Episodes per cell (the same scenarios in every cell)";
+  add_batch_options(*cmd, batch);
   cmd->callback([o]() { run_sweep(*o); });
 }
 

@@ -1,7 +1,10 @@
 // Registration of the `pinpoint` subcommands; each lives in its own cmd_*.cpp.
 #pragma once
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
+
+#include "sim/scenario.hpp"
 
 namespace pinpoint {
 // Checks an option's text before CLI11 converts it: seeds are unsigned and CLI11 would
@@ -20,6 +23,36 @@ inline CLI::Validator non_negative_integer() {
         return std::string();
       },
       "INT>=0");
+}
+
+// The options of a batch of episodes, declared once for every command that flies one: the
+// scenarios (a CSV file, or --episodes drawn from the configuration under --seed), the
+// configuration, the output folder and the worker threads. Null fields are not declared.
+struct BatchFlags {
+  std::string* scenarios = nullptr;
+  std::int64_t* episodes = nullptr;
+  std::uint64_t* seed = nullptr;
+  std::string* config = nullptr;
+  std::string* out = nullptr;
+  int* threads = nullptr;
+  const char* episodes_help = "Number of episodes drawn from the configuration";
+  const char* seed_help = "Master seed (scenario draws and sensor noise)";
+  const char* threads_help = "Worker threads (0: all cores); results do not depend on it";
+};
+inline void add_batch_options(CLI::App& cmd, const BatchFlags& f) {
+  CLI::Option* sc = nullptr;
+  if (f.scenarios)
+    sc = cmd.add_option("--scenarios", *f.scenarios, "Scenario CSV (" + std::string(kScenarioHeader) + ")");
+  if (f.episodes) {
+    CLI::Option* ep = cmd.add_option("--episodes", *f.episodes, f.episodes_help)->capture_default_str();
+    if (sc) sc->excludes(ep);
+  }
+  if (f.seed) cmd.add_option("--seed", *f.seed, f.seed_help)->capture_default_str()->check(non_negative_integer());
+  if (f.config) cmd.add_option("--config", *f.config, "Configuration TOML (defaults: the embedded spec values)");
+  if (f.out) cmd.add_option("--out", *f.out, "Output folder")->required();
+  if (f.threads) {
+    cmd.add_option("--threads", *f.threads, f.threads_help)->capture_default_str()->check(non_negative_integer());
+  }
 }
 
 void add_eval_command(CLI::App& app);
