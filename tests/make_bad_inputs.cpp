@@ -14,20 +14,11 @@
 
 #include "ground/train/checkpoint.hpp"
 #include "ground/train/serial.hpp"
+#include "corpus_files.hpp"
 
 namespace {
-std::string read(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-void write(const std::string& p, const std::string& b) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << b;
-  if (!out) {
-    std::fprintf(stderr, "make_bad_inputs: cannot write %s\n", p.c_str());
-    std::exit(1);
-  }
-}
+std::string read(const std::string& p) { return corpus_files::read(p); }
+void write(const std::string& p, const std::string& b) { corpus_files::write("make_bad_inputs", p, b); }
 }  // namespace
 
 int main(int argc, char** argv) {

@@ -13,23 +13,13 @@
 
 #include "ground/onnx/onnx_model.hpp"
 #include "ground/onnx/policy_graph.hpp"
+#include "corpus_files.hpp"
 
 namespace {
 using pinpoint::onnx::Model;
 
-std::string read(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-void write(const std::string& p, const std::string& b) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << b;
-  if (!out) {
-    std::fprintf(stderr, "make_bad_onnx: cannot write %s\n", p.c_str());
-    std::exit(1);
-  }
-}
+std::string read(const std::string& p) { return corpus_files::read(p); }
+void write(const std::string& p, const std::string& b) { corpus_files::write("make_bad_onnx", p, b); }
 
 template <class Edit>
 void variant(const std::string& path, const Model& good, Edit edit) {
