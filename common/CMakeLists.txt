@@ -10,6 +10,7 @@ pinpoint_add_test(NAME test_rng SOURCES test_rng.cpp LIBS pinpoint_common)
 pinpoint_add_test(NAME test_common SOURCES test_common.cpp LIBS pinpoint_common)
 pinpoint_add_test(NAME test_output_files SOURCES test_output_files.cpp LIBS pinpoint_common)
 pinpoint_add_test(NAME test_csv SOURCES test_csv.cpp LIBS pinpoint_common)
+pinpoint_add_test(NAME test_wire_bytes SOURCES test_wire_bytes.cpp LIBS pinpoint_common)
 
 # The processes of a run over MPI (processes.hpp's interface, beside it: eval, train and
 # select use it alike), built only when MPI is found; the rest of the code sees the

@@ -1,9 +1,10 @@
 #include "sim/record_wire.hpp"
 
 #include <cstdint>
-#include <cstring>
 #include <stdexcept>
 #include <type_traits>
+
+#include "common/wire_bytes.hpp"
 
 namespace pinpoint {
 
@@ -13,59 +14,27 @@ namespace {
 static_assert(sizeof(Scenario) == 88 && sizeof(EpisodeRecord) == 256, "EpisodeRecord changed: update record_wire");
 #endif
 
-struct Out {
-  std::string& b;
-  template <class T>
-  void pod(const T& v) {
-    static_assert(std::is_trivially_copyable<T>::value, "bits only");
-    b.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void vec(const Vec3& v) {
-    for (int i = 0; i < 3; ++i) pod(v[i]);
-  }
-  void str(const std::string& s) {
-    pod(static_cast<std::uint64_t>(s.size()));
-    b.append(s);
-  }
-};
-
-struct In {
-  const std::string& b;
-  std::size_t pos = 0;
-  void need(std::size_t n) const {
-    if (n > b.size() - pos) throw std::runtime_error("record_wire: truncated record bytes");
-  }
-  template <class T>
-  void pod(T& v) {
-    need(sizeof v);
-    std::memcpy(&v, b.data() + pos, sizeof v);
-    pos += sizeof v;
-  }
-  void vec(Vec3& v) {
-    for (int i = 0; i < 3; ++i) pod(v[i]);
-  }
-  void str(std::string& s) {
-    std::uint64_t n = 0;
-    pod(n);
-    need(n);
-    s.assign(b, pos, n);
-    pos += n;
-  }
-};
+// The record's Vec3 fields, component by component, in both directions.
+void vec(WireWriter& o, const Vec3& v) {
+  for (int i = 0; i < 3; ++i) o.pod(v[i]);
+}
+void vec(WireReader& in, Vec3& v) {
+  for (int i = 0; i < 3; ++i) in.pod(v[i]);
+}
 
 // One walk over the fields for both directions.
 template <class Io, class Record>
 void fields(Io& io, Record& r) {
   io.pod(r.scenario.id);
-  io.vec(r.scenario.r0_m);
-  io.vec(r.scenario.v0_mps);
+  vec(io, r.scenario.r0_m);
+  vec(io, r.scenario.v0_mps);
   io.pod(r.scenario.g_scale);
   io.pod(r.scenario.m0_scale);
   io.pod(r.scenario.failure_axis);
   io.pod(r.scenario.failure_factor);
   io.pod(r.crossed);
-  io.vec(r.r_f_m);
-  io.vec(r.v_f_mps);
+  vec(io, r.r_f_m);
+  vec(io, r.v_f_mps);
   io.pod(r.pos_err_m);
   io.pod(r.vel_err_mps);
   io.pod(r.fuel_kg);
@@ -83,14 +52,14 @@ void fields(Io& io, Record& r) {
 
 std::string pack_records(const std::vector<EpisodeRecord>& records) {
   std::string bytes;
-  Out o{bytes};
+  WireWriter o{bytes};
   o.pod(static_cast<std::uint64_t>(records.size()));
   for (const EpisodeRecord& r : records) fields(o, r);
   return bytes;
 }
 
 void unpack_records(const std::string& bytes, std::vector<EpisodeRecord>& out) {
-  In in{bytes};
+  WireReader in(bytes, "record_wire: truncated record bytes");
   std::uint64_t n = 0;
   in.pod(n);
   for (std::uint64_t i = 0; i < n; ++i) {
@@ -98,7 +67,7 @@ void unpack_records(const std::string& bytes, std::vector<EpisodeRecord>& out) {
     fields(in, r);
     out.push_back(std::move(r));
   }
-  if (in.pos != bytes.size()) throw std::runtime_error("record_wire: trailing bytes after the records");
+  if (!in.at_end()) throw std::runtime_error("record_wire: trailing bytes after the records");
 }
 
 std::vector<EpisodeRecord> gather_records(Processes& processes, const std::vector<EpisodeRecord>& mine) {

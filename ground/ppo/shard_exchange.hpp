@@ -7,13 +7,13 @@
 #pragma once
 
 #include <cstddef>
-#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "common/processes.hpp"
+#include "common/wire_bytes.hpp"
 #include "ground/nn/tensor.hpp"
 #include "ground/ppo/ppo_loss.hpp"
 
@@ -36,31 +36,24 @@ inline bool owns_shard(const Processes* p, std::size_t k, std::size_t shards) {
 inline void exchange_shards(Processes& p, const std::vector<ShardSlot>& slots) {
   static_assert(std::is_trivially_copyable<LossStats>::value, "LossStats goes by its bits");
   const std::size_t S = slots.size();
-  auto pack = [](std::string& b, const ShardSlot& s) {
-    b.append(reinterpret_cast<const char*>(s.stats), sizeof(LossStats));
-    for (const auto& v : *s.params)
-      b.append(reinterpret_cast<const char*>(v.grad), sizeof(float) * static_cast<std::size_t>(v.size));
-  };
   std::string mine;
+  WireWriter out{mine};
   const auto [first, last] = rank_share(S, p.rank(), p.size());
-  for (std::size_t k = first; k < last; ++k) pack(mine, slots[k]);
+  for (std::size_t k = first; k < last; ++k) {
+    out.pod(*slots[k].stats);
+    for (const auto& v : *slots[k].params) out.bytes(v.grad, sizeof(float) * static_cast<std::size_t>(v.size));
+  }
   const std::vector<std::string> all = p.all_gather(mine);
   for (int r = 0; r < p.size(); ++r) {
     if (r == p.rank()) continue;
     const auto [lo, hi] = rank_share(S, r, p.size());
-    const std::string& b = all[static_cast<std::size_t>(r)];
-    std::size_t pos = 0;
-    auto take = [&](void* dst, std::size_t n) {
-      if (n > b.size() - pos)
-        throw std::runtime_error("exchange_shards: rank " + std::to_string(r) + " sent too few bytes");
-      std::memcpy(dst, b.data() + pos, n);
-      pos += n;
-    };
+    WireReader in(all[static_cast<std::size_t>(r)],
+                  "exchange_shards: rank " + std::to_string(r) + " sent too few bytes");
     for (std::size_t k = lo; k < hi; ++k) {
-      take(slots[k].stats, sizeof(LossStats));
-      for (const auto& v : *slots[k].params) take(v.grad, sizeof(float) * static_cast<std::size_t>(v.size));
+      in.pod(*slots[k].stats);
+      for (const auto& v : *slots[k].params) in.bytes(v.grad, sizeof(float) * static_cast<std::size_t>(v.size));
     }
-    if (pos != b.size())
+    if (!in.at_end())
       throw std::runtime_error("exchange_shards: rank " + std::to_string(r) + " sent a different shape");
   }
 }
