@@ -164,13 +164,7 @@ void add_eval_command(CLI::App& app) {
                   "train; image mode through the flight module; state mode and the image feed-forward ablation in the "
                   "trainer's float forward pass) or a "
                   "float weight blob (pinpoint export --blob)");
-  BatchFlags batch;
-  batch.scenarios = &o->scenarios;
-  batch.episodes = &o->episodes;
-  batch.seed = &o->seed;
-  batch.config = &o->config;
-  batch.out = &o->out;
-  batch.threads = &o->threads;
+  BatchFlags batch{&o->scenarios, &o->episodes, &o->seed, &o->config, &o->out, &o->threads};
   add_batch_options(*cmd, batch);
   cmd->add_flag("--trajectories", o->trajectories, "Also write every episode's trajectory to OUT/trajectories/");
   cmd->add_option("--save-frames", o->save_frames,

@@ -297,13 +297,7 @@ void add_hil_command(CLI::App& app) {
   cmd->add_option("--arith", o->arith, "Flight arithmetic: float or fixed")->capture_default_str();
   cmd->add_option("--link", o->medium, "Link medium: pipe (stdin/stdout) or pty (pseudo-terminal)")
       ->capture_default_str();
-  BatchFlags batch;
-  batch.scenarios = &o->scenarios;
-  batch.episodes = &o->episodes;
-  batch.seed = &o->seed;
-  batch.config = &o->config;
-  batch.out = &o->out;
-  batch.threads = &o->threads;
+  BatchFlags batch{&o->scenarios, &o->episodes, &o->seed, &o->config, &o->out, &o->threads};
   batch.threads_help = "Worker threads, one flight computer each";
   add_batch_options(*cmd, batch);
   cmd->add_option("--deadline-ms", o->deadline_ms, "Reply deadline per guidance step [ms]")->capture_default_str();

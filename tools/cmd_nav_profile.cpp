@@ -135,12 +135,7 @@ void add_nav_profile_command(CLI::App& app) {
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--band", o->band_m, "Altitude band width [m]")->capture_default_str();
-  BatchFlags batch;
-  batch.episodes = &o->episodes;
-  batch.seed = &o->seed;
-  batch.config = &o->config;
-  batch.out = &o->out;
-  batch.threads = &o->threads;
+  BatchFlags batch{nullptr, &o->episodes, &o->seed, &o->config, &o->out, &o->threads};
   batch.episodes_help = "Episodes per frame size";
   add_batch_options(*cmd, batch);
   cmd->callback([o]() { run_nav_profile(*o); });

@@ -61,13 +61,7 @@ void add_optimal_command(CLI::App& app) {
   auto o = std::make_shared<OptimalCmdOptions>();
   CLI::App* cmd = app.add_subcommand(
       "optimal", "Solve the fuel-optimal descent of every scenario (lossless convexification, GLPK): OUT/optimal.csv");
-  BatchFlags batch;
-  batch.scenarios = &o->scenarios;
-  batch.episodes = &o->episodes;
-  batch.seed = &o->seed;
-  batch.config = &o->config;
-  batch.out = &o->out;
-  batch.threads = &o->threads;
+  BatchFlags batch{&o->scenarios, &o->episodes, &o->seed, &o->config, &o->out, &o->threads};
   batch.episodes_help = "Number of scenarios drawn from the configuration";
   batch.seed_help = "Master seed of the scenario draws (as pinpoint eval)";
   add_batch_options(*cmd, batch);

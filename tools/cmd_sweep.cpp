@@ -179,12 +179,7 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--param", o->params, "A swept key and its values, SECTION.KEY=V1,V2,... (once or twice: a grid)")
       ->required();
   cmd->add_option("--set", o->sets, "A key fixed in every cell, SECTION.KEY=VALUE (repeatable)");
-  BatchFlags batch;
-  batch.episodes = &o->episodes;
-  batch.seed = &o->seed;
-  batch.config = &o->config;
-  batch.out = &o->out;
-  batch.threads = &o->threads;
+  BatchFlags batch{nullptr, &o->episodes, &o->seed, &o->config, &o->out, &o->threads};
   batch.episodes_help = "Episodes per cell (the same scenarios in every cell)";
   add_batch_options(*cmd, batch);
   cmd->callback([o]() { run_sweep(*o); });
