@@ -13,7 +13,7 @@
 #include "progress.hpp"
 #include "run_context.hpp"
 #include "run_processes.hpp"
-#include "sim/camera/frame_recorder.hpp"
+#include "sim/frame_recorder.hpp"
 #include "sim/camera/image_io.hpp"
 #include "common/error.hpp"
 #include "sim/optimal/optimal_io.hpp"

@@ -1,6 +1,7 @@
-// A Guidance decorator that keeps a copy of every camera frame its inner guidance law is
-// shown (one per guidance step, in order), so tools can save an episode's frames exactly
-// as the environment delivered them.
+// sim/frame_recorder.hpp - a Guidance decorator that keeps a copy of every camera frame
+// its inner guidance law is shown (one per guidance step, in order), so tools can save an
+// episode's frames exactly as the environment delivered them. Beside the interface it
+// wraps (not in camera/: it records whatever the sensors deliver).
 #pragma once
 #include <memory>
 #include <vector>
