@@ -32,9 +32,9 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
   set_target_properties(flight_hash PROPERTIES SUFFIX .elf
     LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/platform/cortex_m7/mps2_an500.ld)
 else()
-  add_executable(flight_hash test_program/flight_hash.cpp test_program/platform_hosted.cpp)
+  add_executable(flight_hash test_program/flight_hash.cpp platform/hosted/platform_hosted.cpp)
 endif()
-target_include_directories(flight_hash PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test_program)
+target_include_directories(flight_hash PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/platform)
 target_link_libraries(flight_hash PRIVATE pinpoint_flight pinpoint_flight_weights)
 target_compile_options(flight_hash PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS})
 pinpoint_warnings(flight_hash)
@@ -125,7 +125,8 @@ if(PINPOINT_CPPCHECK)
   add_test(NAME flight_cppcheck COMMAND ${PINPOINT_CPPCHECK} --enable=warning,style,performance,portability
     --std=c++17 --language=c++ --inline-suppr --suppress=useStlAlgorithm --error-exitcode=1 -q
     -I ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/include
-    ${CMAKE_CURRENT_SOURCE_DIR}/fc ${CMAKE_CURRENT_SOURCE_DIR}/test_program)
+    -I ${CMAKE_CURRENT_SOURCE_DIR}/platform ${CMAKE_CURRENT_SOURCE_DIR}/fc ${CMAKE_CURRENT_SOURCE_DIR}/test_program
+    ${CMAKE_CURRENT_SOURCE_DIR}/platform/hosted)
 else()
   message(STATUS "flight: cppcheck not found: no flight_cppcheck test")
 endif()
@@ -138,11 +139,11 @@ endif()
 find_program(PINPOINT_CLANG_TIDY NAMES clang-tidy clang-tidy-14)
 if(PINPOINT_CLANG_TIDY)
   file(GLOB _tidy_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fc/*.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/test_program/*.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/test_program/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/platform/hosted/*.cpp)
   add_test(NAME flight_clang_tidy COMMAND ${PINPOINT_CLANG_TIDY} --quiet
     --config-file=${PROJECT_SOURCE_DIR}/.clang-tidy -warnings-as-errors=* ${_tidy_sources}
     -- -std=c++17 -I${CMAKE_CURRENT_SOURCE_DIR}/include -I${CMAKE_CURRENT_SOURCE_DIR}
-    -I${CMAKE_CURRENT_SOURCE_DIR}/test_program ${PINPOINT_FLIGHT_CODE_FLAGS} -ffp-contract=off)
+    -I${CMAKE_CURRENT_SOURCE_DIR}/platform ${PINPOINT_FLIGHT_CODE_FLAGS} -ffp-contract=off)
   set_tests_properties(flight_clang_tidy PROPERTIES TIMEOUT 300)
 else()
   message(STATUS "flight: clang-tidy not found: no flight_clang_tidy test")

@@ -1,4 +1,5 @@
-// The few platform services the plain test program needs: text out and exit.
+// flight/platform/platform.hpp - the few platform services the plain test program needs:
+// text out and exit.
 // Hosted targets (x86-64, aarch64 Linux): stdio. Cortex-M7 bare metal: Arm semihosting.
 #pragma once
 
