@@ -71,7 +71,7 @@ class TrnNavigator {
   NavigationError last_error_;
 };
 
-class TrnZemZevGuidance final : public Guidance {
+class TrnZemZevGuidance final : public Guidance, public NavigatingGuidance {
  public:
   TrnZemZevGuidance(std::shared_ptr<const ReferenceMap> map, const Config& config);
   TrnZemZevGuidance(const TrnZemZevGuidance&) = delete;  // on_step refers to nav_
@@ -89,7 +89,7 @@ class TrnZemZevGuidance final : public Guidance {
   Vec3 last_cmd_n_ = Vec3::Zero();
 };
 
-class TrnAdaptiveGuidance final : public Guidance {
+class TrnAdaptiveGuidance final : public Guidance, public NavigatingGuidance {
  public:
   TrnAdaptiveGuidance(std::shared_ptr<const ReferenceMap> map, const Config& config);
   TrnAdaptiveGuidance(const TrnAdaptiveGuidance&) = delete;

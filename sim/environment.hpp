@@ -54,7 +54,7 @@ struct EpisodeRecord {
   // and "" otherwise; the status is optimal, infeasible or solver_failure.
   double fuel_opt_kg = std::numeric_limits<double>::quiet_NaN();
   std::string optimal_status;
-  // Navigation error of a guidance flying an estimate (Guidance::navigation_error at
+  // Navigation error of a guidance flying an estimate (NavigatingGuidance::navigation_error at
   // the last step); NaN for laws on the true state.
   double nav_pos_err_m = std::nan("");
   double nav_vel_err_mps = std::nan("");

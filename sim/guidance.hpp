@@ -26,8 +26,14 @@ class Guidance {
   // Start of an episode: clear any memory (e.g. a recurrent state).
   virtual void reset(const Scenario& scenario) = 0;
   virtual Vec3 command_n(const Observation& obs) = 0;
-  // Laws on the true state have no navigation error to report.
-  virtual NavigationError navigation_error() const { return {}; }
+};
+
+// What a guidance that flies its own navigation estimate adds (nav/: the TRN laws): the
+// records of a batch carry its error at touchdown. Laws on the true state do not have it.
+class NavigatingGuidance {
+ public:
+  virtual ~NavigatingGuidance() = default;
+  virtual NavigationError navigation_error() const = 0;
 };
 
 // Each worker thread makes its own guidance instance.

@@ -39,7 +39,8 @@ EpisodeRecord fly_episode(Environment& env, Guidance& guidance, const Scenario& 
         {env.time_s(), s.r_m, s.v_mps, s.m_kg, Vec3::Zero(), Vec3::Zero(), 0.0, std::nan(""), std::nan("")});
   }
   EpisodeRecord record = env.record();
-  const NavigationError nav = guidance.navigation_error();
+  const auto* navigating = dynamic_cast<const NavigatingGuidance*>(&guidance);
+  const NavigationError nav = navigating ? navigating->navigation_error() : NavigationError{};
   if (nav.valid) {
     record.nav_pos_err_m = nav.pos_m;
     record.nav_vel_err_mps = nav.vel_mps;

@@ -31,7 +31,7 @@ struct NavProfileOptions {
 };
 
 // trn-zemzev whose steps are logged under the episode's id.
-class LoggedTrn final : public Guidance {
+class LoggedTrn final : public Guidance, public NavigatingGuidance {
  public:
   using Logs = std::map<int64_t, std::vector<nav::NavStep>>;
   LoggedTrn(std::shared_ptr<const nav::ReferenceMap> map, const Config& c, Logs* logs, std::mutex* mutex)
