@@ -4,20 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include "small_world_config.hpp"
+
 using namespace pinpoint;
 
 namespace {
-// A small world (low start, small box): its terrain builds in well under a second.
-Config small_config() {
-  Config c;
-  c.initial.r_min_m = Vec3(150, -20, 200);
-  c.initial.r_max_m = Vec3(200, 20, 250);
-  c.initial.v_min_mps = Vec3(-10, -3, -5);
-  c.initial.v_max_mps = Vec3(-8, 3, -3);
-  c.target.height_above_ground_m = 100;
-  c.terrain.post_m = 4.0;
-  return c;
-}
+Config small_config() { return test_support::small_world_config(); }
 }  // namespace
 
 TEST(WorldCache, OneWorldPerConfigurationWhileHeld) {

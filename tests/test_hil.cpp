@@ -23,6 +23,7 @@
 #include "sim/monte_carlo.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"
+#include "small_world_config.hpp"
 
 using namespace pinpoint;
 namespace lk = flight::link;
@@ -31,14 +32,8 @@ namespace {
 // A small world with terrain and camera, so that the policy really runs on frames (a
 // missing frame would only ever exercise the safe response).
 Config test_config() {
-  Config c;
+  Config c = test_support::small_world_config();
   c.episode.max_time_s = 30.0;  // 150 steps: enough for every fault schedule below
-  c.initial.r_min_m = Vec3(150, -20, 200);
-  c.initial.r_max_m = Vec3(200, 20, 250);
-  c.initial.v_min_mps = Vec3(-10, -3, -5);
-  c.initial.v_max_mps = Vec3(-8, 3, -3);
-  c.target.height_above_ground_m = 100;
-  c.terrain.post_m = 4.0;
   return c;
 }
 

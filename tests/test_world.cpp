@@ -5,19 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "sim/zemzev.hpp"
+#include "small_world_config.hpp"
 
 using namespace pinpoint;
 
 namespace {
-// A small world (low start, small box): the terrain it needs builds in well under a second.
+// The small world of the tests, with a noisy altimeter.
 Config small_config() {
-  Config c;
-  c.initial.r_min_m = Vec3(150, -20, 200);
-  c.initial.r_max_m = Vec3(200, 20, 250);
-  c.initial.v_min_mps = Vec3(-10, -3, -5);
-  c.initial.v_max_mps = Vec3(-8, 3, -3);
-  c.target.height_above_ground_m = 100;
-  c.terrain.post_m = 4.0;
+  Config c = test_support::small_world_config();
   c.altimeter.alt_sigma_m = 1.0;
   return c;
 }
