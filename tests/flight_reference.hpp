@@ -70,6 +70,9 @@ inline std::unique_ptr<fl::WeightBlobF32> random_blob(std::uint64_t seed, double
   fill(b->fc1, fl::Fc1::kFanIn);
   fill(b->fc2, fl::Fc2::kFanIn);
   fill(b->fc3, fl::Fc3::kFanIn);
+  fill(b->est1, fl::Est1::kFanIn);  // after the policy's layers: those draw as before format 5
+  fill(b->est2, fl::Est2::kFanIn);
+  b->estimate = 1u;
   fl::finalise_blob(*b);
   return b;
 }
@@ -211,6 +214,17 @@ inline std::array<double, 3> policy(const fl::WeightBlobF32& w, const float* pix
   return {out[0], out[1], out[2]};
 }
 
+// The state read-out of h: r (m) then v (m/s).
+inline std::array<double, 6> estimate(const fl::WeightBlobF32& w, const std::vector<double>& h) {
+  const std::vector<double> e1 = tanh_all(linear(w.est1, h, fl::kGruHidden, fl::kEstimateHidden));
+  const std::vector<double> e = linear(w.est2, e1, fl::kEstimateHidden, fl::kEstimateOutputs);
+  std::array<double, 6> out{};
+  for (int i = 0; i < 6; ++i)
+    out[static_cast<std::size_t>(i)] =
+        e[static_cast<std::size_t>(i)] * (i < 3 ? fl::kEstimatePosScaleM : fl::kEstimateVelScaleMps);
+  return out;
+}
+
 }  // namespace ref
 
 // ---- plain integer reference of the fixed path ------------------------------------------
@@ -319,6 +333,12 @@ inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const floa
   f = tanh_all(linear(w.fc2, fx::kActFrac, f, fl::kFc1, fl::kFc2));
   const std::vector<std::int32_t> out = linear(w.fc3, fx::kActFrac, f, fl::kFc2, 3);
   return {out[0], out[1], out[2]};
+}
+
+// The state read-out of h: the six pre-activations (the flight scales them).
+inline std::vector<std::int32_t> estimate(const fl::WeightBlobQ15& w, const std::vector<std::int16_t>& h) {
+  const std::vector<std::int16_t> e1 = tanh_all(linear(w.est1, fx::kActFrac, h, fl::kGruHidden, fl::kEstimateHidden));
+  return linear(w.est2, fx::kActFrac, e1, fl::kEstimateHidden, fl::kEstimateOutputs);
 }
 
 }  // namespace refq

@@ -359,6 +359,41 @@ int scrub_pass_steps(const fl::FlightConfig& c) {
   return (size + slice - 1) / slice;
 }
 
+// The state read-out (telemetry): on every inferred step with a fitted read-out, the
+// estimate of the state the step left, flagged; on a held step, no flag and zeros; a blob
+// without one (estimate = 0) never flags; a flag other than 0 or 1 is refused.
+TYPED_TEST(FlightExecutive, TheStateEstimateIsReportedOnlyWhenTheNetworkRan) {
+  ASSERT_EQ(this->blob_->estimate, 1u);
+  auto scratch = std::make_unique<fl::PolicyScratch<TypeParam>>();
+  for (int k = 0; k < 3; ++k) {
+    const fl::StepOutput o = this->run(k);
+    ASSERT_NE(o.status & fl::kStatusEstimate, 0u) << k;
+    const fl::StateEstimate e = fl::policy_estimate<TypeParam>(*this->blob_, this->g_->policy, *scratch);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(o.estimate.r_m[i], e.r_m[i]) << k;
+      EXPECT_EQ(o.estimate.v_mps[i], e.v_mps[i]) << k;
+    }
+  }
+  this->clean(3);
+  const fl::StepOutput held = fl::step(*this->g_, nullptr, this->alt_, this->t_);  // no frame: a hold
+  EXPECT_EQ(held.status & fl::kStatusEstimate, 0u);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(held.estimate.r_m[i], 0.0f);
+
+  auto none = std::make_unique<typename TypeParam::Blob>(*this->blob_);
+  none->estimate = 0u;
+  none->content_hash = fl::blob_hash(*none);
+  auto g = std::make_unique<fl::FlightGuidance<TypeParam>>();
+  ASSERT_EQ(fl::init(*g, this->cfg_, *none), fl::InitStatus::kOk);
+  fl::reset(*g);
+  this->clean(0);
+  const fl::StepOutput o = fl::step(*g, &this->frame_, this->alt_, this->t_);
+  EXPECT_NE(o.status & fl::kStatusInferred, 0u);
+  EXPECT_EQ(o.status & fl::kStatusEstimate, 0u);
+  none->estimate = 2u;
+  none->content_hash = fl::blob_hash(*none);
+  EXPECT_EQ(fl::init(*g, this->cfg_, *none), fl::InitStatus::kBlobEstimate);
+}
+
 TYPED_TEST(FlightExecutive, AnUntouchedBlobPassesEveryScrubPass) {
   const int pass = scrub_pass_steps<TypeParam>(this->cfg_);
   for (int k = 0; k < 3 * pass + 1; ++k) {

@@ -72,21 +72,26 @@ TEST(FlightIcd, PolicyAccuraciesAreTheStatedOnes) {
 TEST(FlightIcd, BlobLayoutIsTheStatedOne) {
   EXPECT_EQ(sizeof(fl::ShapeSignature), 48u);
   EXPECT_EQ(offsetof(fl::WeightBlobF32, norm), 56u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, conv1), 84u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 132000u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 209832u);
-  EXPECT_EQ(sizeof(fl::WeightBlobF32), 209840u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66584u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98560u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105880u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, content_hash), 106080u);
-  EXPECT_EQ(sizeof(fl::WeightBlobQ15), 106088u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, estimate), 84u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, conv1), 88u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 132004u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, est1), 209832u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, est2), 219312u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 220112u);
+  EXPECT_EQ(sizeof(fl::WeightBlobF32), 220120u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66588u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98564u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105884u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, est2), 110892u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, content_hash), 111312u);
+  EXPECT_EQ(sizeof(fl::WeightBlobQ15), 111320u);
 }
 
 TEST(FlightIcd, InitStatusTextsAreConstexpr) {
   static_assert(fl::to_string(fl::InitStatus::kOk)[0] == 'a', "constexpr to_string");
   EXPECT_STREQ(fl::to_string(fl::InitStatus::kBlobHash), "content hash mismatch (corrupted or edited)");
   EXPECT_STREQ(fl::to_string(fl::InitStatus::kConfig), "invalid flight configuration");
+  EXPECT_STREQ(fl::to_string(fl::InitStatus::kBlobEstimate), "state read-out flag neither 0 nor 1");
 }
 
 // The link's payload lengths as the ICD's "**X payload** (..., L = N" lines state them.

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -56,6 +58,77 @@ TEST(FlightPolicy, FixedIsBitExactAgainstIntegerReference) {
     }
     const long bad = flight_test::first_mismatch(net->state.h, h.data(), fl::kGruHidden);
     ASSERT_EQ(bad, -1) << "step " << step << ": first mismatching hidden unit " << bad;
+  }
+}
+
+// The state read-out (weight format 5) after every step of a random episode: float
+// against the double reference on the reference's own hidden state (1e-5 of the
+// output's full scale), fixed bit for bit against the integer reference, and fixed
+// against float (printed, and within 1 % of the full scale: 10 m, 0.5 m/s).
+TEST(FlightEstimate, FloatMatchesDoubleFixedMatchesIntegerAndBothAgree) {
+  auto f = flight_test::random_blob(77, 2.0);
+  auto q = flight_test::quantised(*f);
+  ASSERT_EQ(f->estimate, 1u);
+  auto nf = std::make_unique<Net<fl::ArithF32>>();
+  auto nq = std::make_unique<Net<fl::ArithQ15>>();
+  std::vector<double> h(fl::kGruHidden, 0.0);
+  std::vector<std::int16_t> hq(fl::kGruHidden, 0);
+  Rng rng(79);
+  Obs o;
+  double worst_ref = 0.0, worst_fixed = 0.0;
+  for (int step = 0; step < 200; ++step) {
+    random_obs(rng, o);
+    float a[3];
+    fl::policy_step<fl::ArithF32>(*f, o.pixels, o.alt, o.vz, o.ctx, nf->state, nf->scratch, a);
+    fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, o.ctx, nq->state, nq->scratch, a);
+    (void)flight_test::ref::policy(*f, o.pixels, o.alt, o.vz, o.ctx, h);
+    (void)flight_test::refq::policy(*q, o.pixels, o.alt, o.vz, o.ctx, hq);
+    // The float read-out of the reference's own state isolates the read-out's error.
+    auto nr = std::make_unique<Net<fl::ArithF32>>();
+    for (int i = 0; i < fl::kGruHidden; ++i) nr->state.h[i] = static_cast<float>(h[static_cast<std::size_t>(i)]);
+    const fl::StateEstimate er = fl::policy_estimate<fl::ArithF32>(*f, nr->state, nr->scratch);
+    const fl::StateEstimate ef = fl::policy_estimate<fl::ArithF32>(*f, nf->state, nf->scratch);
+    const fl::StateEstimate eq = fl::policy_estimate<fl::ArithQ15>(*q, nq->state, nq->scratch);
+    const std::array<double, 6> ref = flight_test::ref::estimate(*f, h);
+    const std::vector<std::int32_t> refq = flight_test::refq::estimate(*q, hq);
+    for (int i = 0; i < 6; ++i) {
+      const double scale = i < 3 ? fl::kEstimatePosScaleM : fl::kEstimateVelScaleMps;
+      const float got_r = i < 3 ? er.r_m[i] : er.v_mps[i - 3];
+      const float got_f = i < 3 ? ef.r_m[i] : ef.v_mps[i - 3];
+      const float got_q = i < 3 ? eq.r_m[i] : eq.v_mps[i - 3];
+      worst_ref = std::max(worst_ref, std::fabs(got_r - ref[static_cast<std::size_t>(i)]) / scale);
+      worst_fixed = std::max(worst_fixed, std::fabs(double{got_q} - got_f) / scale);
+      ASSERT_EQ(got_q, fl::ArithQ15::pre_to_float(refq[static_cast<std::size_t>(i)]) * static_cast<float>(scale))
+          << "step " << step << " output " << i;
+    }
+  }
+  std::printf("state read-out: float vs double %.3g, fixed vs float %.4f %% of full scale\n", worst_ref,
+              100.0 * worst_fixed);
+  EXPECT_LE(worst_ref, 1.0e-5);
+  EXPECT_LE(worst_fixed, 0.01);
+}
+
+// A bit flipped in the fixed blob after init() (before the scrub sees it) may put an
+// exponent outside the window init() checked: the kernels must give numbers, not an
+// undefined shift or an int64 overflow (the sanitizer build runs this).
+TEST(FlightPolicy, ExponentsOutsideTheirWindowGiveNumbersNotUndefinedBehaviour) {
+  auto q = flight_test::quantised(*flight_test::random_blob(81));
+  auto net = std::make_unique<Net<fl::ArithQ15>>();
+  Rng rng(82);
+  Obs o;
+  const int bad[] = {-1, 31, 1 << 30, -(1 << 30), 2147483647, -2147483647 - 1};
+  for (int v : bad) {
+    q->fc1.q.bias_frac = v;
+    q->gru_hh.q.weight_frac = v;
+    q->est1.q.bias_frac = v;
+    random_obs(rng, o);
+    float a[3];
+    fl::policy_step<fl::ArithQ15>(*q, o.pixels, o.alt, o.vz, o.ctx, net->state, net->scratch, a);
+    const fl::StateEstimate e = fl::policy_estimate<fl::ArithQ15>(*q, net->state, net->scratch);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(std::isfinite(a[i])) << v;
+      EXPECT_TRUE(std::isfinite(e.r_m[i])) << v;
+    }
   }
 }
 

@@ -143,7 +143,7 @@ TEST_F(FlightInit, RejectsABadConfig) {
 
 TEST(FlightStatus, EveryInitStatusHasItsOwnText) {
   std::set<std::string> seen;
-  for (std::uint32_t s = 0; s <= static_cast<std::uint32_t>(fl::InitStatus::kConfig); ++s) {
+  for (std::uint32_t s = 0; s <= static_cast<std::uint32_t>(fl::InitStatus::kBlobEstimate); ++s) {
     const std::string text = fl::to_string(static_cast<fl::InitStatus>(s));
     EXPECT_NE(text, "unknown init status") << s;
     EXPECT_TRUE(seen.insert(text).second) << s << ": " << text;

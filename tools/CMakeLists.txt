@@ -28,6 +28,7 @@ add_executable(pinpoint
   cmd_export.cpp
   cmd_import.cpp
   cmd_diagnose.cpp
+  cmd_readout.cpp
   cmd_optimal.cpp
   cmd_nav_profile.cpp
   cmd_sweep.cpp
@@ -73,6 +74,9 @@ if(PINPOINT_BUILD_TESTS)
   pinpoint_cli_test(weights_shipped_needs_blob EXIT 2 REGEX "--shipped takes --blob FILE only"
     ARGS weights --shipped --out ${_wo}/x.hpp)
   pinpoint_cli_test(help_diagnose ARGS diagnose --help EXIT 0 REGEX "Usage|OPTIONS|Options")
+  pinpoint_cli_test(help_readout ARGS readout --help EXIT 0 REGEX "Usage|OPTIONS|Options")
+  pinpoint_cli_test(readout_bad_episodes EXIT 2 REGEX "readout: --episodes must be >= 1, not 0"
+    ARGS readout --checkpoint ${PROJECT_SOURCE_DIR}/docs/results/runs/image_privileged/best.bin --episodes 0 --out ${_wo}/r)
   pinpoint_cli_test(diagnose_bad_episodes EXIT 2 REGEX "--episodes must be >= 1"
     ARGS diagnose --checkpoint ${PROJECT_SOURCE_DIR}/docs/results/runs/image_privileged/best.bin --episodes 0 --out ${_wo}/d)
   pinpoint_cli_test(help_select ARGS select --help EXIT 0 REGEX "Usage|OPTIONS|Options")
@@ -82,11 +86,12 @@ if(PINPOINT_BUILD_TESTS)
     ARGS select --run ${PROJECT_SOURCE_DIR}/docs/results/runs/image_privileged --episodes 0)
 endif()
 
-# The shipped header is what its provenance command makes from the committed checkpoint.
+# The shipped header is what its provenance command makes from the committed checkpoint
+# (the selected one with its state read-out: pinpoint readout, docs/results.md).
 if(PINPOINT_BUILD_TESTS)
   add_test(NAME shipped_header_reexport COMMAND ${CMAKE_COMMAND} -DPINPOINT=$<TARGET_FILE:pinpoint>
     -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/reexport
-    -DCHECKPOINT=docs/results/runs/image_context/selected.bin
+    -DCHECKPOINT=docs/results/runs/image_context/readout/readout.bin
     -DHEADER=flight/generated/ppo_image_context_seed1.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
     -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
   # And the policy that shipped before it (kept for the comparisons of docs/results.md).

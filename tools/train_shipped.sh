@@ -5,8 +5,10 @@
 # critic, across the operating envelope, the frames standardised by the flight module,
 # the network told its previous command and the sun; one `pinpoint train`), the pick of
 # its candidate checkpoints on validation episodes (`pinpoint select`: the run's world and
-# the embedded defaults, seed 2), the export of the pick to a flight weight header and
-# the auxiliary head's error profile. Prints and records the wall time.
+# the embedded defaults, seed 2), the state read-out fitted to the pick (`pinpoint
+# readout`: the network's position and velocity estimate, flight telemetry), the export
+# of the pick with it to a flight weight header and the auxiliary head's error profile.
+# Prints and records the wall time.
 #
 # Usage: tools/train_shipped.sh [--install] [UPDATES]   (default 1800 updates)
 #   Everything is written under out/train/image_context/ (a killed run resumes); the
@@ -37,17 +39,20 @@ fi
 t_train=$(date +%s)
 $pp select --run $run --threads 2
 t_select=$(date +%s)
-$pp export --checkpoint $run/selected.bin --out $run/$name.hpp --arith fixed
+$pp readout --checkpoint $run/selected.bin --threads 2 --out $run/readout
+$pp export --checkpoint $run/readout/readout.bin --out $run/$name.hpp --arith fixed
 $pp diagnose --checkpoint $run/selected.bin --episodes 100 --threads 2 --out $run/diagnose
 wall=$(( $(date +%s) - t0 ))
 echo "train_shipped: wall time ${wall} s (build + training $(( t_train - t0 )) s, selection $(( t_select - t_train )) s," \
-  "export and diagnosis $(( $(date +%s) - t_select )) s)" | tee $run/wall_time.txt
+  "read-out, export and diagnosis $(( $(date +%s) - t_select )) s)" | tee $run/wall_time.txt
 if [ $install = 1 ]; then
   mkdir -p $rec
   cp $run/best.bin $run/selected.bin $run/selection.csv $run/config.toml $run/train.toml $run/train.csv $run/eval.csv \
     $run/wall_time.txt $rec/
   cp $run/diagnose/aux_profile.csv $rec/
+  mkdir -p $rec/readout
+  cp $run/readout/readout.bin $run/readout/readout_profile.csv $rec/readout/
   # Exported from the recorded copy, so that the header's provenance names the file in the repository.
-  $pp export --checkpoint $rec/selected.bin --out flight/generated/$name.hpp --arith fixed
+  $pp export --checkpoint $rec/readout/readout.bin --out flight/generated/$name.hpp --arith fixed
   echo "train_shipped: installed $rec/ and flight/generated/$name.hpp (rebuild to fly it)"
 fi

@@ -57,7 +57,7 @@ void count_faults(FlightGuidance<A>& g, std::uint32_t faults) {
 
 template <class A>
 StepOutput safe_response(FlightGuidance<A>& g, std::uint32_t faults) {
-  StepOutput out{{0.0f, 0.0f, 0.0f}, faults};
+  StepOutput out{{0.0f, 0.0f, 0.0f}, faults, {}};
   ++g.telemetry.consecutive_faulted;
   const bool hold =
       g.exec.has_valid_command && g.telemetry.consecutive_faulted <= g.config.hold_steps;
@@ -210,7 +210,7 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
     // No trusted configuration: zero thrust, no inference (docs/icd.md).
     ++g.telemetry.fallbacks;
     count_faults(g, kFaultNotInitialised);
-    return StepOutput{{0.0f, 0.0f, 0.0f}, kFaultNotInitialised | kStatusFallback};
+    return StepOutput{{0.0f, 0.0f, 0.0f}, kFaultNotInitialised | kStatusFallback, {}};
   }
   const FlightConfig& c = g.config;
   const std::uint32_t time_faults = check_time(g.exec, c, t_us);
@@ -249,10 +249,23 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
     count_faults(g, kFaultNumeric);
     return safe_response(g, kFaultNumeric);
   }
-  StepOutput out{{cmd.thrust_n[0], cmd.thrust_n[1], cmd.thrust_n[2]}, kStatusInferred};
+  StepOutput out{{cmd.thrust_n[0], cmd.thrust_n[1], cmd.thrust_n[2]}, kStatusInferred, {}};
   if (cmd.saturated) {
     out.status |= kStatusSaturated;
     ++g.telemetry.saturations;
+  }
+  if (g.weights->estimate == 1u) {
+    // Flagged only when finite (a weight flipped in memory can make it NaN before the
+    // scrub sees the flip); the command's own check is kFaultNumeric above.
+    const StateEstimate e = policy_estimate<A>(*g.weights, g.policy, g.scratch);
+    bool finite = true;
+    for (int i = 0; i < 3; ++i) {
+      finite = finite && finite_f32(e.r_m[i]) && finite_f32(e.v_mps[i]);
+    }
+    if (finite) {
+      out.estimate = e;
+      out.status |= kStatusEstimate;
+    }
   }
   g.telemetry.consecutive_faulted = 0;
   g.exec.has_valid_command = true;

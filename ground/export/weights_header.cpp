@@ -57,6 +57,7 @@ void write_blob(std::ostringstream& os, const Blob& b, const char* type, const c
      << hex_float(n.image_offset) << ", " << hex_float(n.image_scale) << ", " << hex_float(n.altitude_offset) << ", "
      << hex_float(n.altitude_scale) << ", " << hex_float(n.vz_offset) << ", " << hex_float(n.vz_scale) << ", "
      << n.frame_norm << "u},\n";
+  os << "  /* estimate (1: est1, est2 hold a fitted state read-out) */ " << b.estimate << "u,\n";
   flight::for_each_layer(b, [&os](const char* name, const auto& layer, int) {
     os << "  /* " << name << " */ {\n    /* weight */ ";
     write_array(os, layer.weight, layer.kWeights);
@@ -83,6 +84,10 @@ std::unique_ptr<flight::WeightBlobF32> random_weights(std::uint64_t seed) {
   fill_uniform(rng, b->fc1, flight::Fc1::kFanIn);
   fill_uniform(rng, b->fc2, flight::Fc2::kFanIn);
   fill_uniform(rng, b->fc3, flight::Fc3::kFanIn);
+  // Drawn after the policy's layers, so that those stay as they were before format 5.
+  fill_uniform(rng, b->est1, flight::Est1::kFanIn);
+  fill_uniform(rng, b->est2, flight::Est2::kFanIn);
+  b->estimate = 1u;
   flight::finalise_blob(*b);
   return b;
 }

@@ -64,6 +64,13 @@ void to_flight_blob(const PolicyNet<float>& net, const pinpoint::flight::Normali
   pinpoint::flight::finalise_blob(blob);
 }
 
+void put_readout(const Mlp<float>& readout, pinpoint::flight::WeightBlobF32& blob) {
+  put(readout.layers.at(0).W, readout.layers.at(0).b, blob.est1);
+  put(readout.layers.at(1).W, readout.layers.at(1).b, blob.est2);
+  blob.estimate = 1u;
+  pinpoint::flight::finalise_blob(blob);
+}
+
 bool from_flight_blob(const pinpoint::flight::WeightBlobF32& blob, PolicyNet<float>& net) {
   bool fits = get(blob.conv1, net.conv1.W, net.conv1.b);
   fits = get(blob.conv2, net.conv2.W, net.conv2.b) && fits;

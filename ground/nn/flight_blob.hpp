@@ -2,6 +2,7 @@
 // (The input normalisation is the flight module's own, flight::normalise_inputs.)
 #pragma once
 
+#include "ground/nn/mlp.hpp"
 #include "ground/nn/policy_net.hpp"
 #include "pinpoint/flight/weights.hpp"
 
@@ -11,6 +12,10 @@ namespace pinpoint::nn {
 // stamps version/arithmetic/shape/exponents and the content hash (finalise_blob).
 void to_flight_blob(const PolicyNet<float>& net, const pinpoint::flight::Normalisation& norm,
                     pinpoint::flight::WeightBlobF32& blob);
+
+// The state read-out (ground/train/readout.hpp: Mlp {kGruHidden, kEstimateHidden,
+// kEstimateOutputs}) into est1/est2 with estimate = 1, and the hash restamped.
+void put_readout(const Mlp<float>& readout, pinpoint::flight::WeightBlobF32& blob);
 
 // The inverse (for tests and for starting the trainer from a header's weights); false
 // when the blob has non-zero weights in columns the network has no room for (a blob that

@@ -16,6 +16,7 @@ add_library(pinpoint_train STATIC
   export_policy.cpp
   agent_guidance.cpp
   diagnose.cpp
+  readout.cpp
 )
 target_include_directories(pinpoint_train PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pinpoint_train PUBLIC pinpoint_bridge pinpoint_ppo pinpoint_nn pinpoint_export pinpoint_flight pinpoint_world pinpoint_optimal
@@ -34,6 +35,7 @@ pinpoint_add_test(NAME test_train_export SOURCES test_train_export.cpp LIBS pinp
 pinpoint_add_test(NAME test_train_agent_guidance SOURCES test_train_agent_guidance.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_candidates SOURCES test_train_candidates.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_diagnose SOURCES test_train_diagnose.cpp LIBS pinpoint_train)
+pinpoint_add_test(NAME test_train_readout SOURCES test_train_readout.cpp LIBS pinpoint_train)
 pinpoint_add_benchmark(NAME bench_train SOURCES bench_train.cpp LIBS pinpoint_train)
 
 # Command-line tests of `pinpoint train` / `pinpoint export` (the tool is defined later in

@@ -96,6 +96,7 @@ std::string non_finite_field(const Checkpoint& ck) {
   if (bad(ck.image_stats) || bad(ck.vec_stats) || bad(ck.state_stats) || bad(ck.critic_stats))
     return "input statistics";
   if (!std::isfinite(ck.clip)) return "clip";
+  if (bad(ck.readout)) return "state read-out";
   return "";
 }
 
@@ -167,6 +168,7 @@ std::string serialise_checkpoint(const Checkpoint& ck) {
   for (const auto* s : {&ck.image_stats, &ck.vec_stats, &ck.state_stats, &ck.critic_stats}) {
     w.f64s(s->data(), s->size());
   }
+  w.f32s(ck.readout.data(), ck.readout.size());
   std::string bytes = w.bytes();
   const std::uint64_t sum = fnv1a64(bytes.data(), bytes.size());
   ByteWriter t;
@@ -206,8 +208,8 @@ Checkpoint parse_checkpoint(const std::string& file, const std::string& source) 
   ByteReader r(bytes, source);
   if (bytes.size() < 8 || r.str() != kMagic) throw InputError(source + ": not a pinpoint training checkpoint");
   const std::uint64_t version = r.u64();
-  if (version != kCheckpointVersion) {
-    throw InputError(source + ": checkpoint format version " + std::to_string(version) + ", expected " +
+  if (version != 1 && version != kCheckpointVersion) {
+    throw InputError(source + ": checkpoint format version " + std::to_string(version) + ", expected 1 to " +
                      std::to_string(kCheckpointVersion));
   }
   Checkpoint ck;
@@ -229,8 +231,10 @@ Checkpoint parse_checkpoint(const std::string& file, const std::string& source) 
   ck.vec_stats = r.f64s();
   ck.state_stats = r.f64s();
   ck.critic_stats = r.f64s();
+  if (version >= 2) ck.readout = r.f32s();
   if (!r.at_end()) throw InputError(source + ": trailing bytes after the checkpoint (corrupt checksum trailer?)");
   check_finite(ck.params, "parameter", source);
+  check_finite(ck.readout, "state read-out parameter", source);
   check_finite(ck.adam_m, "Adam first moment", source);
   check_finite(ck.adam_v, "Adam second moment", source);
   for (const auto* st : {&ck.image_stats, &ck.vec_stats, &ck.state_stats, &ck.critic_stats}) {

@@ -22,7 +22,9 @@
 
 namespace pinpoint::train {
 
-inline constexpr std::uint64_t kCheckpointVersion = 1;
+// 2: the state read-out (readout.hpp) follows the statistics; version 1 files are read
+// with none.
+inline constexpr std::uint64_t kCheckpointVersion = 2;
 
 struct Checkpoint {
   std::string mode;  // "image" / "state"
@@ -39,6 +41,9 @@ struct Checkpoint {
   std::int64_t adam_steps = 0;
   double clip = 0.0;
   std::vector<double> image_stats, vec_stats, state_stats, critic_stats;
+  // The state read-out fitted to this policy (readout.hpp; empty: none). Training never
+  // writes it: a policy that learns on makes its read-out stale.
+  std::vector<float> readout;
 };
 
 // The name of the first field holding a NaN or an infinity ("params", "adam_m", ...), or "".

@@ -304,6 +304,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     choose_action(w, mean, deterministic, opt, teacher_flies, label, arng);
     const float value = w.critic.forward(w.crit_u)(0, 0);
     w.h_next = policy.hidden();
+    if (opt.keep_hidden) out.hidden.insert(out.hidden.end(), w.h_next.data(), w.h_next.data() + w.h_next.size());
     if (w.has_aux) score_aux(w, *obs, sc, aux_t, ep_aux);
     w.inference_s += seconds(t0, Clock::now());
     if (rec != nullptr) rec->push_back(recorded_step(fi, prev, tmax, mode, *obs, mean));
@@ -361,6 +362,7 @@ void Collector::merge_worker(Collection& c, Worker& w) {
   cat(c.raw_vec, w.out->raw_vec);
   cat(c.raw_state, w.out->raw_state);
   cat(c.raw_critic, w.out->raw_critic);
+  cat(c.hidden, w.out->hidden);
   c.timing.inference_s += w.inference_s;
   c.timing.render_s += w.render_s;
   c.aux_episodes.insert(c.aux_episodes.end(), w.out->aux_episodes.begin(), w.out->aux_episodes.end());

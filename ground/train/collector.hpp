@@ -99,6 +99,7 @@ struct CollectOptions {
   double teacher_share = 0.0;
   double imitation_noise = 0.0;
   double hard_failure_share = 0.0;  // TrainConfig::hard_failure_share (not with deterministic)
+  bool keep_hidden = false;         // Collection::hidden gets every step's new GRU state
 };
 
 struct EpisodeOutcome {
@@ -122,6 +123,9 @@ struct Collection {
   // (so that it does not depend on the worker count).
   std::vector<AuxBands> aux_episodes;
   AuxBands aux;
+  // With CollectOptions::keep_hidden: the GRU state each step ended in (kGruHidden floats
+  // per step, in step order: the state read-out's input, readout.hpp).
+  std::vector<float> hidden;
   int teacher_episodes = 0;
   long steps() const { return storage.steps(); }
 };

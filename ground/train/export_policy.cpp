@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "ground/nn/flight_blob.hpp"
+#include "ground/train/readout.hpp"
 #include "bridge/flight_config.hpp"
 #include "pinpoint/flight/executive.hpp"
 #include "pinpoint/flight/policy.hpp"
@@ -56,6 +57,34 @@ ActionErrors float_action_errors(const fl::WeightBlobF32& blob, const std::vecto
 }
 ActionErrors fixed_action_errors(const fl::WeightBlobQ15& blob, const std::vector<RecordedEpisode>& rec) {
   return policy_errors<fl::ArithQ15>(blob, rec);
+}
+
+EstimateErrors estimate_errors(const fl::WeightBlobF32& f32, const fl::WeightBlobQ15& q15,
+                               const std::vector<RecordedEpisode>& rec) {
+  auto sf = std::make_unique<fl::PolicyState<fl::ArithF32>>();
+  auto cf = std::make_unique<fl::PolicyScratch<fl::ArithF32>>();
+  auto sq = std::make_unique<fl::PolicyState<fl::ArithQ15>>();
+  auto cq = std::make_unique<fl::PolicyScratch<fl::ArithQ15>>();
+  fl::policy_clear_scratch(*cf);
+  fl::policy_clear_scratch(*cq);
+  EstimateErrors e;
+  for (const auto& ep : rec) {
+    fl::policy_reset(*sf);
+    fl::policy_reset(*sq);
+    for (const auto& s : ep) {
+      float a[3];
+      fl::policy_step<fl::ArithF32>(f32, s.inputs.pixels, s.inputs.altitude_m, s.inputs.vz_mps, s.context, *sf, *cf, a);
+      fl::policy_step<fl::ArithQ15>(q15, s.inputs.pixels, s.inputs.altitude_m, s.inputs.vz_mps, s.context, *sq, *cq, a);
+      const fl::StateEstimate ef = fl::policy_estimate<fl::ArithF32>(f32, *sf, *cf);
+      const fl::StateEstimate eq = fl::policy_estimate<fl::ArithQ15>(q15, *sq, *cq);
+      for (int i = 0; i < 3; ++i) {
+        e.max_pos_m = std::max(e.max_pos_m, std::fabs(static_cast<double>(eq.r_m[i]) - ef.r_m[i]));
+        e.max_vel_mps = std::max(e.max_vel_mps, std::fabs(static_cast<double>(eq.v_mps[i]) - ef.v_mps[i]));
+      }
+      ++e.steps;
+    }
+  }
+  return e;
 }
 
 ExecutiveErrors executive_errors(const fl::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec,
@@ -127,6 +156,7 @@ ExportResult export_checkpoint(const Checkpoint& ck, const std::string& source,
   const Agent& agent = *restored;
   ExportResult r;
   r.f32 = agent_blob(agent);
+  if (!ck.readout.empty()) nn::put_readout(readout_mlp(ck.readout, source), *r.f32);
   r.q15 = std::make_unique<fl::WeightBlobQ15>();
   fl::quantise_blob(*r.f32, *r.q15);
   std::vector<RecordedEpisode> rec;
@@ -136,14 +166,20 @@ ExportResult export_checkpoint(const Checkpoint& ck, const std::string& source,
   }
   r.float_errors = float_action_errors(*r.f32, rec);
   r.fixed_errors = fixed_action_errors(*r.q15, rec);
+  if (r.f32->estimate == 1u) r.estimate_errors = estimate_errors(*r.f32, *r.q15, rec);
   std::ostringstream p;
   p << command << "\n// checkpoint: " << source << " (mode image, seed " << ck.seed << ", " << ck.updates
     << " updates, " << ck.episodes << " episodes, " << ck.env_steps << " environment steps, " << ck.wall_s
     << " s training wall time)"
     << "\n// source commit: " << source_commit(PINPOINT_TRAIN_SOURCE_DIR) << "\n// measured on " << r.float_errors.steps
     << " recorded steps of " << rec.size() << " deterministic episodes (host instruction set " << PINPOINT_SIMD_NAME
-    << "): max action error float " << r.float_errors.max_error << ", float->fixed " << r.fixed_errors.max_error
-    << "\n// training configuration:" << commented(ck.train_toml)
+    << "): max action error float " << r.float_errors.max_error << ", float->fixed " << r.fixed_errors.max_error;
+  if (r.f32->estimate == 1u) {
+    // On the measured line: its bits depend on the host instruction set like the action errors.
+    p << "; state read-out float->fixed " << r.estimate_errors.max_pos_m << " m, " << r.estimate_errors.max_vel_mps
+      << " m/s";
+  }
+  p << "\n// training configuration:" << commented(ck.train_toml)
     << "\n// world configuration:" << commented(ck.config_toml);
   r.provenance = p.str();
   return r;

@@ -47,10 +47,21 @@ struct ExecutiveErrors {
 ExecutiveErrors executive_errors(const pinpoint::flight::WeightBlobF32& blob, const std::vector<RecordedEpisode>& rec,
                                  const pinpoint::flight::FlightConfig& config);
 
+// The state read-out (weight format 5) along the recorded sequences: fixed against float,
+// each arithmetic on its own hidden state: the largest |r_fixed - r_float| [m] and
+// |v_fixed - v_float| [m/s] of any axis and step.
+struct EstimateErrors {
+  double max_pos_m = 0.0, max_vel_mps = 0.0;
+  long steps = 0;
+};
+EstimateErrors estimate_errors(const pinpoint::flight::WeightBlobF32& f32, const pinpoint::flight::WeightBlobQ15& q15,
+                               const std::vector<RecordedEpisode>& rec);
+
 struct ExportResult {
   std::unique_ptr<pinpoint::flight::WeightBlobF32> f32;
   std::unique_ptr<pinpoint::flight::WeightBlobQ15> q15;
   ActionErrors float_errors, fixed_errors;
+  EstimateErrors estimate_errors;  // filled when the checkpoint carries a state read-out
   std::string provenance;
 };
 

@@ -180,9 +180,10 @@ def fig_learning(trains, path):
 
 
 def fig_aux(profiles, path):
-    """What the image encoder reads from the frames: the auxiliary state head's position and
-    velocity RMS error against the height above the target (LABEL=aux_profile.csv of
-    `pinpoint diagnose`), on log scales."""
+    """What the image encoder reads from the frames: the position and velocity RMS error of a
+    state head against the height above the target (LABEL=aux_profile.csv of `pinpoint
+    diagnose`: the training's auxiliary head; or readout_profile.csv of `pinpoint readout`:
+    the state read-out the flight module outputs), on log scales."""
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     for n, (label, csv_path) in enumerate(profiles):
         rows = read_csv(csv_path)
@@ -192,7 +193,7 @@ def fig_aux(profiles, path):
         z = [float(r["z_lo_m"]) + 50.0 for r in rows]
         axes[0].plot(z, [float(r["pos_rmse_m"]) for r in rows], "o-", color=f"C{n}", ms=3, label=label)
         axes[1].plot(z, [float(r["vel_rmse_mps"]) for r in rows], "o-", color=f"C{n}", ms=3, label=label)
-    for ax, lab in zip(axes, ["auxiliary head position RMSE [m]", "auxiliary head velocity RMSE [m/s]"]):
+    for ax, lab in zip(axes, ["state head position RMSE [m]", "state head velocity RMSE [m/s]"]):
         ax.set_xlabel("height above the target z [m] (100 m bins)")
         ax.set_ylabel(lab)
         ax.set_yscale("log")
@@ -283,7 +284,8 @@ def main():
                     help="[LABEL=]train.csv of a training run (learning curves; eval.csv beside it is drawn too)")
     ap.add_argument("--frames", help="folder of camera frames (PNG) for the image strip")
     ap.add_argument("--aux", action="append", default=[],
-                    help="LABEL=aux_profile.csv of `pinpoint diagnose` (auxiliary head error against altitude)")
+                    help="LABEL=aux_profile.csv of `pinpoint diagnose` or readout_profile.csv of `pinpoint readout` "
+                         "(state head error against altitude)")
     ap.add_argument("--optimal", help="optimal.csv of pinpoint optimal on the runs' scenarios (the optimum row)")
     ap.add_argument("--title", default="pinpoint landing report")
     ap.add_argument("--note", action="append", default=[], help="a paragraph for the report")
@@ -323,7 +325,7 @@ def main():
                 fail(f"--aux: {csv_path}: no such file")
             profiles.append((label, csv_path))
         p = fig_aux(profiles, os.path.join(out, "fig_aux_error_vs_altitude.png"))
-        figures.append((f"Auxiliary state head error against altitude (from {', '.join(c for _, c in profiles)})", p))
+        figures.append((f"State head error against altitude (from {', '.join(c for _, c in profiles)})", p))
     if args.frames and os.path.isdir(args.frames):
         p = fig_frames(args.frames, os.path.join(out, "fig_image_strip.png"))
         if p:

@@ -87,12 +87,18 @@ struct ArithQ15 {
     return acc;
   }
   // Bias aligned to the accumulator (exact left shift: init() guarantees
-  // acc_frac - 30 <= bias_frac <= acc_frac), then requantised to Q15.16.
+  // acc_frac - 30 <= bias_frac <= acc_frac), then requantised to Q15.16. The exponents are
+  // read clamped into those windows, which leaves a validated blob's results unchanged: a
+  // bit flipped in the blob after init() (the scrub catches it within two passes) must
+  // give wrong numbers until then, never an undefined shift or an int64 overflow.
   static pre_t finish(acc_t acc, bias_t b, const TensorExponents& q, int input_frac) {
-    const int acc_frac = q.weight_frac + input_frac;
-    const std::int64_t bias = fx::saturating_shift_left(b, acc_frac - q.bias_frac);
+    const int acc_frac =
+        clamp_int(q.weight_frac, fx::kMinWeightFrac, fx::kMaxWeightFrac) + input_frac;
+    const int bias_frac = clamp_int(q.bias_frac, acc_frac - kBiasAlignMaxShift, acc_frac);
+    const std::int64_t bias = fx::saturating_shift_left(b, acc_frac - bias_frac);
     return fx::requantise_pre(acc + bias, acc_frac);
   }
+  static constexpr int clamp_int(int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); }
   static act_t tanh(pre_t p) { return fx::tanh_q15(p); }
   static act_t sigmoid(pre_t p) { return fx::sigmoid_q15(p); }
   static pre_t add(pre_t a, pre_t b) { return fx::add_sat_i32(a, b); }

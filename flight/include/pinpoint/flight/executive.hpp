@@ -95,6 +95,7 @@ enum StatusBit : std::uint32_t {
   kStatusHold = 1u << 17,          // output = last valid command (held)
   kStatusFallback = 1u << 18,      // output = fallback command
   kStatusSaturated = 1u << 19,     // the command was clamped / norm-limited
+  kStatusEstimate = 1u << 20,      // StepOutput::estimate is this step's state read-out
 };
 inline constexpr int kFaultBitCount = 16;
 inline constexpr std::uint32_t kFaultMask = (1u << kFaultBitCount) - 1u;
@@ -112,6 +113,10 @@ struct Telemetry {
 struct StepOutput {
   float thrust_n[3];     // target frame, N, ||T|| <= Tmax
   std::uint32_t status;  // StatusBit
+  // The network's own estimate of its position and velocity (policy.hpp), telemetry that
+  // never commands: set with kStatusEstimate when the network ran this step and the blob
+  // carries a fitted read-out; zeros otherwise.
+  StateEstimate estimate;
 };
 
 struct ExecutiveState {

@@ -40,6 +40,8 @@ struct PolicyScratch {
   act_t f2[kFc2];
   typename A::pre_t gates[gru_scratch_size<Gru>()];
   typename A::pre_t out[kActions];
+  act_t e1[kEstimateHidden];
+  typename A::pre_t est[kEstimateOutputs];
   typename A::act_t vec_in[kVectorInputs];
   typename A::acc_t acc[conv3x3_scratch_size<Conv1>()];
 };
@@ -78,6 +80,8 @@ void policy_clear_scratch(PolicyScratch<A>& s) {
   fill_zero<act_t>(s.f1);
   fill_zero<act_t>(s.f2);
   fill_zero<act_t>(s.vec_in);
+  fill_zero<act_t>(s.e1);
+  fill_zero<pre_t>(s.est);
   fill_zero<pre_t>(s.gates);
   fill_zero<pre_t>(s.out);
   fill_zero<acc_t>(s.acc);
@@ -231,5 +235,28 @@ void policy_step(const typename A::Blob& w, const float* pixels, float altitude_
     action[i] = A::pre_to_float(s.out[i]);
   }
 }
+
+// The state read-out (weight format 5): the network's own estimate of its position and
+// velocity, est2(tanh(est1 h)) of the GRU state the last policy_step left, scaled to
+// r [m] and v [m/s] in the target frame. Telemetry for a monitor; it never commands, and
+// the command does not depend on it (a blob without a fitted read-out, estimate = 0,
+// gives zeros).
+struct StateEstimate {
+  float r_m[3];
+  float v_mps[3];
+};
+template <class A>
+StateEstimate policy_estimate(const typename A::Blob& w, const PolicyState<A>& state,
+                              PolicyScratch<A>& s) {
+  fc_tanh<Est1, A>(w.est1, in_frac::kHidden, state.h, s.e1);
+  fc_pre<Est2, A>(w.est2, in_frac::kHidden, s.e1, s.est);
+  StateEstimate e{};
+  for (int i = 0; i < 3; ++i) {
+    e.r_m[i] = A::pre_to_float(s.est[i]) * kEstimatePosScaleM;
+    e.v_mps[i] = A::pre_to_float(s.est[3 + i]) * kEstimateVelScaleMps;
+  }
+  return e;
+}
+static_assert(kEstimateOutputs == 6, "policy_estimate reads r (3) then v (3)");
 
 }  // namespace pinpoint::flight

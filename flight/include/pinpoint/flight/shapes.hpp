@@ -88,6 +88,16 @@ using Fc1 = FcShape<kGruHidden, kFc1>;
 using Fc2 = FcShape<kFc1, kFc2>;
 using Fc3 = FcShape<kFc2, kActions>;
 
+// The state read-out (weight format 5; telemetry that never commands, docs/icd.md "State
+// estimate"): GRU state -> est1 (tanh) -> est2 (linear) = the network's estimate of its
+// position r / kEstimatePosScaleM and velocity v / kEstimateVelScaleMps (policy.hpp).
+inline constexpr int kEstimateHidden = 32;
+inline constexpr int kEstimateOutputs = 6;
+using Est1 = FcShape<kGruHidden, kEstimateHidden>;
+using Est2 = FcShape<kEstimateHidden, kEstimateOutputs>;
+inline constexpr float kEstimatePosScaleM = 1000.0f;
+inline constexpr float kEstimateVelScaleMps = 50.0f;
+
 // The shape signature a weight header carries and the module compares (static_assert in
 // the header, run-time check in init()).
 struct ShapeSignature {

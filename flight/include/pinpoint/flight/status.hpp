@@ -16,6 +16,7 @@ enum class InitStatus : std::uint32_t {
   kBlobNonFinite = 6,
   kBlobHash = 7,
   kConfig = 8,
+  kBlobEstimate = 9,
 };
 
 constexpr const char* to_string(InitStatus s) {
@@ -38,6 +39,8 @@ constexpr const char* to_string(InitStatus s) {
       return "content hash mismatch (corrupted or edited)";
     case InitStatus::kConfig:
       return "invalid flight configuration";
+    case InitStatus::kBlobEstimate:
+      return "state read-out flag neither 0 nor 1";
   }
   return "unknown init status";
 }

@@ -4,7 +4,8 @@
 // Layout (docs/icd.md, "Weight blob"): a fixed-size aggregate, all arrays flat and
 // row-major, in this declaration order (which is also the order of the content hash and
 // of the generated header's initialisers):
-//   format_version, arithmetic, shape, norm,
+//   format_version, arithmetic, shape, norm, estimate (1: est1/est2 hold a fitted state
+//                                read-out, 0: none, zeros),
 //   conv1, conv2, conv3, conv4   weight [out][in][ky][kx], bias [out]
 //   vec                          weight [16][8] (in: altitude, vertical velocity, previous
 //                                command / Tmax x, y, z, sun direction x, y, z), bias [16]
@@ -13,6 +14,7 @@
 //                                 columns 128..143 = vector features)
 //   gru_hh                       W_hh [3*73][73] rows [r; z; n], b_hh [3*73]
 //   fc1 [30][73], fc2 [30][30], fc3 [3][30] (weight [out][in], bias [out])
+//   est1 [32][73], est2 [6][32]  the state read-out (telemetry; policy.hpp)
 //   content_hash                 FNV-1a 64 of every field above, little-endian bytes
 // Float blobs carry zero exponents; fixed blobs (int16 weights, int32 biases) carry one
 // power-of-two exponent per tensor: value = integer * 2^-frac.
@@ -28,12 +30,12 @@
 
 namespace pinpoint::flight {
 
-// 4: the vector branch takes the context too (8 inputs: altitude, vertical velocity, the
+// 5: the state read-out (estimate, est1, est2); 4: the vector branch takes the context too (8 inputs: altitude, vertical velocity, the
 // previous command / Tmax, the sun direction; policy.hpp); 3: Normalisation carries the
 // per-frame image normalisation (frame_norm); 2: network
 // inputs in Q4.11 (1: Q3.12). A blob of another version would compute something else,
 // so init() refuses it.
-inline constexpr std::uint32_t kWeightFormatVersion = 4;
+inline constexpr std::uint32_t kWeightFormatVersion = 5;
 
 // Per-frame image normalisation, before the offsets and scales below.
 enum class FrameNorm : std::uint32_t {
@@ -82,6 +84,7 @@ struct WeightBlob {
   std::uint32_t arithmetic;
   ShapeSignature shape;
   Normalisation norm;
+  std::uint32_t estimate;  // 1: est1/est2 hold a fitted state read-out; 0: none
   LayerOf<Conv1, W, B> conv1;
   LayerOf<Conv2, W, B> conv2;
   LayerOf<Conv3, W, B> conv3;
@@ -92,6 +95,8 @@ struct WeightBlob {
   LayerOf<Fc1, W, B> fc1;
   LayerOf<Fc2, W, B> fc2;
   LayerOf<Fc3, W, B> fc3;
+  LayerOf<Est1, W, B> est1;
+  LayerOf<Est2, W, B> est2;
   std::uint64_t content_hash;
 };
 
@@ -105,7 +110,7 @@ inline constexpr int kVec = fx::kInputFrac;
 inline constexpr int kHidden = fx::kActFrac;  // every other layer reads tanh outputs / h
 }  // namespace in_frac
 
-// Calls f(name, layer, input_frac) for the ten layers, in declaration order.
+// Calls f(name, layer, input_frac) for the twelve layers, in declaration order.
 template <class Blob, class F>
 constexpr void for_each_layer(Blob& b, F&& f) {
   f("conv1", b.conv1, in_frac::kConv1);
@@ -118,14 +123,17 @@ constexpr void for_each_layer(Blob& b, F&& f) {
   f("fc1", b.fc1, in_frac::kHidden);
   f("fc2", b.fc2, in_frac::kHidden);
   f("fc3", b.fc3, in_frac::kHidden);
+  f("est1", b.est1, in_frac::kHidden);
+  f("est2", b.est2, in_frac::kHidden);
 }
 
 inline constexpr int kWeightCount = Conv1::kWeights + Conv2::kWeights + Conv3::kWeights +
                                     Conv4::kWeights + VecFc::kWeights + Gru::kWeightsIh +
-                                    Gru::kWeightsHh + Fc1::kWeights + Fc2::kWeights + Fc3::kWeights;
-inline constexpr int kBiasCount = Conv1::kBiases + Conv2::kBiases + Conv3::kBiases +
-                                  Conv4::kBiases + VecFc::kBiases + 2 * Gru::kBiases +
-                                  Fc1::kBiases + Fc2::kBiases + Fc3::kBiases;
+                                    Gru::kWeightsHh + Fc1::kWeights + Fc2::kWeights +
+                                    Fc3::kWeights + Est1::kWeights + Est2::kWeights;
+inline constexpr int kBiasCount =
+    Conv1::kBiases + Conv2::kBiases + Conv3::kBiases + Conv4::kBiases + VecFc::kBiases +
+    2 * Gru::kBiases + Fc1::kBiases + Fc2::kBiases + Fc3::kBiases + Est1::kBiases + Est2::kBiases;
 
 // Flash budget (spec §11.1, docs/icd.md §8): int16 weights <= 128 KiB.
 inline constexpr std::size_t kFlashBudgetBytes = std::size_t{128} * 1024;
@@ -185,6 +193,7 @@ std::uint64_t blob_hash(const Blob& b) {
     h.add(v);
   }
   h.add(b.norm.frame_norm);
+  h.add(b.estimate);
   for_each_layer(b, [&h](const char*, const auto& layer, int) {
     for (int i = 0; i < layer.kWeights; ++i) {
       h.add(layer.weight[i]);
@@ -231,6 +240,9 @@ InitStatus validate_blob(const Blob& b) {
       (n.frame_norm != static_cast<std::uint32_t>(FrameNorm::kNone) &&
        n.frame_norm != static_cast<std::uint32_t>(FrameNorm::kStandardise))) {
     return InitStatus::kBlobNormalisation;
+  }
+  if (b.estimate > 1u) {
+    return InitStatus::kBlobEstimate;
   }
   InitStatus err = InitStatus::kOk;
   for_each_layer(b, [&err](const char*, const auto& layer, int input_frac) {
@@ -279,6 +291,7 @@ inline void quantise_blob(const WeightBlobF32& in, WeightBlobQ15& out) {
   out.arithmetic = static_cast<std::uint32_t>(Arithmetic::kQ15);
   out.shape = in.shape;
   out.norm = in.norm;
+  out.estimate = in.estimate;
   auto quantise_layer = [](const auto& src, auto& dst, int input_frac) {
     double max_w = 0.0;
     for (int i = 0; i < src.kWeights; ++i) {
@@ -316,6 +329,8 @@ inline void quantise_blob(const WeightBlobF32& in, WeightBlobQ15& out) {
   quantise_layer(in.fc1, out.fc1, in_frac::kHidden);
   quantise_layer(in.fc2, out.fc2, in_frac::kHidden);
   quantise_layer(in.fc3, out.fc3, in_frac::kHidden);
+  quantise_layer(in.est1, out.est1, in_frac::kHidden);
+  quantise_layer(in.est2, out.est2, in_frac::kHidden);
   out.content_hash = blob_hash(out);
 }
 
