@@ -203,6 +203,25 @@ InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename
 
 namespace {
 
+// The state read-out of the state this step left, into `out` with kStatusEstimate, when
+// the blob carries one and it is finite (a weight flipped in memory can make it NaN
+// before the scrub sees the flip; the command's own check is kFaultNumeric).
+template <class A>
+void attach_estimate(FlightGuidance<A>& g, StepOutput& out) {
+  if (g.weights->estimate != 1u) {
+    return;
+  }
+  const StateEstimate e = policy_estimate<A>(*g.weights, g.policy, g.scratch);
+  bool finite = true;
+  for (int i = 0; i < 3; ++i) {
+    finite = finite && finite_f32(e.r_m[i]) && finite_f32(e.v_mps[i]);
+  }
+  if (finite) {
+    out.estimate = e;
+    out.status |= kStatusEstimate;
+  }
+}
+
 template <class A>
 StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
                         const FlightAltimeterSample& altimeter, TimeUs t_us) {
@@ -254,19 +273,7 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
     out.status |= kStatusSaturated;
     ++g.telemetry.saturations;
   }
-  if (g.weights->estimate == 1u) {
-    // Flagged only when finite (a weight flipped in memory can make it NaN before the
-    // scrub sees the flip); the command's own check is kFaultNumeric above.
-    const StateEstimate e = policy_estimate<A>(*g.weights, g.policy, g.scratch);
-    bool finite = true;
-    for (int i = 0; i < 3; ++i) {
-      finite = finite && finite_f32(e.r_m[i]) && finite_f32(e.v_mps[i]);
-    }
-    if (finite) {
-      out.estimate = e;
-      out.status |= kStatusEstimate;
-    }
-  }
+  attach_estimate(g, out);
   g.telemetry.consecutive_faulted = 0;
   g.exec.has_valid_command = true;
   for (int i = 0; i < 3; ++i) {
