@@ -86,7 +86,7 @@ nn::Mlp<float> fit_readout(const ReadoutData& d, const ReadoutFitConfig& c,
                            const std::function<void(int, double)>& progress) {
   if (d.size() == 0) throw InputError("readout: no samples to fit");
   nn::Mlp<float> mlp({fl::kGruHidden, fl::kEstimateHidden, fl::kEstimateOutputs}, "readout");
-  Rng rng(derive_seed(c.seed, 0x696e6974ULL));
+  Rng rng(derive_seed(c.seed, kInitStream));
   nn::init_mlp(mlp, rng, 1.0, 0.1);
   nn::ParamList<float> ps;
   mlp.collect(ps);
@@ -120,8 +120,9 @@ AuxBands readout_bands(nn::Mlp<float>& mlp, const ReadoutData& d) {
     const nn::Mat<float>& out = mlp.forward(x);
     double pe = 0.0, ve = 0.0;
     for (int i = 0; i < 3; ++i) {
-      const double dp = (out(i, 0) - d.y[static_cast<std::size_t>(s * 6 + i)]) * ppo::kAuxPosScaleM;
-      const double dv = (out(3 + i, 0) - d.y[static_cast<std::size_t>(s * 6 + 3 + i)]) * ppo::kAuxVelScaleMps;
+      const double dp = (out(i, 0) - d.y[static_cast<std::size_t>(s * fl::kEstimateOutputs + i)]) * ppo::kAuxPosScaleM;
+      const double dv =
+          (out(3 + i, 0) - d.y[static_cast<std::size_t>(s * fl::kEstimateOutputs + 3 + i)]) * ppo::kAuxVelScaleMps;
       pe += dp * dp;
       ve += dv * dv;
     }
