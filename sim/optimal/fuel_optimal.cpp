@@ -131,7 +131,17 @@ class DescentLp {
     add_row(GLP_UP, 0.0, 0.0, {{n, tan_g_ * dx}, {n + 1, tan_g_ * dy}, {n + 2, -1.0}});
   }
 
+  // The rows' order is the simplex's order: keep it (the same optimum, bit for bit).
   void build() {
+    set_bounds_and_objective();
+    add_dynamics_rows();
+    add_terminal_rows();
+    reserve_linearised_rows();
+    add_start_cuts();
+    add_warm_cuts();
+  }
+
+  void set_bounds_and_objective() {
     const int N = L_.N;
     glp_set_obj_dir(lp_, GLP_MAX);
     glp_add_cols(lp_, L_.vars());
@@ -155,7 +165,10 @@ class DescentLp {
       glp_set_obj_coef(lp_, col(L_.slack(j)), -kMissWeight);
     }
     glp_set_obj_coef(lp_, col(L_.node(N) + 6), 1.0);
+  }
 
+  void add_dynamics_rows() {
+    const int N = L_.N;
     const double h = h_, h2 = 0.5 * h_ * h_;
     const double alpha = 1.0 / p_.exhaust_velocity_mps;
     const Vec3& g = p_.gravity_mps2;
@@ -169,12 +182,20 @@ class DescentLp {
       }
       add_row(GLP_FX, 0.0, 0.0, {{b + 6, 1.0}, {a + 6, -1.0}, {u + 3, alpha * h}});  // z' = -alpha sigma
     }
+  }
+
+  void add_terminal_rows() {
+    const int N = L_.N;
     double target[6];
     for (int i = 0; i < 3; ++i) target[i] = p_.rf_m[i], target[3 + i] = p_.vf_mps[i];
     for (int j = 0; j < 6; ++j) {  // |x_N - target| <= e
       add_row(GLP_UP, 0.0, target[j], {{L_.node(N) + j, 1.0}, {L_.slack(j), -1.0}});
       add_row(GLP_LO, target[j], 0.0, {{L_.node(N) + j, 1.0}, {L_.slack(j), 1.0}});
     }
+  }
+
+  void reserve_linearised_rows() {
+    const int N = L_.N;
     // Thrust-bound rows; their coefficients are set per linearisation (set_thrust_rows).
     for (int k = 0; k < N; ++k) thrust_rows_.push_back(glp_add_rows(lp_, 1));
     for (size_t c = 0; c < capped_.size(); ++c) {
@@ -183,6 +204,10 @@ class DescentLp {
     if (p_.tmin_n > 0.0) {
       for (int k = 0; k < N; ++k) tmin_rows_.push_back(glp_add_rows(lp_, 1));
     }
+  }
+
+  void add_start_cuts() {
+    const int N = L_.N;
     // Starting cuts: kStartDirections directions spread evenly over the sphere (a
     // Fibonacci lattice, the axes' neighbourhoods included) for the thrust, eight for the
     // glide slope.
@@ -199,6 +224,11 @@ class DescentLp {
         for (int s = 0; s < 8; ++s) glide_cut(k, std::cos(s * M_PI / 4), std::sin(s * M_PI / 4));
       }
     }
+  }
+
+  // Cuts at the warm start's own thrust and position directions (the previous solve).
+  void add_warm_cuts() {
+    const int N = L_.N;
     if (warm_ != nullptr && static_cast<int>(warm_->size()) == L_.vars()) {
       for (int k = 0; k < N; ++k) {
         const double* u = warm_->data() + L_.ctrl(k);
@@ -324,6 +354,34 @@ Vec3 OptimalTrajectory::thrust_n(int k, double exhaust_velocity_mps) const {
 
 namespace {
 
+// The trajectory, its fuel and its miss from the LP's solution vector x.
+void unpack_solution(const DescentProblem& p, const Layout& L, const std::vector<double>& x, OptimalTrajectory& t) {
+  const int nodes = L.N;
+  for (int k = 0; k <= nodes; ++k) {
+    const double* a = x.data() + L.node(k);
+    t.r_m.emplace_back(a[0], a[1], a[2]);
+    t.v_mps.emplace_back(a[3], a[4], a[5]);
+    t.m_kg.push_back(std::exp(a[6]));
+  }
+  for (int k = 0; k < nodes; ++k) {
+    const double* u = x.data() + L.ctrl(k);
+    t.accel_mps2.emplace_back(u[0], u[1], u[2]);
+    t.sigma_mps2.push_back(u[3]);
+  }
+  t.fuel_kg = p.m0_kg - t.m_kg.back();
+  t.miss_pos_m = (t.r_m.back() - p.rf_m).norm();
+  t.miss_vel_mps = (t.v_mps.back() - p.vf_mps).norm();
+  t.objective = -std::log(t.m_kg.back()) +
+                kMissWeight * ((t.r_m.back() - p.rf_m).lpNorm<1>() + (t.v_mps.back() - p.vf_mps).lpNorm<1>());
+  if (t.miss_pos_m > kReachedM || t.miss_vel_mps > kReachedM) {
+    t.status = OptimalStatus::kInfeasible;
+    t.message = "no feasible descent in " + format_fixed(t.tf_s, 2) + " s: the closest misses the target by " +
+                format_fixed(t.miss_pos_m, 3) + " m and " + format_fixed(t.miss_vel_mps, 3) + " m/s";
+  } else {
+    t.status = OptimalStatus::kOptimal;
+  }
+}
+
 // solve_fixed_time with the cut directions seeded from *warm (a solution with the same
 // intervals) and the solution left in *warm.
 OptimalTrajectory solve_fixed(const DescentProblem& p, double tf_s, int nodes, const OptimalOptions& o,
@@ -363,29 +421,7 @@ OptimalTrajectory solve_fixed(const DescentProblem& p, double tf_s, int nodes, c
     }
   }
   if (warm != nullptr) *warm = x;
-  for (int k = 0; k <= nodes; ++k) {
-    const double* a = x.data() + L.node(k);
-    t.r_m.emplace_back(a[0], a[1], a[2]);
-    t.v_mps.emplace_back(a[3], a[4], a[5]);
-    t.m_kg.push_back(std::exp(a[6]));
-  }
-  for (int k = 0; k < nodes; ++k) {
-    const double* u = x.data() + L.ctrl(k);
-    t.accel_mps2.emplace_back(u[0], u[1], u[2]);
-    t.sigma_mps2.push_back(u[3]);
-  }
-  t.fuel_kg = p.m0_kg - t.m_kg.back();
-  t.miss_pos_m = (t.r_m.back() - p.rf_m).norm();
-  t.miss_vel_mps = (t.v_mps.back() - p.vf_mps).norm();
-  t.objective = -std::log(t.m_kg.back()) +
-                kMissWeight * ((t.r_m.back() - p.rf_m).lpNorm<1>() + (t.v_mps.back() - p.vf_mps).lpNorm<1>());
-  if (t.miss_pos_m > kReachedM || t.miss_vel_mps > kReachedM) {
-    t.status = OptimalStatus::kInfeasible;
-    t.message = "no feasible descent in " + format_fixed(tf_s, 2) + " s: the closest misses the target by " +
-                format_fixed(t.miss_pos_m, 3) + " m and " + format_fixed(t.miss_vel_mps, 3) + " m/s";
-  } else {
-    t.status = OptimalStatus::kOptimal;
-  }
+  unpack_solution(p, L, x, t);
   return t;
 }
 
