@@ -32,6 +32,67 @@ Fix no_fix(const char* reason, int level, double res) {
 }
 }  // namespace
 
+namespace {
+// The map bilinearly interpolated at the fractional offset (fx, fy) of placement (ox, oy),
+// one pixel of border: its central differences are the interpolated gradients
+// (interpolation is linear), so each pixel costs one interpolation instead of five.
+void interpolate_patch(const cv::Mat& search, int ox, int oy, double fx, double fy, int tm,
+                       std::vector<double>& patch) {
+  const double w00 = (1 - fx) * (1 - fy), w01 = fx * (1 - fy), w10 = (1 - fx) * fy, w11 = fx * fy;
+  const int ps = tm + 2;
+  patch.resize(static_cast<size_t>(ps) * ps);
+  for (int j = 0; j < ps; ++j) {
+    const float* q0 = search.ptr<float>(oy + j - 1) + ox - 1;
+    const float* q1 = search.ptr<float>(oy + j) + ox - 1;
+    double* out = patch.data() + static_cast<size_t>(j) * ps;
+    for (int i = 0; i < ps; ++i) out[i] = w00 * q0[i] + w01 * q0[i + 1] + w10 * q1[i] + w11 * q1[i + 1];
+  }
+}
+
+// One Gauss-Newton step: the model t = alpha (m + g . d) + beta is linear in
+// (alpha, alpha d, beta), so the 4 x 4 normal equations of [m, gx, gy, 1] give d.
+// False when the system is singular or the gain vanishes.
+bool gauss_newton_step(const cv::Mat& templ, const std::vector<double>& patch, double& ddx, double& ddy) {
+  const int tm = templ.rows, ps = tm + 2;
+  double sm = 0, smm = 0, sgx = 0, sgy = 0, sxx = 0, sxy = 0, syy = 0, stm = 0, stgx = 0, stgy = 0, smgx = 0, smgy = 0,
+         st = 0;
+  for (int v = 0; v < tm; ++v) {
+    const float* t = templ.ptr<float>(v);
+    const double* pm = patch.data() + static_cast<size_t>(v) * ps + 1;
+    const double* p0 = pm + ps;
+    const double* p1 = p0 + ps;
+    for (int u = 0; u < tm; ++u) {
+      const double m = p0[u];
+      const double gx = 0.5 * (p0[u + 1] - p0[u - 1]);
+      const double gy = 0.5 * (p1[u] - pm[u]);
+      const double tv = t[u];
+      sm += m;
+      smm += m * m;
+      sgx += gx;
+      sgy += gy;
+      sxx += gx * gx;
+      sxy += gx * gy;
+      syy += gy * gy;
+      st += tv;
+      stm += tv * m;
+      stgx += tv * gx;
+      stgy += tv * gy;
+      smgx += m * gx;
+      smgy += m * gy;
+    }
+  }
+  const double np = static_cast<double>(tm) * tm;
+  Eigen::Matrix4d A;
+  A << smm, smgx, smgy, sm, smgx, sxx, sxy, sgx, smgy, sxy, syy, sgy, sm, sgx, sgy, np;
+  const Eigen::Vector4d b(stm, stgx, stgy, st);
+  const Eigen::Vector4d sol = A.ldlt().solve(b);
+  if (!sol.allFinite() || !(std::abs(sol(0)) > 1e-9)) return false;
+  ddx = sol(1) / sol(0);
+  ddy = sol(2) / sol(0);
+  return true;
+}
+}  // namespace
+
 // Gauss-Newton (Lucas-Kanade) refinement of the placement (ix + dx, iy + dy) of the
 // template in `search`, with gain and offset free (the NCC's invariances): the parabola
 // through the correlation's neighbours is biased towards whole pixels ("pixel
@@ -46,57 +107,10 @@ void Localiser::refine(const cv::Mat& search, int ix, int iy, double& dx, double
   double px = dx, py = dy;
   for (int it = 0; it < kRefineIterations; ++it) {
     const int ox = ix + static_cast<int>(std::floor(px)), oy = iy + static_cast<int>(std::floor(py));
-    const double fx = px - std::floor(px), fy = py - std::floor(py);
     if (ox < 1 || oy < 1 || ox + tm + 1 >= search.cols || oy + tm + 1 >= search.rows) return;
-    const double w00 = (1 - fx) * (1 - fy), w01 = fx * (1 - fy), w10 = (1 - fx) * fy, w11 = fx * fy;
-    // The map bilinearly interpolated at the fractional offset, one pixel of border: its
-    // central differences are the interpolated gradients (interpolation is linear), so
-    // each pixel costs one interpolation instead of five.
-    const int ps = tm + 2;
-    patch_.resize(static_cast<size_t>(ps) * ps);
-    for (int j = 0; j < ps; ++j) {
-      const float* q0 = search.ptr<float>(oy + j - 1) + ox - 1;
-      const float* q1 = search.ptr<float>(oy + j) + ox - 1;
-      double* out = patch_.data() + static_cast<size_t>(j) * ps;
-      for (int i = 0; i < ps; ++i) out[i] = w00 * q0[i] + w01 * q0[i + 1] + w10 * q1[i] + w11 * q1[i + 1];
-    }
-    // Sums for the least squares of t~ = M~ + g~ . d: first the map's moments.
-    double sm = 0, smm = 0, sgx = 0, sgy = 0, sxx = 0, sxy = 0, syy = 0, stm = 0, stgx = 0, stgy = 0, smgx = 0,
-           smgy = 0, st = 0;
-    for (int v = 0; v < tm; ++v) {
-      const float* t = templ_.ptr<float>(v);
-      const double* pm = patch_.data() + static_cast<size_t>(v) * ps + 1;
-      const double* p0 = pm + ps;
-      const double* p1 = p0 + ps;
-      for (int u = 0; u < tm; ++u) {
-        const double m = p0[u];
-        const double gx = 0.5 * (p0[u + 1] - p0[u - 1]);
-        const double gy = 0.5 * (p1[u] - pm[u]);
-        const double tv = t[u];
-        sm += m;
-        smm += m * m;
-        sgx += gx;
-        sgy += gy;
-        sxx += gx * gx;
-        sxy += gx * gy;
-        syy += gy * gy;
-        st += tv;
-        stm += tv * m;
-        stgx += tv * gx;
-        stgy += tv * gy;
-        smgx += m * gx;
-        smgy += m * gy;
-      }
-    }
-    // Model t = alpha (m + g . d) + beta; linear in (alpha, alpha d, beta): solve the
-    // 4 x 4 normal equations of [m, gx, gy, 1].
-    const double np = static_cast<double>(tm) * tm;
-    Eigen::Matrix4d A;
-    A << smm, smgx, smgy, sm, smgx, sxx, sxy, sgx, smgy, sxy, syy, sgy, sm, sgx, sgy, np;
-    const Eigen::Vector4d b(stm, stgx, stgy, st);
-    const Eigen::Vector4d sol = A.ldlt().solve(b);
-    if (!sol.allFinite() || !(std::abs(sol(0)) > 1e-9)) return;
-    const double ddx = sol(1) / sol(0), ddy = sol(2) / sol(0);
+    interpolate_patch(search, ox, oy, px - std::floor(px), py - std::floor(py), tm, patch_);
+    double ddx = 0.0, ddy = 0.0;
+    if (!gauss_newton_step(templ_, patch_, ddx, ddy)) return;
     px += ddx;
     py += ddy;
     if (std::abs(px) > 1.0 || std::abs(py) > 1.0) return;
