@@ -178,9 +178,12 @@ std::string serialise_checkpoint(const Checkpoint& ck) {
   return bytes;
 }
 
-Checkpoint parse_checkpoint(const std::string& file, const std::string& source) {
-  const bool summed = has_trailer(file);
-  if (summed) {
+namespace {
+// The payload of a checkpoint file: without its checksum trailer, after checking the sum.
+// A file without the trailer is either from a build before checksums or one whose trailer
+// was cut off: nothing tells them apart, so it is read only when asked for.
+std::string verified_payload(const std::string& file, const std::string& source) {
+  if (has_trailer(file)) {
     std::uint64_t stored = 0;
     for (int i = 0; i < 8; ++i) {
       stored |= static_cast<std::uint64_t>(static_cast<unsigned char>(file[file.size() - 8 + i])) << (8 * i);
@@ -190,21 +193,33 @@ Checkpoint parse_checkpoint(const std::string& file, const std::string& source) 
       throw InputError(source + ": checkpoint checksum mismatch (stored " + hex64(stored) + ", computed " +
                        hex64(computed) + "): the file is corrupt or was edited; refused");
     }
+    return file.substr(0, file.size() - kTrailerBytes);
   }
-  // A file without the trailer is either from a build before checksums or one whose
-  // trailer was cut off: nothing tells them apart, so it is read only when asked for.
-  if (!summed) {
-    const char* allow = std::getenv("PINPOINT_UNVERIFIED_CHECKPOINTS");
-    if (allow == nullptr || std::string(allow) != "1") {
-      throw InputError(source +
-                       ": checkpoint without a checksum trailer (cut off, or written before checksums): "
-                       "refused; to read it unverified anyway, set PINPOINT_UNVERIFIED_CHECKPOINTS=1");
-    }
-    std::fprintf(stderr,
-                 "%s: note: checkpoint without a checksum, read unverified (PINPOINT_UNVERIFIED_CHECKPOINTS=1)\n",
-                 source.c_str());
+  const char* allow = std::getenv("PINPOINT_UNVERIFIED_CHECKPOINTS");
+  if (allow == nullptr || std::string(allow) != "1") {
+    throw InputError(source +
+                     ": checkpoint without a checksum trailer (cut off, or written before checksums): "
+                     "refused; to read it unverified anyway, set PINPOINT_UNVERIFIED_CHECKPOINTS=1");
   }
-  const std::string bytes = summed ? file.substr(0, file.size() - kTrailerBytes) : file;
+  std::fprintf(stderr, "%s: note: checkpoint without a checksum, read unverified (PINPOINT_UNVERIFIED_CHECKPOINTS=1)\n",
+               source.c_str());
+  return file;
+}
+
+void check_checkpoint_finite(const Checkpoint& ck, const std::string& source) {
+  check_finite(ck.params, "parameter", source);
+  check_finite(ck.readout, "state read-out parameter", source);
+  check_finite(ck.adam_m, "Adam first moment", source);
+  check_finite(ck.adam_v, "Adam second moment", source);
+  for (const auto* st : {&ck.image_stats, &ck.vec_stats, &ck.state_stats, &ck.critic_stats}) {
+    check_finite(*st, "input statistic", source);
+  }
+  check_finite(std::vector<double>{ck.clip, ck.wall_s}, "scalar (clip, wall time)", source);
+}
+}  // namespace
+
+Checkpoint parse_checkpoint(const std::string& file, const std::string& source) {
+  const std::string bytes = verified_payload(file, source);
   ByteReader r(bytes, source);
   if (bytes.size() < 8 || r.str() != kMagic) throw InputError(source + ": not a pinpoint training checkpoint");
   const std::uint64_t version = r.u64();
@@ -233,14 +248,7 @@ Checkpoint parse_checkpoint(const std::string& file, const std::string& source) 
   ck.critic_stats = r.f64s();
   if (version >= 2) ck.readout = r.f32s();
   if (!r.at_end()) throw InputError(source + ": trailing bytes after the checkpoint (corrupt checksum trailer?)");
-  check_finite(ck.params, "parameter", source);
-  check_finite(ck.readout, "state read-out parameter", source);
-  check_finite(ck.adam_m, "Adam first moment", source);
-  check_finite(ck.adam_v, "Adam second moment", source);
-  for (const auto* st : {&ck.image_stats, &ck.vec_stats, &ck.state_stats, &ck.critic_stats}) {
-    check_finite(*st, "input statistic", source);
-  }
-  check_finite(std::vector<double>{ck.clip, ck.wall_s}, "scalar (clip, wall time)", source);
+  check_checkpoint_finite(ck, source);
   return ck;
 }
 

@@ -260,6 +260,19 @@ void end_episode(Collector::Worker& w, const Environment& env, FillCritic& fill_
   out.episodes.push_back(o);
 }
 
+// The teacher's command at obs in units of Tmax: DAgger's label.
+void teacher_label(Guidance& teacher, const Observation& obs, float tmax, float* label) {
+  const Vec3 t = teacher.command_n(obs);
+  for (int i = 0; i < 3; ++i) label[i] = static_cast<float>(t[i] / tmax);
+}
+
+// The thrust of the worker's chosen action. An episode that flies past the terrain edge
+// is ended by the environment itself (violation off_terrain), like any other termination.
+Vec3 worker_thrust_n(const Collector::Worker& w, float tmax) {
+  const float act[3] = {w.a(0, 0), w.a(1, 0), w.a(2, 0)};
+  return action_thrust_n(act, tmax);
+}
+
 template <class Policy>
 void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode mode, const FrozenNormalisation& fz,
                  std::uint64_t base, std::int64_t g, const CollectOptions& opt, double reward_scale, Collection& out,
@@ -292,10 +305,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
   float aux_t[ppo::kAuxTargets];
   while (!env.done()) {
     raw_policy_inputs(*obs, mode, fi, st);
-    if (teacher != nullptr) {
-      const Vec3 t = teacher->command_n(*obs);
-      for (int i = 0; i < 3; ++i) label[i] = static_cast<float>(t[i] / tmax);
-    }
+    if (teacher != nullptr) teacher_label(*teacher, *obs, tmax, label);
     aux_targets(*obs, sc, aux_t);
     const auto t0 = Clock::now();
     fill_critic(*obs, cr);
@@ -311,10 +321,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     keep_raw_inputs(mode, fz, fi, st, out);
     out.raw_critic.insert(out.raw_critic.end(), cr, cr + C);
 
-    const float act[3] = {w.a(0, 0), w.a(1, 0), w.a(2, 0)};
-    // An episode that flies past the terrain edge is ended by the environment itself
-    // (violation off_terrain), like any other termination.
-    const Vec3 thrust = action_thrust_n(act, tmax);
+    const Vec3 thrust = worker_thrust_n(w, tmax);
     prev.remember(thrust);
     const StepResult res = env.step(thrust);
     const double r_term = res.info.reward_terms.terminal;
