@@ -61,8 +61,7 @@ class LoggedTrn final : public Guidance, public NavigatingGuidance {
   std::vector<nav::NavStep> steps_;
 };
 
-void run_nav_profile(const NavProfileOptions& o) {
-  const Config base = load_run_config(o.config);
+void check_nav_profile_options(const NavProfileOptions& o, const Config& base) {
   if (o.episodes <= 0) throw InputError("--episodes: must be positive, got " + std::to_string(o.episodes));
   // Bands of at least 1 m and at most 10 km: a tiny band made billions of bins (a size
   // that overflowed), a huge one a loop that never ended.
@@ -73,6 +72,55 @@ void run_nav_profile(const NavProfileOptions& o) {
     if (n < 4 || n > 512) throw InputError("--sizes: frame sizes must be in [4, 512], got " + std::to_string(n));
   }
   if (!base.camera.enabled) throw InputError("nav-profile: needs camera frames, but camera.enabled = false");
+}
+
+// The landing table's row for frames of n x n pixels: outcome and navigation error means.
+std::string landing_row(int n, const std::vector<EpisodeRecord>& records) {
+  double pos = 0, vel = 0, npos = 0, nvel = 0;
+  size_t crossed = 0;
+  for (const EpisodeRecord& r : records) {
+    pos += r.pos_err_m / records.size();
+    vel += r.vel_err_mps / records.size();
+    npos += r.nav_pos_err_m / records.size();
+    nvel += r.nav_vel_err_mps / records.size();
+    crossed += r.crossed ? 1 : 0;
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "| %d px | %.2f | %.3f | %.2f | %.3f | %zu/%zu |\n", n, pos, vel, npos, nvel, crossed,
+                records.size());
+  return buf;
+}
+
+// The trn-zemzev flights with frames of n x n pixels: their navigation profile, and their
+// row of the landing table appended to *landing.
+nav::NavProfile profile_frame_size(const NavProfileOptions& o, const World& world,
+                                   const std::shared_ptr<const nav::ReferenceMap>& map,
+                                   const std::vector<Scenario>& scenarios, int n, std::string* landing) {
+  auto w = std::make_shared<World>(world);  // same terrain and renderer, frames of n x n
+  w->config.camera.size = n;
+  const Config& c = w->config;
+  LoggedTrn::Logs logs;
+  std::mutex mutex;
+  ProgressLine progress("nav-profile " + std::to_string(n) + " px", "episodes");
+  BatchOptions bo;
+  bo.threads = o.threads;
+  bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
+  const auto records = run_batch(
+      scenarios, o.seed, environment_factory(w), [&]() { return std::make_unique<LoggedTrn>(map, c, &logs, &mutex); },
+      bo);
+  progress.finish();
+  nav::NavProfile p(c.target.height_above_ground_m, c.initial.r_max_m.z() + c.target.height_above_ground_m + 250.0,
+                    o.band_m, n, c.camera.sensor_mm / c.camera.focal_mm);
+  for (const auto& [id, steps] : logs) {
+    for (const nav::NavStep& s : steps) p.add(s);
+  }
+  *landing += landing_row(n, records);
+  return p;
+}
+
+void run_nav_profile(const NavProfileOptions& o) {
+  const Config base = load_run_config(o.config);
+  check_nav_profile_options(o, base);
   std::filesystem::create_directories(o.out);
   const std::shared_ptr<const World> world = make_world(base);
   std::fprintf(stderr, "%s\n", world->describe().c_str());
@@ -82,40 +130,7 @@ void run_nav_profile(const NavProfileOptions& o) {
   std::string landing =
       "| frame | pos mean [m] | vel mean [m/s] | nav pos at touchdown, mean [m] | nav vel at touchdown, mean [m/s] | "
       "crossed |\n|---|---|---|---|---|---|\n";
-  for (const int n : o.sizes) {
-    auto w = std::make_shared<World>(*world);  // same terrain and renderer, frames of n x n
-    w->config.camera.size = n;
-    const Config& c = w->config;
-    LoggedTrn::Logs logs;
-    std::mutex mutex;
-    ProgressLine progress("nav-profile " + std::to_string(n) + " px", "episodes");
-    BatchOptions bo;
-    bo.threads = o.threads;
-    bo.progress = [&progress](size_t done, size_t total) { progress.update(done, total); };
-    const auto records = run_batch(
-        scenarios, o.seed, environment_factory(w), [&]() { return std::make_unique<LoggedTrn>(map, c, &logs, &mutex); },
-        bo);
-    progress.finish();
-    nav::NavProfile p(c.target.height_above_ground_m, c.initial.r_max_m.z() + c.target.height_above_ground_m + 250.0,
-                      o.band_m, n, c.camera.sensor_mm / c.camera.focal_mm);
-    for (const auto& [id, steps] : logs) {
-      for (const nav::NavStep& s : steps) p.add(s);
-    }
-    profiles.push_back(std::move(p));
-    double pos = 0, vel = 0, npos = 0, nvel = 0;
-    size_t crossed = 0;
-    for (const EpisodeRecord& r : records) {
-      pos += r.pos_err_m / records.size();
-      vel += r.vel_err_mps / records.size();
-      npos += r.nav_pos_err_m / records.size();
-      nvel += r.nav_vel_err_mps / records.size();
-      crossed += r.crossed ? 1 : 0;
-    }
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "| %d px | %.2f | %.3f | %.2f | %.3f | %zu/%zu |\n", n, pos, vel, npos, nvel,
-                  crossed, records.size());
-    landing += buf;
-  }
+  for (const int n : o.sizes) profiles.push_back(profile_frame_size(o, *world, map, scenarios, n, &landing));
   const std::filesystem::path out(o.out);
   const std::string table = nav::nav_profile_table(profiles);
   write_file_atomic((out / "nav_profile.csv").string(), nav::nav_profile_csv(profiles));
