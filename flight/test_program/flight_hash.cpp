@@ -68,12 +68,9 @@ struct Inputs {
   bool reset_before;
 };
 
-// The input of step k (deterministic, integer-derived; floats from exact operations).
-void make_inputs(int k, Inputs& in) {
-  in.t_us = static_cast<fl::TimeUs>(k) * 200000;
-  in.frame.t_us = in.t_us - 15000;
-  in.frame_present = true;
-  in.reset_before = (k == 300);
+// The frame of step k: a blocky texture that drifts one pixel every three steps, plus
+// per-step fine noise.
+void make_pixels(int k, float* pixels) {
   const int shift = k / 3;
   for (int y = 0; y < fl::kImageSize; ++y) {
     for (int x = 0; x < fl::kImageSize; ++x) {
@@ -81,17 +78,14 @@ void make_inputs(int k, Inputs& in) {
           mix32(static_cast<std::uint32_t>(((y + shift) / 2) * 977 + ((x + shift) / 2) * 131));
       const std::uint32_t fine = mix32(static_cast<std::uint32_t>(k * 65537 + y * 16 + x));
       const std::uint32_t v = (cell >> 9) + (fine >> 12);  // < 2^23 + 2^20
-      in.frame.pixels[y * fl::kImageSize + x] =
-          static_cast<float>(v) * (1.0f / 9437184.0f);  // [0, 1)
+      pixels[y * fl::kImageSize + x] = static_cast<float>(v) * (1.0f / 9437184.0f);  // [0, 1)
     }
   }
-  // The sun drifts in azimuth over the run (exact dyadic values within [-1, 1]).
-  in.frame.sun_dir[0] = 0.5f - 0.0009765625f * static_cast<float>(k % 512);
-  in.frame.sun_dir[1] = -0.25f + 0.0009765625f * static_cast<float>(k % 256);
-  in.frame.sun_dir[2] = 0.75f;
-  in.alt.altitude_m = 3300.0f - 5.5f * static_cast<float>(k);
-  in.alt.vertical_velocity_mps = -27.5f + 0.03125f * static_cast<float>(k);
-  in.alt.valid = true;
+}
+
+// The faults injected at chosen steps: bad altimeter samples, a missing, stale, blank,
+// saturated or off-rate frame, a sun direction out of range.
+void inject_fault(int k, Inputs& in) {
   switch (k) {
     case 50: {
       std::uint32_t nan_bits = 0x7FC00000u;
@@ -130,6 +124,23 @@ void make_inputs(int k, Inputs& in) {
     default:
       break;
   }
+}
+
+// The input of step k (deterministic, integer-derived; floats from exact operations).
+void make_inputs(int k, Inputs& in) {
+  in.t_us = static_cast<fl::TimeUs>(k) * 200000;
+  in.frame.t_us = in.t_us - 15000;
+  in.frame_present = true;
+  in.reset_before = (k == 300);
+  make_pixels(k, in.frame.pixels);
+  // The sun drifts in azimuth over the run (exact dyadic values within [-1, 1]).
+  in.frame.sun_dir[0] = 0.5f - 0.0009765625f * static_cast<float>(k % 512);
+  in.frame.sun_dir[1] = -0.25f + 0.0009765625f * static_cast<float>(k % 256);
+  in.frame.sun_dir[2] = 0.75f;
+  in.alt.altitude_m = 3300.0f - 5.5f * static_cast<float>(k);
+  in.alt.vertical_velocity_mps = -27.5f + 0.03125f * static_cast<float>(k);
+  in.alt.valid = true;
+  inject_fault(k, in);
   if (k >= 400 && k < 410) {
     in.frame_present = false;  // a long outage: hold, then fallback
   }
