@@ -118,6 +118,39 @@ struct VecEnv::Batch {
   int64_t *ep = nullptr, *fep = nullptr;
   double *fpos = nullptr, *fvel = nullptr, *ffuel = nullptr, *ftf = nullptr, *frew = nullptr;
   uint32_t* fviol = nullptr;
+  // Row i's reward and thrust of step r, and when the episode ended its outcome (NaN, -1
+  // or 0 in the final_* rows of the environments still flying).
+  void step_outcome(size_t i, const StepResult& r, const EpisodeRecord& rec) {
+    rew[i] = r.reward;
+    for (int k = 0; k < 3; ++k) th[3 * i + k] = r.info.thrust_n[k];
+    const bool done = r.done;
+    const bool cut = done && python::truncated(rec);  // the free function, not the member array
+    term[i] = done && !cut;
+    trunc[i] = cut;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    fep[i] = done ? rec.scenario.id : -1;
+    fpos[i] = done ? rec.pos_err_m : nan;
+    fvel[i] = done ? rec.vel_err_mps : nan;
+    ffuel[i] = done ? rec.fuel_kg : nan;
+    ftf[i] = done ? rec.tf_s : nan;
+    frew[i] = done ? rec.total_reward : nan;
+    fsucc[i] = done && rec.success;
+    fviol[i] = done ? rec.violations : 0;
+  }
+  // step()'s info: the state, the thrust and the final_* outcomes.
+  py::dict step_info() const {
+    py::dict info = state_info();
+    info["thrust_n"] = thrust;
+    info["final_episode"] = final_episode;
+    info["final_pos_err_m"] = final_pos;
+    info["final_vel_err_mps"] = final_vel;
+    info["final_fuel_kg"] = final_fuel;
+    info["final_tf_s"] = final_tf;
+    info["final_total_reward"] = final_reward;
+    info["final_success"] = final_success;
+    info["final_violations"] = final_violations;
+    return info;
+  }
   // info's episode ids and true states (reset and step).
   py::dict state_info() const {
     py::dict info;
@@ -224,9 +257,11 @@ py::tuple VecEnv::reset(const py::object& seed) {
   return py::make_tuple(batch_obs(config_.camera.enabled, b.frame, b.sun, b.altimeter, b.valid, b.t), info);
 }
 
-py::tuple VecEnv::step(const py::object& actions) {
-  const auto n = static_cast<py::ssize_t>(envs_.size());
-  using Actions = py::array_t<double, py::array::c_style | py::array::forcecast>;
+namespace {
+using Actions = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// The thrust commands as an (n, 3) array of finite numbers, or a ValueError naming what came.
+Actions checked_actions(const py::object& actions, py::ssize_t n) {
   Actions a;
   try {
     a = Actions::ensure(actions);
@@ -240,6 +275,14 @@ py::tuple VecEnv::step(const py::object& actions) {
   for (py::ssize_t k = 0; k < 3 * n; ++k) {
     if (!std::isfinite(cmd[k])) throw InputError("actions: row " + std::to_string(k / 3) + " is not finite");
   }
+  return a;
+}
+}  // namespace
+
+py::tuple VecEnv::step(const py::object& actions) {
+  const auto n = static_cast<py::ssize_t>(envs_.size());
+  const Actions a = checked_actions(actions, n);
+  const double* cmd = a.data();
   for (const auto& e : envs_) {
     if (e->done()) throw std::runtime_error("step: call reset() first");
   }
@@ -251,39 +294,14 @@ py::tuple VecEnv::step(const py::object& actions) {
       for (size_t i = begin; i < end; ++i) {
         Environment& e = *envs_[i];
         const StepResult r = e.step(Vec3(cmd[3 * i], cmd[3 * i + 1], cmd[3 * i + 2]));
-        b.rew[i] = r.reward;
-        for (int k = 0; k < 3; ++k) b.th[3 * i + k] = r.info.thrust_n[k];
-        const bool done = r.done;
-        const EpisodeRecord& rec = e.record();
-        const bool cut = done && truncated(rec);
-        b.term[i] = done && !cut;
-        b.trunc[i] = cut;
-        const double nan = std::numeric_limits<double>::quiet_NaN();
-        b.fep[i] = done ? rec.scenario.id : -1;
-        b.fpos[i] = done ? rec.pos_err_m : nan;
-        b.fvel[i] = done ? rec.vel_err_mps : nan;
-        b.ffuel[i] = done ? rec.fuel_kg : nan;
-        b.ftf[i] = done ? rec.tf_s : nan;
-        b.frew[i] = done ? rec.total_reward : nan;
-        b.fsucc[i] = done && rec.success;
-        b.fviol[i] = done ? rec.violations : 0;
-        if (done) start_episode(i);  // same-step reset: the obs below is the next episode's first
+        b.step_outcome(i, r, e.record());
+        if (r.done) start_episode(i);  // same-step reset: the obs below is the next episode's first
         write(i, b);
       }
     });
   }
-  py::dict info = b.state_info();
-  info["thrust_n"] = b.thrust;
-  info["final_episode"] = b.final_episode;
-  info["final_pos_err_m"] = b.final_pos;
-  info["final_vel_err_mps"] = b.final_vel;
-  info["final_fuel_kg"] = b.final_fuel;
-  info["final_tf_s"] = b.final_tf;
-  info["final_total_reward"] = b.final_reward;
-  info["final_success"] = b.final_success;
-  info["final_violations"] = b.final_violations;
   return py::make_tuple(batch_obs(config_.camera.enabled, b.frame, b.sun, b.altimeter, b.valid, b.t), b.reward,
-                        b.terminated, b.truncated, info);
+                        b.terminated, b.truncated, b.step_info());
 }
 
 py::object VecEnv::render() const {
