@@ -253,8 +253,21 @@ struct Conv3x3 {
 
   void backward_block(const S* x, const S* y, const S* dy, S* dx) {
     const int P = out_plane();
-    const int inP = in_h * in_w;
-    const Eigen::Index lanes_rows = dw_lanes_.rows();
+    S* dpre = pre_activation_gradient(y, dy);
+    if (dx != nullptr) {
+      for (long i = 0; i < static_cast<long>(in_size()) * kConvBlock; ++i) dx[i] = S{0};
+    }
+    for (int g0 = 0; g0 < out_c; g0 += kConvOutGroup) {
+      const S* dg = dpre + g0 * P * kConvBlock;  // channel g0 + c at + c * P * kConvBlock
+      accumulate_dw_group(x, dg, g0);
+      if (dx != nullptr) accumulate_dx_group(dg, g0, dx);
+    }
+  }
+
+  // dL/d(pre-activation) through the tanh into dpre_ (zero in the padded output channels),
+  // and the bias gradient from it.
+  S* pre_activation_gradient(const S* y, const S* dy) {
+    const int P = out_plane();
     S* dpre = dpre_.data();
     const long n_out = static_cast<long>(out_size()) * kConvBlock;
     for (long i = 0; i < n_out; ++i) dpre[i] = dy[i] * (S{1} - y[i] * y[i]);
@@ -266,49 +279,54 @@ struct Conv3x3 {
         for (int l = 0; l < kConvBlock; ++l) dbl[l] += d[l];
       }
     }
-    if (dx != nullptr) {
-      for (long i = 0; i < static_cast<long>(in_size()) * kConvBlock; ++i) dx[i] = S{0};
-    }
-    for (int g0 = 0; g0 < out_c; g0 += kConvOutGroup) {
-      const S* dg = dpre + g0 * P * kConvBlock;  // channel g0 + c at + c * P * kConvBlock
-      // dW: per tap, the sum over the output pixels that see it, in registers.
-      for (int ci = 0; ci < in_c; ++ci) {
-        for (int ky = 0; ky < 3; ++ky) {
-          for (int kx = 0; kx < 3; ++kx) {
-            const Tap& t = taps_[static_cast<std::size_t>(ky * 3 + kx)];
-            Lane a0 = Lane::Zero(), a1 = Lane::Zero(), a2 = Lane::Zero(), a3 = Lane::Zero();
-            for (int oy = t.oy0; oy < t.oy1; ++oy) {
-              const S* xr = x + (ci * inP + (oy * stride + ky - 1) * in_w) * kConvBlock;
-              for (int ox = t.ox0; ox < t.ox1; ++ox) {
-                const CLaneMap xv(xr + (ox * stride + kx - 1) * kConvBlock);
-                const S* d = dg + (oy * out_w + ox) * kConvBlock;
-                a0 += CLaneMap(d) * xv;
-                a1 += CLaneMap(d + P * kConvBlock) * xv;
-                a2 += CLaneMap(d + 2 * P * kConvBlock) * xv;
-                a3 += CLaneMap(d + 3 * P * kConvBlock) * xv;
-              }
+    return dpre;
+  }
+
+  // dW of output channels g0 .. g0 + 3: per tap, the sum over the output pixels that see
+  // it, in registers.
+  void accumulate_dw_group(const S* x, const S* dg, int g0) {
+    const int P = out_plane();
+    const int inP = in_h * in_w;
+    const Eigen::Index lanes_rows = dw_lanes_.rows();
+    for (int ci = 0; ci < in_c; ++ci) {
+      for (int ky = 0; ky < 3; ++ky) {
+        for (int kx = 0; kx < 3; ++kx) {
+          const Tap& t = taps_[static_cast<std::size_t>(ky * 3 + kx)];
+          Lane a0 = Lane::Zero(), a1 = Lane::Zero(), a2 = Lane::Zero(), a3 = Lane::Zero();
+          for (int oy = t.oy0; oy < t.oy1; ++oy) {
+            const S* xr = x + (ci * inP + (oy * stride + ky - 1) * in_w) * kConvBlock;
+            for (int ox = t.ox0; ox < t.ox1; ++ox) {
+              const CLaneMap xv(xr + (ox * stride + kx - 1) * kConvBlock);
+              const S* d = dg + (oy * out_w + ox) * kConvBlock;
+              a0 += CLaneMap(d) * xv;
+              a1 += CLaneMap(d + P * kConvBlock) * xv;
+              a2 += CLaneMap(d + 2 * P * kConvBlock) * xv;
+              a3 += CLaneMap(d + 3 * P * kConvBlock) * xv;
             }
-            S* dwl = dw_lanes_.data() + ((ci * 3 + ky) * 3 + kx) * lanes_rows + g0 * kConvBlock;
-            LaneMap(dwl) += a0;
-            LaneMap(dwl + kConvBlock) += a1;
-            LaneMap(dwl + 2 * kConvBlock) += a2;
-            LaneMap(dwl + 3 * kConvBlock) += a3;
           }
+          S* dwl = dw_lanes_.data() + ((ci * 3 + ky) * 3 + kx) * lanes_rows + g0 * kConvBlock;
+          LaneMap(dwl) += a0;
+          LaneMap(dwl + kConvBlock) += a1;
+          LaneMap(dwl + 2 * kConvBlock) += a2;
+          LaneMap(dwl + 3 * kConvBlock) += a3;
         }
       }
-      if (dx == nullptr) continue;
-      // dx: every output pixel's gradient spread over the inputs it saw.
-      for (int oy = 0; oy < out_h; ++oy) {
-        for (int ox = 0; ox < out_w; ++ox) {
-          const S* d = dg + (oy * out_w + ox) * kConvBlock;
-          const Lane d0 = CLaneMap(d), d1 = CLaneMap(d + P * kConvBlock), d2 = CLaneMap(d + 2 * P * kConvBlock),
-                     d3 = CLaneMap(d + 3 * P * kConvBlock);
-          for_each_tap(oy, ox, [&](int k, int q) {
-            const S* w = weight_lane(k, g0);
-            LaneMap(dx + q * kConvBlock) += CLaneMap(w) * d0 + CLaneMap(w + kConvBlock) * d1 +
-                                            CLaneMap(w + 2 * kConvBlock) * d2 + CLaneMap(w + 3 * kConvBlock) * d3;
-          });
-        }
+    }
+  }
+
+  // dx: every output pixel's gradient (channels g0 .. g0 + 3) spread over the inputs it saw.
+  void accumulate_dx_group(const S* dg, int g0, S* dx) {
+    const int P = out_plane();
+    for (int oy = 0; oy < out_h; ++oy) {
+      for (int ox = 0; ox < out_w; ++ox) {
+        const S* d = dg + (oy * out_w + ox) * kConvBlock;
+        const Lane d0 = CLaneMap(d), d1 = CLaneMap(d + P * kConvBlock), d2 = CLaneMap(d + 2 * P * kConvBlock),
+                   d3 = CLaneMap(d + 3 * P * kConvBlock);
+        for_each_tap(oy, ox, [&](int k, int q) {
+          const S* w = weight_lane(k, g0);
+          LaneMap(dx + q * kConvBlock) += CLaneMap(w) * d0 + CLaneMap(w + kConvBlock) * d1 +
+                                          CLaneMap(w + 2 * kConvBlock) * d2 + CLaneMap(w + 3 * kConvBlock) * d3;
+        });
       }
     }
   }

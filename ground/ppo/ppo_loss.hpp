@@ -116,25 +116,21 @@ struct PpoLossWork {
   Mat<S> logp, glogp, dmu, dv, dim, aux_y, daux, dh_aux;
 };
 
-// Forward + (if backward) accumulate gradients of L into policy, head, critic and the
-// auxiliary head (`aux`, may be null: then L_aux is not computed).
-// Policy: nn::PolicyNet<S>, or any network with its calling convention
-// (forward(image, vec, h0, keep, T, B) -> mean, hidden() -> GRU outputs,
-// backward(vec, dmean, dh0, dh_extra)), such as the trainer's state-mode policy.
-template <class Policy, class S>
-LossStats ppo_loss(Policy& policy, DiagGaussian<S>& head, nn::Mlp<S>& critic, nn::Dense<S>* aux,
-                   const WindowBatch<S>& b, const LossCoefficients& c, bool backward, PpoLossWork<S>& w) {
-  LossStats st;
-  const Mat<S>& mu = policy.forward(b.image, b.vec, b.h0, b.keep, b.T, b.B);
-  head.log_prob(mu, b.action, w.logp);
-  const Mat<S>& v = critic.forward(b.critic);
-  const Eigen::Index TB = mu.cols();
-  const S n_valid = c.n_valid > 0.0 ? static_cast<S>(c.n_valid) : std::max(b.valid.sum(), S{1});
+// The clipped surrogate's, the value's and the KL's sums over the valid samples, and the
+// gradients of L with respect to the log-probabilities (w.glogp) and values (w.dv).
+template <class S>
+struct SurrogateSums {
+  S pl = S{0}, vl = S{0}, kl = S{0}, clipped = S{0};
+};
+
+template <class S>
+SurrogateSums<S> surrogate_terms(const Mat<S>& v, const WindowBatch<S>& b, const LossCoefficients& c, S n_valid,
+                                 Eigen::Index TB, PpoLossWork<S>& w) {
   const S lo = static_cast<S>(1.0 - c.clip);
   const S hi = static_cast<S>(1.0 + c.clip);
   w.glogp.resize(1, TB);
   w.dv.resize(1, TB);
-  S pl = S{0}, vl = S{0}, kl = S{0}, clipped = S{0};
+  SurrogateSums<S> t;
   for (Eigen::Index j = 0; j < TB; ++j) {
     const S m = b.valid(0, j);
     if (m == S{0}) {  // padding: no contribution (its ratio may be anything)
@@ -150,19 +146,37 @@ LossStats ppo_loss(Policy& policy, DiagGaussian<S>& head, nn::Mlp<S>& critic, nn
     const S s2 = rc * A;
     // d min(s1, s2) / d ratio: A where the unclipped term is the minimum, else 0.
     const bool unclipped_min = s1 <= s2;
-    pl -= m * std::min(s1, s2);
+    t.pl -= m * std::min(s1, s2);
     w.glogp(0, j) = unclipped_min ? -static_cast<S>(c.policy_gradient) * m * A * ratio / n_valid : S{0};
     const S e = v(0, j) - b.ret(0, j);
-    vl += m * S{0.5} * e * e;
+    t.vl += m * S{0.5} * e * e;
     w.dv(0, j) = static_cast<S>(c.value) * m * e / n_valid;
-    kl += m * ((ratio - S{1}) - lr);
-    clipped += (ratio < lo || ratio > hi) ? m : S{0};
+    t.kl += m * ((ratio - S{1}) - lr);
+    t.clipped += (ratio < lo || ratio > hi) ? m : S{0};
   }
-  st.policy = static_cast<double>(pl / n_valid);
-  st.value = static_cast<double>(vl / n_valid);
+  return t;
+}
+
+// Forward + (if backward) accumulate gradients of L into policy, head, critic and the
+// auxiliary head (`aux`, may be null: then L_aux is not computed).
+// Policy: nn::PolicyNet<S>, or any network with its calling convention
+// (forward(image, vec, h0, keep, T, B) -> mean, hidden() -> GRU outputs,
+// backward(vec, dmean, dh0, dh_extra)), such as the trainer's state-mode policy.
+template <class Policy, class S>
+LossStats ppo_loss(Policy& policy, DiagGaussian<S>& head, nn::Mlp<S>& critic, nn::Dense<S>* aux,
+                   const WindowBatch<S>& b, const LossCoefficients& c, bool backward, PpoLossWork<S>& w) {
+  LossStats st;
+  const Mat<S>& mu = policy.forward(b.image, b.vec, b.h0, b.keep, b.T, b.B);
+  head.log_prob(mu, b.action, w.logp);
+  const Mat<S>& v = critic.forward(b.critic);
+  const Eigen::Index TB = mu.cols();
+  const S n_valid = c.n_valid > 0.0 ? static_cast<S>(c.n_valid) : std::max(b.valid.sum(), S{1});
+  const SurrogateSums<S> sums = surrogate_terms(v, b, c, n_valid, TB, w);
+  st.policy = static_cast<double>(sums.pl / n_valid);
+  st.value = static_cast<double>(sums.vl / n_valid);
   st.entropy = static_cast<double>(head.entropy());
-  st.kl = static_cast<double>(kl / n_valid);
-  st.clip_fraction = static_cast<double>(clipped / n_valid);
+  st.kl = static_cast<double>(sums.kl / n_valid);
+  st.clip_fraction = static_cast<double>(sums.clipped / n_valid);
   st.valid_steps = static_cast<double>(n_valid);
   // Imitation: squared distance of the mean to the teacher's action.
   w.dim.resize(mu.rows(), TB);
