@@ -49,6 +49,14 @@ pid_t pid_suffix(const std::string& name, const std::string& marker) {
 bool process_is_dead(pid_t pid) { return pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH; }
 }  // namespace
 
+std::string temp_file_target(const std::string& name) {
+  const auto at = name.rfind(".tmp.");
+  if (at == std::string::npos) return "";
+  const std::string digits = name.substr(at + 5);
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) return "";
+  return name.substr(0, at);
+}
+
 bool is_stale_temp(const std::string& name) {
   const pid_t pid = pid_suffix(name, ".tmp.");
   return pid != 0 && process_is_dead(pid);
@@ -58,8 +66,8 @@ void remove_stale_temp_files(const std::string& dir, const std::vector<std::stri
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
-    const auto at = name.rfind(".tmp.");
-    if (at == std::string::npos || std::find(names.begin(), names.end(), name.substr(0, at)) == names.end()) continue;
+    const std::string target = temp_file_target(name);
+    if (target.empty() || std::find(names.begin(), names.end(), target) == names.end()) continue;
     if (!is_stale_temp(name) || !fs::is_regular_file(it->path())) continue;
     std::error_code rm;
     fs::remove(it->path(), rm);
@@ -97,9 +105,7 @@ bool digits_only(const std::string& s) { return !s.empty() && s.find_first_not_o
 
 // `name` is `base` or an atomic write's temporary `base.tmp.<pid>` of it.
 bool is_file_or_temp(const std::string& name, const std::string& base) {
-  if (name == base) return true;
-  return name.size() > base.size() + 5 && name.compare(0, base.size() + 5, base + ".tmp.") == 0 &&
-         digits_only(name.substr(base.size() + 5));
+  return name == base || temp_file_target(name) == base;
 }
 bool numbered(const std::string& name, const std::string& prefix, const std::string& suffix) {
   if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0) return false;

@@ -17,6 +17,8 @@ void ensure_writable_dir(const std::string& dir);
 // the exact NAMEs given (the files the caller writes there) and only those: a user's
 // `notes.tmp.123` is never touched.
 void remove_stale_temp_files(const std::string& dir, const std::vector<std::string>& names);
+// The file an atomic write's temporary stands for: NAME for "NAME.tmp.<digits>", else "".
+std::string temp_file_target(const std::string& name);
 // `name` ends with ".tmp.<pid>" of a process that is no longer running: an atomic
 // write's temporary that its writer left when it died.
 bool is_stale_temp(const std::string& name);

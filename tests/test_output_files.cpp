@@ -151,3 +151,11 @@ TEST(OutputFiles, AStaleTemporaryIsOneOfADeadProcess) {
   EXPECT_FALSE(is_stale_temp("candidate_25.bin"));
   EXPECT_FALSE(is_stale_temp("notes.tmp.x12"));
 }
+
+TEST(OutputFiles, ATemporaryNamesTheFileItStandsFor) {
+  EXPECT_EQ(temp_file_target("candidate_25.bin.tmp.4711"), "candidate_25.bin");
+  EXPECT_EQ(temp_file_target("a.tmp.b.csv.tmp.12"), "a.tmp.b.csv");  // the last marker counts
+  EXPECT_EQ(temp_file_target("candidate_25.bin"), "");
+  EXPECT_EQ(temp_file_target("notes.tmp.x12"), "");  // not a pid: a user's file
+  EXPECT_EQ(temp_file_target("notes.tmp."), "");
+}

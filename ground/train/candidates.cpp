@@ -17,9 +17,8 @@ bool all_digits(const std::string& s) { return !s.empty() && s.find_first_not_of
 
 // candidate_<u>.bin or its temporary candidate_<u>.bin.tmp.<pid>: the update, else -1.
 std::int64_t update_of_file_or_temp(const std::string& name) {
-  const auto tmp = name.find(".tmp.");
-  if (tmp != std::string::npos && !all_digits(name.substr(tmp + 5))) return -1;
-  return candidate_update(tmp == std::string::npos ? name : name.substr(0, tmp));
+  const std::string target = temp_file_target(name);
+  return candidate_update(target.empty() ? name : target);
 }
 }  // namespace
 
@@ -63,7 +62,7 @@ void prune_candidates(const std::string& dir, const std::vector<std::int64_t>& k
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     const std::int64_t u = update_of_file_or_temp(name);
-    const bool temp = name.find(".tmp.") != std::string::npos;
+    const bool temp = !temp_file_target(name).empty();
     if (u < 0 || !it->is_regular_file()) continue;
     // A temporary goes only when its writer died (common/output_files: the same sweep as
     // every output folder's); a candidate when it is no longer among the best.

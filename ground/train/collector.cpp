@@ -5,8 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <sstream>
 #include <thread>
 
+#include "common/format.hpp"
 #include "ground/train/env_factory.hpp"
 #include "ground/train/policy_inputs.hpp"
 
@@ -77,6 +79,22 @@ double AuxBands::pos_rmse(int band) const { return band_rms(n, pos_sq, band); }
 double AuxBands::vel_rmse(int band) const { return band_rms(n, vel_sq, band); }
 double AuxBands::bin_pos_rmse(int k) const { return n[k] > 0 ? std::sqrt(pos_sq[k] / n[k]) : std::nan(""); }
 double AuxBands::bin_vel_rmse(int k) const { return n[k] > 0 ? std::sqrt(vel_sq[k] / n[k]) : std::nan(""); }
+
+std::string aux_bins_csv(const AuxBands& a, const AuxBands* beside) {
+  std::ostringstream os;
+  os << "z_lo_m,z_hi_m,steps,pos_rmse_m,vel_rmse_mps" << (beside != nullptr ? ",aux_pos_rmse_m,aux_vel_rmse_mps" : "")
+     << '\n';
+  for (int k = 0; k < kAuxBins; ++k) {
+    if (a.n[k] <= 0) continue;
+    os << format_double(k * kAuxBinM) << ',' << (k + 1 < kAuxBins ? format_double((k + 1) * kAuxBinM) : "inf") << ','
+       << static_cast<long>(a.n[k]) << ',' << format_double(a.bin_pos_rmse(k)) << ','
+       << format_double(a.bin_vel_rmse(k));
+    if (beside != nullptr)
+      os << ',' << format_double(beside->bin_pos_rmse(k)) << ',' << format_double(beside->bin_vel_rmse(k));
+    os << '\n';
+  }
+  return os.str();
+}
 
 struct Collector::Worker {
   std::unique_ptr<Environment> env;

@@ -38,6 +38,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "ground/ppo/rollout.hpp"
@@ -92,6 +93,10 @@ struct AuxBands {
   double bin_pos_rmse(int bin) const;
   double bin_vel_rmse(int bin) const;
 };
+
+// CSV, one row per bin with steps: z_lo_m,z_hi_m,steps,pos_rmse_m,vel_rmse_mps; with
+// `beside`, its RMS errors on the same bins follow as aux_pos_rmse_m,aux_vel_rmse_mps.
+std::string aux_bins_csv(const AuxBands& a, const AuxBands* beside = nullptr);
 
 struct CollectOptions {
   bool deterministic = false;  // policy mean, no teacher, no noise (evaluation)

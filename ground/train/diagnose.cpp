@@ -28,17 +28,7 @@ AuxProfile aux_profile(const Checkpoint& ck, const std::string& source,
   return p;
 }
 
-std::string aux_profile_csv(const AuxProfile& p) {
-  std::ostringstream os;
-  os << "z_lo_m,z_hi_m,steps,pos_rmse_m,vel_rmse_mps\n";
-  for (int k = 0; k < kAuxBins; ++k) {
-    if (p.aux.n[k] <= 0) continue;
-    os << format_double(k * kAuxBinM) << ',' << (k + 1 < kAuxBins ? format_double((k + 1) * kAuxBinM) : "inf") << ','
-       << static_cast<long>(p.aux.n[k]) << ',' << format_double(p.aux.bin_pos_rmse(k)) << ','
-       << format_double(p.aux.bin_vel_rmse(k)) << '\n';
-  }
-  return os.str();
-}
+std::string aux_profile_csv(const AuxProfile& p) { return aux_bins_csv(p.aux); }
 
 std::string failure_id_csv(const AuxProfile& p) {
   std::ostringstream os;

@@ -3,11 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 
 #include "common/error.hpp"
-#include "common/format.hpp"
 #include "common/rng.hpp"
 #include "ground/nn/init.hpp"
 #include "ground/ppo/adam.hpp"
@@ -187,17 +185,6 @@ ReadoutResult fit_checkpoint_readout(const Checkpoint& ck, const std::string& so
   return r;
 }
 
-std::string readout_profile_csv(const ReadoutResult& r) {
-  std::ostringstream os;
-  os << "z_lo_m,z_hi_m,steps,pos_rmse_m,vel_rmse_mps,aux_pos_rmse_m,aux_vel_rmse_mps\n";
-  for (int k = 0; k < kAuxBins; ++k) {
-    if (r.readout.n[k] <= 0) continue;
-    os << format_double(k * kAuxBinM) << ',' << (k + 1 < kAuxBins ? format_double((k + 1) * kAuxBinM) : "inf") << ','
-       << static_cast<long>(r.readout.n[k]) << ',' << format_double(r.readout.bin_pos_rmse(k)) << ','
-       << format_double(r.readout.bin_vel_rmse(k)) << ',' << format_double(r.aux.bin_pos_rmse(k)) << ','
-       << format_double(r.aux.bin_vel_rmse(k)) << '\n';
-  }
-  return os.str();
-}
+std::string readout_profile_csv(const ReadoutResult& r) { return aux_bins_csv(r.readout, &r.aux); }
 
 }  // namespace pinpoint::train
