@@ -71,6 +71,9 @@ if(NOT PINPOINT_FLIGHT_ONLY)
     # The repository stands alone: no path outside it, only sections docs/specification.md has.
     add_test(NAME docs_self_contained
              COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/check_docs.cmake)
+    # Includes run one way: no folder includes one above it (docs/architecture.md's order).
+    add_test(NAME include_layers
+             COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tests/check_layers.cmake)
     # The C++ sources in the checked-in style (.clang-format; clang-format 14 exactly: other
     # versions format differently).
     find_program(PINPOINT_CLANG_FORMAT NAMES clang-format-14)
