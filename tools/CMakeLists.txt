@@ -29,6 +29,7 @@ add_executable(pinpoint
   cmd_import.cpp
   cmd_diagnose.cpp
   cmd_readout.cpp
+  cmd_average.cpp
   cmd_optimal.cpp
   cmd_nav_profile.cpp
   cmd_sweep.cpp
@@ -79,6 +80,17 @@ if(PINPOINT_BUILD_TESTS)
     ARGS readout --checkpoint ${PROJECT_SOURCE_DIR}/docs/results/runs/image_privileged/best.bin --episodes 0 --out ${_wo}/r)
   pinpoint_cli_test(diagnose_bad_episodes EXIT 2 REGEX "--episodes must be >= 1"
     ARGS diagnose --checkpoint ${PROJECT_SOURCE_DIR}/docs/results/runs/image_privileged/best.bin --episodes 0 --out ${_wo}/d)
+  set(_ctx ${PROJECT_SOURCE_DIR}/docs/results/runs/image_context)
+  pinpoint_cli_test(average_needs_two EXIT 2 REGEX "average: give at least two --checkpoint files, got 1"
+    ARGS average --checkpoint ${_ctx}/selected.bin --out ${_wo}/avg.bin)
+  pinpoint_cli_test(average_two_runs EXIT 2 REGEX "best.bin: not of the same run as .*selected.bin"
+    ARGS average --checkpoint ${_ctx}/selected.bin
+         --checkpoint ${PROJECT_SOURCE_DIR}/docs/results/runs/image_privileged/best.bin --out ${_wo}/avg.bin)
+  pinpoint_cli_test(average_out_is_input EXIT 2 REGEX "--out is one of the checkpoints averaged"
+    ARGS average --checkpoint ${_ctx}/selected.bin --checkpoint ${_ctx}/best.bin --out ${_ctx}/best.bin)
+  pinpoint_cli_test(average_writes EXIT 0 REGEX "average: 2 checkpoints \\(updates 1650 [0-9]+\\)"
+    ARGS average --checkpoint ${_ctx}/selected.bin --checkpoint ${_ctx}/readout/readout.bin
+         --out ${_wo}/avg.bin --overwrite)
   pinpoint_cli_test(help_select ARGS select --help EXIT 0 REGEX "Usage|OPTIONS|Options")
   pinpoint_cli_test(select_not_a_run EXIT 2 REGEX "no_run: no candidate checkpoints"
     ARGS select --run ${_wo}/no_run)

@@ -65,6 +65,7 @@ void add_train_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_diagnose_command(CLI::App& app);
 void add_readout_command(CLI::App& app);
+void add_average_command(CLI::App& app);
 void add_optimal_command(CLI::App& app);
 void add_nav_profile_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);

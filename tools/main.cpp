@@ -74,6 +74,7 @@ int run(int argc, char** argv) {
   pinpoint::add_import_command(app);
   pinpoint::add_diagnose_command(app);
   pinpoint::add_readout_command(app);
+  pinpoint::add_average_command(app);
   pinpoint::add_select_command(app);
   pinpoint::add_optimal_command(app);
   pinpoint::add_nav_profile_command(app);

@@ -17,6 +17,7 @@ add_library(pinpoint_train STATIC
   agent_guidance.cpp
   diagnose.cpp
   readout.cpp
+  weight_average.cpp
 )
 target_include_directories(pinpoint_train PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pinpoint_train PUBLIC pinpoint_bridge pinpoint_ppo pinpoint_nn pinpoint_export pinpoint_flight pinpoint_world pinpoint_optimal
@@ -36,6 +37,7 @@ pinpoint_add_test(NAME test_train_agent_guidance SOURCES test_train_agent_guidan
 pinpoint_add_test(NAME test_train_candidates SOURCES test_train_candidates.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_diagnose SOURCES test_train_diagnose.cpp LIBS pinpoint_train)
 pinpoint_add_test(NAME test_train_readout SOURCES test_train_readout.cpp LIBS pinpoint_train)
+pinpoint_add_test(NAME test_train_weight_average SOURCES test_train_weight_average.cpp LIBS pinpoint_train)
 pinpoint_add_benchmark(NAME bench_train SOURCES bench_train.cpp LIBS pinpoint_train)
 
 # Command-line tests of `pinpoint train` / `pinpoint export` (the tool is defined later in
