@@ -129,6 +129,7 @@ TomlTable<Config> make_table() {
   real("envelope", "sun_azimuth_spread_deg", [](Config& c) -> double& { return c.envelope.sun_azimuth_spread_deg; }, {0, 180}, "per episode: sun azimuth within nominal +/- this [deg]");
   integer("envelope", "sun_elevation_steps", [](Config& c) -> int& { return c.envelope.sun_elevation_steps; }, {1, 64}, "fast renderer: suns (radiance maps) across the elevation range");
   integer("envelope", "sun_azimuth_steps", [](Config& c) -> int& { return c.envelope.sun_azimuth_steps; }, {1, 64}, "fast renderer: suns (radiance maps) across the azimuth range");
+  boolean("envelope", "sun_draw_nodes", [](Config& c) -> bool& { return c.envelope.sun_draw_nodes; }, "per episode: every sun of the grid equally likely (false: uniform in the range, then the nearest node: edges and corners drawn less)");
   real("envelope", "gain_spread", [](Config& c) -> double& { return c.envelope.gain_spread; }, {0, 0.9}, "per episode: camera gain uniform in 1 +/- this");
   real("envelope", "noise_sigma_max", [](Config& c) -> double& { return c.envelope.noise_sigma_max; }, {0, 0.5}, "per episode: extra pixel noise 1-sigma uniform in [0, this]");
   real("envelope", "boresight_sigma_deg", [](Config& c) -> double& { return c.envelope.boresight_sigma_deg; }, {0, 10}, "per episode: camera misalignment per axis, 1-sigma [deg]");

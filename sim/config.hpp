@@ -166,6 +166,10 @@ struct EnvelopeParams {
   double sun_azimuth_spread_deg = 0.0;
   int sun_elevation_steps = 8;
   int sun_azimuth_steps = 7;
+  // true: every node of the grid equally likely. false: the sun uniform in the range and
+  // then its nearest node, which gives the edge nodes half an inner node's share of the
+  // episodes and the corners a quarter (the lowest sun among them).
+  bool sun_draw_nodes = false;
   double gain_spread = 0.0;           // camera gain uniform in 1 +/- this (multiplies the exposure)
   double noise_sigma_max = 0.0;       // extra pixel noise, 1-sigma uniform in [0, this]
   double boresight_sigma_deg = 0.0;   // camera misalignment, per axis N(0, this), constant per episode

@@ -328,6 +328,33 @@ TEST(CameraEnvelope, SunGridPicksTheNearestNode) {
   EXPECT_EQ(sun_grid(Config{}.camera, Config{}.envelope).size(), 1);
 }
 
+TEST(CameraEnvelope, DrawingNodesGivesEverySunTheSameShareTheNearestNodeStarvesTheCorners) {
+  Config c;
+  c.envelope.sun_elevation_below_deg = 20.0;  // 7 x 6 nodes, as the training envelope
+  c.envelope.sun_elevation_above_deg = 15.0;
+  c.envelope.sun_azimuth_spread_deg = 30.0;
+  c.envelope.sun_elevation_steps = 7;
+  c.envelope.sun_azimuth_steps = 6;
+  const SunGrid g = sun_grid(c.camera, c.envelope);
+  ASSERT_EQ(g.size(), 42);
+  // A uniform lattice of draws (u in [0, 1) per axis, 420 x 420).
+  const int n = 420;
+  std::vector<int> by_node(42, 0), by_nearest(42, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const double ue = (i + 0.5) / n, ua = (j + 0.5) / n;
+      ++by_node[static_cast<size_t>(g.node_of(ue, ua))];
+      ++by_nearest[static_cast<size_t>(
+          g.nearest(g.el_lo + (g.el_hi - g.el_lo) * ue, g.az_lo + (g.az_hi - g.az_lo) * ua))];
+    }
+  }
+  for (int k = 0; k < 42; ++k) EXPECT_EQ(by_node[static_cast<size_t>(k)], n * n / 42) << k;
+  const int corner = by_nearest[0], inner = by_nearest[1 * 6 + 1];  // (10 deg, 120 deg), an inner node
+  EXPECT_NEAR(static_cast<double>(corner) / inner, 0.25, 0.02);
+  EXPECT_EQ(g.node_of(0.0, 0.0), 0);
+  EXPECT_EQ(g.node_of(0.999999, 0.999999), 41);
+}
+
 TEST(CameraEnvelope, EpisodesDrawTheirSunFromTheBank) {
   // Two nodes, the second a renderer at another sun: episodes land on both, and an
   // episode's frames are those of its node's renderer.

@@ -19,6 +19,11 @@ int SunGrid::nearest(double elevation_deg, double azimuth_deg) const {
   return index(elevation_deg, el_lo, el_hi, el_steps) * az_steps + index(azimuth_deg, az_lo, az_hi, az_steps);
 }
 
+int SunGrid::node_of(double u_el, double u_az) const {
+  auto index = [](double u, int steps) { return std::clamp(static_cast<int>(std::floor(u * steps)), 0, steps - 1); };
+  return index(u_el, el_steps) * az_steps + index(u_az, az_steps);
+}
+
 SunGrid sun_grid(const CameraParams& c, const EnvelopeParams& e) {
   SunGrid g;
   g.el_lo = c.sun_elevation_deg - e.sun_elevation_below_deg;
@@ -59,7 +64,8 @@ void CameraSensor::reset(Rng& rng) {
   const double n_bx = rng.normal(), n_by = rng.normal(), n_jx = rng.normal(), n_jy = rng.normal();
   const double el = grid_.el_lo + (grid_.el_hi - grid_.el_lo) * u_el;
   const double az = grid_.az_lo + (grid_.az_hi - grid_.az_lo) * u_az;
-  const SunNode& node = suns_[static_cast<size_t>(grid_.nearest(el, az))];
+  const int k = env_.sun_draw_nodes ? grid_.node_of(u_el, u_az) : grid_.nearest(el, az);
+  const SunNode& node = suns_[static_cast<size_t>(k)];
   renderer_ = node.renderer.get();
   cond_.sun_elevation_deg = node.elevation_deg;
   cond_.sun_azimuth_deg = node.azimuth_deg;

@@ -40,6 +40,9 @@ struct SunGrid {
   }
   // Index of the node nearest (elevation, azimuth) in grid units.
   int nearest(double elevation_deg, double azimuth_deg) const;
+  // Index of the node that uniform draws u_el, u_az in [0, 1) pick when every node is
+  // equally likely (EnvelopeParams::sun_draw_nodes).
+  int node_of(double u_el, double u_az) const;
   int size() const { return el_steps * az_steps; }
 };
 SunGrid sun_grid(const CameraParams& camera, const EnvelopeParams& envelope);
