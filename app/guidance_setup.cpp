@@ -97,7 +97,9 @@ GuidanceSetup checkpoint_policy(const std::string& bytes, const std::string& wei
                      " only in the trainer's float arithmetic");
   }
   if (ck.config_toml != to_toml(config)) {
-    std::fprintf(stderr, "%s: note: trained in another world configuration than the one it flies here (its training world is in the checkpoint)\n",
+    std::fprintf(stderr,
+                 "%s: note: trained in another world configuration than the one it flies here (its training world is "
+                 "in the checkpoint)\n",
                  weights.c_str());
   }
   GuidanceSetup g;
