@@ -276,7 +276,7 @@ def split_table(runs):
     return "\n".join(lines)
 
 
-def main():
+def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True, help="report folder (report.md and the PNGs)")
     ap.add_argument("--run", action="append", default=[], help="LABEL=RUN_DIR of a pinpoint eval/hil run")
@@ -292,14 +292,24 @@ def main():
     args = ap.parse_args()
     if not args.run:
         fail("--run: at least one LABEL=RUN_DIR is needed")
-    runs = []
-    for spec in args.run:
+    return args
+
+
+def labelled_files(specs, option, what):
+    """LABEL=FILE pairs of a repeated option, each file checked to exist."""
+    pairs = []
+    for spec in specs:
         if "=" not in spec:
-            fail(f"--run: '{spec}' is not LABEL=RUN_DIR")
-        label, folder = spec.split("=", 1)
-        runs.append(read_run(label, folder))
-    os.makedirs(args.out, exist_ok=True)
-    out = args.out
+            fail(f"{option}: '{spec}' is not LABEL={what}")
+        label, path = spec.split("=", 1)
+        if not os.path.exists(path):
+            fail(f"{option}: {path}: no such file")
+        pairs.append((label, path))
+    return pairs
+
+
+def figures_of(args, runs, out):
+    """The report's figures, (caption, PNG path) in the order they appear."""
     figures = []
     for i, run in enumerate(runs):
         if run["trajectories"]:
@@ -316,21 +326,17 @@ def main():
         if p:
             figures.append((f"Learning curves (from {', '.join(t for _, t in trains)})", p))
     if args.aux:
-        profiles = []
-        for spec in args.aux:
-            if "=" not in spec:
-                fail(f"--aux: '{spec}' is not LABEL=aux_profile.csv")
-            label, csv_path = spec.split("=", 1)
-            if not os.path.exists(csv_path):
-                fail(f"--aux: {csv_path}: no such file")
-            profiles.append((label, csv_path))
+        profiles = labelled_files(args.aux, "--aux", "aux_profile.csv")
         p = fig_aux(profiles, os.path.join(out, "fig_aux_error_vs_altitude.png"))
         figures.append((f"State head error against altitude (from {', '.join(c for _, c in profiles)})", p))
     if args.frames and os.path.isdir(args.frames):
         p = fig_frames(args.frames, os.path.join(out, "fig_image_strip.png"))
         if p:
             figures.append((f"Camera frames (from {args.frames})", p))
+    return figures
 
+
+def report_markdown(args, runs, figures):
     md = [f"# {args.title}", "", "Terminal errors at the z = 0 crossing over the same scenarios (spec §8 layout).", "",
           table(runs, read_csv(args.optimal) if args.optimal else None), "",
           "Fuel / optimum: each landed episode's fuel over the fuel-optimal descent of its scenario (pinpoint optimal: "
@@ -345,6 +351,20 @@ def main():
     for run in runs:
         md.append(f"- {run['label']}: `{run['folder']}` (seed {run['summary'].get('seed')}, "
                   f"guidance {run['summary'].get('guidance')}; configuration in config.toml, command in run.json)")
+    return md
+
+
+def main():
+    args = parse_args()
+    runs = []
+    for spec in args.run:
+        if "=" not in spec:
+            fail(f"--run: '{spec}' is not LABEL=RUN_DIR")
+        label, folder = spec.split("=", 1)
+        runs.append(read_run(label, folder))
+    os.makedirs(args.out, exist_ok=True)
+    out = args.out
+    md = report_markdown(args, runs, figures_of(args, runs, out))
     path = os.path.join(out, "report.md")
     fd, tmp = tempfile.mkstemp(dir=out, suffix=".md.tmp")
     with os.fdopen(fd, "w") as f:
