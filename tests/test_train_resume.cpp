@@ -41,67 +41,43 @@ std::vector<std::string> eval_rows(const std::string& csv_path) {
 // the operating envelope (sun grid, gain, noise, boresight, altimeter bias), the noisy
 // altimeter, standardised frames, the failure-aware teacher, the failure head and the
 // oversampled vertical failures, on top of `privileged`.
-void check_resume(Mode mode, bool privileged = false, bool shipped = false) {
-  Config world = test::tiny_world(3.0);
-  TrainConfig tc = test::tiny_train(mode);
-  FactoryMaker make = [](const Config& c) { return flat_environment_factory(c); };
-  if (shipped) {
-    EnvelopeParams& e = world.envelope;
-    e.sun_elevation_below_deg = 10.0;
-    e.sun_elevation_above_deg = 10.0;
-    e.sun_elevation_steps = 2;
-    e.sun_azimuth_steps = 1;
-    e.gain_spread = 0.2;
-    e.noise_sigma_max = 0.02;
-    e.boresight_sigma_deg = 0.05;
-    e.boresight_jitter_deg = 0.01;
-    e.altimeter_bias_frac_sigma = 0.003;
-    world.altimeter.alt_sigma_m = 1.0;
-    world.altimeter.alt_sigma_frac = 0.002;
-    tc.frame_norm = "standardise";
-    tc.aux_failure = true;
-    tc.hard_failure_share = 0.5;
-    // Built once (terrain and two radiance maps): the resumed trainer gets the same world.
-    const EnvironmentFactory rendered = training_environment_factory(world, mode);
-    make = [rendered](const Config&) { return rendered; };
-  }
-  if (privileged) {  // teacher share, imitation noise, aux head, asymmetric critic, shards
-    tc.teacher = "zemzev";
-    tc.imitation_updates = 2;
-    tc.teacher_share_halflife = 1.0;
-    tc.imitation_anneal_updates = 2;
-    tc.imitation_noise = 0.05;
-    tc.aux_coef = 0.5;
-    tc.critic = "privileged";
-    tc.ppo.shards = 2;
-    if (shipped) tc.teacher = "adaptive-informed";
-  }
-  // The learning-rate schedule and the periodic evaluation must survive a resume too.
-  tc.lr_final = 2e-4;
-  tc.lr_decay_updates = 2;
-  tc.eval_every = 1;
-  tc.eval_episodes = 2;
-  tc.keep_candidates = 2;  // of 3 evaluations: one is pushed out, across the resume in b
-  const std::string tag = std::string(mode_name(mode)) + (privileged ? "_priv" : "") + (shipped ? "_shipped" : "");
-  const std::string a = tmpdir("a_" + tag);
-  const std::string b = tmpdir("b_" + tag);
-  {
-    Trainer t(world, tc, 42, a, make(world));
-    std::vector<std::int64_t> seen;
-    t.run(Budget{3, -1.0}, [&](const UpdateRow& r) { seen.push_back(r.update); });
-    EXPECT_EQ(seen, (std::vector<std::int64_t>{1, 2, 3}));
-  }
-  {
-    Trainer t(world, tc, 42, b, make(world));
-    t.run(Budget{2, -1.0});
-  }
-  {
-    // Resumed in a fresh trainer (as after a kill), with another worker count.
-    auto t = Trainer::resume(b, make, 2);
-    EXPECT_EQ(t->updates(), 2);
-    t->run(Budget{3, -1.0});
-    EXPECT_EQ(t->updates(), 3);
-  }
+// The shipped recipe's world and training switches; its factory built once (terrain and
+// two radiance maps), so that the resumed trainer gets the same world.
+FactoryMaker set_shipped_recipe(Config& world, TrainConfig& tc, Mode mode) {
+  EnvelopeParams& e = world.envelope;
+  e.sun_elevation_below_deg = 10.0;
+  e.sun_elevation_above_deg = 10.0;
+  e.sun_elevation_steps = 2;
+  e.sun_azimuth_steps = 1;
+  e.gain_spread = 0.2;
+  e.noise_sigma_max = 0.02;
+  e.boresight_sigma_deg = 0.05;
+  e.boresight_jitter_deg = 0.01;
+  e.altimeter_bias_frac_sigma = 0.003;
+  world.altimeter.alt_sigma_m = 1.0;
+  world.altimeter.alt_sigma_frac = 0.002;
+  tc.frame_norm = "standardise";
+  tc.aux_failure = true;
+  tc.hard_failure_share = 0.5;
+  const EnvironmentFactory rendered = training_environment_factory(world, mode);
+  return [rendered](const Config&) { return rendered; };
+}
+
+// Teacher share, imitation noise, aux head, asymmetric critic, shards.
+void set_privileged(TrainConfig& tc, bool shipped) {
+  tc.teacher = shipped ? "adaptive-informed" : "zemzev";
+  tc.imitation_updates = 2;
+  tc.teacher_share_halflife = 1.0;
+  tc.imitation_anneal_updates = 2;
+  tc.imitation_noise = 0.05;
+  tc.aux_coef = 0.5;
+  tc.critic = "privileged";
+  tc.ppo.shards = 2;
+}
+
+// Runs a (3 updates straight) and b (2 updates, then resumed to 3) have the same logs,
+// candidates and final checkpoint, bit for bit.
+void expect_same_runs(const std::string& a, const std::string& b) {
   const auto ra = rows_without_timing(a + "/train.csv");
   const auto rb = rows_without_timing(b + "/train.csv");
   ASSERT_EQ(ra.size(), 4u);
@@ -132,6 +108,41 @@ void check_resume(Mode mode, bool privileged = false, bool shipped = false) {
   EXPECT_EQ(ca.vec_stats, cb.vec_stats);
   EXPECT_EQ(ca.env_steps, cb.env_steps);
   EXPECT_GT(ca.adam_steps, 0);
+}
+
+void check_resume(Mode mode, bool privileged = false, bool shipped = false) {
+  Config world = test::tiny_world(3.0);
+  TrainConfig tc = test::tiny_train(mode);
+  FactoryMaker make = [](const Config& c) { return flat_environment_factory(c); };
+  if (shipped) make = set_shipped_recipe(world, tc, mode);
+  if (privileged) set_privileged(tc, shipped);
+  // The learning-rate schedule and the periodic evaluation must survive a resume too.
+  tc.lr_final = 2e-4;
+  tc.lr_decay_updates = 2;
+  tc.eval_every = 1;
+  tc.eval_episodes = 2;
+  tc.keep_candidates = 2;  // of 3 evaluations: one is pushed out, across the resume in b
+  const std::string tag = std::string(mode_name(mode)) + (privileged ? "_priv" : "") + (shipped ? "_shipped" : "");
+  const std::string a = tmpdir("a_" + tag);
+  const std::string b = tmpdir("b_" + tag);
+  {
+    Trainer t(world, tc, 42, a, make(world));
+    std::vector<std::int64_t> seen;
+    t.run(Budget{3, -1.0}, [&](const UpdateRow& r) { seen.push_back(r.update); });
+    EXPECT_EQ(seen, (std::vector<std::int64_t>{1, 2, 3}));
+  }
+  {
+    Trainer t(world, tc, 42, b, make(world));
+    t.run(Budget{2, -1.0});
+  }
+  {
+    // Resumed in a fresh trainer (as after a kill), with another worker count.
+    auto t = Trainer::resume(b, make, 2);
+    EXPECT_EQ(t->updates(), 2);
+    t->run(Budget{3, -1.0});
+    EXPECT_EQ(t->updates(), 3);
+  }
+  expect_same_runs(a, b);
 }
 }  // namespace
 
