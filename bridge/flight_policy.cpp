@@ -88,6 +88,7 @@ FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith, std::shared_ptr<co
 FlightPolicyGuidance::~FlightPolicyGuidance() = default;
 
 void FlightPolicyGuidance::reset(const Scenario&) {
+  estimate_error_ = {};
   if (impl_->arith == FlightArith::kFixed)
     flight::reset(impl_->q15);
   else
@@ -102,6 +103,13 @@ Vec3 FlightPolicyGuidance::command_n(const Observation& obs) {
   const flight::StepOutput o = impl_->arith == FlightArith::kFixed ? flight::step(impl_->q15, frame, alt, t_us)
                                                                    : flight::step(impl_->f32, frame, alt, t_us);
   last_status_ = o.status;
+  if ((o.status & flight::kStatusEstimate) != 0) {
+    const Vec3 r(o.estimate.r_m[0], o.estimate.r_m[1], o.estimate.r_m[2]);
+    const Vec3 v(o.estimate.v_mps[0], o.estimate.v_mps[1], o.estimate.v_mps[2]);
+    estimate_error_.valid = true;
+    estimate_error_.pos_m = (r - obs.truth.r_m).norm();
+    estimate_error_.vel_mps = (v - obs.truth.v_mps).norm();
+  }
   return world_command(o.thrust_n);
 }
 

@@ -44,7 +44,9 @@ std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes,
 // the shipped header (flight/generated/shipped_weights.hpp), or `weights`, with the
 // executive configured by `config`: always the one derivation from the world's
 // (bridge/flight_config.hpp flight_config), so there is no default.
-class FlightPolicyGuidance final : public Guidance {
+// It reports the network's state estimate (the read-out of format-5 blobs that have one):
+// estimate_error() is its error at the last step the executive set kStatusEstimate.
+class FlightPolicyGuidance final : public Guidance, public EstimatingGuidance {
  public:
   FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights,
                        const flight::FlightConfig& config);
@@ -52,11 +54,13 @@ class FlightPolicyGuidance final : public Guidance {
   void reset(const Scenario& scenario) override;
   Vec3 command_n(const Observation& obs) override;
   uint32_t last_status() const { return last_status_; }
+  NavigationError estimate_error() const override { return estimate_error_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   uint32_t last_status_ = 0;
+  NavigationError estimate_error_;
 };
 
 }  // namespace pinpoint

@@ -58,6 +58,10 @@ struct EpisodeRecord {
   // the last step); NaN for laws on the true state.
   double nav_pos_err_m = std::nan("");
   double nav_vel_err_mps = std::nan("");
+  // Error of a reported state estimate (EstimatingGuidance::estimate_error, the flight
+  // network's read-out); NaN for laws without one.
+  double est_pos_err_m = std::nan("");
+  double est_vel_err_mps = std::nan("");
 };
 
 struct StepInfo {

@@ -36,6 +36,15 @@ class NavigatingGuidance {
   virtual NavigationError navigation_error() const = 0;
 };
 
+// What a guidance that reports a state estimate as telemetry adds (the flight network's
+// read-out, which never commands): the records of a batch carry the estimate's error at
+// the last step it was reported.
+class EstimatingGuidance {
+ public:
+  virtual ~EstimatingGuidance() = default;
+  virtual NavigationError estimate_error() const = 0;
+};
+
 // Each worker thread makes its own guidance instance.
 using GuidanceFactory = std::function<std::unique_ptr<Guidance>()>;
 

@@ -45,6 +45,12 @@ EpisodeRecord fly_episode(Environment& env, Guidance& guidance, const Scenario& 
     record.nav_pos_err_m = nav.pos_m;
     record.nav_vel_err_mps = nav.vel_mps;
   }
+  const auto* estimating = dynamic_cast<const EstimatingGuidance*>(&guidance);
+  const NavigationError est = estimating ? estimating->estimate_error() : NavigationError{};
+  if (est.valid) {
+    record.est_pos_err_m = est.pos_m;
+    record.est_vel_err_mps = est.vel_mps;
+  }
   return record;
 }
 

@@ -31,8 +31,13 @@ std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
   std::ostringstream os;
   // A guidance flying a navigation estimate adds its navigation error at touchdown.
   bool nav = false;
-  for (const auto& r : records) nav = nav || std::isfinite(r.nav_pos_err_m);
-  os << kEpisodesHeader << (nav ? ",nav_pos_err_m,nav_vel_err_mps" : "") << "\n";
+  bool est = false;  // likewise a guidance reporting a state estimate, its error
+  for (const auto& r : records) {
+    nav = nav || std::isfinite(r.nav_pos_err_m);
+    est = est || std::isfinite(r.est_pos_err_m);
+  }
+  os << kEpisodesHeader << (nav ? ",nav_pos_err_m,nav_vel_err_mps" : "")
+     << (est ? ",est_pos_err_m,est_vel_err_mps" : "") << "\n";
   for (const auto& r : records) {
     os << scenario_csv_fields(r.scenario) << ',' << format_double(r.pos_err_m) << ',' << format_double(r.vel_err_mps)
        << ',' << format_double(r.fuel_kg) << ',' << format_double(r.tf_s) << ',' << (r.success ? 1 : 0) << ','
@@ -44,6 +49,7 @@ std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
       os << ',';
     os << ',' << r.optimal_status;
     if (nav) os << ',' << format_double(r.nav_pos_err_m) << ',' << format_double(r.nav_vel_err_mps);
+    if (est) os << ',' << format_double(r.est_pos_err_m) << ',' << format_double(r.est_vel_err_mps);
     os << "\n";
   }
   return os.str();

@@ -144,3 +144,35 @@ TEST(FlightBridge, FlownPolicyIgnoresEverythingPrivileged) {
     }
   }
 }
+
+// The network's state estimate (the shipped blob has its read-out) is reported as
+// telemetry: its error against the truth at the last step the executive flagged it.
+TEST(FlightBridge, ReportsTheErrorOfTheNetworksStateEstimate) {
+  for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
+    FlightPolicyGuidance g(a, nullptr, flight_config(Config{}));
+    g.reset(Scenario{});
+    EXPECT_FALSE(g.estimate_error().valid);
+    Observation o = observation(0.0, true);
+    for (int k = 0; k < 10; ++k) {
+      o = observation(0.2 * k, true);
+      g.command_n(o);
+    }
+    ASSERT_TRUE(g.last_status() & flight::kStatusEstimate);
+    const NavigationError near = g.estimate_error();
+    ASSERT_TRUE(near.valid);
+    EXPECT_TRUE(std::isfinite(near.pos_m) && std::isfinite(near.vel_mps));
+    // The same flight with the truth 100 km away: the estimate (within a few km of the
+    // target) is then at least 90 km off, and the commands do not change.
+    FlightPolicyGuidance far(a, nullptr, flight_config(Config{}));
+    far.reset(Scenario{});
+    for (int k = 0; k < 10; ++k) {
+      Observation p = observation(0.2 * k, true);
+      p.truth.r_m += Vec3(1e5, 0.0, 0.0);
+      far.command_n(p);
+    }
+    EXPECT_GT(far.estimate_error().pos_m, 9e4);
+    EXPECT_EQ(far.estimate_error().vel_mps, near.vel_mps);
+    g.reset(Scenario{});
+    EXPECT_FALSE(g.estimate_error().valid);
+  }
+}

@@ -34,6 +34,8 @@ EpisodeRecord sample(int64_t id) {
   r.fuel_opt_kg = id == 1 ? std::nan("") : 100.0;
   r.optimal_status = id == 1 ? "" : "optimal";
   r.nav_pos_err_m = 2.5;
+  r.est_pos_err_m = id == 7 ? std::nan("") : 3.0 / 7.0;
+  r.est_vel_err_mps = 0.1 * static_cast<double>(id);
   return r;
 }
 
@@ -49,6 +51,8 @@ TEST(RecordWire, RoundTripKeepsEveryBit) {
     EXPECT_EQ(out[i].optimal_status, in[i].optimal_status);
     EXPECT_EQ(std::isnan(out[i].fuel_opt_kg), std::isnan(in[i].fuel_opt_kg));
     EXPECT_TRUE(std::isnan(out[i].nav_vel_err_mps));
+    EXPECT_EQ(std::isnan(out[i].est_pos_err_m), std::isnan(in[i].est_pos_err_m));
+    EXPECT_EQ(out[i].est_vel_err_mps, in[i].est_vel_err_mps);
     EXPECT_EQ(out[i].steps, in[i].steps);
     EXPECT_EQ(out[i].violations, in[i].violations);
   }

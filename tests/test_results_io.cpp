@@ -50,6 +50,21 @@ TEST(ResultsIo, EpisodesCsvAppendsTheNavigationErrorWhenThereIsOne) {
   EXPECT_NE(csv.find(",none,,,,1.5,0.125\n"), std::string::npos) << csv;
 }
 
+// A guidance reporting a state estimate (the flight network's read-out) appends its error.
+TEST(ResultsIo, EpisodesCsvAppendsTheEstimateErrorWhenThereIsOne) {
+  EpisodeRecord r;
+  r.scenario.id = 3;
+  r.est_pos_err_m = 4.5;
+  r.est_vel_err_mps = 0.25;
+  const std::string csv = episodes_csv({r});
+  EXPECT_EQ(csv.substr(csv.find(",optimal"), csv.find('\n') - csv.find(",optimal")),
+            ",optimal,est_pos_err_m,est_vel_err_mps");
+  EXPECT_NE(csv.find(",none,,,,4.5,0.25\n"), std::string::npos) << csv;
+  EpisodeRecord without;  // a record of the same run without an estimate: empty cells
+  const std::string two = episodes_csv({r, without});
+  EXPECT_NE(two.find(",none,,,,nan,nan\n"), std::string::npos) << two;
+}
+
 TEST(ResultsIo, SummaryJsonCarriesTheStatistics) {
   Summary s;
   s.episodes = 3;
