@@ -38,15 +38,7 @@ Checkpoint make_checkpoint(bool context, const std::string& frame_norm, std::uin
   tc.frame_norm = frame_norm;
   train::Agent agent(tc, seed);
   Rng rng(seed + 100);
-  std::vector<float> pixels(fl::kImagePixels * 4), vec(2 * 4),
-      critic(static_cast<std::size_t>(agent.critic_inputs()) * 4);
-  for (float& p : pixels) p = static_cast<float>(rng.uniform());
-  for (std::size_t i = 0; i < vec.size(); i += 2) {
-    vec[i] = static_cast<float>(500.0 + 3000.0 * rng.uniform());
-    vec[i + 1] = static_cast<float>(-40.0 * rng.uniform());
-  }
-  for (float& c : critic) c = static_cast<float>(rng.uniform());
-  agent.update_statistics(pixels, vec, {}, critic);
+  train::test::feed_random_statistics(agent, rng);
   Checkpoint ck;
   ck.mode = "image";
   ck.config_toml = to_toml(train::test::tiny_world());

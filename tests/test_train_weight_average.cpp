@@ -23,17 +23,7 @@ Checkpoint run_checkpoint(std::uint64_t init_seed, std::uint64_t data_seed, int 
   TrainConfig tc = test::tiny_train(Mode::kImage);
   Agent agent(tc, init_seed);
   Rng rng(data_seed);
-  for (int f = 0; f < frames; ++f) {
-    std::vector<float> pixels(static_cast<std::size_t>(pinpoint::flight::kImagePixels) * 4), vec(2 * 4),
-        critic(static_cast<std::size_t>(agent.critic_inputs()) * 4);
-    for (float& p : pixels) p = static_cast<float>(rng.uniform());
-    for (std::size_t i = 0; i < vec.size(); i += 2) {
-      vec[i] = static_cast<float>(500.0 + 3000.0 * rng.uniform());
-      vec[i + 1] = static_cast<float>(-40.0 * rng.uniform());
-    }
-    for (float& c : critic) c = static_cast<float>(rng.uniform());
-    agent.update_statistics(pixels, vec, {}, critic);
-  }
+  for (int f = 0; f < frames; ++f) test::feed_random_statistics(agent, rng);
   Checkpoint ck;
   ck.mode = "image";
   ck.config_toml = to_toml(test::tiny_world());

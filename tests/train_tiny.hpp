@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "common/rng.hpp"
+#include "ground/train/agent.hpp"
 #include "ground/train/train_config.hpp"
 #include "ground/train/trainer.hpp"
 #include "sim/config.hpp"
@@ -31,6 +33,21 @@ inline TrainConfig tiny_train(Mode mode) {
   t.ppo.window = 6;
   t.ppo.lr = 1e-3;
   return t;
+}
+
+// Feeds an image-mode agent's input statistics one batch of 4 seeded random frames,
+// altimeter samples (500-3500 m, 0 to -40 m/s) and critic inputs: offsets and scales that
+// are not round numbers.
+inline void feed_random_statistics(Agent& agent, Rng& rng) {
+  std::vector<float> pixels(static_cast<std::size_t>(pinpoint::flight::kImagePixels) * 4), vec(2 * 4),
+      critic(static_cast<std::size_t>(agent.critic_inputs()) * 4);
+  for (float& p : pixels) p = static_cast<float>(rng.uniform());
+  for (std::size_t i = 0; i < vec.size(); i += 2) {
+    vec[i] = static_cast<float>(500.0 + 3000.0 * rng.uniform());
+    vec[i + 1] = static_cast<float>(-40.0 * rng.uniform());
+  }
+  for (float& c : critic) c = static_cast<float>(rng.uniform());
+  agent.update_statistics(pixels, vec, {}, critic);
 }
 
 // A fresh folder for one test's run (removed if it exists).
