@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -90,9 +91,15 @@ TEST(Hil, MatchesTheInProcessRunBitForBit) {
   const auto scenarios = sample_scenarios(c, 5, 3);
   for (const char* arith : {"float", "fixed"}) {
     const FlightArith a = parse_flight_arith(arith);
-    const auto local = run_batch(scenarios, 5, env_factory(c), [a, fc = flight_config(c)]() {
+    auto local = run_batch(scenarios, 5, env_factory(c), [a, fc = flight_config(c)]() {
       return std::make_unique<FlightPolicyGuidance>(a, nullptr, fc);
     });
+    // The in-process flight reports the network's state-estimate error; the rig's link does
+    // not carry the estimate (docs/icd.md), so it is compared on everything else.
+    for (EpisodeRecord& r : local) {
+      EXPECT_TRUE(std::isfinite(r.est_pos_err_m)) << r.scenario.id;
+      r.est_pos_err_m = r.est_vel_err_mps = std::nan("");
+    }
     const RigRun rig = run(options(arith), scenarios, 2);
     EXPECT_EQ(episodes_csv(local), episodes_csv(rig.records)) << arith;
     for (const auto& e : rig.link) {
