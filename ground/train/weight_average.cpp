@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <vector>
 
 #include "common/error.hpp"
 #include "common/format.hpp"
@@ -57,9 +58,10 @@ WeightAverage average_checkpoints(const std::vector<Checkpoint>& cks, const std:
     if (cks[i].updates > cks[latest].updates) latest = i;
   }
   WeightAverage out;
-  const FrozenNormalisation last = restore_agent(cks[latest], sources[latest])->frozen();
+  std::vector<FrozenNormalisation> norms;  // each checkpoint's agent built once
+  for (std::size_t i = 0; i < cks.size(); ++i) norms.push_back(restore_agent(cks[i], sources[i])->frozen());
   for (std::size_t i = 0; i < cks.size(); ++i) {
-    const double d = normalisation_shift(restore_agent(cks[i], sources[i])->frozen(), last);
+    const double d = normalisation_shift(norms[i], norms[latest]);
     if (d > kMaxNormalisationShift) {
       throw InputError(sources[i] + ": its input normalisation is " + format_double(100.0 * d) + " % away from " +
                        sources[latest] + "'s (at most " + format_double(100.0 * kMaxNormalisationShift) +
