@@ -90,7 +90,7 @@ if(PINPOINT_BUILD_TESTS)
     ARGS average --checkpoint ${_ctx}/selected.bin --checkpoint ${_ctx}/best.bin --out ${_ctx}/best.bin)
   pinpoint_cli_test(average_writes EXIT 0 REGEX "average: 2 checkpoints \\(updates 1650 [0-9]+\\)"
     ARGS average --checkpoint ${_ctx}/selected.bin --checkpoint ${_ctx}/readout/readout.bin
-         --out ${_wo}/avg.bin --overwrite)
+         --out ${_wo}/avg_written.bin --overwrite)  # not avg.bin: the refusals above must never find it
   pinpoint_cli_test(help_select ARGS select --help EXIT 0 REGEX "Usage|OPTIONS|Options")
   pinpoint_cli_test(select_not_a_run EXIT 2 REGEX "no_run: no candidate checkpoints"
     ARGS select --run ${_wo}/no_run)
