@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "common/error.hpp"
+#include "common/output_files.hpp"
 #include "ground/train/weight_average.hpp"
 
 namespace pinpoint {
@@ -36,6 +37,9 @@ void add_average_command(CLI::App& app) {
     if (std::filesystem::exists(o.out, ec) && !o.overwrite) {
       throw InputError(o.out + ": exists; give --overwrite to replace it");
     }
+    // Its folder is made if missing, like the output folders of the other commands.
+    const std::filesystem::path parent = std::filesystem::path(o.out).parent_path();
+    if (!parent.empty()) ensure_writable_dir(parent.string());
     std::vector<train::Checkpoint> cks;
     for (const std::string& c : o.checkpoints) cks.push_back(train::read_checkpoint(c));
     const train::WeightAverage avg = train::average_checkpoints(cks, o.checkpoints);
