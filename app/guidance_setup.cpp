@@ -33,12 +33,17 @@ std::string read_bytes(const std::string& path) {
   return read_file(path, "the weights file (--weights)");
 }
 
-GuidanceFactory flight_policy(FlightArith a, std::shared_ptr<const FlightWeights> w, const Config& world) {
-  const flight::FlightConfig c = flight_config(world);
+GuidanceFactory flight_policy(FlightArith a, std::shared_ptr<const FlightWeights> w, const Config& world,
+                              const FlightRunOptions& o) {
+  flight::FlightConfig c = flight_config(world);
+  c.monitor.enabled = o.assurance;
+  const FlightFault f = o.fault;
   // One instance now: weights the flight module rejects fail here, before any output.
-  (void)FlightPolicyGuidance(a, w, c);
-  return [a, w, c]() { return std::make_unique<FlightPolicyGuidance>(a, w, c); };
+  (void)FlightPolicyGuidance(a, w, c, f);
+  return [a, w, c, f]() { return std::make_unique<FlightPolicyGuidance>(a, w, c, f); };
 }
+
+bool flight_options_set(const FlightRunOptions& o) { return o.assurance || o.fault.kind != FlightFaultKind::kNone; }
 }  // namespace
 
 namespace {
@@ -83,7 +88,7 @@ GuidanceSetup navigating_law(const std::string& name, const Config& config, Worl
 // frozen input statistics); the state policy and the feed-forward ablation, which are not
 // the flight network, in the trainer's float forward pass, in-process.
 GuidanceSetup checkpoint_policy(const std::string& bytes, const std::string& weights, const Config& config,
-                                FlightArith a, const std::string& arith) {
+                                FlightArith a, const std::string& arith, const FlightRunOptions& o) {
   const train::Checkpoint ck = train::parse_checkpoint(bytes, weights);
   const train::Mode mode = train::parse_mode(ck.mode, weights + " (checkpoint mode)");
   std::shared_ptr<const train::Agent> agent = train::restore_agent(ck, weights);
@@ -105,36 +110,46 @@ GuidanceSetup checkpoint_policy(const std::string& bytes, const std::string& wei
   GuidanceSetup g;
   g.label = "policy checkpoint:" + weights + " (" + ck.mode + ", update " + std::to_string(ck.updates) + ") " + arith;
   g.needs_camera = !state_mode;
+  if (in_process && flight_options_set(o)) {
+    throw InputError(weights +
+                     ": --assurance and --fault need the flight executive, which flies only the recurrent "
+                     "image network (this checkpoint runs in the trainer's forward pass)");
+  }
   g.make = in_process ? train::agent_guidance_factory(agent, config)
-                      : flight_policy(a, flight_weights(train::agent_blob(*agent), weights), config);
+                      : flight_policy(a, flight_weights(train::agent_blob(*agent), weights), config, o);
   return g;
 }
 
 // "policy": the shipped header, a checkpoint or a float weight blob.
-GuidanceSetup policy(const Config& config, FlightArith a, const std::string& arith, const std::string& weights) {
+GuidanceSetup policy(const Config& config, FlightArith a, const std::string& arith, const std::string& weights,
+                     const FlightRunOptions& o) {
   GuidanceSetup g;
   g.needs_camera = true;
   if (weights.empty()) {
-    g.make = flight_policy(a, nullptr, config);
+    g.make = flight_policy(a, nullptr, config, o);
     g.label = "policy " + shipped_policy_name() + " " + arith;
     return g;
   }
   const std::string bytes = read_bytes(weights);
-  if (train::looks_like_checkpoint(bytes)) return checkpoint_policy(bytes, weights, config, a, arith);
+  if (train::looks_like_checkpoint(bytes)) return checkpoint_policy(bytes, weights, config, a, arith, o);
   if (bytes.size() != sizeof(flight::WeightBlobF32)) {
     throw InputError(
         weights + ": neither a training checkpoint (no PINPOINT-TRAIN-CHECKPOINT header) nor a float weight blob (" +
         std::to_string(bytes.size()) + " bytes, a blob has " + std::to_string(sizeof(flight::WeightBlobF32)) + ")");
   }
-  g.make = flight_policy(a, parse_weight_blob(bytes, weights), config);
+  g.make = flight_policy(a, parse_weight_blob(bytes, weights), config, o);
   g.label = "policy blob:" + weights + " " + arith;
   return g;
 }
 }  // namespace
 
 GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
-                             const std::string& weights, WorldCache& worlds) {
+                             const std::string& weights, WorldCache& worlds, const FlightRunOptions& flight) {
   const FlightArith a = parse_flight_arith(arith);
+  if (name != "policy" && flight_options_set(flight))
+    throw InputError(
+        "--assurance / --fault: only --guidance policy flies the flight executive's monitor (got --guidance " + name +
+        ")");
   if (name == "zemzev" || name == "zemzev-informed" || name == "adaptive" || name == "adaptive-informed") {
     refuse_weights(name, weights);
     return true_state_law(name, config);
@@ -147,7 +162,7 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     throw InputError(
         "--guidance: unknown guidance '" + name +
         "' (known: zemzev, zemzev-informed, adaptive, adaptive-informed, trn-zemzev, trn-adaptive, policy)");
-  return policy(config, a, arith, weights);
+  return policy(config, a, arith, weights, flight);
 }
 
 }  // namespace pinpoint

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "app/world_cache.hpp"
+#include "bridge/flight_fault.hpp"
 #include "sim/config.hpp"
 #include "sim/guidance.hpp"
 
@@ -34,6 +35,13 @@ struct GuidanceSetup {
 // float weight blob (`pinpoint export --blob`). InputError naming the file for anything
 // it cannot fly (missing, truncated, neither format, rejected by the flight module's
 // init(), a state-mode policy in fixed point); `weights` with "zemzev" is an error.
+// `flight` switches the flight executive's runtime monitor on and injects a fault
+// (pinpoint eval --assurance, --fault); only a policy flown through the flight executive
+// takes them (InputError otherwise).
+struct FlightRunOptions {
+  bool assurance = false;
+  FlightFault fault;
+};
 GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
-                             const std::string& weights, WorldCache& worlds);
+                             const std::string& weights, WorldCache& worlds, const FlightRunOptions& flight = {});
 }  // namespace pinpoint

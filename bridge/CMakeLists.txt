@@ -3,13 +3,15 @@
 # pinpoint_bridge: the conversions both sides share - a world observation to the flight
 # inputs and a flight command to a world command (flight_inputs), the flight
 # configuration derived from the world's (flight_config). The trainer uses it too.
-add_library(pinpoint_bridge STATIC flight_inputs.cpp flight_config.cpp)
+add_library(pinpoint_bridge STATIC flight_inputs.cpp flight_config.cpp flight_fault.cpp)
 target_include_directories(pinpoint_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pinpoint_bridge PUBLIC pinpoint_sim pinpoint_flight)
 pinpoint_warnings(pinpoint_bridge)
 
 pinpoint_add_test(NAME test_bridge_flight_inputs SOURCES test_bridge_flight_inputs.cpp LIBS pinpoint_bridge)
 pinpoint_add_test(NAME test_bridge_flight_config SOURCES test_bridge_flight_config.cpp LIBS pinpoint_bridge)
+pinpoint_add_test(NAME test_bridge_flight_fault SOURCES test_bridge_flight_fault.cpp
+  LIBS pinpoint_bridge pinpoint_flight_weights)
 
 # pinpoint_guidance: the flight executive behind sim/guidance.hpp - in-process with the
 # shipped header or a weight blob (flight_policy) - and the rig's simulator side (hil/: the

@@ -13,8 +13,9 @@
 namespace pinpoint {
 
 // tmax_n = vehicle.tmax_n; period_us = episode.dt_s in us; fallback_thrust_up_n = the
-// nominal hover thrust wet_mass * gravity (at most Tmax); the other fields are the flight
-// module's defaults. InputError, naming the world's value and the flight module's, for
+// nominal hover thrust wet_mass * gravity (at most Tmax); the monitor's vehicle model
+// (monitor.wet_mass_kg, exhaust velocity, gravity, target height and vz) the world's
+// nominal values, the monitor off; the other fields are the flight module's defaults. InputError, naming the world's value and the flight module's, for
 // what the flight module cannot honour: a camera.size other than its compiled frame size,
 // a guidance period other than the one it was built for, a configuration its init()
 // refuses. `source` names the configuration in messages.

@@ -62,37 +62,96 @@ std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes,
 struct FlightPolicyGuidance::Impl {
   FlightArith arith;
   std::shared_ptr<const FlightWeights> weights;  // null: the shipped header
+  flight::FlightConfig config;
+  FlightFault fault;
+  // With a fault: the instance's own copies of the weights, which the fault changes and
+  // reset() restores.
+  std::unique_ptr<flight::WeightBlobF32> own_f32;
+  std::unique_ptr<flight::WeightBlobQ15> own_q15;
+  int64_t scenario_id = 0;
+  bool fault_done = false;
+  flight::FlightCameraFrame frozen;  // frozen-frame: the frame it repeats
   flight::GuidanceF32 f32;
   flight::GuidanceQ15 q15;
   flight::link::SensorMsg sensor;
   flight::FlightCameraFrame frame;
+
+  const flight::WeightBlobF32& source_f32() const { return weights ? *weights->f32 : flight::shipped::kWeightsF32; }
+  const flight::WeightBlobQ15& source_q15() const { return weights ? *weights->q15 : flight::shipped::kWeightsQ15; }
+  std::string name() const {
+    return weights ? weights->name : std::string("shipped weights '") + flight::shipped::kName + "'";
+  }
+  // init() on the weights this instance flies; with a fault, on fresh copies of them.
+  flight::InitStatus init() {
+    if (fault.kind != FlightFaultKind::kNone) {
+      if (!own_f32) own_f32 = std::make_unique<flight::WeightBlobF32>();
+      if (!own_q15) own_q15 = std::make_unique<flight::WeightBlobQ15>();
+      std::memcpy(static_cast<void*>(own_f32.get()), &source_f32(), sizeof(flight::WeightBlobF32));
+      std::memcpy(static_cast<void*>(own_q15.get()), &source_q15(), sizeof(flight::WeightBlobQ15));
+    }
+    const flight::WeightBlobF32& wf = own_f32 ? *own_f32 : source_f32();
+    const flight::WeightBlobQ15& wq = own_q15 ? *own_q15 : source_q15();
+    return arith == FlightArith::kFixed ? flight::init(q15, config, wq) : flight::init(f32, config, wf);
+  }
+  void inject(double t_s, const flight::FlightCameraFrame*& in_frame);
 };
 
+// The fault, once its onset has come: the weights changed once; the frame replaced by the
+// first one at or after the onset while the freeze lasts.
+void FlightPolicyGuidance::Impl::inject(double t_s, const flight::FlightCameraFrame*& in_frame) {
+  if (fault.kind == FlightFaultKind::kNone || t_s < fault.t_s) return;
+  const bool first = !fault_done;
+  fault_done = true;
+  const bool fixed = arith == FlightArith::kFixed;
+  if (first && fault.kind == FlightFaultKind::kWeightFlip) {
+    auto* bytes =
+        fixed ? reinterpret_cast<std::uint8_t*>(own_q15.get()) : reinterpret_cast<std::uint8_t*>(own_f32.get());
+    const std::uint64_t n = fixed ? sizeof(flight::WeightBlobQ15) : sizeof(flight::WeightBlobF32);
+    flip_bit(bytes, n, fault_bit(fault, scenario_id, n));
+  }
+  if (first && fault.kind == FlightFaultKind::kStuckThrust) {
+    if (fixed)
+      stick_thrust(*own_q15);
+    else
+      stick_thrust(*own_f32);
+  }
+  if (fault.kind == FlightFaultKind::kFrozenFrame && in_frame != nullptr && t_s < fault.t_s + fault.duration_s) {
+    if (first) frozen = *in_frame;
+    const flight::TimeUs stamp = in_frame->t_us;
+    frame = frozen;
+    frame.t_us = stamp;  // the camera's clock runs on
+    in_frame = &frame;
+  }
+}
+
 FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights,
-                                           const flight::FlightConfig& config)
+                                           const flight::FlightConfig& config, const FlightFault& fault)
     : impl_(std::make_unique<Impl>()) {
   impl_->arith = arith;
   impl_->weights = std::move(weights);
-  const flight::WeightBlobF32& wf = impl_->weights ? *impl_->weights->f32 : flight::shipped::kWeightsF32;
-  const flight::WeightBlobQ15& wq = impl_->weights ? *impl_->weights->q15 : flight::shipped::kWeightsQ15;
-  const flight::InitStatus st =
-      arith == FlightArith::kFixed ? flight::init(impl_->q15, config, wq) : flight::init(impl_->f32, config, wf);
+  impl_->config = config;
+  impl_->fault = fault;
+  const flight::InitStatus st = impl_->init();
   if (st != flight::InitStatus::kOk) {
-    const std::string name =
-        impl_->weights ? impl_->weights->name : std::string("shipped weights '") + flight::shipped::kName + "'";
-    throw InputError(name + ": rejected by the flight module (" + flight::to_string(st) + ", init status " +
+    throw InputError(impl_->name() + ": rejected by the flight module (" + flight::to_string(st) + ", init status " +
                      std::to_string(static_cast<unsigned>(st)) + ")");
   }
 }
 
 FlightPolicyGuidance::~FlightPolicyGuidance() = default;
 
-void FlightPolicyGuidance::reset(const Scenario&) {
+void FlightPolicyGuidance::reset(const Scenario& scenario) {
   estimate_error_ = {};
-  if (impl_->arith == FlightArith::kFixed)
+  impl_->scenario_id = scenario.id;
+  impl_->fault_done = false;
+  if (impl_->fault.kind != FlightFaultKind::kNone) {
+    // The fault changed the weights (or the scrub latched): fresh copies and init().
+    (void)impl_->init();
+  } else if (impl_->arith == FlightArith::kFixed) {
     flight::reset(impl_->q15);
-  else
+  } else {
     flight::reset(impl_->f32);
+  }
 }
 
 Vec3 FlightPolicyGuidance::command_n(const Observation& obs) {
@@ -100,6 +159,7 @@ Vec3 FlightPolicyGuidance::command_n(const Observation& obs) {
   observation_to_sensor(obs, impl_->sensor, &t_us);
   flight::FlightAltimeterSample alt{};
   const flight::FlightCameraFrame* frame = flight::link::step_inputs(impl_->sensor, impl_->frame, alt);
+  impl_->inject(obs.t_s, frame);
   const flight::StepOutput o = impl_->arith == FlightArith::kFixed ? flight::step(impl_->q15, frame, alt, t_us)
                                                                    : flight::step(impl_->f32, frame, alt, t_us);
   last_status_ = o.status;
@@ -111,6 +171,28 @@ Vec3 FlightPolicyGuidance::command_n(const Observation& obs) {
     estimate_error_.vel_mps = (v - obs.truth.v_mps).norm();
   }
   return world_command(o.thrust_n);
+}
+
+AssuranceSwitch FlightPolicyGuidance::assurance_switch() const {
+  AssuranceSwitch s;
+  s.monitored = impl_->config.monitor.enabled;
+  const flight::MonitorState& m = impl_->arith == FlightArith::kFixed ? impl_->q15.monitor : impl_->f32.monitor;
+  if (s.monitored && m.latched != 0u) {
+    s.step = m.switch_step;
+    s.reason = monitor_reason_names(m.latched);
+  }
+  return s;
+}
+
+std::string monitor_reason_names(uint32_t bits) {
+  static const char* const kNames[] = {"weights", "numeric", "consistency", "frozen", "climb", "reach"};
+  std::string out;
+  for (unsigned b = 0; b < 6; ++b) {
+    if ((bits & (1u << b)) == 0u) continue;
+    if (!out.empty()) out += '+';
+    out += kNames[b];
+  }
+  return out;
 }
 
 }  // namespace pinpoint

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "bridge/flight_fault.hpp"
 #include "pinpoint/flight/executive.hpp"
 #include "sim/guidance.hpp"
 
@@ -46,15 +47,19 @@ std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes,
 // (bridge/flight_config.hpp flight_config), so there is no default.
 // It reports the network's state estimate (the read-out of format-5 blobs that have one):
 // estimate_error() is its error at the last step the executive set kStatusEstimate.
-class FlightPolicyGuidance final : public Guidance, public EstimatingGuidance {
+// With config.monitor.enabled the executive's runtime assurance watches it, and
+// assurance_switch() tells whether and when its fallback took over. `fault` is done to
+// the instance's own copy of the weights or to its frames (bridge/flight_fault.hpp).
+class FlightPolicyGuidance final : public Guidance, public EstimatingGuidance, public AssuredGuidance {
  public:
   FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights,
-                       const flight::FlightConfig& config);
+                       const flight::FlightConfig& config, const FlightFault& fault = {});
   ~FlightPolicyGuidance() override;
   void reset(const Scenario& scenario) override;
   Vec3 command_n(const Observation& obs) override;
   uint32_t last_status() const { return last_status_; }
   NavigationError estimate_error() const override { return estimate_error_; }
+  AssuranceSwitch assurance_switch() const override;
 
  private:
   struct Impl;
@@ -62,5 +67,9 @@ class FlightPolicyGuidance final : public Guidance, public EstimatingGuidance {
   uint32_t last_status_ = 0;
   NavigationError estimate_error_;
 };
+
+// The monitor's reason bits (flight::MonitorReason) as names joined with '+'
+// ("weights+consistency"), "" for none.
+std::string monitor_reason_names(uint32_t bits);
 
 }  // namespace pinpoint

@@ -18,7 +18,7 @@ target_link_libraries(pinpoint_flight_weights INTERFACE pinpoint_flight_headers)
 
 # The executive (init/reset/step) compiled as flight code.
 set(PINPOINT_FLIGHT_CODE_FLAGS -fno-exceptions -fno-rtti -fno-threadsafe-statics)
-add_library(pinpoint_flight STATIC src/executive.cpp)
+add_library(pinpoint_flight STATIC src/executive.cpp src/monitor.cpp)
 target_link_libraries(pinpoint_flight PUBLIC pinpoint_flight_headers)
 target_compile_options(pinpoint_flight PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS})
 pinpoint_warnings(pinpoint_flight)
@@ -80,6 +80,8 @@ pinpoint_add_test(NAME test_flight_policy SOURCES test_flight_policy.cpp
 pinpoint_add_test(NAME test_flight_weights SOURCES test_flight_weights.cpp
   LIBS pinpoint_flight pinpoint_flight_weights)
 pinpoint_add_test(NAME test_flight_executive SOURCES test_flight_executive.cpp
+  LIBS pinpoint_flight pinpoint_flight_weights)
+pinpoint_add_test(NAME test_flight_monitor SOURCES test_flight_monitor.cpp
   LIBS pinpoint_flight pinpoint_flight_weights)
 pinpoint_add_test(NAME test_flight_link SOURCES test_flight_link.cpp LIBS pinpoint_flight_link)
 pinpoint_add_test(NAME test_flight_icd SOURCES test_flight_icd.cpp

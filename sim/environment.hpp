@@ -62,6 +62,11 @@ struct EpisodeRecord {
   // network's read-out); NaN for laws without one.
   double est_pos_err_m = std::nan("");
   double est_vel_err_mps = std::nan("");
+  // The runtime monitor's switch to its fallback (AssuredGuidance): monitored false for
+  // guidance without one; switch_step -1 when the fallback never flew.
+  bool monitored = false;
+  int64_t switch_step = -1;
+  std::string switch_reason;
 };
 
 struct StepInfo {

@@ -48,4 +48,17 @@ class EstimatingGuidance {
 // Each worker thread makes its own guidance instance.
 using GuidanceFactory = std::function<std::unique_ptr<Guidance>()>;
 
+// What a guidance with a runtime monitor adds (the flight module's assurance): whether and
+// when its fallback took over, and why; the records of a batch carry it.
+struct AssuranceSwitch {
+  bool monitored = false;  // a monitor watched this episode
+  int64_t step = -1;       // the guidance step (from 1) at which the fallback took over; -1: never
+  std::string reason;      // the monitor's reasons at the switch, joined with '+' ("" if none)
+};
+class AssuredGuidance {
+ public:
+  virtual ~AssuredGuidance() = default;
+  virtual AssuranceSwitch assurance_switch() const = 0;
+};
+
 }  // namespace pinpoint

@@ -51,6 +51,12 @@ EpisodeRecord fly_episode(Environment& env, Guidance& guidance, const Scenario& 
     record.est_pos_err_m = est.pos_m;
     record.est_vel_err_mps = est.vel_mps;
   }
+  if (const auto* assured = dynamic_cast<const AssuredGuidance*>(&guidance)) {
+    const AssuranceSwitch sw = assured->assurance_switch();
+    record.monitored = sw.monitored;
+    record.switch_step = sw.step;
+    record.switch_reason = sw.reason;
+  }
   return record;
 }
 

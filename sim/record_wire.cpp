@@ -11,7 +11,7 @@ namespace pinpoint {
 namespace {
 #if defined(__GLIBCXX__) && defined(__LP64__)
 // A field added to EpisodeRecord or Scenario must be added to put()/get() below.
-static_assert(sizeof(Scenario) == 88 && sizeof(EpisodeRecord) == 272, "EpisodeRecord changed: update record_wire");
+static_assert(sizeof(Scenario) == 88 && sizeof(EpisodeRecord) == 320, "EpisodeRecord changed: update record_wire");
 #endif
 
 // The record's Vec3 fields, component by component, in both directions.
@@ -49,6 +49,9 @@ void fields(Io& io, Record& r) {
   io.pod(r.nav_vel_err_mps);
   io.pod(r.est_pos_err_m);
   io.pod(r.est_vel_err_mps);
+  io.pod(r.monitored);
+  io.pod(r.switch_step);
+  io.str(r.switch_reason);
 }
 }  // namespace
 

@@ -32,12 +32,14 @@ std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
   // A guidance flying a navigation estimate adds its navigation error at touchdown.
   bool nav = false;
   bool est = false;  // likewise a guidance reporting a state estimate, its error
+  bool mon = false;  // and a monitored guidance, its fallback's switch
   for (const auto& r : records) {
     nav = nav || std::isfinite(r.nav_pos_err_m);
     est = est || std::isfinite(r.est_pos_err_m);
+    mon = mon || r.monitored;
   }
   os << kEpisodesHeader << (nav ? ",nav_pos_err_m,nav_vel_err_mps" : "")
-     << (est ? ",est_pos_err_m,est_vel_err_mps" : "") << "\n";
+     << (est ? ",est_pos_err_m,est_vel_err_mps" : "") << (mon ? ",switch_step,switch_reason" : "") << "\n";
   for (const auto& r : records) {
     os << scenario_csv_fields(r.scenario) << ',' << format_double(r.pos_err_m) << ',' << format_double(r.vel_err_mps)
        << ',' << format_double(r.fuel_kg) << ',' << format_double(r.tf_s) << ',' << (r.success ? 1 : 0) << ','
@@ -50,6 +52,9 @@ std::string episodes_csv(const std::vector<EpisodeRecord>& records) {
     os << ',' << r.optimal_status;
     if (nav) os << ',' << format_double(r.nav_pos_err_m) << ',' << format_double(r.nav_vel_err_mps);
     if (est) os << ',' << format_double(r.est_pos_err_m) << ',' << format_double(r.est_vel_err_mps);
+    // The switch's columns stay empty in an episode the network flew to the end.
+    if (mon && r.switch_step >= 0) os << ',' << r.switch_step << ',' << r.switch_reason;
+    if (mon && r.switch_step < 0) os << ",,";
     os << "\n";
   }
   return os.str();

@@ -176,3 +176,37 @@ TEST(FlightBridge, ReportsTheErrorOfTheNetworksStateEstimate) {
     EXPECT_FALSE(g.estimate_error().valid);
   }
 }
+
+// With the monitor on and no fault the policy flies the same commands as without; a
+// stuck-thrust fault (the weights changed in the instance's own copy) is found by the
+// scrub and the fallback takes over, recorded as the switch; reset() restores the weights.
+TEST(FlightBridge, TheMonitorLeavesCleanFlightsAloneAndCatchesAnInjectedFault) {
+  for (FlightArith a : {FlightArith::kFloat, FlightArith::kFixed}) {
+    flight::FlightConfig on = flight_config(Config{});
+    on.monitor.enabled = true;
+    on.monitor.frozen_steps = 1000;  // the sample observations repeat one frame
+    FlightPolicyGuidance plain(a, nullptr, flight_config(Config{}));
+    FlightPolicyGuidance watched(a, nullptr, on);
+    FlightPolicyGuidance faulted(a, nullptr, on, parse_flight_fault("stuck-thrust@2"));
+    for (Guidance* g :
+         {static_cast<Guidance*>(&plain), static_cast<Guidance*>(&watched), static_cast<Guidance*>(&faulted)})
+      g->reset(Scenario{});
+    for (int k = 0; k < 10; ++k) {
+      const Observation o = observation(0.2 * k, true);
+      const Vec3 c = plain.command_n(o);
+      EXPECT_EQ(c, watched.command_n(o)) << k;
+      EXPECT_EQ(c, faulted.command_n(o)) << k;  // before the onset
+    }
+    EXPECT_FALSE(plain.assurance_switch().monitored);
+    EXPECT_TRUE(watched.assurance_switch().monitored);
+    for (int k = 10; k < 200; ++k) (void)faulted.command_n(observation(0.2 * k, true));
+    const AssuranceSwitch sw = faulted.assurance_switch();
+    EXPECT_GT(sw.step, 10);
+    EXPECT_EQ(sw.reason, "weights");
+    EXPECT_TRUE(faulted.last_status() & flight::kStatusAssured);
+    faulted.reset(Scenario{});
+    EXPECT_EQ(faulted.assurance_switch().step, -1);
+    (void)faulted.command_n(observation(0.0, true));
+    EXPECT_FALSE(faulted.last_status() & flight::kFaultWeights);
+  }
+}

@@ -38,7 +38,16 @@ struct EvalOptions {
   bool trajectories = false;
   std::vector<int64_t> save_frames;
   std::string optimal = "compute";
+  std::string assurance = "off";
+  std::string fault = "none";
 };
+
+// --assurance on|off and --fault as the flight executive's options.
+FlightRunOptions flight_run_options(const EvalOptions& o) {
+  if (o.assurance != "on" && o.assurance != "off")
+    throw InputError("--assurance: '" + o.assurance + "' is neither on nor off");
+  return FlightRunOptions{o.assurance == "on", parse_flight_fault(o.fault)};
+}
 
 // An optimum file, read and matched to the scenarios before anything is flown.
 std::vector<OptimalRow> read_matching_optimum(const std::string& path, const std::vector<Scenario>& scenarios) {
@@ -112,7 +121,10 @@ void run_eval(const EvalOptions& o) {
   const std::vector<Scenario> scenarios = batch_scenarios(config, o.scenarios, o.episodes, o.seed);
   // What the records call this guidance: the policy names its weights and arithmetic.
   WorldCache worlds;  // the environments' world, and the navigating guidance's terrain
-  const GuidanceSetup setup = guidance_setup(o.guidance, config, o.arith, o.weights, worlds);
+  const FlightRunOptions flight = flight_run_options(o);
+  GuidanceSetup setup = guidance_setup(o.guidance, config, o.arith, o.weights, worlds, flight);
+  if (flight.assurance) setup.label += " assurance on";
+  if (flight.fault.kind != FlightFaultKind::kNone) setup.label += " fault " + flight_fault_name(flight.fault);
   const std::string& label = setup.label;
   if (setup.needs_camera && !config.camera.enabled) {
     throw InputError((o.config.empty() ? std::string("configuration") : o.config) +
@@ -173,6 +185,16 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--optimal", o->optimal,
                   "Fuel optimum of each scenario for the fuel_opt_kg / fuel_ratio columns: compute (solve it here), "
                   "none, or the optimal.csv of pinpoint optimal on the same scenarios")
+      ->capture_default_str();
+  cmd->add_option("--assurance", o->assurance,
+                  "The flight executive's runtime monitor and fallback (docs/icd.md §12): on or off; --guidance policy "
+                  "only. episodes.csv then records the fallback's switch_step and switch_reason")
+      ->capture_default_str();
+  cmd->add_option(
+         "--fault", o->fault,
+         "A fault done to the flight module in every episode: none, weight-flip@T (one bit of the weight blob, "
+         "drawn per episode), stuck-thrust@T (the network's z output at full thrust up), frozen-frame@T+D "
+         "(the camera repeats one frame for D s); T, D in seconds; --guidance policy only")
       ->capture_default_str();
   cmd->callback([o]() { run_eval(*o); });
 }

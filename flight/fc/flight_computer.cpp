@@ -58,7 +58,7 @@ struct Session {
   std::uint32_t link_status = 0;  // accumulated since the last command sent
   std::uint32_t seq_faults = 0;
   fl::TimeUs last_t_us = 0;
-  fl::StepOutput last_output{{0.0f, 0.0f, 0.0f}, 0, {}};
+  fl::StepOutput last_output{{0.0f, 0.0f, 0.0f}, 0, {}, 0u};
   bool sensor_accepted = false;  // set by handle_frame: restarts the deadline
 };
 
@@ -150,7 +150,7 @@ bool handle_frame(Session& s) {
       s.have_seq = true;
       s.last_seq = h.seq;
       s.last_t_us = h.t_us;
-      s.last_output = fl::StepOutput{{0.0f, 0.0f, 0.0f}, 0, {}};
+      s.last_output = fl::StepOutput{{0.0f, 0.0f, 0.0f}, 0, {}, 0u};
       s.sensor_accepted = true;
       // Acknowledge with a zero command so the far end knows the reset took.
       return send_command(s, s.last_output, h.seq, h.t_us);

@@ -57,7 +57,7 @@ void count_faults(FlightGuidance<A>& g, std::uint32_t faults) {
 
 template <class A>
 StepOutput safe_response(FlightGuidance<A>& g, std::uint32_t faults) {
-  StepOutput out{{0.0f, 0.0f, 0.0f}, faults, {}};
+  StepOutput out{{0.0f, 0.0f, 0.0f}, faults, {}, 0u};
   ++g.telemetry.consecutive_faulted;
   const bool hold =
       g.exec.has_valid_command && g.telemetry.consecutive_faulted <= g.config.hold_steps;
@@ -117,7 +117,7 @@ bool config_valid(const FlightConfig& c) {
          c.saturated_level <= 1.0f && c.saturated_max_fraction >= 0.0f &&
          c.saturated_max_fraction <= 1.0f && c.hold_steps <= 1000u &&
          c.fallback_thrust_up_n >= 0.0f && c.fallback_thrust_up_n <= c.tmax_n &&
-         c.scrub_bytes_per_step <= kMaxScrubBytesPerStep;
+         c.scrub_bytes_per_step <= kMaxScrubBytesPerStep && monitor_config_valid(c.monitor);
 }
 
 std::uint32_t check_altimeter(const FlightConfig& c, const FlightAltimeterSample& a) {
@@ -178,6 +178,7 @@ void reset(FlightGuidance<A>& g) {
   policy_reset(g.policy);
   g.exec = ExecutiveState{false, 0, false, 0, false, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}};
   g.telemetry = Telemetry{};
+  monitor_reset(g.monitor, g.config.monitor);
 }
 
 template <class A>
@@ -195,6 +196,7 @@ InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename
     return s;
   }
   g.config = config;
+  monitor_reset(g.monitor, g.config.monitor);
   g.weights = &weights;
   g.scrub = WeightScrub{crc32(blob_bytes(g), sizeof(weights)), 0u, 0u, 0u, false};
   g.initialised = true;
@@ -229,7 +231,7 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
     // No trusted configuration: zero thrust, no inference (docs/icd.md).
     ++g.telemetry.fallbacks;
     count_faults(g, kFaultNotInitialised);
-    return StepOutput{{0.0f, 0.0f, 0.0f}, kFaultNotInitialised | kStatusFallback, {}};
+    return StepOutput{{0.0f, 0.0f, 0.0f}, kFaultNotInitialised | kStatusFallback, {}, 0u};
   }
   const FlightConfig& c = g.config;
   const std::uint32_t time_faults = check_time(g.exec, c, t_us);
@@ -268,7 +270,7 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
     count_faults(g, kFaultNumeric);
     return safe_response(g, kFaultNumeric);
   }
-  StepOutput out{{cmd.thrust_n[0], cmd.thrust_n[1], cmd.thrust_n[2]}, kStatusInferred, {}};
+  StepOutput out{{cmd.thrust_n[0], cmd.thrust_n[1], cmd.thrust_n[2]}, kStatusInferred, {}, 0u};
   if (cmd.saturated) {
     out.status |= kStatusSaturated;
     ++g.telemetry.saturations;
@@ -282,15 +284,50 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
   return out;
 }
 
+// The monitor's step on what checked_step saw and did; once it has latched, the
+// fallback guidance's command replaces the output (the fault bits and the read-out stay).
+template <class A>
+void assure(FlightGuidance<A>& g, StepOutput& out, const FlightCameraFrame* frame,
+            const FlightAltimeterSample& altimeter) {
+  constexpr std::uint32_t kAltFaults = kFaultAltInvalid | kFaultAltNonFinite | kFaultAltRange;
+  const bool inferred = (out.status & kStatusInferred) != 0u;
+  const MonitorInputs in{(out.status & kFaultWeights) != 0u,
+                         (out.status & kFaultNumeric) != 0u,
+                         (out.status & kAltFaults) == 0u,
+                         altimeter.altitude_m,
+                         altimeter.vertical_velocity_mps,
+                         g.config.tmax_n,
+                         inferred ? frame->pixels : nullptr,
+                         (out.status & kStatusEstimate) != 0u ? &out.estimate : nullptr,
+                         g.telemetry.steps};
+  if (!monitor_step(g.monitor, g.config.monitor, in)) {
+    return;
+  }
+  fallback_thrust(g.monitor.nav, g.config.monitor, g.config.tmax_n, out.thrust_n);
+  out.status = (out.status & (kFaultMask | kStatusEstimate)) | kStatusAssured;
+  out.assurance = g.monitor.latched;
+}
+
 }  // namespace
 
 template <class A>
 StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
                 const FlightAltimeterSample& altimeter, TimeUs t_us) {
   ++g.telemetry.steps;
-  const StepOutput out = checked_step(g, frame, altimeter, t_us);
+  StepOutput out = checked_step(g, frame, altimeter, t_us);
+  const bool assured = g.initialised && g.config.monitor.enabled;
+  if (assured) {
+    assure(g, out, frame, altimeter);
+  }
   for (int i = 0; i < 3; ++i) {
     g.exec.output_n[i] = out.thrust_n[i];
+  }
+  if (assured) {
+    // The navigator carries the output thrust to the next step's time.
+    // config_valid holds period_us at kGuidancePeriodUs: a compile-time constant (no
+    // int64-to-float conversion, which is a library call on Cortex-M7).
+    constexpr float kPeriodS = static_cast<float>(kGuidancePeriodUs) * 1.0e-6f;
+    nav_predict(g.monitor.nav, out.thrust_n, g.config.monitor, kPeriodS);
   }
   return out;
 }

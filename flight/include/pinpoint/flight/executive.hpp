@@ -13,13 +13,15 @@
 // held for up to FlightConfig::hold_steps consecutive faulted steps, then the fallback command
 // (0, 0, fallback_thrust_up_n) is output until a clean step. A changed weight memory
 // (the scrub below: a single-event upset in the blob) is a fault that latches until the
-// next init().
+// next init(). With FlightConfig::monitor.enabled the runtime assurance of monitor.hpp
+// watches the network and, once it latches, its fallback guidance flies.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
 #include "pinpoint/flight/arith.hpp"
+#include "pinpoint/flight/monitor.hpp"
 #include "pinpoint/flight/policy.hpp"
 #include "pinpoint/flight/shapes.hpp"
 #include "pinpoint/flight/status.hpp"
@@ -55,6 +57,8 @@ struct FlightConfig {
   // 4096 passes the float blob (209 840 B) in 52 steps (10.4 s), the fixed one in 26; a
   // flip is caught within two passes (the pass in progress may have read the byte before).
   std::uint32_t scrub_bytes_per_step = 4096;
+  // Runtime assurance (monitor.hpp, docs/icd.md §12): off by default.
+  MonitorConfig monitor;
 };
 
 struct FlightCameraFrame {
@@ -96,6 +100,9 @@ enum StatusBit : std::uint32_t {
   kStatusFallback = 1u << 18,      // output = fallback command
   kStatusSaturated = 1u << 19,     // the command was clamped / norm-limited
   kStatusEstimate = 1u << 20,      // StepOutput::estimate is this step's state read-out
+  kStatusAssured = 1u << 21,       // the monitor has latched: the fallback guidance's command
+                                   // (ZEM/ZEV on the navigator) is output, for the rest of
+                                   // the descent; StepOutput::assurance says why
 };
 inline constexpr int kFaultBitCount = 16;
 inline constexpr std::uint32_t kFaultMask = (1u << kFaultBitCount) - 1u;
@@ -117,6 +124,7 @@ struct StepOutput {
   // never commands: set with kStatusEstimate when the network ran this step and the blob
   // carries a fitted read-out; zeros otherwise.
   StateEstimate estimate;
+  std::uint32_t assurance;  // MonitorReason bits of the latching step (0: the network flies)
 };
 
 struct ExecutiveState {
@@ -150,6 +158,7 @@ struct FlightGuidance {
   ExecutiveState exec;
   Telemetry telemetry;
   WeightScrub scrub;
+  MonitorState monitor;
 };
 
 using GuidanceF32 = FlightGuidance<ArithF32>;

@@ -1,0 +1,140 @@
+// pinpoint/flight/monitor.hpp - runtime assurance (the Simplex pattern, docs/icd.md §12).
+//
+// The network flies; an independent navigator checks it; a simple guidance takes over
+// when the two part. The navigator is a Kalman filter per axis on (position, velocity):
+// it propagates the thrust the executive output (nominal mass, burnt down by the rocket
+// equation, and nominal gravity), fuses the altimeter on the vertical axis and, while the
+// network is trusted, the network's own state read-out (StepOutput::estimate). The monitor
+// tests, each step:
+//   consistency  the read-out against the navigator's prediction: the innovation's chi^2
+//                (6 dof) summed over a window of steps, against a limit;
+//   frozen       the accepted frame's pixels bit-identical to the previous accepted
+//                frame's, several steps in a row (a camera stuck while its clock runs);
+//   climb        the altimeter's vertical velocity upward for several steps (a powered
+//                descent never climbs: a command stuck high);
+//   reach        below the height that full thrust needs to stop the descent;
+//   weights      the weight scrub's CRC mismatch (kFaultWeights); numeric (kFaultNumeric).
+// A violation sustained for latch_steps (weights and numeric at once) latches the fallback
+// for the rest of the descent: ZEM/ZEV on the navigator's state. From then on the
+// navigator fuses a read-out only when it passes a per-step gate (a network whose command
+// went wrong, or whose weights took a harmless flip, may still see well; a lost one is
+// shut out). Until the navigator has its first read-out its horizontal state is unknown
+// (zero): the fallback then only brakes the descent.
+//
+// Everything here is float, in a fixed order, with bounded loops: the same bits on every
+// target for either arithmetic of the network.
+#pragma once
+
+#include <cstdint>
+
+#include "pinpoint/flight/policy.hpp"
+
+namespace pinpoint::flight {
+
+// The longest chi^2 window the state holds (MonitorConfig::window_steps <= this).
+inline constexpr std::uint32_t kMonitorMaxWindow = 50;
+
+struct MonitorConfig {
+  bool enabled = false;  // off: the executive without assurance (the same bits as before)
+  // The vehicle as the navigator and the fallback model it (nominal values: the flight
+  // software knows neither the dispersed mass nor gravity nor an engine failure).
+  float wet_mass_kg = 1500.0f;
+  float exhaust_velocity_mps = 2206.5f;  // Isp g0
+  float gravity_mps2 = 1.62f;            // along -z
+  float target_height_m = 1000.0f;       // the target point above the ground: z = alt - this
+  float target_vz_mps = -1.0f;           // the fallback's velocity at z = 0
+  // Navigator noise, 1 sigma.
+  float accel_sigma_mps2 = 1.0f;  // unmodelled acceleration: mass, gravity, a failed axis
+  float alt_sigma_m = 30.0f;      // the altimeter as a measurement of z (terrain relief)
+  float vz_sigma_mps = 0.5f;
+  // The read-out's error grows with height (docs/results.md: 6 m RMS near the target,
+  // 59 m and 9 m/s above 2 km): sigma = base + frac * z, z the navigator's height.
+  float est_pos_sigma_m = 10.0f;
+  float est_pos_sigma_frac = 0.03f;
+  float est_vel_sigma_mps = 1.0f;
+  float est_vel_sigma_frac = 0.004f;
+  // Tests.
+  std::uint32_t settle_steps = 50;    // consistency: not tested before this step (the GRU
+                                      // state's first seconds; the read-out is fused)
+  std::uint32_t window_steps = 10;    // consistency: chi^2 summed over this many steps
+  float chi2_limit = 200.0f;          //   violation above this
+  float gate_chi2 = 30.0f;            // after settling: a read-out is fused only when its
+                                      //   own chi^2 is below this (6 dof; 30: 4e-5 of
+                                      //   consistent read-outs refused)
+  std::uint32_t frozen_steps = 50;    // identical accepted frames in a row: violation (the
+                                      //   network flies through a 5 s freeze on its own)
+  float climb_vz_mps = 2.0f;          // altimeter vz above this ...
+  std::uint32_t climb_steps = 5;      //   ... this many steps in a row: violation
+  float reach_margin = 1.0f;          // z < margin * stopping height at full thrust ...
+  float reach_min_speed_mps = 5.0f;   //   ... while descending faster than this: violation
+  std::uint32_t latch_steps = 3;      // consecutive violating steps that latch the fallback
+};
+
+// Why the fallback flies (StepOutput::assurance: the violations of the latching step).
+enum MonitorReason : std::uint32_t {
+  kMonWeights = 1u << 0,      // the weight scrub found the blob changed
+  kMonNumeric = 1u << 1,      // the network produced a non-finite action
+  kMonConsistency = 1u << 2,  // the read-out parted from the navigator
+  kMonFrozen = 1u << 3,       // the camera repeats one frame
+  kMonClimb = 1u << 4,        // the vehicle climbs
+  kMonReach = 1u << 5,        // full thrust no longer stops the descent in time
+};
+
+// One axis of the navigator: x = (position, velocity), P its covariance (p00, p01, p11).
+struct NavAxis {
+  float r, v;
+  float p00, p01, p11;
+};
+
+struct Navigator {
+  NavAxis axis[3];
+  float mass_kg;
+  bool initialised;  // has had its first read-out (before: horizontal unknown, zero)
+};
+
+struct MonitorState {
+  Navigator nav;
+  float chi2[kMonitorMaxWindow];  // the last window_steps innovations' chi^2 (ring)
+  std::uint32_t chi2_next;
+  std::uint32_t chi2_count;
+  std::uint32_t last_frame_crc;
+  bool has_frame_crc;
+  std::uint32_t frozen_run;
+  std::uint32_t climb_run;
+  std::uint32_t violation_run;
+  std::uint32_t latched;       // MonitorReason bits of the latching step (0: network flies)
+  std::uint32_t switch_step;   // the step() call (from 1 since reset) that latched
+};
+
+bool monitor_config_valid(const MonitorConfig& m);
+void monitor_reset(MonitorState& s, const MonitorConfig& m);
+
+// The navigator, exposed for tests and the ground's reference check.
+void nav_predict(Navigator& n, const float thrust_n[3], const MonitorConfig& m, float dt_s);
+// Fuses (z = altitude - target_height, vz) on the vertical axis.
+void nav_update_altimeter(Navigator& n, float altitude_m, float vz_mps, const MonitorConfig& m);
+// The read-out's chi^2 against the navigator (6 dof); fuses it when `fuse`.
+// The read-out's sigma at the navigator's height.
+float nav_update_estimate(Navigator& n, const StateEstimate& e, const MonitorConfig& m, bool fuse);
+
+// ZEM/ZEV's time to go (the smallest positive root of the free-final-time quartic, as the
+// simulator's zemzev_time_to_go: a geometric scan, then bisection; bounded loops) and the
+// fallback's thrust command on the navigator's state, norm-limited to tmax_n.
+float fallback_time_to_go(const Navigator& n, const MonitorConfig& m);
+void fallback_thrust(const Navigator& n, const MonitorConfig& m, float tmax_n, float thrust_n[3]);
+
+// What the executive hands the monitor each step.
+struct MonitorInputs {
+  bool weights_fault;         // kFaultWeights this step
+  bool numeric_fault;         // kFaultNumeric this step
+  bool altimeter_ok;          // no altimeter fault: altitude and vz may be used
+  float altitude_m, vz_mps;
+  float tmax_n;               // the executive's thrust ceiling
+  const float* frame_pixels;  // the accepted frame the network stepped on, or nullptr
+  const StateEstimate* estimate;  // this step's read-out, or nullptr
+  std::uint32_t step;             // step() calls since reset
+};
+// Runs the tests of one step and latches; returns true when the fallback flies.
+bool monitor_step(MonitorState& s, const MonitorConfig& m, const MonitorInputs& in);
+
+}  // namespace pinpoint::flight

@@ -1,0 +1,276 @@
+// Runtime assurance (monitor.hpp): the navigator, the monitor's tests and the fallback.
+#include "pinpoint/flight/monitor.hpp"
+
+#include <cstddef>
+#include <cstdint>
+
+#include "pinpoint/flight/crc32.hpp"
+#include "pinpoint/flight/shapes.hpp"
+#include "pinpoint/flight/thrust.hpp"
+#include "pinpoint/flight/weights.hpp"
+
+namespace pinpoint::flight {
+namespace {
+
+// An unknown axis: a variance no measurement here comes near (the first one is taken whole).
+constexpr float kUnknownPosVar = 1.0e8f;
+constexpr float kUnknownVelVar = 1.0e4f;
+constexpr float kTgoMinS = 0.05f;  // the simulator's ZemZevParams::tgo_min_s
+
+bool positive(float v) { return finite_f32(v) && v > 0.0f; }
+
+// sqrt(x) for x >= 0 by Newton from max(x, 1) (no libm: the same bits on every target);
+// 64 steps reach the root from any float's square.
+double sqrt_newton(double x) {
+  if (!(x > 0.0)) {
+    return 0.0;
+  }
+  double y = x > 1.0 ? x : 1.0;
+  for (int i = 0; i < 64; ++i) {
+    y = 0.5 * (y + x / y);
+  }
+  return y;
+}
+
+// The Kalman update of one axis by a measurement of (r, v) with variances (rr, rv);
+// returns the innovation's chi^2 (2 dof).
+float update_axis(NavAxis& a, float zr, float zv, float rr, float rv, bool fuse) {
+  const float s00 = a.p00 + rr;
+  const float s01 = a.p01;
+  const float s11 = a.p11 + rv;
+  const float det = s00 * s11 - s01 * s01;
+  const float i00 = s11 / det;
+  const float i01 = -s01 / det;
+  const float i11 = s00 / det;
+  const float nr = zr - a.r;
+  const float nv = zv - a.v;
+  const float d2 = nr * (i00 * nr + i01 * nv) + nv * (i01 * nr + i11 * nv);
+  if (fuse) {
+    // K = P S^-1; x += K nu; P -= K P.
+    const float k00 = a.p00 * i00 + a.p01 * i01;
+    const float k01 = a.p00 * i01 + a.p01 * i11;
+    const float k10 = a.p01 * i00 + a.p11 * i01;
+    const float k11 = a.p01 * i01 + a.p11 * i11;
+    a.r += k00 * nr + k01 * nv;
+    a.v += k10 * nr + k11 * nv;
+    const float p00 = a.p00 - (k00 * a.p00 + k01 * a.p01);
+    const float p01 = a.p01 - (k00 * a.p01 + k01 * a.p11);
+    const float p11 = a.p11 - (k10 * a.p01 + k11 * a.p11);
+    a.p00 = p00;
+    a.p01 = p01;
+    a.p11 = p11;
+  }
+  return d2;
+}
+
+float quartic(float t, float c4, float c2, float c1, float c0) {
+  const float t2 = t * t;
+  return c4 * t2 * t2 + c2 * t2 + c1 * t + c0;
+}
+
+}  // namespace
+
+bool monitor_config_valid(const MonitorConfig& m) {
+  return positive(m.wet_mass_kg) && positive(m.exhaust_velocity_mps) && positive(m.gravity_mps2) &&
+         finite_f32(m.target_height_m) && m.target_height_m >= 0.0f && finite_f32(m.target_vz_mps) &&
+         m.target_vz_mps <= 0.0f && positive(m.accel_sigma_mps2) && positive(m.alt_sigma_m) &&
+         positive(m.vz_sigma_mps) && positive(m.est_pos_sigma_m) && positive(m.est_vel_sigma_mps) &&
+         finite_f32(m.est_pos_sigma_frac) && m.est_pos_sigma_frac >= 0.0f &&
+         finite_f32(m.est_vel_sigma_frac) && m.est_vel_sigma_frac >= 0.0f && m.settle_steps <= 100000u &&
+         m.window_steps >= 1u && m.window_steps <= kMonitorMaxWindow && positive(m.chi2_limit) &&
+         positive(m.gate_chi2) &&
+         m.frozen_steps >= 2u && m.frozen_steps <= 1000u && finite_f32(m.climb_vz_mps) &&
+         m.climb_steps >= 1u && m.climb_steps <= 1000u && finite_f32(m.reach_margin) &&
+         m.reach_margin >= 0.0f && finite_f32(m.reach_min_speed_mps) && m.latch_steps >= 1u &&
+         m.latch_steps <= 1000u;
+}
+
+void monitor_reset(MonitorState& s, const MonitorConfig& m) {
+  s = MonitorState{};
+  for (NavAxis& a : s.nav.axis) {
+    a = NavAxis{0.0f, 0.0f, kUnknownPosVar, 0.0f, kUnknownVelVar};
+  }
+  s.nav.mass_kg = m.wet_mass_kg;
+}
+
+void nav_predict(Navigator& n, const float thrust_n[3], const MonitorConfig& m, float dt_s) {
+  const float q = m.accel_sigma_mps2 * m.accel_sigma_mps2;
+  const float dt2 = dt_s * dt_s;
+  for (int i = 0; i < 3; ++i) {
+    NavAxis& a = n.axis[i];
+    const float acc = thrust_n[i] / n.mass_kg - (i == 2 ? m.gravity_mps2 : 0.0f);
+    a.r += a.v * dt_s + 0.5f * acc * dt2;
+    a.v += acc * dt_s;
+    a.p00 += 2.0f * dt_s * a.p01 + dt2 * a.p11 + 0.25f * q * dt2 * dt2;
+    a.p01 += dt_s * a.p11 + 0.5f * q * dt2 * dt_s;
+    a.p11 += q * dt2;
+  }
+  const double t2 = static_cast<double>(thrust_n[0]) * thrust_n[0] +
+                    static_cast<double>(thrust_n[1]) * thrust_n[1] +
+                    static_cast<double>(thrust_n[2]) * thrust_n[2];
+  const auto burnt = static_cast<float>(sqrt_newton(t2)) * dt_s / m.exhaust_velocity_mps;
+  // Never below a tenth of the wet mass: the model's floor, not a vehicle's dry mass.
+  const float floor = 0.1f * m.wet_mass_kg;
+  n.mass_kg = n.mass_kg - burnt > floor ? n.mass_kg - burnt : floor;
+}
+
+void nav_update_altimeter(Navigator& n, float altitude_m, float vz_mps, const MonitorConfig& m) {
+  update_axis(n.axis[2], altitude_m - m.target_height_m, vz_mps, m.alt_sigma_m * m.alt_sigma_m,
+              m.vz_sigma_mps * m.vz_sigma_mps, true);
+}
+
+float nav_update_estimate(Navigator& n, const StateEstimate& e, const MonitorConfig& m, bool fuse) {
+  const float z = n.axis[2].r > 0.0f ? n.axis[2].r : 0.0f;
+  const float sr = m.est_pos_sigma_m + m.est_pos_sigma_frac * z;
+  const float sv = m.est_vel_sigma_mps + m.est_vel_sigma_frac * z;
+  const float rr = sr * sr;
+  const float rv = sv * sv;
+  float d2 = 0.0f;
+  for (int i = 0; i < 3; ++i) {
+    d2 += update_axis(n.axis[i], e.r_m[i], e.v_mps[i], rr, rv, fuse);
+  }
+  n.initialised = n.initialised || fuse;
+  return d2;
+}
+
+float fallback_time_to_go(const Navigator& n, const MonitorConfig& m) {
+  const float vf[3] = {0.0f, 0.0f, m.target_vz_mps};
+  float dr_dr = 0.0f;
+  float v_sum = 0.0f;
+  float dr_vvf = 0.0f;
+  for (int i = 0; i < 3; ++i) {
+    const float dr = -n.axis[i].r;
+    const float v = n.axis[i].v;
+    dr_dr += dr * dr;
+    v_sum += v * v + v * vf[i] + vf[i] * vf[i];
+    dr_vvf += dr * (v + vf[i]);
+  }
+  const float c4 = m.gravity_mps2 * m.gravity_mps2;
+  const float c2 = -4.0f * v_sum;
+  const float c1 = 24.0f * dr_vvf;
+  const float c0 = -36.0f * dr_dr;
+  // <= 0 at t = 0 and growing without bound: the first sign change of a geometric scan
+  // (1 ms to 1e5 s in 2 % steps: 931 points), then bisection.
+  float lo = 0.0f;
+  float hi = 0.0f;
+  float t = 1.0e-3f;
+  for (int i = 0; i < 940 && hi == 0.0f; ++i) {
+    if (quartic(t, c4, c2, c1, c0) > 0.0f) {
+      hi = t;
+    } else {
+      lo = t;
+    }
+    t *= 1.02f;
+  }
+  if (hi == 0.0f) {
+    return kTgoMinS;
+  }
+  for (int i = 0; i < 40; ++i) {
+    const float mid = 0.5f * (lo + hi);
+    (quartic(mid, c4, c2, c1, c0) > 0.0f ? hi : lo) = mid;
+  }
+  const float root = 0.5f * (lo + hi);
+  return root > kTgoMinS ? root : kTgoMinS;
+}
+
+void fallback_thrust(const Navigator& n, const MonitorConfig& m, float tmax_n, float thrust_n[3]) {
+  const float tgo = fallback_time_to_go(n, m);
+  const float g[3] = {0.0f, 0.0f, -m.gravity_mps2};
+  const float vf[3] = {0.0f, 0.0f, m.target_vz_mps};
+  float action[3];
+  for (int i = 0; i < 3; ++i) {
+    const float r = n.axis[i].r;
+    const float v = n.axis[i].v;
+    const float zem = -(r + v * tgo + 0.5f * g[i] * tgo * tgo);
+    const float zev = vf[i] - (v + g[i] * tgo);
+    const float acc = 6.0f * zem / (tgo * tgo) - 2.0f * zev / tgo;
+    action[i] = n.mass_kg * acc / tmax_n;
+  }
+  const ThrustCommand c = action_to_thrust(action, tmax_n);
+  for (int i = 0; i < 3; ++i) {
+    thrust_n[i] = c.thrust_n[i];
+  }
+}
+
+namespace {
+
+std::uint32_t frame_tests(MonitorState& s, const MonitorConfig& m, const float* pixels) {
+  if (pixels == nullptr) {
+    return 0u;
+  }
+  const std::uint32_t crc = crc32(reinterpret_cast<const std::uint8_t*>(pixels),
+                                  sizeof(float) * static_cast<std::size_t>(kImagePixels));
+  s.frozen_run = s.has_frame_crc && crc == s.last_frame_crc ? s.frozen_run + 1u : 0u;
+  s.last_frame_crc = crc;
+  s.has_frame_crc = true;
+  return s.frozen_run + 1u >= m.frozen_steps ? std::uint32_t{kMonFrozen} : std::uint32_t{0};
+}
+
+std::uint32_t consistency_test(MonitorState& s, const MonitorConfig& m, const StateEstimate* e,
+                               std::uint32_t step) {
+  if (e == nullptr) {
+    return 0u;
+  }
+  if (s.latched != 0u) {
+    // The fallback flies: the read-out is only a measurement now, gated one step at a time.
+    if (nav_update_estimate(s.nav, *e, m, false) < m.gate_chi2) {
+      (void)nav_update_estimate(s.nav, *e, m, true);
+    }
+    return 0u;
+  }
+  // While the GRU settles every read-out is fused (the first one sets the horizontal
+  // state); after, one the gate refuses is tested but not fused: a read-out gone wild must
+  // not drag along the navigator that checks it.
+  const bool settling = step < m.settle_steps;
+  const float d2 = nav_update_estimate(s.nav, *e, m, false);
+  if (settling || d2 < m.gate_chi2) {
+    (void)nav_update_estimate(s.nav, *e, m, true);
+  }
+  if (settling) {
+    return 0u;
+  }
+  s.chi2[s.chi2_next] = d2;
+  s.chi2_next = (s.chi2_next + 1u) % m.window_steps;
+  s.chi2_count = s.chi2_count < m.window_steps ? s.chi2_count + 1u : m.window_steps;
+  float sum = 0.0f;
+  for (std::uint32_t i = 0; i < s.chi2_count; ++i) {
+    sum += s.chi2[i];
+  }
+  return sum > m.chi2_limit ? std::uint32_t{kMonConsistency} : std::uint32_t{0};
+}
+
+std::uint32_t altimeter_tests(MonitorState& s, const MonitorConfig& m, const MonitorInputs& in) {
+  if (!in.altimeter_ok) {
+    return 0u;
+  }
+  nav_update_altimeter(s.nav, in.altitude_m, in.vz_mps, m);
+  s.climb_run = in.vz_mps > m.climb_vz_mps ? s.climb_run + 1u : 0u;
+  std::uint32_t v = s.climb_run >= m.climb_steps ? std::uint32_t{kMonClimb} : std::uint32_t{0};
+  const float speed = -in.vz_mps;
+  if (speed > m.reach_min_speed_mps) {
+    const float brake = in.tmax_n / s.nav.mass_kg - m.gravity_mps2;
+    const float z = in.altitude_m - m.target_height_m;
+    if (!(brake > 0.0f) || z < m.reach_margin * speed * speed / (2.0f * brake)) {
+      v |= kMonReach;
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+bool monitor_step(MonitorState& s, const MonitorConfig& m, const MonitorInputs& in) {
+  std::uint32_t hard = 0u;
+  hard |= in.weights_fault ? std::uint32_t{kMonWeights} : std::uint32_t{0};
+  hard |= in.numeric_fault ? std::uint32_t{kMonNumeric} : std::uint32_t{0};
+  const std::uint32_t soft = altimeter_tests(s, m, in) | frame_tests(s, m, in.frame_pixels) |
+                             consistency_test(s, m, in.estimate, in.step);
+  s.violation_run = soft != 0u ? s.violation_run + 1u : 0u;
+  if (s.latched == 0u && (hard != 0u || s.violation_run >= m.latch_steps)) {
+    s.latched = hard | soft;
+    s.switch_step = in.step;
+  }
+  return s.latched != 0u;
+}
+
+}  // namespace pinpoint::flight
