@@ -63,6 +63,19 @@ pinpoint_cli_test(missing_out ARGS eval --episodes 2 EXIT 2 REGEX "--out is requ
 pinpoint_cli_test(unknown_option ARGS eval --episodez 2 --out ${_out}/bad8 EXIT 2 REGEX "--episodez")
 pinpoint_cli_test(non_number_option ARGS eval --episodes many --out ${_out}/bad9 EXIT 2 REGEX "many")
 pinpoint_cli_test(no_subcommand ARGS EXIT 2 REGEX "subcommand")
+# The flight executive's monitor and injected faults (docs/icd.md §12): bad values and a
+# guidance without the executive are refused before anything flies; a monitored run
+# records the fallback's switch columns.
+pinpoint_cli_test(assurance_bad ARGS eval --guidance policy --assurance maybe --episodes 2 --out ${_out}/asr1
+  EXIT 2 REGEX "--assurance: 'maybe' is neither on nor off" NO_FILE ${_out}/asr1/summary.json)
+pinpoint_cli_test(fault_bad ARGS eval --guidance policy --fault weight-flip@soon --episodes 2 --out ${_out}/asr2
+  EXIT 2 REGEX "--fault: 'weight-flip@soon': 'soon' is not a time in seconds" NO_FILE ${_out}/asr2/summary.json)
+pinpoint_cli_test(assurance_needs_policy ARGS eval --guidance zemzev --assurance on --episodes 2 --out ${_out}/asr3
+  EXIT 2 REGEX "only --guidance policy flies the flight executive's monitor" NO_FILE ${_out}/asr3/summary.json)
+pinpoint_cli_test(assurance_records_switch ARGS eval --guidance policy --assurance on --fault stuck-thrust@1
+  --episodes 2 --optimal none --out ${_out}/asr4 REGEX "assurance on fault stuck-thrust@1"
+  FILE ${_out}/asr4/episodes.csv)
+
 
 # pinpoint eval --guidance policy --weights: the policies of 1-update training runs of both
 # modes (tiny episodes), an exported float weight blob, and every bad-weights path.
