@@ -41,8 +41,27 @@ flight::FlightConfig flight_config(const Config& world, const std::string& sourc
 }
 
 std::vector<std::string> flight_computer_args(const flight::FlightConfig& c, int image_size) {
-  return {"--tmax-n",    format_double(c.tmax_n),     "--fallback-n", format_double(c.fallback_thrust_up_n),
-          "--period-us", std::to_string(c.period_us), "--image-size", std::to_string(image_size)};
+  const flight::MonitorConfig& m = c.monitor;
+  return {"--tmax-n",
+          format_double(c.tmax_n),
+          "--fallback-n",
+          format_double(c.fallback_thrust_up_n),
+          "--period-us",
+          std::to_string(c.period_us),
+          "--image-size",
+          std::to_string(image_size),
+          "--assurance",
+          m.enabled ? "1" : "0",
+          "--monitor-mass-kg",
+          format_double(m.wet_mass_kg),
+          "--monitor-ve-mps",
+          format_double(m.exhaust_velocity_mps),
+          "--monitor-gravity",
+          format_double(m.gravity_mps2),
+          "--monitor-target-height-m",
+          format_double(m.target_height_m),
+          "--monitor-target-vz",
+          format_double(m.target_vz_mps)};
 }
 
 }  // namespace pinpoint

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/error.hpp"
+#include "common/format.hpp"
 
 using namespace pinpoint;
 
@@ -70,8 +71,25 @@ TEST(FlightConfig, TheFlightComputerGetsEveryDerivedValue) {
   Config w;
   w.vehicle.tmax_n = 3000.0;
   const std::vector<std::string> a = flight_computer_args(flight_config(w), w.camera.size);
-  const std::vector<std::string> expected = {
-      "--tmax-n",    "3000",   "--fallback-n", "2430",
-      "--period-us", "200000", "--image-size", std::to_string(flight::kImageSize)};
+  const std::vector<std::string> expected = {"--tmax-n",
+                                             "3000",
+                                             "--fallback-n",
+                                             "2430",
+                                             "--period-us",
+                                             "200000",
+                                             "--image-size",
+                                             std::to_string(flight::kImageSize),
+                                             "--assurance",
+                                             "0",
+                                             "--monitor-mass-kg",
+                                             "1500",
+                                             "--monitor-ve-mps",
+                                             format_double(static_cast<float>(225.0 * 9.80665)),
+                                             "--monitor-gravity",
+                                             format_double(1.62f),
+                                             "--monitor-target-height-m",
+                                             "1000",
+                                             "--monitor-target-vz",
+                                             "-1"};
   EXPECT_EQ(a, expected);
 }

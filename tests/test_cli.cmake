@@ -72,6 +72,8 @@ pinpoint_cli_test(fault_bad ARGS eval --guidance policy --fault weight-flip@soon
   EXIT 2 REGEX "--fault: 'weight-flip@soon': 'soon' is not a time in seconds" NO_FILE ${_out}/asr2/summary.json)
 pinpoint_cli_test(assurance_needs_policy ARGS eval --guidance zemzev --assurance on --episodes 2 --out ${_out}/asr3
   EXIT 2 REGEX "only --guidance policy flies the flight executive's monitor" NO_FILE ${_out}/asr3/summary.json)
+pinpoint_cli_test(hil_assurance_bad ARGS hil --flight-exe /bin/true --assurance sometimes --episodes 1 --out ${_out}/asr5
+  EXIT 2 REGEX "--assurance: 'sometimes' is neither on nor off" NO_FILE ${_out}/asr5/summary.json)
 pinpoint_cli_test(assurance_records_switch ARGS eval --guidance policy --assurance on --fault stuck-thrust@1
   --episodes 2 --optimal none --out ${_out}/asr4 REGEX "assurance on fault stuck-thrust@1"
   FILE ${_out}/asr4/episodes.csv)

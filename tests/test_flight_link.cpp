@@ -145,7 +145,7 @@ TEST(FlightLink, SensorAndCommandRoundTrip) {
   EXPECT_EQ(m.pixels[kImagePixels - 1], static_cast<float>(kImagePixels - 1) / kImagePixels);
   EXPECT_EQ(d.header.t_us, 1400000);
 
-  CommandMsg c{{1.5f, -2.0f, 3000.0f}, 0x10001u, 0x5u, 9, 10, 11, 12, 13, 14, 15};
+  CommandMsg c{{1.5f, -2.0f, 3000.0f}, 0x10001u, 0x5u, 9, 10, 11, 12, 13, 14, 15, 0x24u};
   std::uint8_t p[kCommandPayloadBytes];
   encode_command(c, p);
   CommandMsg back{};

@@ -112,6 +112,31 @@ TEST(Hil, MatchesTheInProcessRunBitForBit) {
   }
 }
 
+// With the runtime monitor on both sides the rig's records are the in-process run's, the
+// fallback's switch (step and reason, carried by the command's status and reasons words)
+// included. The monitor's vehicle model is made too heavy for the engine, so that it trips
+// (reach, or climb in these small-world descents) and the switch has to cross the link.
+TEST(Hil, MonitoredRunMatchesTheInProcessRunSwitchIncluded) {
+  const Config c = test_config();
+  const auto scenarios = sample_scenarios(c, 5, 2);
+  flight::FlightConfig fc = flight_config(c);
+  fc.monitor.enabled = true;
+  fc.monitor.wet_mass_kg = 1.0e5f;
+  auto local = run_batch(scenarios, 5, env_factory(c),
+                         [fc]() { return std::make_unique<FlightPolicyGuidance>(FlightArith::kFloat, nullptr, fc); });
+  for (EpisodeRecord& r : local) {
+    EXPECT_TRUE(r.monitored);
+    EXPECT_GT(r.switch_step, 0) << r.scenario.id;
+    EXPECT_FALSE(r.switch_reason.empty());
+    r.est_pos_err_m = r.est_vel_err_mps = std::nan("");
+  }
+  HilOptions h = options("float");
+  for (const std::string& w : flight_computer_args(fc, c.camera.size)) h.process.argv.push_back(w);
+  h.monitored = true;
+  const RigRun rig = run(h, scenarios);
+  EXPECT_EQ(episodes_csv(local), episodes_csv(rig.records));
+}
+
 TEST(Hil, PseudoTerminalLinkGivesTheSameOutcome) {
   const Config c = test_config();
   const auto scenarios = sample_scenarios(c, 5, 1);

@@ -46,6 +46,7 @@ struct HilCliOptions {
   int inject_every = 50;
   int inject_param = 0;
   std::string campaign;
+  std::string assurance = "off";
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -180,7 +181,12 @@ HilOptions rig_options(const HilCliOptions& o, const Config& config) {
   h.process.argv.push_back("--deadline-ms");
   h.process.argv.push_back(std::to_string(3 * o.deadline_ms));
   const std::string source = o.config.empty() ? std::string("configuration") : o.config;
-  for (const std::string& w : flight_computer_args(flight_config(config, source), config.camera.size)) {
+  if (o.assurance != "on" && o.assurance != "off")
+    throw InputError("--assurance: '" + o.assurance + "' is neither on nor off");
+  flight::FlightConfig fc = flight_config(config, source);
+  fc.monitor.enabled = o.assurance == "on";
+  h.monitored = fc.monitor.enabled;
+  for (const std::string& w : flight_computer_args(fc, config.camera.size)) {
     h.process.argv.push_back(w);
   }
   if (o.medium == "pipe")
@@ -309,6 +315,10 @@ void add_hil_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--inject-every", o->inject_every, "Then every N steps (0: once)")->capture_default_str();
   cmd->add_option("--inject-param", o->inject_param, "Delay [ms] or stall length [steps] (0: default 50 ms / 5 steps)")
+      ->capture_default_str();
+  cmd->add_option("--assurance", o->assurance,
+                  "The flight executive's runtime monitor and fallback on the computer (docs/icd.md §12): on or off; "
+                  "episodes.csv then records the fallback's switch_step and switch_reason")
       ->capture_default_str();
   cmd->add_option("--campaign", o->campaign, "'all': a clean run, then every fault kind in turn; OUT/campaign.csv");
   cmd->callback([o]() { run_hil(*o); });

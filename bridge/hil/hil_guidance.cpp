@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "bridge/flight_inputs.hpp"
+#include "bridge/flight_policy.hpp"
 #include "common/error.hpp"
 
 namespace pinpoint {
@@ -89,6 +90,8 @@ void HilGuidance::reset(const Scenario& scenario) {
   step_ = 0;
   stall_left_ = 0;
   last_command_.setZero();
+  switch_ = AssuranceSwitch{};
+  switch_.monitored = options_.monitored;
   previous_frame_.clear();
   if (!link_.alive()) link_.start();  // a computer killed in an earlier episode comes back
   const uint32_t seq = tx_seq_++;
@@ -203,6 +206,10 @@ bool HilGuidance::await_answer(uint32_t seq, Clock::time_point t0, Clock::time_p
     ++stats_.replies;
     stats_.latency_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     last_command_ = world_command(c->thrust_n);
+    if ((c->status & flight::kStatusAssured) != 0u && switch_.step < 0) {
+      switch_.step = c->steps;  // the executive's step count: its switch_step
+      switch_.reason = monitor_reason_names(c->assurance);
+    }
     return true;
   }
   return false;

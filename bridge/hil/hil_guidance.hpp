@@ -72,14 +72,17 @@ struct HilOptions {
   std::chrono::milliseconds deadline{200};  // per guidance step (the period)
   std::chrono::milliseconds reset_timeout{10000};
   FaultPlan fault;
+  bool monitored = false;  // the computer runs the executive's monitor (--assurance 1)
 };
 
-class HilGuidance final : public Guidance {
+class HilGuidance final : public Guidance, public AssuredGuidance {
  public:
   HilGuidance(const HilOptions& options, std::shared_ptr<LinkStatsSink> sink);
   ~HilGuidance() override;
   void reset(const Scenario& scenario) override;
   Vec3 command_n(const Observation& obs) override;
+  // The monitor's switch as the commands told it (kStatusAssured, the reasons word).
+  AssuranceSwitch assurance_switch() const override { return switch_; }
 
  private:
   bool fault_now() const;
@@ -103,6 +106,7 @@ class HilGuidance final : public Guidance {
   std::vector<uint8_t> previous_frame_;
   bool episode_open_ = false;
   LinkEpisodeStats stats_;
+  AssuranceSwitch switch_;
 };
 
 }  // namespace pinpoint

@@ -129,6 +129,7 @@ bool send_command(Session& s, const fl::StepOutput& o, std::uint32_t ack_seq, fl
   m.fallbacks = t.fallbacks;
   m.crc_errors = g_decoder.crc_errors;
   m.seq_faults = s.seq_faults;
+  m.assurance = o.assurance;
   lk::encode_command(m, g_payload);
   const lk::Header h{lk::MsgType::kCommand, 0, static_cast<std::uint16_t>(lk::kCommandPayloadBytes),
                      s.tx_seq++, t_us};
@@ -221,7 +222,10 @@ int usage() {
   (void)std::fprintf(
       stderr,
       "usage: flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]\n"
-      "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n");
+      "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n"
+      "                       [--assurance 0|1] [--monitor-mass-kg F] [--monitor-ve-mps F]\n"
+      "                       [--monitor-gravity F] [--monitor-target-height-m F]\n"
+      "                       [--monitor-target-vz F]\n");
   return 2;
 }
 
@@ -319,6 +323,29 @@ bool parse_positive_int(const char* a, int* out) {
   return true;
 }
 
+// The runtime monitor's options (docs/icd.md §12): on/off and the vehicle model.
+bool parse_monitor_option(const char* opt, const char* val, fl::MonitorConfig& m) {
+  if (std::strcmp(opt, "--assurance") == 0) {
+    m.enabled = std::strcmp(val, "1") == 0;
+    return m.enabled || std::strcmp(val, "0") == 0;
+  }
+  struct Field {
+    const char* name;
+    float* value;
+  };
+  const Field fields[] = {{"--monitor-mass-kg", &m.wet_mass_kg},
+                          {"--monitor-ve-mps", &m.exhaust_velocity_mps},
+                          {"--monitor-gravity", &m.gravity_mps2},
+                          {"--monitor-target-height-m", &m.target_height_m},
+                          {"--monitor-target-vz", &m.target_vz_mps}};
+  for (const Field& f : fields) {
+    if (std::strcmp(opt, f.name) == 0) {
+      return parse_float(val, f.value);
+    }
+  }
+  return false;
+}
+
 // One option and its value. Returns 0, or the exit status (after the usage or the reason).
 int parse_option(const char* opt, const char* val, Session& s, fl::FlightConfig& config,
                  long long& image_size) {
@@ -337,6 +364,8 @@ int parse_option(const char* opt, const char* val, Session& s, fl::FlightConfig&
     config.period_us = v;
   } else if (std::strcmp(opt, "--image-size") == 0) {
     ok = parse_int(val, &image_size);
+  } else if (std::strncmp(opt, "--monitor-", 10) == 0 || std::strcmp(opt, "--assurance") == 0) {
+    ok = parse_monitor_option(opt, val, config.monitor);
   } else if (std::strcmp(opt, "--device") == 0) {
     return open_device(val, s);
   }
@@ -356,7 +385,7 @@ int check_config(const fl::FlightConfig& config, long long image_size) {
         stderr,
         "flight_computer: configuration refused (tmax %g N, fallback %g N, period %lld us; this "
         "build "
-        "flies a %lld us period with 0 <= fallback <= tmax)\n",
+        "flies a %lld us period with 0 <= fallback <= tmax, and a valid monitor model)\n",
         static_cast<double>(config.tmax_n), static_cast<double>(config.fallback_thrust_up_n),
         static_cast<long long>(config.period_us), static_cast<long long>(fl::kGuidancePeriodUs));
     return 2;

@@ -174,9 +174,10 @@ void encode_command(const CommandMsg& m, std::uint8_t* p) {
   for (int i = 0; i < 3; ++i) {
     put_f32(p + 4 * static_cast<std::size_t>(i), m.thrust_n[i]);
   }
-  const std::uint32_t words[9] = {m.status, m.link_status, m.ack_seq,    m.steps,     m.inferences,
-                                  m.holds,  m.fallbacks,   m.crc_errors, m.seq_faults};
-  for (int i = 0; i < 9; ++i) {
+  const std::uint32_t words[10] = {m.status,     m.link_status, m.ack_seq,   m.steps,
+                                   m.inferences, m.holds,       m.fallbacks, m.crc_errors,
+                                   m.seq_faults, m.assurance};
+  for (int i = 0; i < 10; ++i) {
     put_u32(p + 12 + 4 * static_cast<std::size_t>(i), words[i]);
   }
 }
@@ -188,10 +189,10 @@ bool decode_command(const std::uint8_t* p, std::size_t n, CommandMsg* m) {
   for (int i = 0; i < 3; ++i) {
     m->thrust_n[i] = get_f32(p + 4 * static_cast<std::size_t>(i));
   }
-  std::uint32_t* words[9] = {&m->status,    &m->link_status, &m->ack_seq,
-                             &m->steps,     &m->inferences,  &m->holds,
-                             &m->fallbacks, &m->crc_errors,  &m->seq_faults};
-  for (int i = 0; i < 9; ++i) {
+  std::uint32_t* words[10] = {&m->status,     &m->link_status, &m->ack_seq,   &m->steps,
+                              &m->inferences, &m->holds,       &m->fallbacks, &m->crc_errors,
+                              &m->seq_faults, &m->assurance};
+  for (int i = 0; i < 10; ++i) {
     *words[i] = get_u32(p + 12 + 4 * static_cast<std::size_t>(i));
   }
   return true;

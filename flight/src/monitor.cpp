@@ -72,13 +72,13 @@ float quartic(float t, float c4, float c2, float c1, float c0) {
 
 bool monitor_config_valid(const MonitorConfig& m) {
   return positive(m.wet_mass_kg) && positive(m.exhaust_velocity_mps) && positive(m.gravity_mps2) &&
-         finite_f32(m.target_height_m) && m.target_height_m >= 0.0f && finite_f32(m.target_vz_mps) &&
-         m.target_vz_mps <= 0.0f && positive(m.accel_sigma_mps2) && positive(m.alt_sigma_m) &&
-         positive(m.vz_sigma_mps) && positive(m.est_pos_sigma_m) && positive(m.est_vel_sigma_mps) &&
-         finite_f32(m.est_pos_sigma_frac) && m.est_pos_sigma_frac >= 0.0f &&
-         finite_f32(m.est_vel_sigma_frac) && m.est_vel_sigma_frac >= 0.0f && m.settle_steps <= 100000u &&
-         m.window_steps >= 1u && m.window_steps <= kMonitorMaxWindow && positive(m.chi2_limit) &&
-         positive(m.gate_chi2) &&
+         finite_f32(m.target_height_m) && m.target_height_m >= 0.0f &&
+         finite_f32(m.target_vz_mps) && m.target_vz_mps <= 0.0f && positive(m.accel_sigma_mps2) &&
+         positive(m.alt_sigma_m) && positive(m.vz_sigma_mps) && positive(m.est_pos_sigma_m) &&
+         positive(m.est_vel_sigma_mps) && finite_f32(m.est_pos_sigma_frac) &&
+         m.est_pos_sigma_frac >= 0.0f && finite_f32(m.est_vel_sigma_frac) &&
+         m.est_vel_sigma_frac >= 0.0f && m.settle_steps <= 100000u && m.window_steps >= 1u &&
+         m.window_steps <= kMonitorMaxWindow && positive(m.chi2_limit) && positive(m.gate_chi2) &&
          m.frozen_steps >= 2u && m.frozen_steps <= 1000u && finite_f32(m.climb_vz_mps) &&
          m.climb_steps >= 1u && m.climb_steps <= 1000u && finite_f32(m.reach_margin) &&
          m.reach_margin >= 0.0f && finite_f32(m.reach_min_speed_mps) && m.latch_steps >= 1u &&

@@ -56,7 +56,7 @@ void link_corpus(const fs::path& dir) {
   for (int i = 0; i < fl::kImagePixels; ++i) s.pixels[i] = static_cast<float>(i % 17) / 16.0f;
   std::uint8_t sp[lk::kSensorPayloadBytes];
   lk::encode_sensor(s, sp);
-  lk::CommandMsg c{{1.0f, -2.0f, 2430.0f}, 1u << 16, 0, 7, 8, 8, 0, 0, 0, 0};
+  lk::CommandMsg c{{1.0f, -2.0f, 2430.0f}, 1u << 16, 0, 7, 8, 8, 0, 0, 0, 0, 0};
   std::uint8_t cp[lk::kCommandPayloadBytes];
   lk::encode_command(c, cp);
   put(dir, "reset", frame(lk::MsgType::kReset, 0, nullptr, 0));

@@ -48,8 +48,8 @@ inline constexpr std::size_t kSensorPayloadBytes =
 // Command payload: thrust [N] x, y, z (3 x f32), status word (u32, StatusBit of the
 // executive), link status (u32, LinkBit), sequence number of the sensor frame answered
 // (u32), telemetry: steps, inferences, holds, fallbacks, CRC errors, sequence faults
-// (6 x u32).
-inline constexpr std::size_t kCommandPayloadBytes = 12 + 4 + 4 + 4 + 6 * 4;
+// (6 x u32), the runtime monitor's reasons (u32, StepOutput::assurance).
+inline constexpr std::size_t kCommandPayloadBytes = 12 + 4 + 4 + 4 + 6 * 4 + 4;
 inline constexpr std::size_t kMaxPayload = kSensorPayloadBytes;
 inline constexpr std::size_t kMaxFrameBytes = kHeaderBytes + kMaxPayload + kCrcBytes;
 
@@ -95,6 +95,7 @@ struct CommandMsg {
   std::uint32_t fallbacks;
   std::uint32_t crc_errors;
   std::uint32_t seq_faults;
+  std::uint32_t assurance;  // MonitorReason bits once the monitor has latched (0: not)
 };
 
 // CRC-32 (IEEE) of n bytes, continuing from `crc` (0 for a fresh CRC): crc32.hpp's.

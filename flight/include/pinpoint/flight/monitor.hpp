@@ -54,20 +54,20 @@ struct MonitorConfig {
   float est_vel_sigma_mps = 1.0f;
   float est_vel_sigma_frac = 0.004f;
   // Tests.
-  std::uint32_t settle_steps = 50;    // consistency: not tested before this step (the GRU
-                                      // state's first seconds; the read-out is fused)
-  std::uint32_t window_steps = 10;    // consistency: chi^2 summed over this many steps
-  float chi2_limit = 200.0f;          //   violation above this
-  float gate_chi2 = 30.0f;            // after settling: a read-out is fused only when its
-                                      //   own chi^2 is below this (6 dof; 30: 4e-5 of
-                                      //   consistent read-outs refused)
-  std::uint32_t frozen_steps = 50;    // identical accepted frames in a row: violation (the
-                                      //   network flies through a 5 s freeze on its own)
-  float climb_vz_mps = 2.0f;          // altimeter vz above this ...
-  std::uint32_t climb_steps = 5;      //   ... this many steps in a row: violation
-  float reach_margin = 1.0f;          // z < margin * stopping height at full thrust ...
-  float reach_min_speed_mps = 5.0f;   //   ... while descending faster than this: violation
-  std::uint32_t latch_steps = 3;      // consecutive violating steps that latch the fallback
+  std::uint32_t settle_steps = 50;   // consistency: not tested before this step (the GRU
+                                     // state's first seconds; the read-out is fused)
+  std::uint32_t window_steps = 10;   // consistency: chi^2 summed over this many steps
+  float chi2_limit = 200.0f;         //   violation above this
+  float gate_chi2 = 30.0f;           // after settling: a read-out is fused only when its
+                                     //   own chi^2 is below this (6 dof; 30: 4e-5 of
+                                     //   consistent read-outs refused)
+  std::uint32_t frozen_steps = 50;   // identical accepted frames in a row: violation (the
+                                     //   network flies through a 5 s freeze on its own)
+  float climb_vz_mps = 2.0f;         // altimeter vz above this ...
+  std::uint32_t climb_steps = 5;     //   ... this many steps in a row: violation
+  float reach_margin = 1.0f;         // z < margin * stopping height at full thrust ...
+  float reach_min_speed_mps = 5.0f;  //   ... while descending faster than this: violation
+  std::uint32_t latch_steps = 3;     // consecutive violating steps that latch the fallback
 };
 
 // Why the fallback flies (StepOutput::assurance: the violations of the latching step).
@@ -102,8 +102,8 @@ struct MonitorState {
   std::uint32_t frozen_run;
   std::uint32_t climb_run;
   std::uint32_t violation_run;
-  std::uint32_t latched;       // MonitorReason bits of the latching step (0: network flies)
-  std::uint32_t switch_step;   // the step() call (from 1 since reset) that latched
+  std::uint32_t latched;      // MonitorReason bits of the latching step (0: network flies)
+  std::uint32_t switch_step;  // the step() call (from 1 since reset) that latched
 };
 
 bool monitor_config_valid(const MonitorConfig& m);
@@ -125,12 +125,12 @@ void fallback_thrust(const Navigator& n, const MonitorConfig& m, float tmax_n, f
 
 // What the executive hands the monitor each step.
 struct MonitorInputs {
-  bool weights_fault;         // kFaultWeights this step
-  bool numeric_fault;         // kFaultNumeric this step
-  bool altimeter_ok;          // no altimeter fault: altitude and vz may be used
+  bool weights_fault;  // kFaultWeights this step
+  bool numeric_fault;  // kFaultNumeric this step
+  bool altimeter_ok;   // no altimeter fault: altitude and vz may be used
   float altitude_m, vz_mps;
-  float tmax_n;               // the executive's thrust ceiling
-  const float* frame_pixels;  // the accepted frame the network stepped on, or nullptr
+  float tmax_n;                   // the executive's thrust ceiling
+  const float* frame_pixels;      // the accepted frame the network stepped on, or nullptr
   const StateEstimate* estimate;  // this step's read-out, or nullptr
   std::uint32_t step;             // step() calls since reset
 };
