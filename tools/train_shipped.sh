@@ -1,19 +1,20 @@
 #!/usr/bin/env bash
 # Reproduces the shipped image policy end to end: the privileged training run of
-# configs/train_image_context.toml (DAgger from the failure-aware teacher, ZEM/ZEV told
-# the engine failure, with the auxiliary state and failure heads and the asymmetric
-# critic, across the operating envelope, the frames standardised by the flight module,
-# the network told its previous command and the sun; one `pinpoint train`), the pick of
-# its candidate checkpoints on validation episodes (`pinpoint select`: the run's world and
-# the embedded defaults, seed 2), the state read-out fitted to the pick (`pinpoint
+# configs/train_image_context_nodes.toml, seed 2 (DAgger from the failure-aware teacher,
+# ZEM/ZEV told the engine failure, with the auxiliary state and failure heads and the
+# asymmetric critic, across the operating envelope with every sun of the grid drawn
+# equally often, the frames standardised by the flight module, the network told its
+# previous command and the sun; one `pinpoint train`), the pick of its candidate
+# checkpoints on validation episodes (`pinpoint select`: the run's world, the embedded
+# defaults and the low-sun world configs/validate_low_sun.toml, seed 2), the state read-out fitted to the pick (`pinpoint
 # readout`: the network's position and velocity estimate, flight telemetry), the export
 # of the pick with it to a flight weight header and the auxiliary head's error profile.
 # Prints and records the wall time.
 #
 # Usage: tools/train_shipped.sh [--install] [UPDATES]   (default 1800 updates)
-#   Everything is written under out/train/image_context/ (a killed run resumes); the
-#   recorded run docs/results/runs/image_context/ and the shipped header
-#   flight/generated/ppo_image_context_seed1.hpp are replaced only with --install.
+#   Everything is written under out/train/image_context_nodes_s2/ (a killed run resumes);
+#   the recorded run docs/results/runs/image_context_nodes_s2/ and the shipped header
+#   flight/generated/ppo_image_context_nodes_seed2.hpp are replaced only with --install.
 # Reproducibility: the same build (compiler, instruction set: run.json and the header's
 # measured-errors line name it), configuration, seed and update count give the same bits
 # for any thread count; another build or instruction set gives the same run only
@@ -27,17 +28,17 @@ case "$updates" in ''|*[!0-9]*) echo "train_shipped: UPDATES must be a positive 
 t0=$(date +%s)
 tools/build_pinpoint.sh
 pp=build/release/bin/pinpoint
-run=out/train/image_context
-rec=docs/results/runs/image_context
-name=ppo_image_context_seed1
+run=out/train/image_context_nodes_s2
+rec=docs/results/runs/image_context_nodes_s2
+name=ppo_image_context_nodes_seed2
 mkdir -p out/train
 if [ -f $run/checkpoint.bin ]; then
   $pp train --resume --out $run --updates "$updates"
 else
-  $pp train --config configs/train_image_context.toml --seed 1 --updates "$updates" --out $run
+  $pp train --config configs/train_image_context_nodes.toml --seed 2 --updates "$updates" --out $run
 fi
 t_train=$(date +%s)
-$pp select --run $run --threads 2
+$pp select --run $run --world run --world defaults --world configs/validate_low_sun.toml --threads 2
 t_select=$(date +%s)
 $pp readout --checkpoint $run/selected.bin --threads 2 --out $run/readout
 $pp export --checkpoint $run/readout/readout.bin --out $run/$name.hpp --arith fixed

@@ -1,24 +1,26 @@
 // The weights the rig, the main job and `pinpoint eval --guidance policy` fly: one
-// place to say which generated header is shipped. ppo_image_context_seed1.hpp is the
-// image-mode policy of the recorded run docs/results/runs/image_context/
-// (configs/train_image_context.toml, seed 1: DAgger from the failure-aware teacher
+// place to say which generated header is shipped. ppo_image_context_nodes_seed2.hpp is
+// the image-mode policy of the recorded run docs/results/runs/image_context_nodes_s2/
+// (configs/train_image_context_nodes.toml, seed 2: DAgger from the failure-aware teacher
 // (ZEM/ZEV told the engine failure) with the auxiliary state and failure heads and the
-// asymmetric critic, across the operating envelope, every frame standardised by the
-// flight module, the network told its previous command and the sun direction (weight
-// format 4); the checkpoint `pinpoint select` picked on validation episodes), written by
-// (tools/train_shipped.sh --install)
-//   pinpoint export --checkpoint docs/results/runs/image_context/selected.bin --out flight/generated/ppo_image_context_seed1.hpp --arith fixed
+// asymmetric critic, across the operating envelope with every sun of the grid drawn
+// equally often and a 0.5 % altimeter scale error, every frame standardised by the flight
+// module, the network told its previous command and the sun direction; the checkpoint
+// `pinpoint select` picked on three validation worlds, with its state read-out fitted by
+// `pinpoint readout`), written by (tools/train_shipped.sh --install)
+//   pinpoint export --checkpoint docs/results/runs/image_context_nodes_s2/readout/readout.bin --out flight/generated/ppo_image_context_nodes_seed2.hpp --arith fixed
 // ctest shipped_header_reexport checks that this command reproduces the header.
-// The policy that shipped before it, taught by ZEM/ZEV blind to the failure and told no
-// context (ppo_image_envelope_seed1.hpp, docs/results/runs/image_envelope/), and the
-// seeded random-weight header (random_seed1.hpp) stay for comparison and the module's
-// tests.
+// The policy that shipped before it (ppo_image_context_seed1.hpp,
+// docs/results/runs/image_context/; ctest previous_header_reexport), the one before that
+// (ppo_image_envelope_seed1.hpp, taught by ZEM/ZEV blind to the failure and told no
+// context) and the seeded random-weight header (random_seed1.hpp) stay for comparison and
+// the module's tests.
 #pragma once
 
-#include "ppo_image_context_seed1.hpp"
+#include "ppo_image_context_nodes_seed2.hpp"
 
 namespace pinpoint::flight::shipped {
-inline constexpr const char* kName = "ppo_image_context_seed1";
-inline constexpr const WeightBlobF32& kWeightsF32 = generated::ppo_image_context_seed1::kWeightsF32;
-inline constexpr const WeightBlobQ15& kWeightsQ15 = generated::ppo_image_context_seed1::kWeightsQ15;
+inline constexpr const char* kName = "ppo_image_context_nodes_seed2";
+inline constexpr const WeightBlobF32& kWeightsF32 = generated::ppo_image_context_nodes_seed2::kWeightsF32;
+inline constexpr const WeightBlobQ15& kWeightsQ15 = generated::ppo_image_context_nodes_seed2::kWeightsQ15;
 }  // namespace pinpoint::flight::shipped
