@@ -56,8 +56,8 @@ void refuse_weights(const std::string& name, const std::string& weights) {
 // failure or told it (a privileged teacher).
 GuidanceSetup true_state_law(const std::string& name, const Config& config) {
   GuidanceSetup g;
-  if (name == "zemzev" || name == "zemzev-informed") {
-    const ZemZevParams p = zemzev_params(config, name == "zemzev-informed");
+  if (is_zemzev_law(name)) {
+    const ZemZevParams p = zemzev_law_params(config, name);
     g.make = [p]() { return std::make_unique<ZemZevGuidance>(p); };
   } else {
     const AdaptiveParams p = adaptive_params(config, name == "adaptive-informed");
@@ -150,7 +150,7 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     throw InputError(
         "--assurance / --fault: only --guidance policy flies the flight executive's monitor (got --guidance " + name +
         ")");
-  if (name == "zemzev" || name == "zemzev-informed" || name == "adaptive" || name == "adaptive-informed") {
+  if (is_zemzev_law(name) || name == "adaptive" || name == "adaptive-informed") {
     refuse_weights(name, weights);
     return true_state_law(name, config);
   }
@@ -159,9 +159,9 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     return navigating_law(name, config, worlds);
   }
   if (name != "policy")
-    throw InputError(
-        "--guidance: unknown guidance '" + name +
-        "' (known: zemzev, zemzev-informed, adaptive, adaptive-informed, trn-zemzev, trn-adaptive, policy)");
+    throw InputError("--guidance: unknown guidance '" + name +
+                     "' (known: zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, adaptive, adaptive-informed, "
+                     "trn-zemzev, trn-adaptive, policy)");
   return policy(config, a, arith, weights, flight);
 }
 

@@ -88,17 +88,51 @@ double zemzev_capped_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& 
 }
 
 void ZemZevGuidance::reset(const Scenario& scenario) {
-  failed_axis_ = p_.informed ? scenario.failure_axis : -1;
+  failed_axis_ = p_.informed || p_.revealed ? scenario.failure_axis : -1;
   cap_n_ = scenario.failure_factor * p_.tmax_n;
+  acting_ = failed_axis_ >= 0 && !p_.revealed;
+  have_prev_ = false;
+  started_ = false;
+}
+
+// Whether the last guidance period's delivered thrust on the failed axis reached the cap:
+// m (dv/dt - g) along it, with the mean mass of the period.
+bool ZemZevGuidance::saw_cap(const Observation& obs) {
+  if (failed_axis_ < 0) return false;
+  const Truth& x = obs.truth;
+  const bool had = have_prev_;
+  const double dt = obs.t_s - prev_t_s_;
+  const Truth prev = prev_;
+  prev_ = x;
+  prev_t_s_ = obs.t_s;
+  have_prev_ = true;
+  if (!had || !(dt > 0.0)) return false;
+  const int i = failed_axis_;
+  const double a = (x.v_mps[i] - prev.v_mps[i]) / dt - 0.5 * (x.gravity_mps2[i] + prev.gravity_mps2[i]);
+  return 0.5 * (x.m_kg + prev.m_kg) * std::abs(a) >= p_.reveal_share * cap_n_;
 }
 
 Vec3 ZemZevGuidance::command_n(const Observation& obs) {
   const Truth& x = obs.truth;
-  const double tgo = failed_axis_ >= 0
+  if (!started_) t0_s_ = obs.t_s, started_ = true;
+  if (p_.revealed && !acting_) acting_ = saw_cap(obs);
+  if (obs.t_s - t0_s_ < p_.probe_s - 1e-9) return Vec3(0.0, 0.0, p_.tmax_n);
+  const double tgo = acting_
                          ? zemzev_capped_time_to_go(x.r_m, x.v_mps, x.gravity_mps2, x.m_kg, failed_axis_, cap_n_, p_)
                          : std::max(p_.tgo_min_s, zemzev_time_to_go(x.r_m, x.v_mps, x.gravity_mps2, p_));
   last_tgo_s_ = tgo;
   return x.m_kg * zemzev_acceleration(x.r_m, x.v_mps, x.gravity_mps2, tgo, p_);
+}
+
+bool is_zemzev_law(const std::string& name) {
+  return name == "zemzev" || name == "zemzev-informed" || name == "zemzev-revealed" || name == "zemzev-probing";
+}
+
+ZemZevParams zemzev_law_params(const Config& config, const std::string& name) {
+  ZemZevParams p = zemzev_params(config, name == "zemzev-informed");
+  p.revealed = name == "zemzev-revealed" || name == "zemzev-probing";
+  if (name == "zemzev-probing") p.probe_s = 1.0;
+  return p;
 }
 
 ZemZevParams zemzev_params(const Config& config, bool informed) {

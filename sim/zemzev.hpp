@@ -11,6 +11,8 @@
 // velocity the smallest root tends to z / |v_f,z|, the time to the crossing, so the
 // command stays finite and the lander crosses z = 0 at the target speed.
 #pragma once
+#include <string>
+
 #include "sim/config.hpp"
 #include "sim/guidance.hpp"
 
@@ -25,6 +27,19 @@ struct ZemZevParams {
   // remaining profile keeps the failed axis within its cap (below). A privileged teacher,
   // not a flight law; without a failure it is ZEM/ZEV exactly.
   bool informed = false;
+  // Revealed (`zemzev-revealed`): informed, but it acts on the failure only from the step
+  // after the motion has shown the failed axis at its cap (the delivered thrust on that
+  // axis, from the true velocity change, at reveal_share of the cap or more); until then
+  // ZEM/ZEV. A student sees the same event (its command against the motion), so the
+  // teacher's switch is one the student can learn to make: an informed teacher brakes
+  // early on knowledge no observation carries yet.
+  bool revealed = false;
+  double reveal_share = 0.999;  // below 1: the estimate of the delivered thrust is not exact
+  // Probing (`zemzev-probing`): revealed, and the first probe_s seconds of the descent
+  // are a full-thrust vertical burn, which brings a vertical failure to its cap at once
+  // (ZEM/ZEV alone reaches it only late in the descent, when braking within it no longer
+  // lands). The burn brakes, which the descent needs anyway.
+  double probe_s = 0.0;
   double tmax_n = 6000.0;    // the engine's thrust (the failed axis's cap = factor x this)
   double cap_margin = 0.95;  // the profile keeps this share of the cap (the rest: mass, disturbances)
 };
@@ -56,10 +71,22 @@ class ZemZevGuidance final : public Guidance {
  private:
   ZemZevParams p_;
   double last_tgo_s_ = 0.0;
+  bool saw_cap(const Observation& obs);
+
   int failed_axis_ = -1;  // informed: the scenario's failure
   double cap_n_ = 0.0;
+  bool acting_ = false;  // whether the failure is acted on (revealed: once it showed)
+  bool have_prev_ = false;
+  Truth prev_;
+  double prev_t_s_ = 0.0;
+  bool started_ = false;
+  double t0_s_ = 0.0;  // the episode's first step
 };
 
+// The ZEM/ZEV laws by name: "zemzev" (blind), "zemzev-informed", "zemzev-revealed",
+// "zemzev-probing" (revealed after a 1 s vertical burn).
+bool is_zemzev_law(const std::string& name);
 ZemZevParams zemzev_params(const Config& config, bool informed = false);
+ZemZevParams zemzev_law_params(const Config& config, const std::string& name);
 
 }  // namespace pinpoint

@@ -132,3 +132,86 @@ TEST(ZemZev, CappedTimeToGoKeepsTheRootWhenItFits) {
   ASSERT_NE(capped, root) << "the nominal profile fits the cap: not a test of the search";
   EXPECT_LE(std::max(std::abs(u0), std::abs(u1)), limit + 1e-9);
 }
+
+// Revealed ZEM/ZEV acts on the failure only once the motion shows the cap: on the hard
+// vertical failure it flies ZEM/ZEV's commands bit for bit until the first step after a
+// period whose delivered vertical thrust reached the cap, and the informed law's after.
+TEST(ZemZev, RevealedIsBlindUntilTheMotionShowsTheCap) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  const Scenario s = hard_vertical_failure();
+  ZemZevGuidance plain(zemzev_params(c)), informed(zemzev_params(c, true)),
+      revealed(zemzev_law_params(c, "zemzev-revealed"));
+  plain.reset(s), informed.reset(s), revealed.reset(s);
+  const Observation* o = &env.reset(s, 1);
+  const double cap = s.failure_factor * c.vehicle.tmax_n;
+  bool saturated_before = false;  // the previous period's delivered thrust sat on the cap
+  int step = 0, first_informed = -1, blind_steps = 0;
+  while (!env.done() && step < 2000) {
+    const Vec3 a = plain.command_n(*o), b = informed.command_n(*o), t = revealed.command_n(*o);
+    if (first_informed < 0 && !saturated_before) {
+      EXPECT_EQ(t, a) << "step " << step << ": acted before the cap showed";
+      ++blind_steps;
+    }
+    if (first_informed < 0 && saturated_before) first_informed = step;
+    if (first_informed >= 0) {
+      EXPECT_EQ(t, b) << "step " << step << ": the informed law's command once revealed";
+    }
+    // The delivered vertical thrust (the cap clips the command) at the reveal's share of the cap.
+    saturated_before = saturated_before || std::min(std::abs(t.z()), cap) >= ZemZevParams{}.reveal_share * cap;
+    env.step(t);
+    o = &env.observation();
+    ++step;
+  }
+  ASSERT_GT(first_informed, 0) << "the cap never showed: not a test of the reveal";
+  EXPECT_EQ(blind_steps, first_informed);
+}
+
+TEST(ZemZev, RevealedIsZemZevWithoutAFailure) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  Scenario s = hard_vertical_failure();
+  s.failure_axis = -1;
+  s.failure_factor = 1.0;
+  ZemZevGuidance plain(zemzev_params(c)), revealed(zemzev_law_params(c, "zemzev-revealed"));
+  const EpisodeRecord a = fly_episode(env, plain, s, 1);
+  const EpisodeRecord b = fly_episode(env, revealed, s, 1);
+  EXPECT_EQ(a.pos_err_m, b.pos_err_m);
+  EXPECT_EQ(a.fuel_kg, b.fuel_kg);
+}
+
+// Probing: a 1 s full-thrust vertical burn opens the descent (5 steps at 5 Hz), which
+// shows the vertical failure at once; it then lands the case that revealed-only misses.
+TEST(ZemZev, ProbingBurnsFirstThenLandsTheHardVerticalFailure) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  const Scenario s = hard_vertical_failure();
+  ZemZevGuidance revealed(zemzev_law_params(c, "zemzev-revealed"));
+  EXPECT_FALSE(fly_episode(env, revealed, s, 1).success) << "revealed-only landed it: the probe is not needed";
+  ZemZevGuidance g(zemzev_law_params(c, "zemzev-probing"));
+  g.reset(s);
+  const Observation* o = &env.reset(s, 1);
+  int step = 0;
+  while (!env.done()) {
+    const Vec3 t = g.command_n(*o);
+    if (step < 5) {
+      EXPECT_EQ(t, Vec3(0.0, 0.0, c.vehicle.tmax_n)) << "step " << step;
+    } else if (step == 5) {
+      EXPECT_NE(t, Vec3(0.0, 0.0, c.vehicle.tmax_n));
+    }
+    env.step(t);
+    o = &env.observation();
+    ++step;
+  }
+  EXPECT_TRUE(env.record().success) << env.record().pos_err_m << " m " << env.record().vel_err_mps << " m/s";
+}
+
+TEST(ZemZev, LawsByName) {
+  EXPECT_TRUE(is_zemzev_law("zemzev-probing"));
+  EXPECT_FALSE(is_zemzev_law("zemzev-typo"));
+  const Config c;
+  EXPECT_TRUE(zemzev_law_params(c, "zemzev-probing").revealed);
+  EXPECT_EQ(zemzev_law_params(c, "zemzev-probing").probe_s, 1.0);
+  EXPECT_FALSE(zemzev_law_params(c, "zemzev-informed").revealed);
+  EXPECT_TRUE(zemzev_law_params(c, "zemzev-informed").informed);
+}

@@ -167,6 +167,9 @@ void add_eval_command(CLI::App& app) {
          "--guidance", o->guidance,
          "Guidance law: zemzev (baseline, true state), adaptive (failure-identifying fuel-optimal re-planning, "
          "true state), zemzev-informed / adaptive-informed (the same told the failure: privileged teachers, not "
+         "flight laws), zemzev-revealed / zemzev-probing (told it, acting on it once the motion shows the cap, the "
+         "second after "
+         "a 1 s vertical burn that shows it: teachers, not "
          "flight laws), trn-zemzev / trn-adaptive (ZEM/ZEV / the adaptive guidance on the terrain-relative navigation "
          "estimate) or policy (shipped weights or --weights)")
       ->capture_default_str();

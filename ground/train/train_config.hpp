@@ -62,7 +62,9 @@ struct TrainConfig {
   //   then PPO (student only, sampled actions) with the imitation weight falling linearly
   //     from imitation_coef to 0 over imitation_anneal_updates updates.
   // teacher: "none", "zemzev" (ZEM/ZEV on the true state, the episode's true gravity and
-  // mass), "zemzev-informed" (the same told the failure: sim/zemzev.hpp), "adaptive" (the failure-adaptive guidance on the true state, which identifies
+  // mass), "zemzev-informed" (the same told the failure: sim/zemzev.hpp), "zemzev-revealed"
+  // (told it, but acting on it only once the motion has shown the failed axis at its cap),
+  // "adaptive" (the failure-adaptive guidance on the true state, which identifies
   // the failure and re-plans near the fuel optimum: ~1.4 s of CPU per episode; its
   // identification compares its own command with the motion, which is the student's when
   // the student flies), "adaptive-informed" (the same told the failure by the scenario:
@@ -99,8 +101,8 @@ struct TrainConfig {
   bool has_teacher() const { return teacher != "none"; }
   // A guidance law named by the teacher key, not a checkpoint file.
   bool builtin_teacher() const {
-    return teacher == "zemzev" || teacher == "zemzev-informed" || teacher == "adaptive" ||
-           teacher == "adaptive-informed";
+    return teacher == "zemzev" || teacher == "zemzev-informed" || teacher == "zemzev-revealed" ||
+           teacher == "zemzev-probing" || teacher == "adaptive" || teacher == "adaptive-informed";
   }
 };
 

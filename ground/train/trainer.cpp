@@ -326,8 +326,8 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& out_dir, const Facto
 
 GuidanceFactory Trainer::make_teacher(const TrainConfig& tc, const Config& config) {
   if (!tc.has_teacher()) return {};
-  if (tc.teacher == "zemzev" || tc.teacher == "zemzev-informed") {
-    const ZemZevParams p = zemzev_params(config, tc.teacher == "zemzev-informed");
+  if (is_zemzev_law(tc.teacher)) {
+    const ZemZevParams p = zemzev_law_params(config, tc.teacher);
     return [p] { return std::make_unique<ZemZevGuidance>(p); };
   }
   if (tc.teacher == "adaptive" || tc.teacher == "adaptive-informed") {
