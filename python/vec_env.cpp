@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstring>
 #include <limits>
@@ -11,33 +13,69 @@
 
 namespace pinpoint::python {
 
+// The pool hands a step to its workers and collects them with a spin-then-block
+// handshake: each side first polls an atomic for a short while (kSpinFor) and only then
+// sleeps on the condition variable. A worker that slept must be woken by the kernel,
+// which on a virtual machine costs tens of microseconds (an idle vCPU is woken by an
+// inter-processor interrupt through the hypervisor): as long as a batch's share (16
+// environments at 10 us on two threads: 80 us), so a pool that always slept did not
+// scale. Between two step() calls the Python side takes tens of microseconds, which the
+// spin covers. Spinning only while the pool has no more threads than cores.
+constexpr auto kSpinFor = std::chrono::microseconds(300);
+
 struct BlockPool::Shared {
   std::mutex mutex;
   std::condition_variable go, finished;
-  uint64_t generation = 0;
-  int pending = 0;
-  bool stop = false;
+  std::atomic<uint64_t> generation{0};
+  std::atomic<int> pending{0};
+  std::atomic<bool> stop{false};
+  bool spin = true;
   const std::function<void(size_t, size_t)>* job = nullptr;
   std::exception_ptr error;
 };
+
+namespace {
+// Polls ready() for up to kSpinFor (when spinning is on); whether it became true.
+template <class Ready>
+bool spin_until(bool spin, const Ready& ready) {
+  if (!spin) return ready();
+  const auto until = std::chrono::steady_clock::now() + kSpinFor;
+  for (;;) {
+    for (int i = 0; i < 64; ++i) {
+      if (ready()) return true;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    if (std::chrono::steady_clock::now() > until) return ready();
+  }
+}
+}  // namespace
 
 BlockPool::BlockPool(int threads, size_t n)
     : threads_(std::max(1, std::min(threads, static_cast<int>(std::max<size_t>(n, 1))))),
       n_(n),
       shared_(std::make_unique<Shared>()) {
+  shared_->spin = threads_ <= static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   for (int t = 1; t < threads_; ++t) {
     pool_.emplace_back([this, t]() {
       Shared& s = *shared_;
       uint64_t seen = 0;
+      auto ready = [&]() {
+        return s.stop.load(std::memory_order_acquire) || s.generation.load(std::memory_order_acquire) != seen;
+      };
       for (;;) {
-        std::unique_lock<std::mutex> lock(s.mutex);
-        s.go.wait(lock, [&]() { return s.stop || s.generation != seen; });
-        if (s.stop) return;
-        seen = s.generation;
-        lock.unlock();
+        if (!spin_until(s.spin, ready)) {
+          std::unique_lock<std::mutex> lock(s.mutex);
+          s.go.wait(lock, ready);
+        }
+        if (s.stop.load(std::memory_order_acquire)) return;
+        seen = s.generation.load(std::memory_order_acquire);
         block(t);
-        lock.lock();
-        if (--s.pending == 0) s.finished.notify_one();
+        if (s.pending.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+          std::lock_guard<std::mutex> lock(s.mutex);  // the waiter checks pending under it
+          s.finished.notify_one();
+        }
       }
     });
   }
@@ -46,7 +84,7 @@ BlockPool::BlockPool(int threads, size_t n)
 BlockPool::~BlockPool() {
   {
     std::lock_guard<std::mutex> lock(shared_->mutex);
-    shared_->stop = true;
+    shared_->stop.store(true, std::memory_order_release);
   }
   shared_->go.notify_all();
   for (auto& t : pool_) t.join();
@@ -69,13 +107,17 @@ void BlockPool::run(const std::function<void(size_t, size_t)>& job) {
     std::lock_guard<std::mutex> lock(s.mutex);
     s.job = &job;
     s.error = nullptr;
-    s.pending = threads_ - 1;
-    ++s.generation;
+    s.pending.store(threads_ - 1, std::memory_order_relaxed);
+    s.generation.fetch_add(1, std::memory_order_release);
   }
   s.go.notify_all();
   block(0);
-  std::unique_lock<std::mutex> lock(s.mutex);
-  s.finished.wait(lock, [&]() { return s.pending == 0; });
+  auto done = [&]() { return s.pending.load(std::memory_order_acquire) == 0; };
+  if (!spin_until(s.spin, done)) {
+    std::unique_lock<std::mutex> lock(s.mutex);
+    s.finished.wait(lock, done);
+  }
+  std::lock_guard<std::mutex> lock(s.mutex);
   if (s.error) std::rethrow_exception(s.error);
 }
 
