@@ -185,12 +185,11 @@ AssuranceSwitch FlightPolicyGuidance::assurance_switch() const {
 }
 
 std::string monitor_reason_names(uint32_t bits) {
-  static const char* const kNames[] = {"weights", "numeric", "consistency", "frozen", "climb", "reach"};
   std::string out;
-  for (unsigned b = 0; b < 6; ++b) {
+  for (unsigned b = 0; b < flight::kMonitorReasonCount; ++b) {
     if ((bits & (1u << b)) == 0u) continue;
     if (!out.empty()) out += '+';
-    out += kNames[b];
+    out += flight::monitor_reason_name(b);
   }
   return out;
 }

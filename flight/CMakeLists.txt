@@ -110,7 +110,7 @@ endif()
 # The host run of the test program (its line is the reference of the cross runs).
 add_test(NAME flight_hash_host COMMAND flight_hash)
 set_tests_properties(flight_hash_host PROPERTIES
-  PASS_REGULAR_EXPRESSION "^flight_hash f32 [0-9a-f]+ q15 [0-9a-f]+ steps 600")
+  PASS_REGULAR_EXPRESSION "^flight_hash f32 [0-9a-f]+ q15 [0-9a-f]+ f32mon [0-9a-f]+ q15mon [0-9a-f]+ steps 600")
 
 # No heap symbol may be referenced by the flight library (static check of the objects).
 find_program(PINPOINT_NM NAMES nm)

@@ -293,3 +293,11 @@ TEST(FlightExecutiveAssured, NetworkBitsUntilTheLatchThenTheFallback) {
 }
 
 }  // namespace
+
+// Every reason bit has its name, and the names are those episodes.csv records.
+TEST(FlightMonitor, ReasonNamesCoverTheBits) {
+  EXPECT_STREQ(fl::monitor_reason_name(0), "weights");
+  EXPECT_STREQ(fl::monitor_reason_name(5), "reach");
+  EXPECT_EQ(fl::monitor_reason_name(fl::kMonitorReasonCount), nullptr);
+  EXPECT_EQ(1u << (fl::kMonitorReasonCount - 1), static_cast<unsigned>(fl::kMonReach)) << "a bit without a name";
+}

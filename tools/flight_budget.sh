@@ -36,7 +36,7 @@ count_m7() {  # ignored image mode steps -> executed instructions (qemu-system-a
   local log n
   log=$(mktemp)
   "${m7_qemu[@]}" -singlestep -d exec,nochain -D "$log" -kernel "$2" \
-    -semihosting-config "enable=on,target=native,arg=flight_hash,arg=count,arg=$3,arg=$4" >/dev/null
+    -semihosting-config "enable=on,target=native,arg=flight_hash,arg=count,arg=$3,arg=$4" >/dev/null 2>&1
   n=$(grep -c '^Trace' "$log")
   rm -f "$log"
   echo "$n"
@@ -44,9 +44,13 @@ count_m7() {  # ignored image mode steps -> executed instructions (qemu-system-a
 rows=()
 per_step() {  # label counter runner image -> one table row
   local row="$1" per c0 cn
-  for mode in f32 q15; do
-    c0=$($2 "$3" "$4" $mode 0)
-    cn=$($2 "$3" "$4" $mode "$steps")
+  for mode in f32 q15 f32mon q15mon; do
+    # With the monitor (count mode latches it at step 3): from step 5, the fallback flying
+    # beside the network, the most a step costs.
+    base=0
+    [[ $mode == *mon ]] && base=5
+    c0=$($2 "$3" "$4" $mode $base)
+    cn=$($2 "$3" "$4" $mode $((base + steps)))
     per=$(( (cn - c0) / steps ))
     row="$row|$per"
   done
@@ -66,15 +70,16 @@ if [[ $m7_sizes == *ram_bytes* ]]; then
 else
   rows+=("cortex-m7|(image without semihosting arguments: rebuild)|")
 fi
-echo "== instructions per step (qemu -singlestep, $steps steps; budget 400000 on aarch64, spec §11.1)"
-printf '  %-12s %14s %14s  %s\n' target f32 q15 "aarch64 budget"
+echo "== instructions per step (qemu -singlestep, $steps steps; aarch64 budget 400000 without the monitor (spec §11.1), 1500000 with it (network + navigator + monitor + fallback))"
+printf '  %-12s %14s %14s %14s %14s  %s\n' target f32 q15 f32+monitor q15+monitor "aarch64 budget"
 for r in "${rows[@]}"; do
-  IFS='|' read -r t f q <<<"$r"
+  IFS='|' read -r t f q fm qm <<<"$r"
   verdict=""
   if [ "$t" = aarch64 ]; then
-    verdict=ok; { [ "$f" -le 400000 ] && [ "$q" -le 400000 ]; } || verdict=OVER
+    verdict=ok
+    { [ "$f" -le 400000 ] && [ "$q" -le 400000 ] && [ "$fm" -le 1500000 ] && [ "$qm" -le 1500000 ]; } || verdict=OVER
   fi
-  printf '  %-12s %14s %14s  %s\n' "$t" "$f" "$q" "$verdict"
+  printf '  %-12s %14s %14s %14s %14s  %s\n' "$t" "$f" "$q" "$fm" "$qm" "$verdict"
 done
 
 echo "== cortex-m7 image (arm-none-eabi-size; .text includes .rodata = both weight sets)"

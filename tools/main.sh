@@ -2,7 +2,8 @@
 # The main job on the embedded defaults: installs what is missing, builds, solves the
 # fuel-optimal descent of each of the 100 scenarios (all dispersions), flies them with the
 # ZEM/ZEV baseline, the failure-adaptive guidance and the shipped policy through the
-# flight module in float and in fixed point, then writes the landing report (Markdown +
+# flight module in float and in fixed point, and in float with the runtime monitor on
+# (docs/icd.md §12), then writes the landing report (Markdown +
 # PNG figures, fuel against the optimum, the split per failed axis, the learning curves
 # of the recorded training run of the shipped policy) and prints its path. Results in
 # out/main/. Extra arguments (--episodes, --seed, --config, --threads) go to
@@ -19,6 +20,7 @@ $pp eval --guidance zemzev "${common[@]}" --trajectories --out $out/zemzev
 $pp eval --guidance adaptive "${common[@]}" --out $out/adaptive
 $pp eval --guidance policy --arith float "${common[@]}" --trajectories --out $out/policy-float
 $pp eval --guidance policy --arith fixed "${common[@]}" --out $out/policy-fixed
+$pp eval --guidance policy --arith float --assurance on "${common[@]}" --out $out/policy-assured
 # The camera's view of episode 0 (16 px, as the policy sees it, and 256 px companions).
 $pp render --guidance zemzev --id 0 --seed 1 --every 25 --companion 256 --out $out/frames >/dev/null
 weights=$(sed -n 's/.*"guidance": "policy \([^ ]*\) float".*/\1/p' $out/policy-float/summary.json)
@@ -27,7 +29,8 @@ weights=$(sed -n 's/.*"guidance": "policy \([^ ]*\) float".*/\1/p' $out/policy-f
   --run "ZEM/ZEV (true state)=$out/zemzev" \
   --run "adaptive (true state, identifies the failure)=$out/adaptive" \
   --run "policy $weights, float=$out/policy-float" \
-  --run "policy $weights, fixed=$out/policy-fixed" --frames $out/frames \
+  --run "policy $weights, fixed=$out/policy-fixed" \
+  --run "policy $weights, float, runtime monitor on=$out/policy-assured" --frames $out/frames \
   --train "training run of the shipped policy=docs/results/runs/image_context_nodes_s2/train.csv" \
   --aux "shipped policy's auxiliary state head=docs/results/runs/image_context_nodes_s2/aux_profile.csv" \
   --aux "shipped policy's state read-out (flight telemetry)=docs/results/runs/image_context_nodes_s2/readout/readout_profile.csv" \

@@ -5,9 +5,12 @@
 // Cortex-M7 image (run on qemu-system-arm -machine mps2-an500 with semihosting); ctest
 // compares the lines bit for bit.
 //
-// Usage: flight_hash                 -> "flight_hash f32 <hash> q15 <hash> steps 600"
-//        flight_hash count f32|q15 N -> runs N steps of one arithmetic only (for counting
-//                                       instructions per step: count(N) - count(0)).
+// Usage: flight_hash -> "flight_hash f32 <hash> q15 <hash> f32mon <hash> q15mon <hash> steps 600"
+//          (the *mon runs with the runtime monitor on: monitor.hpp, its navigator, tests,
+//          latch and fallback, which the sequence trips)
+//        flight_hash count f32|q15|f32mon|q15mon N -> runs N steps of one of them only
+//          (for counting instructions per step: count(N) - count(0); the *mon counts with
+//          the fallback latched from step 3)
 //        flight_hash sizes           -> RAM (state + scratch) and weight bytes.
 //
 // The sequence: a descent from 3300 m (altimeter), images of an integer hash texture
@@ -146,12 +149,22 @@ void make_inputs(int k, Inputs& in) {
   }
 }
 
+// The monitor: off, on (the sequence trips its consistency test at step 55), or on with a
+// hair trigger (latched from step 3: for counting the fallback's steps in a short run).
+enum class Monitor { kOff, kOn, kLatchAtOnce };
+
 template <class A>
-std::uint64_t run(const typename A::Blob& weights, int steps) {
+std::uint64_t run(const typename A::Blob& weights, int steps, Monitor monitor) {
   static fl::FlightGuidance<A> g;
   static Inputs in;
   Hash h;
   fl::FlightConfig cfg;
+  cfg.monitor.enabled = monitor != Monitor::kOff;
+  cfg.monitor.target_height_m = 0.0f;  // the sequence's altitude is the height above the target
+  if (monitor == Monitor::kLatchAtOnce) {
+    cfg.monitor.settle_steps = 0u;
+    cfg.monitor.chi2_limit = 1.0e-30f;
+  }
   if (fl::init(g, cfg, weights) != fl::InitStatus::kOk) {
     pinpoint::flight::platform::write("flight_hash: init failed\n");
     pinpoint::flight::platform::exit(2);
@@ -166,6 +179,7 @@ std::uint64_t run(const typename A::Blob& weights, int steps) {
       h.add_f32(t);
     }
     h.add_u32(out.status);
+    h.add_u32(out.assurance);
   }
   const fl::Telemetry& tm = g.telemetry;
   h.add_u32(tm.steps);
@@ -219,7 +233,6 @@ int parse_int(const char* s) {
 
 int flight_hash_main(int argc, char** argv) {
   char a[17];
-  char b[17];
   if (argc == 2 && std::strcmp(argv[1], "sizes") == 0) {
     write_number("ram_bytes_f32 ", sizeof(fl::GuidanceF32));
     write_number("ram_bytes_q15 ", sizeof(fl::GuidanceQ15));
@@ -231,20 +244,27 @@ int flight_hash_main(int argc, char** argv) {
   }
   if (argc == 4 && std::strcmp(argv[1], "count") == 0) {
     const int n = parse_int(argv[3]);
-    const bool fixed = std::strcmp(argv[2], "q15") == 0;
-    const std::uint64_t v =
-        fixed ? run<fl::ArithQ15>(gen::kWeightsQ15, n) : run<fl::ArithF32>(gen::kWeightsF32, n);
+    const bool fixed = std::strncmp(argv[2], "q15", 3) == 0;
+    // f32mon / q15mon: with the monitor latched from step 3, the fallback flying beside the
+    // network (the costliest step).
+    const Monitor mon =
+        std::strcmp(argv[2] + 3, "mon") == 0 ? Monitor::kLatchAtOnce : Monitor::kOff;
+    const std::uint64_t v = fixed ? run<fl::ArithQ15>(gen::kWeightsQ15, n, mon)
+                                  : run<fl::ArithF32>(gen::kWeightsF32, n, mon);
     hex64(v, a);
     pinpoint::flight::platform::write(a);
     pinpoint::flight::platform::write("\n");
     return 0;
   }
-  hex64(run<fl::ArithF32>(gen::kWeightsF32, kSteps), a);
-  hex64(run<fl::ArithQ15>(gen::kWeightsQ15, kSteps), b);
-  pinpoint::flight::platform::write("flight_hash f32 ");
-  pinpoint::flight::platform::write(a);
-  pinpoint::flight::platform::write(" q15 ");
-  pinpoint::flight::platform::write(b);
+  const char* labels[4] = {"flight_hash f32 ", " q15 ", " f32mon ", " q15mon "};
+  for (int i = 0; i < 4; ++i) {
+    const Monitor mon = i >= 2 ? Monitor::kOn : Monitor::kOff;
+    hex64(i % 2 == 0 ? run<fl::ArithF32>(gen::kWeightsF32, kSteps, mon)
+                     : run<fl::ArithQ15>(gen::kWeightsQ15, kSteps, mon),
+          a);
+    pinpoint::flight::platform::write(labels[i]);
+    pinpoint::flight::platform::write(a);
+  }
   pinpoint::flight::platform::write(" steps 600\n");
   return 0;
 }

@@ -276,6 +276,31 @@ def split_table(runs):
     return "\n".join(lines)
 
 
+def assurance_table(runs):
+    """The runtime monitor's switches (docs/icd.md §12) of the runs flown with it (their
+    episodes.csv has switch_step, -1 or empty without a switch), beside every run's landings."""
+    if not any("switch_step" in (run["episodes"][0] if run["episodes"] else {}) for run in runs):
+        return None
+    lines = ["| guidance | monitor | episodes | switches | reasons | landed after a switch | landed |",
+             "|---|---|---|---|---|---|---|"]
+    for run in runs:
+        rows = run["episodes"]
+        landed = sum(int(r["success"]) for r in rows)
+        if not rows or "switch_step" not in rows[0]:
+            lines.append(f"| {run['label']} | off | {len(rows)} | | | | {100 * landed / max(1, len(rows)):.1f} % |")
+            continue
+        switched = [r for r in rows if r["switch_step"] not in ("", "-1")]
+        reasons = {}
+        for r in switched:
+            for name in (r["switch_reason"] or "?").split("+"):
+                reasons[name] = reasons.get(name, 0) + 1
+        why = ", ".join(f"{k} {v}" for k, v in sorted(reasons.items())) or "none"
+        after = sum(int(r["success"]) for r in switched)
+        lines.append(f"| {run['label']} | on | {len(rows)} | {len(switched)} ({100 * len(switched) / len(rows):.1f} %) | "
+                     f"{why} | {after} of {len(switched)} | {100 * landed / len(rows):.1f} % |")
+    return "\n".join(lines)
+
+
 def parse_args():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True, help="report folder (report.md and the PNGs)")
@@ -342,6 +367,11 @@ def report_markdown(args, runs, figures):
           "Fuel / optimum: each landed episode's fuel over the fuel-optimal descent of its scenario (pinpoint optimal: "
           "lossless convexification, knows the failure from the start), averaged.", "",
           "## Without engine failure and per failed axis", "", split_table(runs), ""]
+    assurance = assurance_table(runs)
+    if assurance:
+        md += ["## Runtime assurance", "",
+               "The flight executive's monitor and fallback (docs/icd.md §12): how often it took over, why, and "
+               "the landings with it and without it on the same scenarios.", "", assurance, ""]
     for n in args.note:
         md += [n, ""]
     md += ["## Figures", ""]

@@ -79,6 +79,15 @@ enum MonitorReason : std::uint32_t {
   kMonClimb = 1u << 4,        // the vehicle climbs
   kMonReach = 1u << 5,        // full thrust no longer stops the descent in time
 };
+inline constexpr unsigned kMonitorReasonCount = 6;
+
+// The name of reason bit b (0 .. kMonitorReasonCount - 1) as telemetry and records spell
+// it; nullptr for another bit.
+constexpr const char* monitor_reason_name(unsigned b) {
+  constexpr const char* kNames[kMonitorReasonCount] = {"weights", "numeric", "consistency",
+                                                       "frozen",  "climb",   "reach"};
+  return b < kMonitorReasonCount ? kNames[b] : nullptr;
+}
 
 // One axis of the navigator: x = (position, velocity), P its covariance (p00, p01, p11).
 struct NavAxis {
