@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "ground/nn/init.hpp"
+#include "ground/ppo/adam.hpp"
 #include "ground/ppo/ppo_loss.hpp"
 #include "nn_gradcheck.hpp"
 
@@ -186,4 +187,57 @@ TEST(PpoGaussian, LogProbAndEntropyMatchClosedForms) {
     const double sd = std::sqrt(s.row(i).array().square().mean());
     EXPECT_NEAR(sd, std::exp(g.log_std[i]), 0.03 * std::exp(g.log_std[i]));
   }
+}
+
+// The recurrence can learn to remember through the auxiliary term: a sign shown on one
+// vector input at the first step of each 20-step window only is regressed by the head at
+// every step; after 250 Adam steps the last step's error is a small part of a constant
+// guess's (1). A check that the GRU unroll, its gradient and the head can carry an
+// episode's hidden quantity (the engine failure is one) through time.
+TEST(PpoLoss, AuxiliaryHeadLearnsABitShownOnlyAtTheFirstStep) {
+  const int T = 20, B = 16;
+  PolicyNet<float> policy;
+  DiagGaussian<float> head{3, -2.5f};
+  Mlp<float> critic{{5, 60, 17, 5, 1}, "critic"};
+  Dense<float> aux{PolicyNet<float>::kHidden, kAuxTargets, Activation::kLinear, "aux"};
+  Rng rng(3);
+  init_policy(policy, rng);
+  init_mlp(critic, rng, 1.4142135623730951, 1.0);
+  init_orthogonal(aux.W, 1.0, rng);
+  ParamList<float> ps;
+  policy.collect(ps);
+  head.collect(ps);
+  critic.collect(ps);
+  aux.collect(ps);
+  Adam adam(ps, AdamConfig{});
+  WindowBatch<float> b;
+  b.resize(T, B, 5);
+  PpoLossWork<float> w;
+  LossCoefficients c;
+  c.policy_gradient = c.value = c.entropy = c.imitation = 0.0;
+  c.aux = 0.5;
+  double last_mse = 0.0;
+  for (int it = 0; it < 250; ++it) {
+    fill_normal(b.image, rng, 1.0);
+    for (Mat<float>* m : {&b.vec, &b.critic, &b.h0, &b.action, &b.teacher, &b.logp_old, &b.adv, &b.ret, &b.aux_target})
+      m->setZero();
+    b.keep.setOnes();
+    b.valid.setOnes();
+    for (int k = 0; k < B; ++k) {
+      const float s = rng.uniform() < 0.5 ? -1.0f : 1.0f;
+      b.vec(0, k) = s;  // step 0 only
+      for (int t = 0; t < T; ++t) b.aux_target(9, t * B + k) = s;
+    }
+    zero_grads(ps);
+    ppo_loss(policy, head, critic, &aux, b, c, true, w);
+    adam.step(1e-3);
+    Mat<float> y(kAuxTargets, T * B);
+    aux.forward(policy.hidden(), y);
+    last_mse = 0.0;
+    for (int k = 0; k < B; ++k) {
+      const double d = y(9, (T - 1) * B + k) - b.aux_target(9, (T - 1) * B + k);
+      last_mse += d * d / B;
+    }
+  }
+  EXPECT_LT(last_mse, 0.1) << "the head did not learn what the first step showed";
 }
