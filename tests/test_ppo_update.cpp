@@ -164,3 +164,61 @@ TEST(PpoUpdate, ShardedMinibatchesMatchTheWholeAndIgnoreTheThreadCount) {
   bad.shards = 0;
   EXPECT_FALSE(bad.validate().empty());
 }
+
+// The updater (windows, minibatches, two shards, the gradient clip, imitation beside the
+// auxiliary term) teaches the recurrence to carry what an episode showed once: a sign on
+// one vector input at its first step, regressed by the auxiliary head at every step.
+// Rollouts store the hidden state each step started from, as the collector does.
+TEST(PpoUpdate, LearnsABitShownOnlyAtTheFirstStep) {
+  constexpr int P = nn::PolicyNet<float>::kPixels, H = nn::PolicyNet<float>::kHidden, L = 20;
+  nn::PolicyNet<float> policy;
+  DiagGaussian<float> head{3, -2.5f};
+  nn::Mlp<float> critic{{5, 60, 17, 5, 1}, "critic"};
+  nn::Dense<float> aux{H, kAuxTargets, nn::Activation::kLinear, "aux"};
+  Rng rng(3);
+  nn::init_policy(policy, rng);
+  nn::init_mlp(critic, rng, 1.4142135623730951, 1.0);
+  nn::init_orthogonal(aux.W, 1.0, rng);
+  PpoConfig c;
+  c.lr = 1e-3;
+  c.epochs = 2;
+  c.minibatches = 4;
+  c.max_grad_norm = 1.0;
+  c.shards = 2;
+  PpoUpdater up(policy, head, critic, c, 7, &aux);
+  UpdateTerms terms;
+  terms.policy_gradient = 0.0;
+  terms.imitation = 1.0;
+  terms.aux = 0.5;
+  std::vector<float> img(P), vec(pinpoint::flight::kVectorInputs), cr(5, 0.0f), h(H), act(3, 0.0f), teach(3, 0.0f),
+      at(kAuxTargets);
+  double first = 0.0, last = 0.0;
+  for (int u = 0; u < 40; ++u) {
+    RolloutStorage r(P, 5, H);
+    for (int e = 0; e < 32; ++e) {
+      const float s = rng.uniform() < 0.5 ? -1.0f : 1.0f;
+      r.begin_episode();
+      nn::Mat<float> hm = nn::Mat<float>::Zero(H, 1), keep = nn::Mat<float>::Ones(1, 1);
+      for (int t = 0; t < L; ++t) {
+        for (float& p : img) p = static_cast<float>(rng.normal());
+        std::fill(vec.begin(), vec.end(), 0.0f);
+        if (t == 0) vec[0] = s;
+        std::fill(at.begin(), at.end(), 0.0f);
+        at[9] = s;
+        std::copy(hm.data(), hm.data() + H, h.begin());
+        const nn::Mat<float> x = Eigen::Map<nn::Mat<float>>(img.data(), P, 1);
+        const nn::Mat<float> v = Eigen::Map<nn::Mat<float>>(vec.data(), static_cast<Eigen::Index>(vec.size()), 1);
+        policy.forward(x, v, hm, keep, 1, 1);
+        hm = policy.hidden();
+        r.add_step(StepRecord{img.data(), vec.data(), cr.data(), h.data(), act.data(), 0.0f, 0.0f, 0.0f, 0.0f,
+                              teach.data(), at.data()});
+      }
+      r.end_episode(true, 0.0f);
+    }
+    const UpdateDiagnostics d = up.update(r, terms);
+    if (u == 0) first = d.aux_loss;
+    last = d.aux_loss;
+  }
+  std::printf("[ppo-memory] auxiliary loss: first update %.3f, 40th %.4f (a constant guess: about 1)\n", first, last);
+  EXPECT_LT(last, 0.1) << "the recurrence did not learn what the first step showed";
+}
