@@ -247,8 +247,9 @@ int flight_hash_main(int argc, char** argv) {
     const bool fixed = std::strncmp(argv[2], "q15", 3) == 0;
     // f32mon / q15mon: with the monitor latched from step 3, the fallback flying beside the
     // network (the costliest step).
-    const Monitor mon =
-        std::strcmp(argv[2] + 3, "mon") == 0 ? Monitor::kLatchAtOnce : Monitor::kOff;
+    const Monitor mon = std::strlen(argv[2]) == 6 && std::strcmp(argv[2] + 3, "mon") == 0
+                            ? Monitor::kLatchAtOnce
+                            : Monitor::kOff;
     const std::uint64_t v = fixed ? run<fl::ArithQ15>(gen::kWeightsQ15, n, mon)
                                   : run<fl::ArithF32>(gen::kWeightsF32, n, mon);
     hex64(v, a);
