@@ -15,12 +15,12 @@ namespace pinpoint::python {
 
 // The pool hands a step to its workers and collects them with a spin-then-block
 // handshake: each side first polls an atomic for a short while (kSpinFor) and only then
-// sleeps on the condition variable. A worker that slept must be woken by the kernel,
-// which on a virtual machine costs tens of microseconds (an idle vCPU is woken by an
-// inter-processor interrupt through the hypervisor): as long as a batch's share (16
-// environments at 10 us on two threads: 80 us), so a pool that always slept did not
-// scale. Between two step() calls the Python side takes tens of microseconds, which the
-// spin covers. Spinning only while the pool has no more threads than cores.
+// sleeps on the condition variable. A pool that always slept did not scale (0.95 x on
+// two threads for 16 environments; spinning: 1.85 x, docs/python.md): a sleeping thread
+// must be woken by the kernel, most likely slow here because waking an idle vCPU goes
+// through the hypervisor, against a batch share of 80 us (16 environments at 10 us on
+// two threads). Between two step() calls the Python side takes tens of microseconds,
+// which the spin covers. Spinning only while the pool has no more threads than cores.
 constexpr auto kSpinFor = std::chrono::microseconds(300);
 
 struct BlockPool::Shared {
