@@ -114,11 +114,13 @@ BENCHMARK(BM_Fast256)->Unit(benchmark::kMicrosecond);
 static void BM_Reference16(benchmark::State& st) { render_path(st, *world().reference, 16); }
 BENCHMARK(BM_Reference16)->Unit(benchmark::kMillisecond);
 
-static void BM_EnvironmentStepWithCamera(benchmark::State& st) {
+// Environment steps flown by ZEM/ZEV over 16 scenarios in turn, with the altimeter and,
+// when `camera`, the fast 16 x 16 camera.
+void step_environment(benchmark::State& st, bool camera) {
   const World& w = world();
   std::vector<std::unique_ptr<Sensor>> s;
   s.push_back(std::make_unique<RadarAltimeter>(w.config.altimeter));
-  s.push_back(std::make_unique<CameraSensor>(w.fast, w.config.camera));
+  if (camera) s.push_back(std::make_unique<CameraSensor>(w.fast, w.config.camera));
   Environment env(w.config, w.terrain, std::move(s));
   ZemZevGuidance g(zemzev_params(w.config));
   const auto scenarios = sample_scenarios(w.config, 1, 16);
@@ -130,6 +132,8 @@ static void BM_EnvironmentStepWithCamera(benchmark::State& st) {
   }
   st.SetItemsProcessed(st.iterations());
 }
+
+static void BM_EnvironmentStepWithCamera(benchmark::State& st) { step_environment(st, true); }
 BENCHMARK(BM_EnvironmentStepWithCamera)->Unit(benchmark::kMicrosecond);
 // The same on 1 and 2 threads, each with its own environment over the one shared world
 // (as the collector's workers and VecEnv's pool): items_per_second is the total rate,
@@ -142,21 +146,7 @@ BENCHMARK(BM_EnvironmentStepWithCamera)
     ->UseRealTime();
 static void BM_Fast16InterleavedThreads(benchmark::State& st) { render_path(st, *world().fast, 16, true); }
 BENCHMARK(BM_Fast16InterleavedThreads)->Unit(benchmark::kMicrosecond)->Threads(1)->Threads(2)->UseRealTime();
-static void BM_EnvironmentStepNoCameraThreads(benchmark::State& st) {
-  const World& w = world();
-  std::vector<std::unique_ptr<Sensor>> s;
-  s.push_back(std::make_unique<RadarAltimeter>(w.config.altimeter));
-  Environment env(w.config, w.terrain, std::move(s));
-  ZemZevGuidance g(zemzev_params(w.config));
-  const auto scenarios = sample_scenarios(w.config, 1, 16);
-  size_t i = 0;
-  env.reset(scenarios[0], 1);
-  for (auto _ : st) {
-    if (env.done()) env.reset(scenarios[++i % scenarios.size()], 1);
-    benchmark::DoNotOptimize(env.step(g.command_n(env.observation())).reward);
-  }
-  st.SetItemsProcessed(st.iterations());
-}
+static void BM_EnvironmentStepNoCameraThreads(benchmark::State& st) { step_environment(st, false); }
 BENCHMARK(BM_EnvironmentStepNoCameraThreads)->Unit(benchmark::kMicrosecond)->Threads(1)->Threads(2)->UseRealTime();
 
 // The fast path without the SAT pyramid (exact level 0 only), for comparison.

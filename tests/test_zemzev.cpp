@@ -76,20 +76,24 @@ Scenario hard_vertical_failure() {  // as test_adaptive_guidance: ZEM/ZEV misses
 }
 }  // namespace
 
-// Informed ZEM/ZEV: without a failure it is ZEM/ZEV bit for bit; told a vertical failure
-// it lands the case ZEM/ZEV misses, and every command it gives stays within the cap.
-TEST(ZemZev, InformedIsZemZevWithoutAFailure) {
+// Informed and revealed ZEM/ZEV: without a failure each is ZEM/ZEV bit for bit; told a
+// vertical failure, informed lands the case ZEM/ZEV misses, and every command it gives
+// stays within the cap.
+TEST(ZemZev, InformedAndRevealedAreZemZevWithoutAFailure) {
   Config c;
   Environment env(c, flat_surface(c), default_sensors(c));
   Scenario s = hard_vertical_failure();
   s.failure_axis = -1;
   s.failure_factor = 1.0;
-  ZemZevGuidance plain(zemzev_params(c)), informed(zemzev_params(c, true));
+  ZemZevGuidance plain(zemzev_params(c));
   const EpisodeRecord a = fly_episode(env, plain, s, 1);
-  const EpisodeRecord b = fly_episode(env, informed, s, 1);
-  EXPECT_EQ(a.pos_err_m, b.pos_err_m);
-  EXPECT_EQ(a.vel_err_mps, b.vel_err_mps);
-  EXPECT_EQ(a.fuel_kg, b.fuel_kg);
+  for (const ZemZevParams& p : {zemzev_params(c, true), zemzev_law_params(c, "zemzev-revealed")}) {
+    ZemZevGuidance law(p);
+    const EpisodeRecord b = fly_episode(env, law, s, 1);
+    EXPECT_EQ(a.pos_err_m, b.pos_err_m) << (p.revealed ? "revealed" : "informed");
+    EXPECT_EQ(a.vel_err_mps, b.vel_err_mps) << (p.revealed ? "revealed" : "informed");
+    EXPECT_EQ(a.fuel_kg, b.fuel_kg) << (p.revealed ? "revealed" : "informed");
+  }
 }
 
 TEST(ZemZev, InformedLandsAVerticalFailureWithinTheCap) {
@@ -165,19 +169,6 @@ TEST(ZemZev, RevealedIsBlindUntilTheMotionShowsTheCap) {
   }
   ASSERT_GT(first_informed, 0) << "the cap never showed: not a test of the reveal";
   EXPECT_EQ(blind_steps, first_informed);
-}
-
-TEST(ZemZev, RevealedIsZemZevWithoutAFailure) {
-  Config c;
-  Environment env(c, flat_surface(c), default_sensors(c));
-  Scenario s = hard_vertical_failure();
-  s.failure_axis = -1;
-  s.failure_factor = 1.0;
-  ZemZevGuidance plain(zemzev_params(c)), revealed(zemzev_law_params(c, "zemzev-revealed"));
-  const EpisodeRecord a = fly_episode(env, plain, s, 1);
-  const EpisodeRecord b = fly_episode(env, revealed, s, 1);
-  EXPECT_EQ(a.pos_err_m, b.pos_err_m);
-  EXPECT_EQ(a.fuel_kg, b.fuel_kg);
 }
 
 // Probing: a 1 s full-thrust vertical burn opens the descent (5 steps at 5 Hz), which
