@@ -27,9 +27,10 @@ flight::FlightConfig flight_config(const Config& world, const std::string& sourc
   const double hover_n = world.vehicle.wet_mass_kg * world.world.gravity_mps2;
   c.fallback_thrust_up_n = static_cast<float>(std::min(hover_n, world.vehicle.tmax_n));
   // The runtime monitor's model of the vehicle: nominal values (off unless enabled).
-  c.monitor.wet_mass_kg = static_cast<float>(world.vehicle.wet_mass_kg);
-  c.monitor.exhaust_velocity_mps = static_cast<float>(world.vehicle.isp_s * world.vehicle.g0_mps2);
-  c.monitor.gravity_mps2 = static_cast<float>(world.world.gravity_mps2);
+  const flight::AccelModel vehicle = accel_model(world);
+  c.monitor.wet_mass_kg = vehicle.wet_mass_kg;
+  c.monitor.exhaust_velocity_mps = vehicle.exhaust_velocity_mps;
+  c.monitor.gravity_mps2 = vehicle.gravity_mps2;
   c.monitor.target_height_m = static_cast<float>(world.target.height_above_ground_m);
   c.monitor.target_vz_mps = static_cast<float>(world.target.v_mps.z());
   if (!flight::config_valid(c)) {
@@ -38,6 +39,12 @@ flight::FlightConfig flight_config(const Config& world, const std::string& sourc
                      flight::to_string(flight::InitStatus::kConfig) + ")");
   }
   return c;
+}
+
+flight::AccelModel accel_model(const Config& world) {
+  return flight::AccelModel{static_cast<float>(world.vehicle.wet_mass_kg),
+                            static_cast<float>(world.vehicle.isp_s * world.vehicle.g0_mps2),
+                            static_cast<float>(world.world.gravity_mps2), static_cast<float>(world.vehicle.tmax_n)};
 }
 
 std::vector<std::string> flight_computer_args(const flight::FlightConfig& c, int image_size) {

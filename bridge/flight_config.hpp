@@ -21,6 +21,11 @@ namespace pinpoint {
 // refuses. `source` names the configuration in messages.
 flight::FlightConfig flight_config(const Config& world, const std::string& source = "configuration");
 
+// The nominal vehicle the network's acceleration residual compares against
+// (flight/context.hpp), as flight_config gives it to the executive: the monitor's vehicle
+// model and Tmax. Without flight_config's checks (the trainer's state mode uses it too).
+flight::AccelModel accel_model(const Config& world);
+
 // The flight computer's start-up options carrying `c` (flight/fc/flight_computer.cpp
 // checks them as init() does and refuses an image size other than its compiled one).
 std::vector<std::string> flight_computer_args(const flight::FlightConfig& c, int image_size);

@@ -10,6 +10,7 @@ void flight_inputs(const Observation& obs, FlightInputs& out) {
                       obs.camera.pixels.size() == static_cast<std::size_t>(flight::kImagePixels);
   out.altitude_m = static_cast<float>(obs.altimeter.altitude_m);
   out.vz_mps = static_cast<float>(obs.altimeter.vz_mps);
+  out.altimeter_valid = obs.altimeter.valid;
   for (int i = 0; i < 3; ++i) out.sun_dir[i] = static_cast<float>(obs.camera.sun_dir[i]);
   if (out.frame_present) {
     std::memcpy(out.pixels, obs.camera.pixels.data(), sizeof out.pixels);

@@ -22,6 +22,7 @@ struct FlightInputs {
   float sun_dir[3];
   float altitude_m;
   float vz_mps;
+  bool altimeter_valid;  // the altimeter's own validity flag
   bool frame_present;
 };
 void flight_inputs(const Observation& obs, FlightInputs& out);

@@ -81,6 +81,7 @@ pinpoint_add_test(NAME test_flight_weights SOURCES test_flight_weights.cpp
   LIBS pinpoint_flight pinpoint_flight_weights)
 pinpoint_add_test(NAME test_flight_executive SOURCES test_flight_executive.cpp
   LIBS pinpoint_flight pinpoint_flight_weights)
+pinpoint_add_test(NAME test_flight_context SOURCES test_flight_context.cpp LIBS pinpoint_flight)
 pinpoint_add_test(NAME test_flight_monitor SOURCES test_flight_monitor.cpp
   LIBS pinpoint_flight pinpoint_flight_weights)
 pinpoint_add_test(NAME test_flight_link SOURCES test_flight_link.cpp LIBS pinpoint_flight_link)

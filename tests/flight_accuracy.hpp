@@ -100,6 +100,7 @@ inline void random_context(Rng& rng, fl::PolicyContext& c) {
   c.sun_dir[0] = static_cast<float>(std::cos(el) * std::cos(az));
   c.sun_dir[1] = static_cast<float>(std::cos(el) * std::sin(az));
   c.sun_dir[2] = static_cast<float>(std::sin(el));
+  c.accel_residual = static_cast<float>(rng.uniform(-1.0, 1.0));
 }
 
 inline void random_obs(Rng& rng, Obs& o) {

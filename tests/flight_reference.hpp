@@ -205,6 +205,7 @@ inline std::array<double, 3> policy(const fl::WeightBlobF32& w, const float* pix
                            (double{vz} - w.norm.vz_offset) * w.norm.vz_scale};
   for (float c : ctx.prev_command) v.push_back(c);
   for (float c : ctx.sun_dir) v.push_back(c);
+  v.push_back(ctx.accel_residual);
   const std::vector<double> vf = tanh_all(linear(w.vec, v, fl::kVectorInputs, fl::kVectorFeatures));
   a.insert(a.end(), vf.begin(), vf.end());
   gru(w.gru_ih, w.gru_hh, a, h);
@@ -325,6 +326,7 @@ inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const floa
                                  fx::quantise_input((vz - w.norm.vz_offset) * w.norm.vz_scale)};
   for (float c : ctx.prev_command) v.push_back(fx::quantise_input(c));
   for (float c : ctx.sun_dir) v.push_back(fx::quantise_input(c));
+  v.push_back(fx::quantise_input(ctx.accel_residual));
   const std::vector<std::int16_t> vf =
       tanh_all(linear(w.vec, fx::kInputFrac, v, fl::kVectorInputs, fl::kVectorFeatures));
   a.insert(a.end(), vf.begin(), vf.end());

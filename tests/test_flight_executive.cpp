@@ -203,9 +203,10 @@ TYPED_TEST(FlightExecutive, InfiniteSunDirection) {
 }
 
 // The network's context is the command the executive output the step before (any kind:
-// a fallback too) over Tmax, and the frame's sun: the executive's outputs are those of
-// policy_step given that context, bit for bit; and the context changes them (the
-// committed random blob has live context weights).
+// a fallback too) over Tmax, the frame's sun and the acceleration residual of every
+// step's altimeter (a faulted one too): the executive's outputs are those of policy_step
+// given that context, bit for bit; and the context changes them (the committed random
+// blob has live context weights).
 TYPED_TEST(FlightExecutive, ContextIsThePreviousOutputAndTheFramesSun) {
   using A = TypeParam;
   this->cfg_.hold_steps = 0;  // a fault falls back at once: a non-network output
@@ -216,17 +217,26 @@ TYPED_TEST(FlightExecutive, ContextIsThePreviousOutputAndTheFramesSun) {
   fl::policy_reset(*state);
   fl::policy_clear_scratch(*scratch);
   float prev[3] = {0.0f, 0.0f, 0.0f};
+  const fl::AccelModel model = fl::accel_model(this->cfg_);
+  fl::AccelContext accel{};
+  fl::accel_context_reset(accel, model);
   bool context_mattered = false;
   for (int k = 0; k < 8; ++k) {
     this->clean(k);
     if (k == 4) this->alt_.valid = false;  // one fallback step
     this->frame_.sun_dir[0] = 0.1f * static_cast<float>(k - 4);
+    this->alt_.vertical_velocity_mps = -20.0f + 0.3f * static_cast<float>(k * k);
+    const float residual =
+        fl::accel_context_step(accel, model, prev, this->alt_.valid, this->alt_.vertical_velocity_mps);
     const fl::StepOutput o = this->again();
     if (k == 4) {
       ASSERT_NE(o.status & fl::kStatusFallback, 0u);
     } else {
       ASSERT_NE(o.status & fl::kStatusInferred, 0u) << k;
-      const fl::PolicyContext ctx = fl::policy_context(prev, this->cfg_.tmax_n, this->frame_.sun_dir);
+      const fl::PolicyContext ctx = fl::policy_context(prev, this->cfg_.tmax_n, this->frame_.sun_dir, residual);
+      if (k >= 2) {
+        EXPECT_NE(residual, 0.0f) << k;
+      }
       float a[3], a0[3];
       auto other = std::make_unique<fl::PolicyState<A>>(*state);
       fl::policy_step<A>(*this->blob_, this->frame_.pixels, this->alt_.altitude_m, this->alt_.vertical_velocity_mps,

@@ -74,17 +74,17 @@ TEST(FlightIcd, BlobLayoutIsTheStatedOne) {
   EXPECT_EQ(offsetof(fl::WeightBlobF32, norm), 56u);
   EXPECT_EQ(offsetof(fl::WeightBlobF32, estimate), 84u);
   EXPECT_EQ(offsetof(fl::WeightBlobF32, conv1), 88u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 132004u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, est1), 209832u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, est2), 219312u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 220112u);
-  EXPECT_EQ(sizeof(fl::WeightBlobF32), 220120u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66588u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98564u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105884u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, est2), 110892u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, content_hash), 111312u);
-  EXPECT_EQ(sizeof(fl::WeightBlobQ15), 111320u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 132068u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, est1), 209896u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, est2), 219376u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 220176u);
+  EXPECT_EQ(sizeof(fl::WeightBlobF32), 220184u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66620u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98596u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105916u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, est2), 110924u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, content_hash), 111344u);
+  EXPECT_EQ(sizeof(fl::WeightBlobQ15), 111352u);
 }
 
 TEST(FlightIcd, InitStatusTextsAreConstexpr) {

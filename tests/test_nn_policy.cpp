@@ -159,6 +159,7 @@ fl::PolicyContext random_context(Rng& rng) {
   c.sun_dir[0] = static_cast<float>(std::cos(el) * std::cos(az));
   c.sun_dir[1] = static_cast<float>(std::cos(el) * std::sin(az));
   c.sun_dir[2] = static_cast<float>(std::sin(el));
+  c.accel_residual = static_cast<float>(rng.uniform(-1.0, 1.0));
   return c;
 }
 
@@ -244,10 +245,11 @@ TEST(NnPolicy, FlightAgreementTestDetectsALayoutError) {
 
 TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
   // The whole flight path: init() validates the blob, step() checks the inputs, runs the
-  // network on its context (the command it output the step before, the frame's sun) and
-  // maps the action to thrust (thrust.hpp); the trainer stepped with the same context
-  // (its previous command through the same action_to_thrust) must give the same command.
-  PolicyNet<float> net(true, true);
+  // network on its context (the command it output the step before, the frame's sun, the
+  // acceleration residual) and maps the action to thrust (thrust.hpp); the trainer stepped
+  // with the same context (its previous command through the same action_to_thrust, the
+  // residual from the same altimeter) must give the same command.
+  PolicyNet<float> net(true, true, true);
   random_policy(net, 12);
   static fl::WeightBlobF32 blob;
   const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f, 0u};
@@ -263,7 +265,10 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
   static fl::FlightCameraFrame frame;
   Mat<float> img(P, 1), vec(fl::kVectorInputs, 1), h = Mat<float>::Zero(73, 1);
   float prev_n[3] = {0.0f, 0.0f, 0.0f};
-  double max_err = 0.0, max_cmd = 0.0;
+  const fl::AccelModel model = fl::accel_model(config);
+  fl::AccelContext accel{};
+  fl::accel_context_reset(accel, model);
+  double max_err = 0.0, max_cmd = 0.0, max_residual = 0.0;
   for (int t = 0; t < T; ++t) {
     frame.t_us = static_cast<fl::TimeUs>(t) * config.period_us;
     for (int i = 0; i < P; ++i) {
@@ -272,8 +277,11 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
     }
     const fl::PolicyContext sun = random_context(rng);
     for (int i = 0; i < 3; ++i) frame.sun_dir[i] = sun.sun_dir[i];
-    const fl::FlightAltimeterSample alt{static_cast<float>(3200.0 - 15.0 * t), -22.0f, true};
-    const fl::PolicyContext ctx = fl::policy_context(prev_n, config.tmax_n, frame.sun_dir);
+    const fl::FlightAltimeterSample alt{static_cast<float>(3200.0 - 15.0 * t),
+                                        static_cast<float>(-22.0 + 0.4 * std::sin(0.7 * t)), true};
+    const float residual = fl::accel_context_step(accel, model, prev_n, true, alt.vertical_velocity_mps);
+    max_residual = std::max(max_residual, std::fabs(double{residual}));
+    const fl::PolicyContext ctx = fl::policy_context(prev_n, config.tmax_n, frame.sun_dir, residual);
     fl::normalise_inputs(norm, frame.pixels, alt.altitude_m, alt.vertical_velocity_mps, ctx, img.data(), vec.data());
     const Mat<float> mean = net.forward(img, vec, h, Mat<float>::Ones(1, 1), 1, 1);
     h = net.hidden();
@@ -289,7 +297,8 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
   }
   std::printf("[flight-executive-vs-trainer] %d steps: max |thrust diff| / Tmax %.3e\n", T, max_err);
   EXPECT_LE(max_err, 1e-5);
-  EXPECT_GT(max_cmd, 0.05);  // the context carried real commands
+  EXPECT_GT(max_cmd, 0.05);       // the context carried real commands
+  EXPECT_GT(max_residual, 0.05);  // and a real residual
 }
 
 TEST(NnPolicy, NetworkWithoutContextFliesTheSameWhateverTheContext) {

@@ -141,7 +141,8 @@ TEST(TrainConfig, RecordedRunTrainTomlIsWrittenBackByteForByte) {
   expected.insert(expected.find(before) + before.size(), "frame_norm = \"none\"\n");
   const std::string recurrent = "recurrent = true\n";
   ASSERT_NE(expected.find(recurrent), std::string::npos);
-  expected.insert(expected.find(recurrent) + recurrent.size(), "context_inputs = false\n");
+  expected.insert(expected.find(recurrent) + recurrent.size(),
+                  "context_inputs = false\naccel_residual_input = false\n");
   const std::string teacher = "teacher = \"zemzev\"\n";
   ASSERT_NE(expected.find(teacher), std::string::npos);
   expected.insert(expected.find(teacher) + teacher.size(), "teacher_checksum = \"\"\n");

@@ -5,8 +5,8 @@
 #
 # Why: the stack is scratch memory of the guidance call. Spec §11.1 caps state + scratch
 # of one guidance instance at 32 KiB; the largest instance (FlightGuidance<ArithF32>,
-# `flight_hash sizes`: ram_bytes_f32 = 16024 B) leaves 32768 - 16024 = 16744 B, which is
-# the stack budget: every single frame (-Werror=stack-usage=16744, the build fails) and
+# `flight_hash sizes`: ram_bytes_f32 = 16040 B) leaves 32768 - 16040 = 16728 B, which is
+# the stack budget: every single frame (-Werror=stack-usage=16728, the build fails) and
 # the deepest chain of every entry point (tools/stack_usage.py) must fit it.
 #
 # Builds flight only, with the options of the cross sub-builds of flight/CMakeLists.txt
@@ -19,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=${1:-build}
 ram_budget=32768
-largest_instance=16024   # ram_bytes_f32 of `flight_hash sizes` (checked below)
+largest_instance=16040   # ram_bytes_f32 of `flight_hash sizes` (checked below)
 budget=$((ram_budget - largest_instance))
 flags="-fstack-usage -fcallgraph-info=su -Werror=stack-usage=$budget"
 csv=$root/stack-usage.csv

@@ -25,7 +25,7 @@ except ImportError:  # the example needs PyTorch (Debian: python3-torch); 77 = s
     sys.exit(77)
 
 import pinpoint
-from onnx_policy import FlightNet, action_to_thrust, export_onnx, standardise, vector_input
+from onnx_policy import VECTOR, AccelResidual, FlightNet, action_to_thrust, export_onnx, standardise, vector_input
 
 
 def teacher_inputs(obs, info, i, g0):
@@ -52,6 +52,7 @@ class Rollouts:
         self.obs, self.info = self.venv.reset()
         self.h = np.zeros((self.n, 73), np.float32)
         self.prev = np.zeros((self.n, 3))
+        self.accel = [AccelResidual(tmax_n=self.tmax) for _ in range(self.n)]  # the embedded vehicle
         self.fresh = np.ones(self.n, bool)
 
     def start_episodes(self):
@@ -61,12 +62,13 @@ class Rollouts:
             self.teachers[i].reset(scenario)
             self.g_scale[i] = scenario["g_scale"]
             self.h[i], self.prev[i] = 0.0, 0.0
+            self.accel[i].reset()
         self.info["g_scale"] = self.g_scale
 
     def collect(self, model, student_flies):
         """args.steps batched steps: standardised frames, vector inputs, keep flags, labels."""
         T, n = self.args.steps, self.n
-        frames, vecs = np.zeros((T, n, 1, 16, 16), np.float32), np.zeros((T, n, 8), np.float32)
+        frames, vecs = np.zeros((T, n, 1, 16, 16), np.float32), np.zeros((T, n, VECTOR), np.float32)
         keep, labels = np.ones((T, n), np.float32), np.zeros((T, n, 3), np.float32)
         self.g_scale = getattr(self, "g_scale", np.ones(n))
         done = 0
@@ -76,7 +78,9 @@ class Rollouts:
             teacher = np.zeros((n, 3))
             for i in range(n):
                 frames[t, i, 0] = standardise(self.obs["frame"][i])
-                vecs[t, i] = vector_input(self.obs["altimeter"][i], self.prev[i], self.obs["sun_dir"][i], self.tmax)
+                residual = self.accel[i].step(self.prev[i], self.obs["altimeter"][i][1], bool(self.obs["altimeter_valid"][i]))
+                vecs[t, i] = vector_input(self.obs["altimeter"][i], self.prev[i], self.obs["sun_dir"][i], self.tmax,
+                                          residual)
                 teacher[i] = self.teachers[i].step(*teacher_inputs(self.obs, self.info, i, self.g0))[0]
             labels[t] = np.clip(teacher / self.tmax, -1.0, 1.0)
             thrust = teacher

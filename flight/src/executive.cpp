@@ -176,7 +176,8 @@ std::uint32_t check_frame_sun(const FlightCameraFrame& f) {
 template <class A>
 void reset(FlightGuidance<A>& g) {
   policy_reset(g.policy);
-  g.exec = ExecutiveState{false, 0, false, 0, false, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}};
+  g.exec = ExecutiveState{false, 0, false, 0, false, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, {}};
+  accel_context_reset(g.exec.accel, accel_model(g.config));
   g.telemetry = Telemetry{};
   monitor_reset(g.monitor, g.config.monitor);
 }
@@ -197,6 +198,7 @@ InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename
   }
   g.config = config;
   monitor_reset(g.monitor, g.config.monitor);
+  accel_context_reset(g.exec.accel, accel_model(g.config));
   g.weights = &weights;
   g.scrub = WeightScrub{crc32(blob_bytes(g), sizeof(weights)), 0u, 0u, 0u, false};
   g.initialised = true;
@@ -240,7 +242,11 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
     g.exec.last_call_us = t_us;
   }
   std::uint32_t faults = time_faults | scrub_weights(g);
-  faults |= check_altimeter(c, altimeter);
+  const std::uint32_t alt_faults = check_altimeter(c, altimeter);
+  faults |= alt_faults;
+  // The residual's memory follows every step's altimeter, flown by the network or not.
+  const float residual = accel_context_step(g.exec.accel, accel_model(c), g.exec.output_n,
+                                            alt_faults == 0u, altimeter.vertical_velocity_mps);
   if (frame == nullptr) {
     faults |= kFaultFrameMissing;
   } else {
@@ -259,7 +265,7 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
   }
 
   float action[3] = {0.0f, 0.0f, 0.0f};
-  const PolicyContext ctx = policy_context(g.exec.output_n, c.tmax_n, frame->sun_dir);
+  const PolicyContext ctx = policy_context(g.exec.output_n, c.tmax_n, frame->sun_dir, residual);
   policy_step<A>(*g.weights, frame->pixels, altimeter.altitude_m, altimeter.vertical_velocity_mps,
                  ctx, g.policy, g.scratch, action);
   ++g.telemetry.inferences;

@@ -19,19 +19,6 @@ constexpr float kTgoMinS = 0.05f;  // the simulator's ZemZevParams::tgo_min_s
 
 bool positive(float v) { return finite_f32(v) && v > 0.0f; }
 
-// sqrt(x) for x >= 0 by Newton from max(x, 1) (no libm: the same bits on every target);
-// 64 steps reach the root from any float's square.
-double sqrt_newton(double x) {
-  if (!(x > 0.0)) {
-    return 0.0;
-  }
-  double y = x > 1.0 ? x : 1.0;
-  for (int i = 0; i < 64; ++i) {
-    y = 0.5 * (y + x / y);
-  }
-  return y;
-}
-
 // The Kalman update of one axis by a measurement of (r, v) with variances (rr, rv);
 // returns the innovation's chi^2 (2 dof).
 float update_axis(NavAxis& a, float zr, float zv, float rr, float rv, bool fuse) {

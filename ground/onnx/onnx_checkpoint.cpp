@@ -93,13 +93,15 @@ train::TrainConfig import_train_config(const Model& m, const PolicyWeights& w, c
   if (const std::string* t = meta(m, "train_toml"))
     tc = train::parse_train_config(*t, source + " (metadata pinpoint.train_toml)");
   tc.context_inputs = meta(m, "train_toml") ? tc.context_inputs : w.net.context();
+  tc.accel_residual_input = meta(m, "train_toml") ? tc.accel_residual_input : w.net.residual();
   if (tc.mode != train::Mode::kImage || !tc.recurrent) {
     throw InputError(source + ": ONNX metadata pinpoint.train_toml: not an image-mode recurrent run");
   }
-  if (tc.context_inputs != w.net.context()) {
+  if (tc.context_inputs != w.net.context() || tc.accel_residual_input != w.net.residual()) {
     throw InputError(source + ": ONNX metadata pinpoint.train_toml has train.context_inputs = " +
-                     (tc.context_inputs ? "true" : "false") + ", but 'vec.weight' has " +
-                     std::to_string(w.net.vec.in()) + " columns");
+                     (tc.context_inputs ? "true" : "false") +
+                     " and train.accel_residual_input = " + (tc.accel_residual_input ? "true" : "false") +
+                     ", but 'vec.weight' has " + std::to_string(w.net.vec.in()) + " columns");
   }
   tc.frame_norm = frame_norm;
   return tc;

@@ -128,7 +128,9 @@ ValueInfo float_value(const std::string& name, std::vector<std::int64_t> dims) {
   return v;
 }
 
-void add_normalisation(Graph& g, const fl::Normalisation& n, bool context) {
+// The vector input is always the flight module's kVectorInputs wide; a network whose
+// vector branch reads fewer (an older weight format) takes a slice of the first ones.
+void add_normalisation(Graph& g, const fl::Normalisation& n, int vector_inputs) {
   std::vector<float> off(fl::kVectorInputs, 0.0f), scale(fl::kVectorInputs, 1.0f);
   off[0] = n.altitude_offset;
   off[1] = n.vz_offset;
@@ -141,10 +143,11 @@ void add_normalisation(Graph& g, const fl::Normalisation& n, bool context) {
   add_node(g, "Sub", "norm.image_sub", {"frame", "norm.image_offset"}, {"image.centred"});
   add_node(g, "Mul", "norm.image_mul", {"image.centred", "norm.image_scale"}, {"image.u"});
   add_node(g, "Sub", "norm.vector_sub", {"vector", "norm.vector_offset"}, {"vector.centred"});
-  add_node(g, "Mul", "norm.vector_mul", {"vector.centred", "norm.vector_scale"}, {context ? "vec.in" : "vector.u"});
-  if (context) return;
+  const bool whole = vector_inputs == fl::kVectorInputs;
+  add_node(g, "Mul", "norm.vector_mul", {"vector.centred", "norm.vector_scale"}, {whole ? "vec.in" : "vector.u"});
+  if (whole) return;
   g.initializers.push_back(int_tensor("slice.starts", {0}));
-  g.initializers.push_back(int_tensor("slice.ends", {fl::kAltimeterInputs}));
+  g.initializers.push_back(int_tensor("slice.ends", {vector_inputs}));
   g.initializers.push_back(int_tensor("slice.axes", {1}));
   add_node(g, "Slice", "vector.altimeter", {"vector.u", "slice.starts", "slice.ends", "slice.axes"}, {"vec.in"});
 }
@@ -165,7 +168,7 @@ Model policy_model(const nn::PolicyNet<float>& net, const fl::Normalisation& nor
   g.inputs = {float_value("frame", {1, 1, S, S}), float_value("vector", {1, fl::kVectorInputs}),
               float_value("h", {1, kHidden})};
   g.outputs = {float_value("action", {1, fl::kActions}), float_value("h_next", {1, kHidden})};
-  add_normalisation(g, norm, net.context());
+  add_normalisation(g, norm, net.vec.in());
   add_conv(g, net.conv1, "conv1", "image.u", "conv1.out");
   add_conv(g, net.conv2, "conv2", "conv1.out", "conv2.out");
   add_conv(g, net.conv3, "conv3", "conv2.out", "conv3.out");
@@ -462,14 +465,15 @@ std::unique_ptr<PolicyWeights> read_policy_model(const Model& m, const std::stri
   check_io(g, source);
   const Node& gru = check_ops(g, source);
   const Tensor* vw = g.initializer("vec.weight");
-  const bool context = vw != nullptr && vw->dims.size() == 2 && vw->dims[1] == fl::kVectorInputs;
-  if (vw != nullptr &&
-      !(vw->dims.size() == 2 && (vw->dims[1] == fl::kVectorInputs || vw->dims[1] == fl::kAltimeterInputs))) {
-    throw InputError(source + ": ONNX initializer 'vec.weight': shape " + dims_text(vw->dims) + ", expected [" +
-                     std::to_string(fl::kVectorFeatures) + ", 8] (with the context) or [" +
-                     std::to_string(fl::kVectorFeatures) + ", 2]");
+  const bool known = vw != nullptr && vw->dims.size() == 2 && nn::PolicyNet<float>::valid_vector_width(vw->dims[1]);
+  if (vw != nullptr && !known) {
+    const std::string f = "[" + std::to_string(fl::kVectorFeatures) + ", ";
+    throw InputError(source + ": ONNX initializer 'vec.weight': shape " + dims_text(vw->dims) + ", expected " + f +
+                     std::to_string(fl::kVectorInputs) + "] (with the context and the acceleration residual), " + f +
+                     std::to_string(nn::PolicyNet<float>::kWithoutResidual) + "] (the context without it) or " + f +
+                     std::to_string(fl::kAltimeterInputs) + "]");
   }
-  auto w = std::make_unique<PolicyWeights>(context);
+  auto w = std::make_unique<PolicyWeights>(known ? static_cast<int>(vw->dims[1]) : fl::kAltimeterInputs);
   nn::PolicyNet<float>& net = w->net;
   read_conv(g, net.conv1, "conv1", source);
   read_conv(g, net.conv2, "conv2", source);

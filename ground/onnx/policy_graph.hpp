@@ -52,7 +52,7 @@ struct PolicyWeights {
   nn::PolicyNet<float> net;  // recurrent; context() from vec.weight's width
   flight::Normalisation norm{};
   std::optional<std::string> frame_norm;  // the metadata's, if any ("none" / "standardise")
-  explicit PolicyWeights(bool context) : net(true, context) {}
+  explicit PolicyWeights(int vector_inputs) : net(nn::PolicyNet<float>::with_vector_width(true, vector_inputs)) {}
 };
 
 // The weights of a policy graph. Checks the opset, the graph's inputs and outputs, that

@@ -10,7 +10,7 @@ int critic_input_count(const TrainConfig& tc) { return tc.privileged_critic() ? 
 }  // namespace
 
 Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
-    : image_policy(tc.recurrent, tc.context_inputs),
+    : image_policy(tc.recurrent, tc.context_inputs, tc.accel_residual_input),
       state_policy(tc.state_encoder_width, tc.recurrent),
       head(pinpoint::flight::kActions, tc.init_log_std),
       critic({critic_input_count(tc), 60, 17, 5, 1}, "critic"),

@@ -41,7 +41,8 @@ class AgentGuidance final : public Guidance {
   nn::PolicyNet<float> image_policy_;   // image mode
   StatePolicyNet<float> state_policy_;  // state mode
   nn::Mat<float> in_u_, vec_u_, h_, keep_;
-  PreviousCommand prev_;
+  pinpoint::flight::AccelModel model_;
+  ContextMemory memory_;
   FlightInputs fi_{};
   float st_[kStateInputs] = {};
   float action_[3] = {0.0f, 0.0f, 0.0f};

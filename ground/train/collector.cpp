@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "common/format.hpp"
+#include "bridge/flight_config.hpp"
 #include "ground/train/env_factory.hpp"
 #include "ground/train/policy_inputs.hpp"
 
@@ -247,11 +248,11 @@ void reset_worker(Collector::Worker& w, Mode mode, int critic_inputs) {
 }
 
 // A step as the flight module would see it (Collector::record: the export's check).
-RecordedStep recorded_step(const FlightInputs& fi, const PreviousCommand& prev, float tmax, Mode mode,
+RecordedStep recorded_step(const FlightInputs& fi, const pinpoint::flight::PolicyContext& ctx, Mode mode,
                            const Observation& obs, const nn::Mat<float>& mean) {
   RecordedStep rs;
   rs.inputs = fi;
-  rs.context = pinpoint::flight::policy_context(prev.n, tmax, fi.sun_dir);
+  rs.context = ctx;
   if (mode != Mode::kImage) flight_inputs(obs, rs.inputs);
   rs.t_us = std::llround(obs.t_s * 1e6);
   rs.frame_t_us = std::llround(obs.camera.t_s * 1e6);
@@ -312,8 +313,8 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     for (int i = 0; i < C; ++i) w.crit_u(i, 0) = (cr[i] - fz.critic_offset[i]) * fz.critic_scale[i];
   };
   reset_worker(w, mode, C);
-  PreviousCommand prev;
   const float tmax = static_cast<float>(cfg.vehicle.tmax_n);
+  ContextMemory memory(accel_model(cfg));
   out.storage.begin_episode();
   FlightInputs fi{};
   float st[kStateInputs];
@@ -327,7 +328,8 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     aux_targets(*obs, sc, aux_t);
     const auto t0 = Clock::now();
     fill_critic(*obs, cr);
-    normalise_policy_inputs(mode, fz, fi, st, prev.n, tmax, w.in_u.data(), w.vec_u.data());
+    const pinpoint::flight::PolicyContext ctx = memory.context(fi);
+    normalise_policy_inputs(mode, fz, fi, st, ctx, w.in_u.data(), w.vec_u.data());
     const nn::Mat<float>& mean = policy.forward(w.in_u, w.vec_u, w.h, w.keep, 1, 1);
     choose_action(w, mean, deterministic, opt, teacher_flies, label, arng);
     const float value = w.critic.forward(w.crit_u)(0, 0);
@@ -335,12 +337,12 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
     if (opt.keep_hidden) out.hidden.insert(out.hidden.end(), w.h_next.data(), w.h_next.data() + w.h_next.size());
     if (w.has_aux) score_aux(w, *obs, sc, aux_t, ep_aux);
     w.inference_s += seconds(t0, Clock::now());
-    if (rec != nullptr) rec->push_back(recorded_step(fi, prev, tmax, mode, *obs, mean));
+    if (rec != nullptr) rec->push_back(recorded_step(fi, ctx, mode, *obs, mean));
     keep_raw_inputs(mode, fz, fi, st, out);
     out.raw_critic.insert(out.raw_critic.end(), cr, cr + C);
 
     const Vec3 thrust = worker_thrust_n(w, tmax);
-    prev.remember(thrust);
+    memory.remember(thrust);
     const StepResult res = env.step(thrust);
     const double r_term = res.info.reward_terms.terminal;
     obs = &env.observation();

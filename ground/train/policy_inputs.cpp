@@ -14,10 +14,9 @@ void raw_policy_inputs(const Observation& obs, Mode mode, FlightInputs& fi, floa
 }
 
 void normalise_policy_inputs(Mode mode, const FrozenNormalisation& fz, const FlightInputs& fi,
-                             const float st[kStateInputs], const float prev_command_n[3], float tmax_n, float* in_u,
+                             const float st[kStateInputs], const pinpoint::flight::PolicyContext& ctx, float* in_u,
                              float* vec_u) {
   if (mode == Mode::kImage) {
-    const pinpoint::flight::PolicyContext ctx = pinpoint::flight::policy_context(prev_command_n, tmax_n, fi.sun_dir);
     pinpoint::flight::normalise_inputs(fz.image, fi.pixels, fi.altitude_m, fi.vz_mps, ctx, in_u, vec_u);
   } else {
     for (int i = 0; i < kStateInputs; ++i) in_u[i] = (st[i] - fz.state_offset[i]) * fz.state_scale[i];

@@ -12,6 +12,7 @@
 
 #include "ground/train/agent.hpp"
 #include "ground/train/obs_adapter.hpp"
+#include "pinpoint/flight/context.hpp"
 #include "sim/observation.hpp"
 #include "sim/vec.hpp"
 
@@ -22,15 +23,27 @@ void raw_policy_inputs(const Observation& obs, Mode mode, FlightInputs& fi, floa
 
 // Normalised policy inputs: in_u gets kImagePixels (image) or kStateInputs (state) values,
 // vec_u (image mode only) the flight::kVectorInputs values: the two normalised altimeter
-// values, then the context (flight::policy_context) of the previous step's command
-// prev_command_n [N] (zero at an episode's start) and the frame's sun direction.
+// values, then the context `ctx` (ContextMemory::context).
 void normalise_policy_inputs(Mode mode, const FrozenNormalisation& fz, const FlightInputs& fi,
-                             const float st[kStateInputs], const float prev_command_n[3], float tmax_n, float* in_u,
+                             const float st[kStateInputs], const pinpoint::flight::PolicyContext& ctx, float* in_u,
                              float* vec_u);
 
-// The command of the step before, as the flight executive remembers it for the context.
-struct PreviousCommand {
+// What the flight executive remembers from step to step for the network's context
+// (flight/context.hpp): the command it output last and the acceleration residual's
+// memory. One per episode; context() once per step, before the network, remember() with
+// the command that step flies.
+struct ContextMemory {
   float n[3] = {0.0f, 0.0f, 0.0f};
+  pinpoint::flight::AccelModel model;
+  pinpoint::flight::AccelContext accel;
+  explicit ContextMemory(const pinpoint::flight::AccelModel& m) : model(m) {
+    pinpoint::flight::accel_context_reset(accel, m);
+  }
+  // The context of this step from its altimeter sample and the frame's sun direction.
+  pinpoint::flight::PolicyContext context(const FlightInputs& fi) {
+    const float r = pinpoint::flight::accel_context_step(accel, model, n, fi.altimeter_valid, fi.vz_mps);
+    return pinpoint::flight::policy_context(n, model.tmax_n, fi.sun_dir, r);
+  }
   void remember(const Vec3& thrust_n) {
     for (int i = 0; i < 3; ++i) n[i] = static_cast<float>(thrust_n[i]);
   }

@@ -53,6 +53,7 @@ const TomlTable<TrainConfig>& table() {
     integer("state_encoder_width", [](TrainConfig& c) -> int& { return c.state_encoder_width; }, 1, 4096, "state mode: encoder width before the GRU");
     boolean("recurrent", [](TrainConfig& c) -> bool& { return c.recurrent; }, "GRU (true) or a feed-forward layer of equal width (false: the ablation, flown in-process, never exported)");
     boolean("context_inputs", [](TrainConfig& c) -> bool& { return c.context_inputs; }, "image mode: the vector branch also sees the previous command and the sun direction (weight format 4)");
+    boolean("accel_residual_input", [](TrainConfig& c) -> bool& { return c.accel_residual_input; }, "image mode, with context_inputs: the vector branch also sees the vertical acceleration residual (weight format 6; flight/context.hpp)");
     real("reward_scale", [](TrainConfig& c) -> double& { return c.reward_scale; }, 1e-6, 100, "rewards are multiplied by this for the returns and the critic");
     real("init_log_std", [](TrainConfig& c) -> double& { return c.init_log_std; }, -10, 2, "initial log-std of the Gaussian head");
     real("critic_hidden_gain", [](TrainConfig& c) -> double& { return c.critic_hidden_gain; }, 1e-6, 10, "orthogonal-init gain of the critic's hidden layers");
@@ -141,6 +142,11 @@ TrainConfig parse_train_config(const std::string& toml_text, const std::string& 
   }
   if (c.aux_failure && c.aux_coef <= 0.0) {
     throw InputError(source + ": [train] aux_failure = true needs the auxiliary head (train.aux_coef = 0)");
+  }
+  if (c.accel_residual_input && (!c.context_inputs || c.mode != Mode::kImage)) {
+    throw InputError(source +
+                     ": [train] accel_residual_input = true needs mode = \"image\" and context_inputs = true (the "
+                     "residual is the context's last input)");
   }
   const std::string err = c.ppo.validate();
   if (!err.empty()) throw InputError(source + ": [train] " + err);

@@ -30,6 +30,9 @@ struct TrainConfig {
   // Image mode: the network is given the context of flight::PolicyContext (its previous
   // command and the sun direction) besides the altimeter; false = the networks before.
   bool context_inputs = false;
+  // Image mode, with context_inputs: the context's vertical acceleration residual too
+  // (flight/context.hpp); false = the networks before weight format 6.
+  bool accel_residual_input = false;
   // Rewards are multiplied by this before they reach the returns and the critic (the
   // episode returns in train.csv stay unscaled). The critic's linear output moves by
   // about lr per Adam step, so returns of O(100) take thousands of updates to fit at

@@ -49,18 +49,21 @@ def fly_and_compare(blob, step, frame_norm, episodes=2, seed=5):
     env = pinpoint.Env(config=TINY, seed=seed)
     fm = pinpoint.FlightModule(weights=str(blob), config=TINY)
     tmax = env.action_space["high"]
-    from flight_io import action_to_thrust, standardise, vector_input
+    from flight_io import AccelResidual, action_to_thrust, standardise, vector_input
     worst, compared = 0.0, 0
+    accel = AccelResidual(tmax_n=tmax)  # TINY flies the embedded vehicle
     for _ in range(episodes):
         obs, info = env.reset()
         fm.reset(info["scenario"])
+        accel.reset()
         h, prev = np.zeros((1, 73), np.float32), np.zeros(3)
         while True:
+            residual = accel.step(prev, obs["altimeter"][1], valid=True)
             thrust, status = fm.step(obs)
             if status & INFERRED:
                 frame = standardise(obs["frame"]) if frame_norm == "standardise" else obs["frame"]
-                vec = vector_input(obs["altimeter"], prev, obs["sun_dir"], tmax)
-                action, h = step(frame.reshape(1, 1, 16, 16), vec.reshape(1, 8), h)
+                vec = vector_input(obs["altimeter"], prev, obs["sun_dir"], tmax, residual)
+                action, h = step(frame.reshape(1, 1, 16, 16), vec.reshape(1, 9), h)
                 worst = max(worst, float(np.max(np.abs(thrust - action_to_thrust(action.reshape(3), tmax)))) / tmax)
                 compared += 1
             prev = thrust

@@ -21,6 +21,7 @@
 #include <cstdint>
 
 #include "pinpoint/flight/arith.hpp"
+#include "pinpoint/flight/context.hpp"
 #include "pinpoint/flight/monitor.hpp"
 #include "pinpoint/flight/policy.hpp"
 #include "pinpoint/flight/shapes.hpp"
@@ -54,7 +55,7 @@ struct FlightConfig {
   std::uint32_t hold_steps = 5;              // faulted steps that hold the last command
   float fallback_thrust_up_n = 2430.0f;      // then (0, 0, this): about hover at 1500 kg
   // Weight-memory scrub: bytes of the blob added to its running CRC-32 per step (0: off).
-  // 4096 passes the float blob (209 840 B) in 52 steps (10.4 s), the fixed one in 26; a
+  // 4096 passes the float blob (220 184 B) in 54 steps (10.8 s), the fixed one in 28; a
   // flip is caught within two passes (the pass in progress may have read the byte before).
   std::uint32_t scrub_bytes_per_step = 4096;
   // Runtime assurance (monitor.hpp, docs/icd.md §12): off by default.
@@ -135,6 +136,7 @@ struct ExecutiveState {
   bool has_valid_command;
   float last_command_n[3];  // the last network command (what a hold repeats)
   float output_n[3];        // the last command output, of any kind (the network's context)
+  AccelContext accel;       // the context's acceleration residual (context.hpp)
 };
 
 // The weight-memory scrub: a CRC-32 of the blob's bytes taken by init() after the blob
@@ -147,6 +149,13 @@ struct WeightScrub {
   std::uint32_t passes;  // completed passes since init()
   bool failed;
 };
+
+// The vehicle model the context's residual compares against: the monitor's (the flight
+// software's one vehicle model) and Tmax.
+inline AccelModel accel_model(const FlightConfig& c) {
+  return AccelModel{c.monitor.wet_mass_kg, c.monitor.exhaust_velocity_mps, c.monitor.gravity_mps2,
+                    c.tmax_n};
+}
 
 template <class A>
 struct FlightGuidance {

@@ -7,9 +7,10 @@
 //           the frame (float, fixed order: the same bits on every target)
 //   pixel u = (p' - image_offset) * image_scale  (fixed: then Q4.11)
 //   altitude u = (alt_m - altitude_offset) * altitude_scale; vz likewise (Q4.11)
-//   context  the previous command / Tmax (3) and the sun direction (3), as they are
+//   context  the previous command / Tmax (3), the sun direction (3) and the vertical
+//            acceleration residual (1), as they are (context.hpp)
 // Image branch conv1..conv4 (tanh), flattened c * 16 + y * 4 + x -> x[0..127];
-// vector branch vec: 8 -> 16, tanh -> x[128..143]; GRU 144 -> 73; fc1 30 tanh, fc2 30
+// vector branch vec: 9 -> 16, tanh -> x[128..143]; GRU 144 -> 73; fc1 30 tanh, fc2 30
 // tanh, fc3 3 linear. State (h) and scratch are caller-owned; sizes are compile-time.
 #pragma once
 
@@ -18,6 +19,7 @@
 #include <cstring>
 
 #include "pinpoint/flight/arith.hpp"
+#include "pinpoint/flight/context.hpp"
 #include "pinpoint/flight/kernels.hpp"
 #include "pinpoint/flight/shapes.hpp"
 
@@ -148,33 +150,9 @@ inline void normalise_frame(const Normalisation& n, const float* pixels, float* 
   }
 }
 
-// The context the network is given besides the sensors (weight format 4), every value in
-// [-1, 1] and fed as it is:
-//   prev_command  the command the executive output at the previous step, / Tmax (zero
-//                 after reset). Why: an engine failure caps one axis, and it shows only
-//                 as motion that differs from what was commanded; a recurrent policy that
-//                 is told its own command can compare (RL^2 and most recurrent meta-RL
-//                 feed the previous action for this reason).
-//   sun_dir       the unit vector to the sun in the target frame at the exposure (the
-//                 ephemeris at the flight's clock). Why: the shading of relief reverses
-//                 when the sun moves round; told the sun, one network spans the envelope.
-// Networks trained without the context carry zero weights in its columns (the export
-// pads them), which leaves their sums, and so their outputs, bit for bit unchanged.
-struct PolicyContext {
-  float prev_command[3];
-  float sun_dir[3];
-};
-// The context from the previous output command [N] and the sun direction: the one
-// definition of the scaling, called by the executive and by the trainer.
-inline PolicyContext policy_context(const float prev_command_n[3], float tmax_n,
-                                    const float sun_dir[3]) {
-  PolicyContext c{};
-  for (int i = 0; i < 3; ++i) {
-    c.prev_command[i] = prev_command_n[i] / tmax_n;
-    c.sun_dir[i] = sun_dir[i];
-  }
-  return c;
-}
+// The context (context.hpp). Networks trained without some of its inputs carry zero
+// weights in their columns (the export pads them), which leaves their sums, and so their
+// outputs, bit for bit unchanged.
 
 // The input normalisation u = (raw - offset) * scale, in float, of the blob's
 // Normalisation: the one definition, called by policy_step and by the trainer, so both
@@ -193,6 +171,7 @@ void normalise_inputs(const Normalisation& n, const float* pixels, float altitud
     vec_u[kAltimeterInputs + i] = ctx.prev_command[i];
     vec_u[kAltimeterInputs + 3 + i] = ctx.sun_dir[i];
   }
+  vec_u[kAltimeterInputs + 6] = ctx.accel_residual;
 }
 // The same into kImagePixels floats.
 inline void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
@@ -201,7 +180,7 @@ inline void normalise_inputs(const Normalisation& n, const float* pixels, float 
   normalise_inputs(
       n, pixels, altitude_m, vz_mps, ctx, [image_u](int i, float u) { image_u[i] = u; }, vec_u);
 }
-static_assert(kContextInputs == 6, "normalise_inputs writes 3 + 3 context values");
+static_assert(kContextInputs == 7, "normalise_inputs writes 3 + 3 + 1 context values");
 
 // One network step. pixels: kImagePixels floats, row-major, row 0 = image top.
 // The inputs must be finite (the executive checks them); action: 3 floats out.

@@ -64,11 +64,12 @@ struct GruShape {
   static constexpr int kBiases = kGates;              // b_ih, b_hh: [3H] each
 };
 
-// The vector branch's inputs (weight format 4): altitude and vertical velocity
-// (normalised), then the context: the previous step's command as a fraction of Tmax (3)
-// and the unit vector to the sun in the target frame (3). policy.hpp says why.
+// The vector branch's inputs (weight format 6): altitude and vertical velocity
+// (normalised), then the context: the previous step's command as a fraction of Tmax (3),
+// the unit vector to the sun in the target frame (3) and the vertical acceleration
+// residual (1). context.hpp says why.
 inline constexpr int kAltimeterInputs = 2;
-inline constexpr int kContextInputs = 6;
+inline constexpr int kContextInputs = 7;
 inline constexpr int kVectorInputs = kAltimeterInputs + kContextInputs;
 inline constexpr int kVectorFeatures = 16;  // width of the vector branch (tanh)
 inline constexpr int kGruHidden = 73;

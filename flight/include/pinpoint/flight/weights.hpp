@@ -30,12 +30,13 @@
 
 namespace pinpoint::flight {
 
+// 6: the context carries the vertical acceleration residual (9 vector inputs; context.hpp);
 // 5: the state read-out (estimate, est1, est2); 4: the vector branch takes the context too (8 inputs: altitude, vertical velocity, the
 // previous command / Tmax, the sun direction; policy.hpp); 3: Normalisation carries the
 // per-frame image normalisation (frame_norm); 2: network
 // inputs in Q4.11 (1: Q3.12). A blob of another version would compute something else,
 // so init() refuses it.
-inline constexpr std::uint32_t kWeightFormatVersion = 5;
+inline constexpr std::uint32_t kWeightFormatVersion = 6;
 
 // Per-frame image normalisation, before the offsets and scales below.
 enum class FrameNorm : std::uint32_t {
