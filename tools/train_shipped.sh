@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Reproduces the shipped image policy end to end: the privileged training run of
-# configs/train_image_context_nodes.toml, seed 2 (DAgger from the failure-aware teacher,
-# ZEM/ZEV told the engine failure, with the auxiliary state and failure heads and the
-# asymmetric critic, across the operating envelope with every sun of the grid drawn
-# equally often, the frames standardised by the flight module, the network told its
-# previous command and the sun; one `pinpoint train`), the pick of its candidate
+# configs/train_image_residual.toml, seed 2 (DAgger from the probing teacher, which opens
+# every descent with a 1 s full-thrust vertical burn and acts on an engine failure once it
+# shows, with the auxiliary state and failure heads and the asymmetric critic, across the
+# operating envelope with every sun of the grid drawn equally often, the frames
+# standardised by the flight module, the network told its previous command, the sun and
+# the vertical acceleration residual; one `pinpoint train`), the pick of its candidate
 # checkpoints on validation episodes (`pinpoint select`: the run's world, the embedded
 # defaults and the low-sun world configs/validate_low_sun.toml, seed 2), the state read-out fitted to the pick (`pinpoint
 # readout`: the network's position and velocity estimate, flight telemetry), the export
@@ -12,9 +13,9 @@
 # Prints and records the wall time.
 #
 # Usage: tools/train_shipped.sh [--install] [UPDATES]   (default 1800 updates)
-#   Everything is written under out/train/image_context_nodes_s2/ (a killed run resumes);
-#   the recorded run docs/results/runs/image_context_nodes_s2/ and the shipped header
-#   flight/generated/ppo_image_context_nodes_seed2.hpp are replaced only with --install.
+#   Everything is written under out/train/image_residual_s2/ (a killed run resumes);
+#   the recorded run docs/results/runs/image_residual_s2/ and the shipped header
+#   flight/generated/ppo_image_residual_seed2.hpp are replaced only with --install.
 # Reproducibility: the same build (compiler, instruction set: run.json and the header's
 # measured-errors line name it), configuration, seed and update count give the same bits
 # for any thread count; another build or instruction set gives the same run only
@@ -28,14 +29,14 @@ case "$updates" in ''|*[!0-9]*) echo "train_shipped: UPDATES must be a positive 
 t0=$(date +%s)
 tools/build_pinpoint.sh
 pp=build/release/bin/pinpoint
-run=out/train/image_context_nodes_s2
-rec=docs/results/runs/image_context_nodes_s2
-name=ppo_image_context_nodes_seed2
+run=out/train/image_residual_s2
+rec=docs/results/runs/image_residual_s2
+name=ppo_image_residual_seed2
 mkdir -p out/train
 if [ -f $run/checkpoint.bin ]; then
   $pp train --resume --out $run --updates "$updates"
 else
-  $pp train --config configs/train_image_context_nodes.toml --seed 2 --updates "$updates" --out $run
+  $pp train --config configs/train_image_residual.toml --seed 2 --updates "$updates" --out $run
 fi
 t_train=$(date +%s)
 $pp select --run $run --world run --world defaults --world configs/validate_low_sun.toml --threads 2
