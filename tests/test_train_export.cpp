@@ -23,6 +23,11 @@ TEST(Export, FlightReproducesTrainerActions) {
   const Config world = test::tiny_world(4.0);
   TrainConfig tc = test::tiny_train(Mode::kImage);
   tc.episodes_per_update = 2;
+  // The whole context, so that the executive's own context (its previous output, the
+  // sun, the acceleration residual it computes from the altimeter) is compared with the
+  // trainer's (ContextMemory) through live weights.
+  tc.context_inputs = true;
+  tc.accel_residual_input = true;
   const EnvironmentFactory factory = training_environment_factory(world, Mode::kImage);
   const auto dir = (std::filesystem::temp_directory_path() / "pinpoint_test_train_export").string();
   std::filesystem::remove_all(dir);
