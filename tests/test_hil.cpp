@@ -47,6 +47,10 @@ HilOptions options(const std::string& arith, LinkFault fault = LinkFault::kNone,
                    LinkMedium medium = LinkMedium::kPipe) {
   HilOptions h;
   h.process.argv = {PINPOINT_FLIGHT_COMPUTER, "--arith", arith, "--deadline-ms", "150"};
+  // The world's flight configuration, as `pinpoint hil` passes it: the network's
+  // acceleration residual uses the vehicle model (a later option of the same name wins).
+  const Config c = test_config();
+  for (const std::string& w : flight_computer_args(flight_config(c), c.camera.size)) h.process.argv.push_back(w);
   h.process.medium = medium;
   h.deadline = std::chrono::milliseconds(50);
   h.fault = {fault, 10, 40, fault == LinkFault::kDelay ? 20 : 0};  // a delay inside the 50 ms deadline
