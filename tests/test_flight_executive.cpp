@@ -254,6 +254,28 @@ TYPED_TEST(FlightExecutive, ContextIsThePreviousOutputAndTheFramesSun) {
   EXPECT_TRUE(context_mattered);
 }
 
+// A call with a time fault neither moves the acceleration residual nor burns the model's
+// mass, and the next step is not differenced across it (its spacing is not the period).
+TYPED_TEST(FlightExecutive, TimeFaultHoldsTheAccelerationResidual) {
+  (void)this->run(0);
+  this->clean(1);
+  this->alt_.vertical_velocity_mps = -18.0f;  // 10 m/s^2 more than the model's
+  (void)this->again();
+  const fl::AccelContext before = this->g_->exec.accel;
+  ASSERT_NE(before.residual, 0.0f);
+  ASSERT_TRUE(before.has_prev);
+  this->alt_.vertical_velocity_mps = -30.0f;  // repeated time stamp, another sample
+  const fl::StepOutput o = this->again();
+  ASSERT_NE(o.status & fl::kFaultTimeRepeated, 0u);
+  EXPECT_EQ(this->g_->exec.accel.residual, before.residual);
+  EXPECT_EQ(this->g_->exec.accel.mass_kg, before.mass_kg);
+  EXPECT_FALSE(this->g_->exec.accel.has_prev);
+  this->clean(2);
+  (void)this->again();
+  EXPECT_EQ(this->g_->exec.accel.residual, before.residual);  // nothing to difference
+  EXPECT_TRUE(this->g_->exec.accel.has_prev);
+}
+
 TYPED_TEST(FlightExecutive, RepeatedCallTimeStamp) {
   this->expect_fault(fl::kFaultTimeRepeated, [this] {
     this->t_ = 0;

@@ -244,9 +244,15 @@ StepOutput checked_step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
   std::uint32_t faults = time_faults | scrub_weights(g);
   const std::uint32_t alt_faults = check_altimeter(c, altimeter);
   faults |= alt_faults;
-  // The residual's memory follows every step's altimeter, flown by the network or not.
-  const float residual = accel_context_step(g.exec.accel, accel_model(c), g.exec.output_n,
-                                            alt_faults == 0u, altimeter.vertical_velocity_mps);
+  // The residual's memory follows every step's altimeter, flown by the network or not; a
+  // call off the period (repeated, backwards, off rate) is not differenced across.
+  float residual = g.exec.accel.residual;
+  if (time_faults == 0u) {
+    residual = accel_context_step(g.exec.accel, accel_model(c), g.exec.output_n, alt_faults == 0u,
+                                  altimeter.vertical_velocity_mps);
+  } else {
+    g.exec.accel.has_prev = false;
+  }
   if (frame == nullptr) {
     faults |= kFaultFrameMissing;
   } else {
