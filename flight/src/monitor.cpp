@@ -92,13 +92,7 @@ void nav_predict(Navigator& n, const float thrust_n[3], const MonitorConfig& m, 
     a.p01 += dt_s * a.p11 + 0.5f * q * dt2 * dt_s;
     a.p11 += q * dt2;
   }
-  const double t2 = static_cast<double>(thrust_n[0]) * thrust_n[0] +
-                    static_cast<double>(thrust_n[1]) * thrust_n[1] +
-                    static_cast<double>(thrust_n[2]) * thrust_n[2];
-  const auto burnt = static_cast<float>(sqrt_newton(t2)) * dt_s / m.exhaust_velocity_mps;
-  // Never below a tenth of the wet mass: the model's floor, not a vehicle's dry mass.
-  const float floor = 0.1f * m.wet_mass_kg;
-  n.mass_kg = n.mass_kg - burnt > floor ? n.mass_kg - burnt : floor;
+  n.mass_kg = burnt_mass(n.mass_kg, thrust_n, dt_s, m.exhaust_velocity_mps, m.wet_mass_kg);
 }
 
 void nav_update_altimeter(Navigator& n, float altitude_m, float vz_mps, const MonitorConfig& m) {

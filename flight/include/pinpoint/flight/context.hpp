@@ -32,6 +32,20 @@ inline double sqrt_newton(double x) {
   return y;
 }
 
+// The nominal mass after thrust_n [N] was flown for dt_s: burnt by the rocket equation's
+// rate ||T|| / (Isp g0), never below a tenth of the wet mass (the model's floor, not a
+// vehicle's dry mass). The one mass model of the flight software: the context's residual
+// and the monitor's navigator both burn down by it.
+inline float burnt_mass(float mass_kg, const float thrust_n[3], float dt_s,
+                        float exhaust_velocity_mps, float wet_mass_kg) {
+  const double t2 = static_cast<double>(thrust_n[0]) * thrust_n[0] +
+                    static_cast<double>(thrust_n[1]) * thrust_n[1] +
+                    static_cast<double>(thrust_n[2]) * thrust_n[2];
+  const auto burnt = static_cast<float>(sqrt_newton(t2)) * dt_s / exhaust_velocity_mps;
+  const float floor = 0.1f * wet_mass_kg;
+  return mass_kg - burnt > floor ? mass_kg - burnt : floor;
+}
+
 struct PolicyContext {
   float prev_command[3];
   float sun_dir[3];
@@ -83,14 +97,8 @@ inline float accel_context_step(AccelContext& s, const AccelModel& m, const floa
     r = r > 1.0f ? 1.0f : (r < -1.0f ? -1.0f : r);
     s.residual = s.residual + kAccelContextAlpha * (r - s.residual);
   }
-  const double t2 = static_cast<double>(prev_out_n[0]) * prev_out_n[0] +
-                    static_cast<double>(prev_out_n[1]) * prev_out_n[1] +
-                    static_cast<double>(prev_out_n[2]) * prev_out_n[2];
-  const auto burnt =
-      static_cast<float>(sqrt_newton(t2)) * kAccelContextPeriodS / m.exhaust_velocity_mps;
-  // Never below a tenth of the wet mass: the model's floor (as the monitor's navigator).
-  const float floor = 0.1f * m.wet_mass_kg;
-  s.mass_kg = s.mass_kg - burnt > floor ? s.mass_kg - burnt : floor;
+  s.mass_kg = burnt_mass(s.mass_kg, prev_out_n, kAccelContextPeriodS, m.exhaust_velocity_mps,
+                         m.wet_mass_kg);
   s.has_prev = vz_valid;
   s.prev_vz_mps = vz_valid ? vz_mps : s.prev_vz_mps;
   return s.residual;
