@@ -18,7 +18,7 @@ target_link_libraries(pinpoint_flight_weights INTERFACE pinpoint_flight_headers)
 
 # The executive (init/reset/step) compiled as flight code.
 set(PINPOINT_FLIGHT_CODE_FLAGS -fno-exceptions -fno-rtti -fno-threadsafe-statics)
-add_library(pinpoint_flight STATIC src/executive.cpp src/monitor.cpp)
+add_library(pinpoint_flight STATIC src/executive.cpp src/monitor.cpp src/trn.cpp)
 target_link_libraries(pinpoint_flight PUBLIC pinpoint_flight_headers)
 target_compile_options(pinpoint_flight PRIVATE ${PINPOINT_FLIGHT_CODE_FLAGS})
 pinpoint_warnings(pinpoint_flight)
@@ -84,6 +84,7 @@ pinpoint_add_test(NAME test_flight_executive SOURCES test_flight_executive.cpp
 pinpoint_add_test(NAME test_flight_context SOURCES test_flight_context.cpp LIBS pinpoint_flight)
 pinpoint_add_test(NAME test_flight_monitor SOURCES test_flight_monitor.cpp
   LIBS pinpoint_flight pinpoint_flight_weights)
+pinpoint_add_test(NAME test_flight_trn SOURCES test_flight_trn.cpp LIBS pinpoint_flight)
 pinpoint_add_test(NAME test_flight_link SOURCES test_flight_link.cpp LIBS pinpoint_flight_link)
 pinpoint_add_test(NAME test_flight_icd SOURCES test_flight_icd.cpp
   LIBS pinpoint_flight pinpoint_flight_weights)
