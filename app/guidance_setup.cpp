@@ -10,6 +10,7 @@
 #include "ground/train/export_policy.hpp"
 #include "common/error.hpp"
 #include "common/file.hpp"
+#include "nav/flight_map.hpp"
 #include "nav/trn_guidance.hpp"
 #include "common/csv.hpp"
 #include "sim/world.hpp"
@@ -33,17 +34,26 @@ std::string read_bytes(const std::string& path) {
   return read_file(path, "the weights file (--weights)");
 }
 
+// The options as guidance_setup resolved them: the map built for the world.
+struct ResolvedFlightOptions {
+  FlightRunOptions o;
+  std::shared_ptr<const flight::TrnMapBlob> map;
+};
+
 GuidanceFactory flight_policy(FlightArith a, std::shared_ptr<const FlightWeights> w, const Config& world,
-                              const FlightRunOptions& o) {
+                              const ResolvedFlightOptions& r) {
   flight::FlightConfig c = flight_config(world);
-  c.monitor.enabled = o.assurance;
-  const FlightFault f = o.fault;
+  c.monitor.enabled = r.o.assurance;
+  const FlightFault f = r.o.fault;
+  const std::shared_ptr<const flight::TrnMapBlob> map = r.map;
   // One instance now: weights the flight module rejects fail here, before any output.
-  (void)FlightPolicyGuidance(a, w, c, f);
-  return [a, w, c, f]() { return std::make_unique<FlightPolicyGuidance>(a, w, c, f); };
+  (void)FlightPolicyGuidance(a, w, c, f, map);
+  return [a, w, c, f, map]() { return std::make_unique<FlightPolicyGuidance>(a, w, c, f, map); };
 }
 
-bool flight_options_set(const FlightRunOptions& o) { return o.assurance || o.fault.kind != FlightFaultKind::kNone; }
+bool flight_options_set(const ResolvedFlightOptions& r) {
+  return r.o.assurance || r.o.fault.kind != FlightFaultKind::kNone;
+}
 }  // namespace
 
 namespace {
@@ -88,7 +98,7 @@ GuidanceSetup navigating_law(const std::string& name, const Config& config, Worl
 // frozen input statistics); the state policy and the feed-forward ablation, which are not
 // the flight network, in the trainer's float forward pass, in-process.
 GuidanceSetup checkpoint_policy(const std::string& bytes, const std::string& weights, const Config& config,
-                                FlightArith a, const std::string& arith, const FlightRunOptions& o) {
+                                FlightArith a, const std::string& arith, const ResolvedFlightOptions& o) {
   const train::Checkpoint ck = train::parse_checkpoint(bytes, weights);
   const train::Mode mode = train::parse_mode(ck.mode, weights + " (checkpoint mode)");
   std::shared_ptr<const train::Agent> agent = train::restore_agent(ck, weights);
@@ -122,7 +132,7 @@ GuidanceSetup checkpoint_policy(const std::string& bytes, const std::string& wei
 
 // "policy": the shipped header, a checkpoint or a float weight blob.
 GuidanceSetup policy(const Config& config, FlightArith a, const std::string& arith, const std::string& weights,
-                     const FlightRunOptions& o) {
+                     const ResolvedFlightOptions& o) {
   GuidanceSetup g;
   g.needs_camera = true;
   if (weights.empty()) {
@@ -146,7 +156,10 @@ GuidanceSetup policy(const Config& config, FlightArith a, const std::string& ari
 GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
                              const std::string& weights, WorldCache& worlds, const FlightRunOptions& flight) {
   const FlightArith a = parse_flight_arith(arith);
-  if (name != "policy" && flight_options_set(flight))
+  if (flight.monitor_nav != "trn" && flight.monitor_nav != "readout")
+    throw InputError("--monitor-nav: '" + flight.monitor_nav + "' is neither trn nor readout");
+  ResolvedFlightOptions r{flight, nullptr};
+  if (name != "policy" && flight_options_set(r))
     throw InputError(
         "--assurance / --fault: only --guidance policy flies the flight executive's monitor (got --guidance " + name +
         ")");
@@ -162,7 +175,13 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
     throw InputError("--guidance: unknown guidance '" + name +
                      "' (known: zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, adaptive, adaptive-informed, "
                      "trn-zemzev, trn-adaptive, policy)");
-  return policy(config, a, arith, weights, flight);
+  if (flight.assurance && flight.monitor_nav == "trn") {
+    if (!config.camera.enabled)
+      throw InputError(
+          "--assurance on with --monitor-nav trn: the navigator needs camera frames, but camera.enabled = false");
+    r.map = nav::build_flight_map(*nav::reference_map_for(*worlds.world(config)), config);
+  }
+  return policy(config, a, arith, weights, r);
 }
 
 }  // namespace pinpoint

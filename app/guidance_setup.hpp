@@ -38,9 +38,13 @@ struct GuidanceSetup {
 // `flight` switches the flight executive's runtime monitor on and injects a fault
 // (pinpoint eval --assurance, --fault); only a policy flown through the flight executive
 // takes them (InputError otherwise).
+// With the monitor, monitor_nav "trn" gives its navigator a terrain-relative navigation
+// map built for the world flown (nav/flight_map.hpp: the check is independent of the
+// network); "readout" none (the navigator fuses the network's own read-out).
 struct FlightRunOptions {
   bool assurance = false;
   FlightFault fault;
+  std::string monitor_nav = "trn";
 };
 GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
                              const std::string& weights, WorldCache& worlds, const FlightRunOptions& flight = {});

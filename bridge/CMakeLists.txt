@@ -27,7 +27,7 @@ pinpoint_warnings(pinpoint_guidance)
 
 pinpoint_add_test(NAME test_bridge_flight_policy SOURCES test_bridge_flight_policy.cpp
   LIBS pinpoint_guidance pinpoint_flight_weights)
-pinpoint_add_test(NAME test_hil SOURCES test_hil.cpp LIBS pinpoint_guidance)
+pinpoint_add_test(NAME test_hil SOURCES test_hil.cpp LIBS pinpoint_guidance pinpoint_nav)
 if(TARGET test_hil)
   target_compile_definitions(test_hil PRIVATE PINPOINT_FLIGHT_COMPUTER="$<TARGET_FILE:flight_computer>")
   add_dependencies(test_hil flight_computer)

@@ -8,6 +8,28 @@
 
 namespace pinpoint {
 
+namespace {
+// The navigator's terrain-relative navigation: the matcher's parameters from the camera
+// and the [nav] table, the prior from the initial-condition box (its centre, uniform sigmas).
+void set_navigation(const Config& world, flight::MonitorConfig& m) {
+  m.trn.camera_k = static_cast<float>(world.camera.sensor_mm / world.camera.focal_mm);
+  m.trn.search_sigmas = static_cast<float>(world.nav.search_sigmas);
+  m.trn.min_peak = static_cast<float>(world.nav.min_peak);
+  m.trn.min_contrast = static_cast<float>(world.nav.min_contrast);
+  m.trn.fix_sigma_scale = static_cast<float>(world.nav.fix_sigma_scale);
+  m.trn.fix_sigma_floor_px = static_cast<float>(world.nav.fix_sigma_floor_px);
+  m.fix_gate_chi2 = static_cast<float>(world.nav.gate_chi2);
+  for (int i = 0; i < 3; ++i) {
+    const double wr = world.initial.r_max_m[i] - world.initial.r_min_m[i];
+    const double wv = world.initial.v_max_mps[i] - world.initial.v_min_mps[i];
+    m.prior_r_m[i] = static_cast<float>(0.5 * (world.initial.r_min_m[i] + world.initial.r_max_m[i]));
+    m.prior_v_mps[i] = static_cast<float>(0.5 * (world.initial.v_min_mps[i] + world.initial.v_max_mps[i]));
+    m.prior_r_sigma_m[i] = static_cast<float>(std::max(wr / std::sqrt(12.0), 1.0));
+    m.prior_v_sigma_mps[i] = static_cast<float>(std::max(wv / std::sqrt(12.0), 0.1));
+  }
+}
+}  // namespace
+
 flight::FlightConfig flight_config(const Config& world, const std::string& source) {
   if (world.camera.size != flight::kImageSize) {
     throw InputError(source + ": camera.size = " + std::to_string(world.camera.size) +
@@ -33,6 +55,7 @@ flight::FlightConfig flight_config(const Config& world, const std::string& sourc
   c.monitor.gravity_mps2 = vehicle.gravity_mps2;
   c.monitor.target_height_m = static_cast<float>(world.target.height_above_ground_m);
   c.monitor.target_vz_mps = static_cast<float>(world.target.v_mps.z());
+  set_navigation(world, c.monitor);
   if (!flight::config_valid(c)) {
     throw InputError(source + ": vehicle.tmax_n = " + format_double(world.vehicle.tmax_n) +
                      " N gives a flight configuration the flight module refuses (" +
@@ -68,7 +91,45 @@ std::vector<std::string> flight_computer_args(const flight::FlightConfig& c, int
           "--monitor-target-height-m",
           format_double(m.target_height_m),
           "--monitor-target-vz",
-          format_double(m.target_vz_mps)};
+          format_double(m.target_vz_mps),
+          "--monitor-prior-x-m",
+          format_double(m.prior_r_m[0]),
+          "--monitor-prior-y-m",
+          format_double(m.prior_r_m[1]),
+          "--monitor-prior-z-m",
+          format_double(m.prior_r_m[2]),
+          "--monitor-prior-x-sigma-m",
+          format_double(m.prior_r_sigma_m[0]),
+          "--monitor-prior-y-sigma-m",
+          format_double(m.prior_r_sigma_m[1]),
+          "--monitor-prior-z-sigma-m",
+          format_double(m.prior_r_sigma_m[2]),
+          "--monitor-prior-vx-mps",
+          format_double(m.prior_v_mps[0]),
+          "--monitor-prior-vy-mps",
+          format_double(m.prior_v_mps[1]),
+          "--monitor-prior-vz-mps",
+          format_double(m.prior_v_mps[2]),
+          "--monitor-prior-vx-sigma-mps",
+          format_double(m.prior_v_sigma_mps[0]),
+          "--monitor-prior-vy-sigma-mps",
+          format_double(m.prior_v_sigma_mps[1]),
+          "--monitor-prior-vz-sigma-mps",
+          format_double(m.prior_v_sigma_mps[2]),
+          "--monitor-fix-gate",
+          format_double(m.fix_gate_chi2),
+          "--monitor-camera-k",
+          format_double(m.trn.camera_k),
+          "--monitor-search-sigmas",
+          format_double(m.trn.search_sigmas),
+          "--monitor-min-peak",
+          format_double(m.trn.min_peak),
+          "--monitor-min-contrast",
+          format_double(m.trn.min_contrast),
+          "--monitor-fix-sigma-scale",
+          format_double(m.trn.fix_sigma_scale),
+          "--monitor-fix-sigma-floor-px",
+          format_double(m.trn.fix_sigma_floor_px)};
 }
 
 }  // namespace pinpoint

@@ -64,6 +64,7 @@ struct FlightPolicyGuidance::Impl {
   std::shared_ptr<const FlightWeights> weights;  // null: the shipped header
   flight::FlightConfig config;
   FlightFault fault;
+  std::shared_ptr<const flight::TrnMapBlob> map;
   // With a fault: the instance's own copies of the weights, which the fault changes and
   // reset() restores.
   std::unique_ptr<flight::WeightBlobF32> own_f32;
@@ -91,7 +92,8 @@ struct FlightPolicyGuidance::Impl {
     }
     const flight::WeightBlobF32& wf = own_f32 ? *own_f32 : source_f32();
     const flight::WeightBlobQ15& wq = own_q15 ? *own_q15 : source_q15();
-    return arith == FlightArith::kFixed ? flight::init(q15, config, wq) : flight::init(f32, config, wf);
+    return arith == FlightArith::kFixed ? flight::init(q15, config, wq, map.get())
+                                        : flight::init(f32, config, wf, map.get());
   }
   void inject(double t_s, const flight::FlightCameraFrame*& in_frame);
 };
@@ -125,12 +127,14 @@ void FlightPolicyGuidance::Impl::inject(double t_s, const flight::FlightCameraFr
 }
 
 FlightPolicyGuidance::FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights,
-                                           const flight::FlightConfig& config, const FlightFault& fault)
+                                           const flight::FlightConfig& config, const FlightFault& fault,
+                                           std::shared_ptr<const flight::TrnMapBlob> map)
     : impl_(std::make_unique<Impl>()) {
   impl_->arith = arith;
   impl_->weights = std::move(weights);
   impl_->config = config;
   impl_->fault = fault;
+  impl_->map = std::move(map);
   const flight::InitStatus st = impl_->init();
   if (st != flight::InitStatus::kOk) {
     throw InputError(impl_->name() + ": rejected by the flight module (" + flight::to_string(st) + ", init status " +
@@ -142,6 +146,7 @@ FlightPolicyGuidance::~FlightPolicyGuidance() = default;
 
 void FlightPolicyGuidance::reset(const Scenario& scenario) {
   estimate_error_ = {};
+  navigator_error_ = {};
   impl_->scenario_id = scenario.id;
   impl_->fault_done = false;
   if (impl_->fault.kind != FlightFaultKind::kNone) {
@@ -169,6 +174,14 @@ Vec3 FlightPolicyGuidance::command_n(const Observation& obs) {
     estimate_error_.valid = true;
     estimate_error_.pos_m = (r - obs.truth.r_m).norm();
     estimate_error_.vel_mps = (v - obs.truth.v_mps).norm();
+  }
+  if (impl_->config.monitor.enabled) {
+    const flight::Navigator& n = impl_->arith == FlightArith::kFixed ? impl_->q15.monitor.nav : impl_->f32.monitor.nav;
+    const Vec3 r(n.axis[0].r, n.axis[1].r, n.axis[2].r);
+    const Vec3 v(n.axis[0].v, n.axis[1].v, n.axis[2].v);
+    navigator_error_.valid = true;
+    navigator_error_.pos_m = (r - obs.truth.r_m).norm();
+    navigator_error_.vel_mps = (v - obs.truth.v_mps).norm();
   }
   return world_command(o.thrust_n);
 }

@@ -50,22 +50,31 @@ std::shared_ptr<const FlightWeights> parse_weight_blob(const std::string& bytes,
 // With config.monitor.enabled the executive's runtime assurance watches it, and
 // assurance_switch() tells whether and when its fallback took over. `fault` is done to
 // the instance's own copy of the weights or to its frames (bridge/flight_fault.hpp).
-class FlightPolicyGuidance final : public Guidance, public EstimatingGuidance, public AssuredGuidance {
+class FlightPolicyGuidance final : public Guidance,
+                                   public EstimatingGuidance,
+                                   public AssuredGuidance,
+                                   public NavigatingGuidance {
  public:
+  // map: the monitor's terrain-relative navigation map (flight/trn.hpp; nav/flight_map.hpp
+  // builds it for a world), or nullptr: the navigator then fuses the network's read-out.
   FlightPolicyGuidance(FlightArith arith, std::shared_ptr<const FlightWeights> weights,
-                       const flight::FlightConfig& config, const FlightFault& fault = {});
+                       const flight::FlightConfig& config, const FlightFault& fault = {},
+                       std::shared_ptr<const flight::TrnMapBlob> map = nullptr);
   ~FlightPolicyGuidance() override;
   void reset(const Scenario& scenario) override;
   Vec3 command_n(const Observation& obs) override;
   uint32_t last_status() const { return last_status_; }
   NavigationError estimate_error() const override { return estimate_error_; }
   AssuranceSwitch assurance_switch() const override;
+  // The monitor's navigator against the truth at the last step (invalid without the monitor).
+  NavigationError navigation_error() const override { return navigator_error_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   uint32_t last_status_ = 0;
   NavigationError estimate_error_;
+  NavigationError navigator_error_;
 };
 
 // The monitor's reason bits (flight::MonitorReason) as names joined with '+'

@@ -84,7 +84,7 @@ pinpoint_add_test(NAME test_flight_executive SOURCES test_flight_executive.cpp
 pinpoint_add_test(NAME test_flight_context SOURCES test_flight_context.cpp LIBS pinpoint_flight)
 pinpoint_add_test(NAME test_flight_monitor SOURCES test_flight_monitor.cpp
   LIBS pinpoint_flight pinpoint_flight_weights)
-pinpoint_add_test(NAME test_flight_trn SOURCES test_flight_trn.cpp LIBS pinpoint_flight)
+pinpoint_add_test(NAME test_flight_trn SOURCES test_flight_trn.cpp LIBS pinpoint_flight pinpoint_flight_weights)
 pinpoint_add_test(NAME test_flight_link SOURCES test_flight_link.cpp LIBS pinpoint_flight_link)
 pinpoint_add_test(NAME test_flight_icd SOURCES test_flight_icd.cpp
   LIBS pinpoint_flight pinpoint_flight_weights)

@@ -107,15 +107,4 @@ std::unique_ptr<flight::TrnMapBlob> build_flight_map(const ReferenceMap& map, co
                    " pixels");
 }
 
-flight::TrnConfig flight_trn_config(const Config& c) {
-  flight::TrnConfig t;
-  t.camera_k = static_cast<float>(PinholeCamera::from(c.camera).k());
-  t.search_sigmas = static_cast<float>(c.nav.search_sigmas);
-  t.min_peak = static_cast<float>(c.nav.min_peak);
-  t.min_contrast = static_cast<float>(c.nav.min_contrast);
-  t.fix_sigma_scale = static_cast<float>(c.nav.fix_sigma_scale);
-  t.fix_sigma_floor_px = static_cast<float>(c.nav.fix_sigma_floor_px);
-  return t;
-}
-
 }  // namespace pinpoint::nav

@@ -25,7 +25,4 @@ struct FlightMapParams {
 std::unique_ptr<flight::TrnMapBlob> build_flight_map(const ReferenceMap& map, const Config& c,
                                                      const FlightMapParams& p = {});
 
-// The matcher's parameters from the configuration's camera and [nav] table.
-flight::TrnConfig flight_trn_config(const Config& c);
-
 }  // namespace pinpoint::nav

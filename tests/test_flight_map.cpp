@@ -53,7 +53,8 @@ TEST(FlightMap, LevelsAreTheReferenceMapsPixels) {
   }
 }
 
-// The same 16 x 16 frames, the same prediction 39 m off: the embedded matcher's error is
+// The same 16 x 16 frames (the matcher's defaults are the [nav] table's and the default
+// camera's), the same prediction 39 m off: the embedded matcher's error is
 // within twice the ground localiser's over the poses (its template is capped at 32 map
 // pixels of 16 m or more where the ground's goes to 64 pixels of 2 m posts and up).
 TEST(FlightMap, EmbeddedMatcherWithinTwiceTheGroundLocaliser) {
@@ -73,7 +74,7 @@ TEST(FlightMap, EmbeddedMatcherWithinTwiceTheGroundLocaliser) {
     const nav::Vec2 prior = r.head<2>() + nav::Vec2(23.0, -31.0);
     const nav::Fix g = loc.locate(f, prior, nav::Mat2::Identity() * 40.0 * 40.0, r.z());
     const flight::TrnFix e =
-        flight::trn_locate(*b, nav::flight_trn_config(c), f.pixels.data(), static_cast<float>(prior.x()),
+        flight::trn_locate(*b, flight::TrnConfig{}, f.pixels.data(), static_cast<float>(prior.x()),
                            static_cast<float>(prior.y()), 1600.0f, 1600.0f, static_cast<float>(r.z()), *scratch);
     ASSERT_TRUE(g.valid) << g.reason;
     ASSERT_TRUE(e.valid) << "reason " << e.reason << " at " << r.transpose();

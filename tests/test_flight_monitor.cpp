@@ -145,7 +145,7 @@ struct Feed {
   bool run(float z, float vz, const fl::StateEstimate* e, bool weights = false, bool new_frame = true) {
     if (new_frame) pixels[step % fl::kImagePixels] += 0.25f;
     ++step;
-    const fl::MonitorInputs in{weights, false, true, z + m.target_height_m, vz, 6000.0f, pixels, e, step};
+    const fl::MonitorInputs in{weights, false, true, z + m.target_height_m, vz, 6000.0f, pixels, pixels, e, step};
     const bool fallback = fl::monitor_step(s, m, in);
     const float hover[3] = {0.0f, 0.0f, m.wet_mass_kg * m.gravity_mps2};
     fl::nav_predict(s.nav, hover, m, 0.2f);
@@ -219,6 +219,22 @@ TEST(FlightMonitor, ClimbingTripsAndSoDoesADescentFullThrustCannotStop) {
   for (int k = 0; k < 5; ++k) EXPECT_FALSE(high.run(900.0f, -60.0f, nullptr));
 }
 
+// A descent that stops above the target (a network that lost the ground hovers until the
+// fuel is gone) trips after stall_steps; the last metre and a slow descent do not.
+TEST(FlightMonitor, AStalledDescentAboveTheTargetTrips) {
+  Feed hover;
+  std::uint32_t k = 0;
+  while (k < 200 && !hover.run(50.0f, 0.0f, nullptr)) ++k;
+  EXPECT_EQ(hover.s.latched, static_cast<std::uint32_t>(fl::kMonStall));
+  EXPECT_EQ(k + 1, hover.m.stall_steps + hover.m.latch_steps - 1);
+  Feed slow;
+  Feed low;
+  for (int j = 0; j < 200; ++j) {
+    EXPECT_FALSE(slow.run(50.0f, -1.0f, nullptr)) << j;
+    EXPECT_FALSE(low.run(0.5f, 0.0f, nullptr)) << j;
+  }
+}
+
 TEST(FlightMonitor, AWeightFaultLatchesAtOnce) {
   Feed f;
   EXPECT_FALSE(f.run(1500.0f, -20.0f, nullptr));
@@ -243,6 +259,14 @@ TEST(FlightMonitor, ConfigValidRefusesEachBadField) {
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.latch_steps = 0; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.gate_chi2 = -1.0f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.est_pos_sigma_frac = -0.1f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.stall_steps = 0; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.stall_vz_mps = std::nanf(""); }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.trn.camera_k = 0.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.trn.min_peak = 1.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.prior_r_sigma_m[1] = 0.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.prior_v_mps[2] = std::nanf(""); }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fix_gate_chi2 = 0.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.map_alt_sigma_m = -1.0f; }));
   fl::FlightConfig c;
   c.monitor.alt_sigma_m = 0.0f;
   EXPECT_FALSE(fl::config_valid(c));
@@ -298,6 +322,7 @@ TEST(FlightExecutiveAssured, NetworkBitsUntilTheLatchThenTheFallback) {
 TEST(FlightMonitor, ReasonNamesCoverTheBits) {
   EXPECT_STREQ(fl::monitor_reason_name(0), "weights");
   EXPECT_STREQ(fl::monitor_reason_name(5), "reach");
+  EXPECT_STREQ(fl::monitor_reason_name(6), "stall");
   EXPECT_EQ(fl::monitor_reason_name(fl::kMonitorReasonCount), nullptr);
-  EXPECT_EQ(1u << (fl::kMonitorReasonCount - 1), static_cast<unsigned>(fl::kMonReach)) << "a bit without a name";
+  EXPECT_EQ(1u << (fl::kMonitorReasonCount - 1), static_cast<unsigned>(fl::kMonStall)) << "a bit without a name";
 }

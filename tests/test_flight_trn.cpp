@@ -8,6 +8,8 @@
 #include <cmath>
 #include <memory>
 
+#include "generated/random_seed1.hpp"
+#include "pinpoint/flight/executive.hpp"
 #include "pinpoint/flight/trn.hpp"
 
 namespace fl = pinpoint::flight;
@@ -152,4 +154,113 @@ TEST(FlightTrn, NoFixWithoutTextureOrOffTheMap) {
   for (float& p : pixels) p = 0.4f;
   const fl::TrnFix d = fl::trn_locate(*m, config(), pixels, 0.0f, 0.0f, 400.0f, 400.0f, kGroundZ + 2000.0f, *s);
   EXPECT_EQ(d.reason, fl::kTrnFlatFrame);
+}
+
+namespace {
+// A descent over the synthetic map flown by a constant command on the nominal vehicle
+// (what the navigator models), the camera and altimeter sampling the truth.
+struct Truth {
+  float r[3], v[3], mass;
+};
+void fly_step(Truth& t, const float thrust[3], const fl::MonitorConfig& m, float dt) {
+  for (int i = 0; i < 3; ++i) {
+    const float acc = thrust[i] / t.mass - (i == 2 ? m.gravity_mps2 : 0.0f);
+    t.r[i] += t.v[i] * dt + 0.5f * acc * dt * dt;
+    t.v[i] += acc * dt;
+  }
+  t.mass = fl::burnt_mass(t.mass, thrust, dt, m.exhaust_velocity_mps, m.wet_mass_kg);
+}
+}  // namespace
+
+// The monitor's navigator with the map: from a prior 150 m off, the fixes bring its
+// horizontal error under 5 m within 10 s; the altimeter over the map's ground gives z.
+TEST(FlightTrn, NavigatorConvergesFromThePrior) {
+  auto map = make_map();
+  fl::MonitorConfig m;
+  m.target_height_m = -kGroundZ;
+  m.trn = config();
+  m.prior_r_m[0] = 420.0f;
+  m.prior_r_m[1] = -290.0f;
+  m.prior_r_m[2] = 1500.0f;
+  m.prior_v_mps[0] = -10.0f;
+  m.prior_v_mps[1] = 5.0f;
+  m.prior_v_mps[2] = -20.0f;
+  m.prior_r_sigma_m[0] = m.prior_r_sigma_m[1] = 150.0f;
+  auto s = std::make_unique<fl::MonitorState>();
+  fl::monitor_reset(*s, m, map.get());
+  Truth t{{300.0f, -200.0f, 1500.0f}, {-12.0f, 4.0f, -20.0f}, m.wet_mass_kg};
+  const float thrust[3] = {300.0f, -200.0f, 2600.0f};
+  float pixels[fl::kImagePixels];
+  std::uint32_t fused = 0;
+  for (std::uint32_t k = 1; k <= 50; ++k) {
+    render(t.r[0], t.r[1], t.r[2], pixels);
+    const fl::MonitorInputs in{false,  false,   true, t.r[2] + m.target_height_m, t.v[2], 6000.0f, pixels,
+                               pixels, nullptr, k};
+    (void)fl::monitor_step(*s, m, in);
+    fused = s->fixes_fused;
+    fl::nav_predict(s->nav, thrust, m, 0.2f);
+    fly_step(t, thrust, m, 0.2f);
+  }
+  EXPECT_GT(fused, 40u);
+  EXPECT_LT(std::hypot(s->nav.axis[0].r - t.r[0], s->nav.axis[1].r - t.r[1]), 5.0f);
+  EXPECT_LT(std::fabs(s->nav.axis[2].r - t.r[2]), 5.0f);
+  EXPECT_LT(std::hypot(s->nav.axis[0].v - t.v[0], s->nav.axis[1].v - t.v[1]), 1.0f);
+}
+
+// init() refuses a map without the monitor or a corrupted one; a byte of the map changed
+// after init() is found by the map scrub, which stops the navigator's use of the map.
+TEST(FlightTrn, ExecutiveChecksAndScrubsTheMap) {
+  auto map = make_map();
+  auto g = std::make_unique<fl::GuidanceF32>();
+  fl::FlightConfig c;
+  EXPECT_EQ(fl::init(*g, c, pinpoint::flight::generated::random_seed1::kWeightsF32, map.get()), fl::InitStatus::kMap);
+  c.monitor.enabled = true;
+  map->height[77] ^= 1;
+  EXPECT_EQ(fl::init(*g, c, pinpoint::flight::generated::random_seed1::kWeightsF32, map.get()), fl::InitStatus::kMap);
+  map->height[77] ^= 1;
+  ASSERT_EQ(fl::init(*g, c, pinpoint::flight::generated::random_seed1::kWeightsF32, map.get()), fl::InitStatus::kOk);
+  EXPECT_EQ(g->monitor.map, map.get());
+  map->radiance[40000] ^= 0x80;  // a single-event upset in the map's memory
+  fl::FlightCameraFrame f{};
+  f.sun_dir[2] = 1.0f;
+  render(0.0f, 0.0f, 1500.0f, f.pixels);
+  const fl::FlightAltimeterSample alt{2500.0f, -20.0f, true};
+  const int pass_steps = static_cast<int>(sizeof(fl::TrnMapBlob) / c.scrub_bytes_per_step) + 2;
+  std::uint32_t status = 0;
+  int k = 0;
+  for (; k < 2 * pass_steps && (status & fl::kStatusMapFault) == 0u; ++k) {
+    f.t_us = static_cast<fl::TimeUs>(k) * 200000;
+    status = fl::step(*g, &f, alt, f.t_us).status;
+  }
+  EXPECT_NE(status & fl::kStatusMapFault, 0u);
+  EXPECT_LE(k, pass_steps);
+  EXPECT_EQ(g->monitor.map, nullptr);
+  fl::reset(*g);
+  EXPECT_EQ(g->monitor.map, nullptr) << "latched until the next init()";
+  map->radiance[40000] ^= 0x80;
+  ASSERT_EQ(fl::init(*g, c, pinpoint::flight::generated::random_seed1::kWeightsF32, map.get()), fl::InitStatus::kOk);
+  EXPECT_EQ(g->monitor.map, map.get());
+}
+
+// A frozen camera (the same pixels, the clock running on) gives one fix, not a fix per
+// step pinned to the past.
+TEST(FlightTrn, NavigatorDoesNotMatchARepeatedFrame) {
+  auto map = make_map();
+  fl::MonitorConfig m;
+  m.target_height_m = -kGroundZ;
+  m.trn = config();
+  m.prior_r_m[0] = 0.0f;
+  m.prior_r_m[1] = 0.0f;
+  m.prior_r_m[2] = 1500.0f;
+  m.prior_v_mps[0] = m.prior_v_mps[1] = m.prior_v_mps[2] = 0.0f;
+  auto s = std::make_unique<fl::MonitorState>();
+  fl::monitor_reset(*s, m, map.get());
+  float pixels[fl::kImagePixels];
+  render(10.0f, -20.0f, 1500.0f, pixels);
+  for (std::uint32_t k = 1; k <= 5; ++k) {
+    const fl::MonitorInputs in{false, false, true, 2500.0f, 0.0f, 6000.0f, pixels, pixels, nullptr, k};
+    (void)fl::monitor_step(*s, m, in);
+  }
+  EXPECT_EQ(s->fixes_fused, 1u);
+  EXPECT_EQ(s->last_fix.reason, fl::kTrnRepeatedFrame);
 }

@@ -21,6 +21,7 @@
 
 #include "bridge/flight_policy.hpp"
 #include "common/error.hpp"
+#include "nav/flight_map.hpp"
 #include "sim/monte_carlo.hpp"
 #include "sim/results_io.hpp"
 #include "sim/world.hpp"
@@ -132,13 +133,47 @@ TEST(Hil, MonitoredRunMatchesTheInProcessRunSwitchIncluded) {
     EXPECT_TRUE(r.monitored);
     EXPECT_GT(r.switch_step, 0) << r.scenario.id;
     EXPECT_FALSE(r.switch_reason.empty());
+    // Neither the read-out nor the monitor's navigator crosses the link.
     r.est_pos_err_m = r.est_vel_err_mps = std::nan("");
+    r.nav_pos_err_m = r.nav_vel_err_mps = std::nan("");
   }
   HilOptions h = options("float");
   for (const std::string& w : flight_computer_args(fc, c.camera.size)) h.process.argv.push_back(w);
   h.monitored = true;
   const RigRun rig = run(h, scenarios);
   EXPECT_EQ(episodes_csv(local), episodes_csv(rig.records));
+}
+
+// With the terrain-relative navigation map on both sides (the computer reads the blob from
+// a file, as `pinpoint hil --assurance on` gives it) the records are the in-process run's.
+TEST(Hil, MonitoredRunWithTheMapMatchesTheInProcessRun) {
+  const Config c = test_config();
+  const auto scenarios = sample_scenarios(c, 5, 2);
+  const std::shared_ptr<const flight::TrnMapBlob> map =
+      nav::build_flight_map(*nav::reference_map_for(*make_world(c)), c);
+  const std::string path = ::testing::TempDir() + "hil_trn_map.bin";
+  {
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(map.get()), sizeof(flight::TrnMapBlob));
+  }
+  flight::FlightConfig fc = flight_config(c);
+  fc.monitor.enabled = true;
+  auto local = run_batch(scenarios, 5, env_factory(c), [fc, map]() {
+    return std::make_unique<FlightPolicyGuidance>(FlightArith::kFloat, nullptr, fc, FlightFault{}, map);
+  });
+  for (EpisodeRecord& r : local) {
+    EXPECT_TRUE(std::isfinite(r.nav_pos_err_m)) << r.scenario.id;
+    r.est_pos_err_m = r.est_vel_err_mps = std::nan("");
+    r.nav_pos_err_m = r.nav_vel_err_mps = std::nan("");
+  }
+  HilOptions h = options("float");
+  for (const std::string& w : flight_computer_args(fc, c.camera.size)) h.process.argv.push_back(w);
+  h.process.argv.push_back("--map");
+  h.process.argv.push_back(path);
+  h.monitored = true;
+  const RigRun rig = run(h, scenarios);
+  EXPECT_EQ(episodes_csv(local), episodes_csv(rig.records));
+  std::remove(path.c_str());
 }
 
 TEST(Hil, PseudoTerminalLinkGivesTheSameOutcome) {

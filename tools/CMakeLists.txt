@@ -24,6 +24,7 @@ add_executable(pinpoint
   cmd_config.cpp
   cmd_hil.cpp
   cmd_weights.cpp
+  cmd_map.cpp
   cmd_train.cpp
   cmd_export.cpp
   cmd_import.cpp
@@ -114,6 +115,11 @@ if(PINPOINT_BUILD_TESTS)
     -DHEADER=flight/generated/ppo_image_context_nodes_seed2.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
     -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
   set_tests_properties(shipped_header_reexport previous_header_reexport PROPERTIES TIMEOUT 900)
+  # The flight monitor's navigation map of the default world (the test program flies it).
+  add_test(NAME map_header_reexport COMMAND ${CMAKE_COMMAND} -DPINPOINT=$<TARGET_FILE:pinpoint>
+    -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/reexport_map
+    -DHEADER=flight/generated/trn_map_default.hpp -P ${PROJECT_SOURCE_DIR}/tests/map_header_compare.cmake)
+  set_tests_properties(map_header_reexport PROPERTIES TIMEOUT 300)
 endif()
 
 # The report scripts of tools/report/ that have no pinpoint command in front of them:

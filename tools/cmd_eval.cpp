@@ -40,13 +40,14 @@ struct EvalOptions {
   std::string optimal = "compute";
   std::string assurance = "off";
   std::string fault = "none";
+  std::string monitor_nav = "trn";
 };
 
 // --assurance on|off and --fault as the flight executive's options.
 FlightRunOptions flight_run_options(const EvalOptions& o) {
   if (o.assurance != "on" && o.assurance != "off")
     throw InputError("--assurance: '" + o.assurance + "' is neither on nor off");
-  return FlightRunOptions{o.assurance == "on", parse_flight_fault(o.fault)};
+  return FlightRunOptions{o.assurance == "on", parse_flight_fault(o.fault), o.monitor_nav};
 }
 
 // An optimum file, read and matched to the scenarios before anything is flown.
@@ -192,6 +193,10 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--assurance", o->assurance,
                   "The flight executive's runtime monitor and fallback (docs/icd.md §12): on or off; --guidance policy "
                   "only. episodes.csv then records the fallback's switch_step and switch_reason")
+      ->capture_default_str();
+  cmd->add_option("--monitor-nav", o->monitor_nav,
+                  "The monitor's navigator: trn (terrain-relative navigation on a map built for the world: an "
+                  "independent check) or readout (fuses the network's own state read-out)")
       ->capture_default_str();
   cmd->add_option(
          "--fault", o->fault,

@@ -14,6 +14,8 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "map_header.hpp"
+#include "nav/flight_map.hpp"
 #include "bridge/flight_config.hpp"
 #include "bridge/flight_policy.hpp"
 #include "bridge/hil/hil_guidance.hpp"
@@ -47,6 +49,7 @@ struct HilCliOptions {
   int inject_param = 0;
   std::string campaign;
   std::string assurance = "off";
+  std::string monitor_nav = "trn";
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -274,7 +277,9 @@ void run_hil(const HilCliOptions& o) {
   check_flight_exe(o);
   const std::vector<Scenario> scenarios =
       o.scenarios.empty() ? sample_scenarios(config, o.seed, o.episodes) : read_scenarios_csv(o.scenarios);
-  const HilOptions h = rig_options(o, config);
+  HilOptions h = rig_options(o, config);
+  if (o.monitor_nav != "trn" && o.monitor_nav != "readout")
+    throw InputError("--monitor-nav: '" + o.monitor_nav + "' is neither trn nor readout");
   WorldCache worlds;
   const EnvironmentFactory make_env = environment_factory(config, worlds);  // the world, built once
   if (!o.campaign.empty() && o.campaign != "all") {
@@ -282,6 +287,15 @@ void run_hil(const HilCliOptions& o) {
   }
   // Written whole or not at all: a staging folder moved into place at the end.
   StagedOutputDir staged(o.out);
+  if (h.monitored && o.monitor_nav == "trn") {
+    // The monitor's navigation map, built for the world flown, goes to the computer as a
+    // file (OUT/trn_map.bin, `pinpoint map`'s blob).
+    const auto map = nav::build_flight_map(*nav::reference_map_for(*worlds.world(config)), config);
+    const std::string path = (std::filesystem::path(staged.path()) / "trn_map.bin").string();
+    ground::map_export::write_trn_map(path, *map, "pinpoint hil");
+    h.process.argv.push_back("--map");
+    h.process.argv.push_back(path);
+  }
   if (!o.campaign.empty()) return run_campaign(o, config, make_env, scenarios, h, staged);
   const RunResult r = run_one(o, config, make_env, scenarios, h, staged.path(), link_fault_name(h.fault.kind));
   staged.commit();
@@ -319,6 +333,10 @@ void add_hil_command(CLI::App& app) {
   cmd->add_option("--assurance", o->assurance,
                   "The flight executive's runtime monitor and fallback on the computer (docs/icd.md §12): on or off; "
                   "episodes.csv then records the fallback's switch_step and switch_reason")
+      ->capture_default_str();
+  cmd->add_option("--monitor-nav", o->monitor_nav,
+                  "With --assurance on, the computer's navigator: trn (a map built for the world, OUT/trn_map.bin) or "
+                  "readout (fuses the network's read-out)")
       ->capture_default_str();
   cmd->add_option("--campaign", o->campaign, "'all': a clean run, then every fault kind in turn; OUT/campaign.csv");
   cmd->callback([o]() { run_hil(*o); });

@@ -60,6 +60,7 @@ void add_sim_command(CLI::App& app);
 void add_config_command(CLI::App& app);
 void add_hil_command(CLI::App& app);
 void add_weights_command(CLI::App& app);
+void add_map_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_train_command(CLI::App& app);
 void add_export_command(CLI::App& app);

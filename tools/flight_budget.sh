@@ -26,7 +26,10 @@ qemu-aarch64 "$a64" sizes | sed 's/^/  /'
 ram_f32=$(qemu-aarch64 "$a64" sizes | awk '/ram_bytes_f32/ {print $2}')
 ram_q15=$(qemu-aarch64 "$a64" sizes | awk '/ram_bytes_q15/ {print $2}')
 wbytes=$(qemu-aarch64 "$a64" sizes | awk '/int16_weight_bytes/ {print $2}')
-echo "  RAM budget 32768 B: f32 $ram_f32, q15 $ram_q15; int16 weight budget 131072 B: $wbytes"
+mbytes=$(qemu-aarch64 "$a64" sizes | awk '/trn_map_bytes/ {print $2}')
+f32b=$(qemu-aarch64 "$a64" sizes | awk '/f32_blob_bytes/ {print $2}')
+echo "  RAM budget 65536 B (network, monitor and map matcher): f32 $ram_f32, q15 $ram_q15; int16 weight budget 131072 B: $wbytes"
+echo "  weights + map budget 524288 B: float blob $f32b + map $mbytes = $((f32b + mbytes))"
 
 count() {  # qemu image mode steps -> executed instructions
   "$1" -singlestep -d exec,nochain "$2" count "$3" "$4" 2>&1 >/dev/null | grep -c '^Trace'
@@ -44,7 +47,7 @@ count_m7() {  # ignored image mode steps -> executed instructions (qemu-system-a
 rows=()
 per_step() {  # label counter runner image -> one table row
   local row="$1" per c0 cn
-  for mode in f32 q15 f32mon q15mon; do
+  for mode in f32 q15 f32mon q15mon trn; do
     # With the monitor (count mode latches it at step 3): from step 5, the fallback flying
     # beside the network, the most a step costs.
     base=0
@@ -70,16 +73,19 @@ if [[ $m7_sizes == *ram_bytes* ]]; then
 else
   rows+=("cortex-m7|(image without semihosting arguments: rebuild)|")
 fi
-echo "== instructions per step (qemu -singlestep, $steps steps; aarch64 budget 400000 without the monitor (spec §11.1), 1500000 with it (network + navigator + monitor + fallback))"
-printf '  %-12s %14s %14s %14s %14s  %s\n' target f32 q15 f32+monitor q15+monitor "aarch64 budget"
+echo "== instructions per step (qemu -singlestep, $steps steps; aarch64 budget 400000 without the monitor (spec §11.1), 1500000 with it (network + navigator + monitor + fallback + the map matcher at its costliest))"
+echo "   (trn: one call of the map matcher at its costliest, a 32-pixel template over +-6 pixels, refined; +trn: the monitored step plus it)"
+printf '  %-12s %12s %12s %12s %12s %10s %12s %12s  %s\n' target f32 q15 f32+monitor q15+monitor trn f32+mon+trn q15+mon+trn "aarch64 budget"
 for r in "${rows[@]}"; do
-  IFS='|' read -r t f q fm qm <<<"$r"
+  IFS='|' read -r t f q fm qm tr <<<"$r"
   verdict=""
+  ft="" qt=""
+  if [[ $tr =~ ^[0-9]+$ ]]; then ft=$((fm + tr)); qt=$((qm + tr)); fi
   if [ "$t" = aarch64 ]; then
     verdict=ok
-    { [ "$f" -le 400000 ] && [ "$q" -le 400000 ] && [ "$fm" -le 1500000 ] && [ "$qm" -le 1500000 ]; } || verdict=OVER
+    { [ "$f" -le 400000 ] && [ "$q" -le 400000 ] && [ "$ft" -le 1500000 ] && [ "$qt" -le 1500000 ]; } || verdict=OVER
   fi
-  printf '  %-12s %14s %14s %14s %14s  %s\n' "$t" "$f" "$q" "$fm" "$qm" "$verdict"
+  printf '  %-12s %12s %12s %12s %12s %10s %12s %12s  %s\n' "$t" "$f" "$q" "$fm" "$qm" "$tr" "$ft" "$qt" "$verdict"
 done
 
 echo "== cortex-m7 image (arm-none-eabi-size; .text includes .rodata = both weight sets)"

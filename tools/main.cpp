@@ -69,6 +69,7 @@ int run(int argc, char** argv) {
   pinpoint::add_config_command(app);
   pinpoint::add_hil_command(app);
   pinpoint::add_weights_command(app);
+  pinpoint::add_map_command(app);
   pinpoint::add_train_command(app);
   pinpoint::add_export_command(app);
   pinpoint::add_import_command(app);

@@ -4,10 +4,11 @@
 # two flight targets, aarch64 Linux and bare-metal Cortex-M7, from GCC's own frame sizes.
 #
 # Why: the stack is scratch memory of the guidance call. Spec §11.1 caps state + scratch
-# of one guidance instance at 32 KiB; the largest instance (FlightGuidance<ArithF32>,
-# `flight_hash sizes`: ram_bytes_f32 = 16040 B) leaves 32768 - 16040 = 16728 B, which is
-# the stack budget: every single frame (-Werror=stack-usage=16728, the build fails) and
-# the deepest chain of every entry point (tools/stack_usage.py) must fit it.
+# of one guidance instance with its monitor and map matcher at 64 KiB; the largest
+# instance (FlightGuidance<ArithF32>, `flight_hash sizes`: ram_bytes_f32 = 34912 B)
+# leaves 65536 - 34912 = 30624 B, which is the stack budget: every single frame
+# (-Werror=stack-usage=30624, the build fails) and the deepest chain of every entry point
+# (tools/stack_usage.py) must fit it.
 #
 # Builds flight only, with the options of the cross sub-builds of flight/CMakeLists.txt
 # (PINPOINT_FLIGHT_ONLY=ON, Release, the toolchain file) plus -fstack-usage
@@ -18,8 +19,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=${1:-build}
-ram_budget=32768
-largest_instance=16040   # ram_bytes_f32 of `flight_hash sizes` (checked below)
+ram_budget=65536
+largest_instance=34912   # ram_bytes_f32 of `flight_hash sizes` (checked below)
 budget=$((ram_budget - largest_instance))
 flags="-fstack-usage -fcallgraph-info=su -Werror=stack-usage=$budget"
 csv=$root/stack-usage.csv
@@ -43,7 +44,7 @@ if [ "$measured" != "$largest_instance" ]; then
   echo "stack_usage: ram_bytes_f32 is $measured, not $largest_instance: update largest_instance" >&2
   exit 1
 fi
-echo "stack budget: $ram_budget B (spec §11.1 RAM) - $largest_instance B (GuidanceF32) = $budget B"
+echo "stack budget: $ram_budget B (spec §11.1 RAM, with the monitor) - $largest_instance B (GuidanceF32) = $budget B"
 status=0
 for t in aarch64 cortex-m7; do
   ci=$(ls "$root/stack-$t"/flight/CMakeFiles/pinpoint_flight.dir/src/*.ci \

@@ -4,6 +4,7 @@
 //
 //   flight_computer [--arith float|fixed] [--deadline-ms N] [--device PATH]
 //                   [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]
+//                   [--assurance 0|1] [--monitor-* F ...] [--map FILE]
 //
 // The executive's configuration comes at start-up from the simulator's side (the rig
 // derives it from the world's, docs/icd.md §11); unset values keep the flight
@@ -58,6 +59,7 @@ struct Session {
   std::uint32_t link_status = 0;  // accumulated since the last command sent
   std::uint32_t seq_faults = 0;
   fl::TimeUs last_t_us = 0;
+  const fl::TrnMapBlob* map = nullptr;  // --map: the monitor's navigation map
   fl::StepOutput last_output{{0.0f, 0.0f, 0.0f}, 0, {}, 0u};
   bool sensor_accepted = false;  // set by handle_frame: restarts the deadline
 };
@@ -225,7 +227,10 @@ int usage() {
       "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n"
       "                       [--assurance 0|1] [--monitor-mass-kg F] [--monitor-ve-mps F]\n"
       "                       [--monitor-gravity F] [--monitor-target-height-m F]\n"
-      "                       [--monitor-target-vz F]\n");
+      "                       [--monitor-target-vz F] [--monitor-prior-*, --monitor-fix-gate,\n"
+      "                        --monitor-camera-k, --monitor-search-sigmas, --monitor-min-peak,\n"
+      "                        --monitor-min-contrast, --monitor-fix-sigma-scale F,\n"
+      "                        --monitor-fix-sigma-floor-px F] [--map FILE]\n");
   return 2;
 }
 
@@ -337,13 +342,54 @@ bool parse_monitor_option(const char* opt, const char* val, fl::MonitorConfig& m
                           {"--monitor-ve-mps", &m.exhaust_velocity_mps},
                           {"--monitor-gravity", &m.gravity_mps2},
                           {"--monitor-target-height-m", &m.target_height_m},
-                          {"--monitor-target-vz", &m.target_vz_mps}};
+                          {"--monitor-target-vz", &m.target_vz_mps},
+                          {"--monitor-prior-x-m", &m.prior_r_m[0]},
+                          {"--monitor-prior-y-m", &m.prior_r_m[1]},
+                          {"--monitor-prior-z-m", &m.prior_r_m[2]},
+                          {"--monitor-prior-x-sigma-m", &m.prior_r_sigma_m[0]},
+                          {"--monitor-prior-y-sigma-m", &m.prior_r_sigma_m[1]},
+                          {"--monitor-prior-z-sigma-m", &m.prior_r_sigma_m[2]},
+                          {"--monitor-prior-vx-mps", &m.prior_v_mps[0]},
+                          {"--monitor-prior-vy-mps", &m.prior_v_mps[1]},
+                          {"--monitor-prior-vz-mps", &m.prior_v_mps[2]},
+                          {"--monitor-prior-vx-sigma-mps", &m.prior_v_sigma_mps[0]},
+                          {"--monitor-prior-vy-sigma-mps", &m.prior_v_sigma_mps[1]},
+                          {"--monitor-prior-vz-sigma-mps", &m.prior_v_sigma_mps[2]},
+                          {"--monitor-fix-gate", &m.fix_gate_chi2},
+                          {"--monitor-camera-k", &m.trn.camera_k},
+                          {"--monitor-search-sigmas", &m.trn.search_sigmas},
+                          {"--monitor-min-peak", &m.trn.min_peak},
+                          {"--monitor-min-contrast", &m.trn.min_contrast},
+                          {"--monitor-fix-sigma-scale", &m.trn.fix_sigma_scale},
+                          {"--monitor-fix-sigma-floor-px", &m.trn.fix_sigma_floor_px}};
   for (const Field& f : fields) {
     if (std::strcmp(opt, f.name) == 0) {
       return parse_float(val, f.value);
     }
   }
   return false;
+}
+
+// The terrain-relative navigation map (`pinpoint map --out FILE`: the blob's raw bytes),
+// read once into static memory; init() validates it. Returns 0, or the exit status.
+fl::TrnMapBlob g_map;
+int load_map(const char* path, Session& s) {
+  std::FILE* f = std::fopen(path, "rb");
+  if (f == nullptr) {
+    (void)std::fprintf(stderr, "flight_computer: --map %s: %s\n", path, std::strerror(errno));
+    return 2;
+  }
+  const std::size_t n = std::fread(&g_map, 1, sizeof g_map, f);
+  const bool longer = std::fgetc(f) != EOF;
+  (void)std::fclose(f);
+  if (n != sizeof g_map || longer) {
+    (void)std::fprintf(stderr,
+                       "flight_computer: --map %s: not a map blob (%zu%s bytes, a blob has %zu)\n",
+                       path, n, longer ? "+" : "", sizeof g_map);
+    return 2;
+  }
+  s.map = &g_map;
+  return 0;
 }
 
 // One option and its value. Returns 0, or the exit status (after the usage or the reason).
@@ -368,6 +414,8 @@ int parse_option(const char* opt, const char* val, Session& s, fl::FlightConfig&
     ok = parse_monitor_option(opt, val, config.monitor);
   } else if (std::strcmp(opt, "--device") == 0) {
     return open_device(val, s);
+  } else if (std::strcmp(opt, "--map") == 0) {
+    return load_map(val, s);
   }
   return ok ? 0 : usage();
 }
@@ -428,9 +476,9 @@ int main(int argc, char** argv) {
   if (rc != 0) {
     return rc;
   }
-  const fl::InitStatus st = s.fixed
-                                ? fl::init(g_q15, config, pinpoint::flight::shipped::kWeightsQ15)
-                                : fl::init(g_f32, config, pinpoint::flight::shipped::kWeightsF32);
+  const fl::InitStatus st =
+      s.fixed ? fl::init(g_q15, config, pinpoint::flight::shipped::kWeightsQ15, s.map)
+              : fl::init(g_f32, config, pinpoint::flight::shipped::kWeightsF32, s.map);
   if (st != fl::InitStatus::kOk) {
     (void)std::fprintf(stderr, "flight_computer: weight table rejected (init status %u: %s)\n",
                        static_cast<unsigned>(st), fl::to_string(st));

@@ -80,17 +80,14 @@ const std::uint8_t* blob_bytes(const FlightGuidance<A>& g) {
   return reinterpret_cast<const std::uint8_t*>(g.weights);
 }
 
-// One slice of the weight-memory scrub: kFaultWeights once a pass has ended on another CRC
-// than init()'s (and on every step after).
-template <class A>
-std::uint32_t scrub_weights(FlightGuidance<A>& g) {
-  WeightScrub& s = g.scrub;
-  constexpr auto size = static_cast<std::uint32_t>(sizeof(typename A::Blob));
-  if (!s.failed && g.config.scrub_bytes_per_step > 0u) {
+// One slice of a memory scrub over `size` bytes from `bytes`: true once a pass has ended
+// on another CRC than init()'s (and on every step after).
+bool scrub_slice(WeightScrub& s, const std::uint8_t* bytes, std::uint32_t size,
+                 std::uint32_t per_step) {
+  if (!s.failed && per_step > 0u) {
     const std::uint32_t left = size - s.offset;
-    const std::uint32_t n =
-        g.config.scrub_bytes_per_step < left ? g.config.scrub_bytes_per_step : left;
-    s.running = crc32(blob_bytes(g) + s.offset, n, s.running);
+    const std::uint32_t n = per_step < left ? per_step : left;
+    s.running = crc32(bytes + s.offset, n, s.running);
     s.offset += n;
     if (s.offset == size) {
       s.failed = s.running != s.reference;
@@ -99,7 +96,33 @@ std::uint32_t scrub_weights(FlightGuidance<A>& g) {
       s.offset = 0u;
     }
   }
-  return s.failed ? std::uint32_t{kFaultWeights} : std::uint32_t{0};
+  return s.failed;
+}
+
+// The weight scrub: kFaultWeights once it failed.
+template <class A>
+std::uint32_t scrub_weights(FlightGuidance<A>& g) {
+  constexpr auto size = static_cast<std::uint32_t>(sizeof(typename A::Blob));
+  return scrub_slice(g.scrub, blob_bytes(g), size, g.config.scrub_bytes_per_step)
+             ? std::uint32_t{kFaultWeights}
+             : std::uint32_t{0};
+}
+
+// The map scrub: once it failed, the navigator stops using the map (monitor_state's map
+// cleared: no fixes, the altimeter against the target height, the read-out fused again)
+// and kStatusMapFault is set; the network, whose weights are sound, flies on.
+template <class A>
+std::uint32_t scrub_map(FlightGuidance<A>& g) {
+  if (g.map == nullptr) {
+    return 0u;
+  }
+  const auto* bytes = reinterpret_cast<const std::uint8_t*>(g.map);
+  if (!scrub_slice(g.map_scrub, bytes, static_cast<std::uint32_t>(sizeof(TrnMapBlob)),
+                   g.config.scrub_bytes_per_step)) {
+    return 0u;
+  }
+  g.monitor.map = nullptr;
+  return kStatusMapFault;
 }
 
 }  // namespace
@@ -179,14 +202,17 @@ void reset(FlightGuidance<A>& g) {
   g.exec = ExecutiveState{false, 0, false, 0, false, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, {}};
   accel_context_reset(g.exec.accel, accel_model(g.config));
   g.telemetry = Telemetry{};
-  monitor_reset(g.monitor, g.config.monitor);
+  monitor_reset(g.monitor, g.config.monitor, g.map_scrub.failed ? nullptr : g.map);
 }
 
 template <class A>
-InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename A::Blob& weights) {
+InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename A::Blob& weights,
+                const TrnMapBlob* map) {
   g.initialised = false;
   g.weights = nullptr;
+  g.map = nullptr;
   g.scrub = WeightScrub{0u, 0u, 0u, 0u, false};
+  g.map_scrub = WeightScrub{0u, 0u, 0u, 0u, false};
   policy_clear_scratch(g.scratch);
   reset(g);
   if (!config_valid(config)) {
@@ -196,11 +222,19 @@ InitStatus init(FlightGuidance<A>& g, const FlightConfig& config, const typename
   if (s != InitStatus::kOk) {
     return s;
   }
+  if (map != nullptr && (!config.monitor.enabled || trn_map_valid(*map) != TrnMapStatus::kOk)) {
+    return InitStatus::kMap;
+  }
   g.config = config;
-  monitor_reset(g.monitor, g.config.monitor);
+  g.map = map;
+  monitor_reset(g.monitor, g.config.monitor, g.map);
   accel_context_reset(g.exec.accel, accel_model(g.config));
   g.weights = &weights;
   g.scrub = WeightScrub{crc32(blob_bytes(g), sizeof(weights)), 0u, 0u, 0u, false};
+  if (map != nullptr) {
+    g.map_scrub = WeightScrub{crc32(reinterpret_cast<const std::uint8_t*>(map), sizeof(TrnMapBlob)),
+                              0u, 0u, 0u, false};
+  }
   g.initialised = true;
   return InitStatus::kOk;
 }
@@ -302,7 +336,14 @@ template <class A>
 void assure(FlightGuidance<A>& g, StepOutput& out, const FlightCameraFrame* frame,
             const FlightAltimeterSample& altimeter) {
   constexpr std::uint32_t kAltFaults = kFaultAltInvalid | kFaultAltNonFinite | kFaultAltRange;
+  // A frame the navigator may match: present, on time and with sound pixels, on a call
+  // that is not a repeat or backwards in time (the network may not have run: weights,
+  // altimeter or numeric faults leave the frame as good as it was).
+  constexpr std::uint32_t kFrameFaults =
+      kFaultFrameMissing | kFaultFrameRepeated | kFaultFrameStale | kFaultFramePixel |
+      kFaultFrameBlank | kFaultFrameSaturated | kFaultTimeRepeated | kFaultTimeBackwards;
   const bool inferred = (out.status & kStatusInferred) != 0u;
+  const bool frame_ok = frame != nullptr && (out.status & kFrameFaults) == 0u && g.initialised;
   const MonitorInputs in{(out.status & kFaultWeights) != 0u,
                          (out.status & kFaultNumeric) != 0u,
                          (out.status & kAltFaults) == 0u,
@@ -310,6 +351,7 @@ void assure(FlightGuidance<A>& g, StepOutput& out, const FlightCameraFrame* fram
                          altimeter.vertical_velocity_mps,
                          g.config.tmax_n,
                          inferred ? frame->pixels : nullptr,
+                         frame_ok ? frame->pixels : nullptr,
                          (out.status & kStatusEstimate) != 0u ? &out.estimate : nullptr,
                          g.telemetry.steps};
   if (!monitor_step(g.monitor, g.config.monitor, in)) {
@@ -329,6 +371,7 @@ StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
   StepOutput out = checked_step(g, frame, altimeter, t_us);
   const bool assured = g.initialised && g.config.monitor.enabled;
   if (assured) {
+    out.status |= scrub_map(g);
     assure(g, out, frame, altimeter);
   }
   for (int i = 0; i < 3; ++i) {
@@ -344,8 +387,10 @@ StepOutput step(FlightGuidance<A>& g, const FlightCameraFrame* frame,
   return out;
 }
 
-template InitStatus init<ArithF32>(GuidanceF32&, const FlightConfig&, const WeightBlobF32&);
-template InitStatus init<ArithQ15>(GuidanceQ15&, const FlightConfig&, const WeightBlobQ15&);
+template InitStatus init<ArithF32>(GuidanceF32&, const FlightConfig&, const WeightBlobF32&,
+                                   const TrnMapBlob*);
+template InitStatus init<ArithQ15>(GuidanceQ15&, const FlightConfig&, const WeightBlobQ15&,
+                                   const TrnMapBlob*);
 template void reset<ArithF32>(GuidanceF32&);
 template void reset<ArithQ15>(GuidanceQ15&);
 template StepOutput step<ArithF32>(GuidanceF32&, const FlightCameraFrame*,

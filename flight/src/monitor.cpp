@@ -50,6 +50,31 @@ float update_axis(NavAxis& a, float zr, float zv, float rr, float rv, bool fuse)
   return d2;
 }
 
+bool prior_valid(const MonitorConfig& m) {
+  bool ok = true;
+  for (int i = 0; i < 3; ++i) {
+    ok = ok && finite_f32(m.prior_r_m[i]) && finite_f32(m.prior_v_mps[i]) &&
+         positive(m.prior_r_sigma_m[i]) && positive(m.prior_v_sigma_mps[i]);
+  }
+  return ok;
+}
+
+// The Kalman update of one axis by a measurement of its position alone (variance rr).
+void update_axis_position(NavAxis& a, float zr, float rr) {
+  const float s = a.p00 + rr;
+  const float k0 = a.p00 / s;
+  const float k1 = a.p01 / s;
+  const float nu = zr - a.r;
+  a.r += k0 * nu;
+  a.v += k1 * nu;
+  const float p00 = a.p00 - k0 * a.p00;
+  const float p01 = a.p01 - k0 * a.p01;
+  const float p11 = a.p11 - k1 * a.p01;
+  a.p00 = p00;
+  a.p01 = p01;
+  a.p11 = p11;
+}
+
 float quartic(float t, float c4, float c2, float c1, float c0) {
   const float t2 = t * t;
   return c4 * t2 * t2 + c2 * t2 + c1 * t + c0;
@@ -67,17 +92,29 @@ bool monitor_config_valid(const MonitorConfig& m) {
          m.est_vel_sigma_frac >= 0.0f && m.settle_steps <= 100000u && m.window_steps >= 1u &&
          m.window_steps <= kMonitorMaxWindow && positive(m.chi2_limit) && positive(m.gate_chi2) &&
          m.frozen_steps >= 2u && m.frozen_steps <= 1000u && finite_f32(m.climb_vz_mps) &&
-         m.climb_steps >= 1u && m.climb_steps <= 1000u && finite_f32(m.reach_margin) &&
-         m.reach_margin >= 0.0f && finite_f32(m.reach_min_speed_mps) && m.latch_steps >= 1u &&
-         m.latch_steps <= 1000u;
+         m.climb_steps >= 1u && m.climb_steps <= 1000u && finite_f32(m.stall_vz_mps) &&
+         m.stall_steps >= 1u && m.stall_steps <= 100000u && finite_f32(m.stall_min_z_m) &&
+         finite_f32(m.reach_margin) && m.reach_margin >= 0.0f &&
+         finite_f32(m.reach_min_speed_mps) && m.latch_steps >= 1u && m.latch_steps <= 1000u &&
+         trn_config_valid(m.trn) && prior_valid(m) && positive(m.fix_gate_chi2) &&
+         positive(m.map_alt_sigma_m);
 }
 
-void monitor_reset(MonitorState& s, const MonitorConfig& m) {
+void monitor_reset(MonitorState& s, const MonitorConfig& m, const TrnMapBlob* map) {
   s = MonitorState{};
-  for (NavAxis& a : s.nav.axis) {
-    a = NavAxis{0.0f, 0.0f, kUnknownPosVar, 0.0f, kUnknownVelVar};
+  s.map = map;
+  for (int i = 0; i < 3; ++i) {
+    NavAxis& a = s.nav.axis[i];
+    if (map != nullptr) {
+      a = NavAxis{m.prior_r_m[i], m.prior_v_mps[i], m.prior_r_sigma_m[i] * m.prior_r_sigma_m[i],
+                  0.0f, m.prior_v_sigma_mps[i] * m.prior_v_sigma_mps[i]};
+    } else {
+      a = NavAxis{0.0f, 0.0f, kUnknownPosVar, 0.0f, kUnknownVelVar};
+    }
   }
+  s.nav.initialised = map != nullptr;
   s.nav.mass_kg = m.wet_mass_kg;
+  s.last_fix.level = -1;
 }
 
 void nav_predict(Navigator& n, const float thrust_n[3], const MonitorConfig& m, float dt_s) {
@@ -95,9 +132,69 @@ void nav_predict(Navigator& n, const float thrust_n[3], const MonitorConfig& m, 
   n.mass_kg = burnt_mass(n.mass_kg, thrust_n, dt_s, m.exhaust_velocity_mps, m.wet_mass_kg);
 }
 
-void nav_update_altimeter(Navigator& n, float altitude_m, float vz_mps, const MonitorConfig& m) {
-  update_axis(n.axis[2], altitude_m - m.target_height_m, vz_mps, m.alt_sigma_m * m.alt_sigma_m,
+void nav_update_altimeter(Navigator& n, float altitude_m, float vz_mps, const MonitorConfig& m,
+                          const TrnMapBlob* map) {
+  const int l = map != nullptr ? trn_coarse_level(*map, n.axis[0].r, n.axis[1].r) : -1;
+  if (l < 0) {
+    update_axis(n.axis[2], altitude_m - m.target_height_m, vz_mps, m.alt_sigma_m * m.alt_sigma_m,
+                m.vz_sigma_mps * m.vz_sigma_mps, true);
+    return;
+  }
+  // The finest level under the estimate (trn_coarse_level's search from the coarsest
+  // finds where the estimate is on the map at all; the finest holding it is sought here).
+  int fine = l;
+  for (int k = 0; k < l; ++k) {
+    const TrnMapLevel& lv = map->level[k];
+    const float u = (n.axis[0].r - lv.x0_m) / lv.res_m;
+    const float v = (n.axis[1].r - lv.y0_m) / lv.res_m;
+    if (u >= 0.0f && v >= 0.0f && u <= static_cast<float>(lv.cols) &&
+        v <= static_cast<float>(lv.rows)) {
+      fine = k;
+      break;
+    }
+  }
+  const float ground = trn_ground_z(*map, fine, n.axis[0].r, n.axis[1].r);
+  update_axis(n.axis[2], ground + altitude_m, vz_mps, m.map_alt_sigma_m * m.map_alt_sigma_m,
               m.vz_sigma_mps * m.vz_sigma_mps, true);
+}
+
+bool nav_update_trn(MonitorState& s, const MonitorConfig& m, const float* pixels) {
+  if (s.map == nullptr || pixels == nullptr) {
+    return false;
+  }
+  const std::uint32_t crc = crc32(reinterpret_cast<const std::uint8_t*>(pixels),
+                                  sizeof(float) * static_cast<std::size_t>(kImagePixels));
+  const bool repeat = s.has_nav_crc && crc == s.last_nav_crc;
+  s.last_nav_crc = crc;
+  s.has_nav_crc = true;
+  if (repeat) {
+    s.last_fix = TrnFix{};
+    s.last_fix.reason = kTrnRepeatedFrame;
+    s.last_fix.level = -1;
+    return false;
+  }
+  Navigator& n = s.nav;
+  s.last_fix = trn_locate(*s.map, m.trn, pixels, n.axis[0].r, n.axis[1].r, n.axis[0].p00,
+                          n.axis[1].p00, n.axis[2].r, s.trn);
+  const TrnFix& f = s.last_fix;
+  if (!f.valid) {
+    return false;
+  }
+  // Per axis (the navigator keeps no cross-covariance): the fix's variance widened by its
+  // cross term, which bounds the correlated part.
+  const float cxy = f.cov_xy < 0.0f ? -f.cov_xy : f.cov_xy;
+  const float rx = f.cov_xx + cxy;
+  const float ry = f.cov_yy + cxy;
+  const float nx = f.x_m - n.axis[0].r;
+  const float ny = f.y_m - n.axis[1].r;
+  const float d2 = nx * nx / (n.axis[0].p00 + rx) + ny * ny / (n.axis[1].p00 + ry);
+  if (!(d2 < m.fix_gate_chi2)) {
+    return false;
+  }
+  update_axis_position(n.axis[0], f.x_m, rx);
+  update_axis_position(n.axis[1], f.y_m, ry);
+  ++s.fixes_fused;
+  return true;
 }
 
 float nav_update_estimate(Navigator& n, const StateEstimate& e, const MonitorConfig& m, bool fuse) {
@@ -187,10 +284,18 @@ std::uint32_t frame_tests(MonitorState& s, const MonitorConfig& m, const float* 
   return s.frozen_run + 1u >= m.frozen_steps ? std::uint32_t{kMonFrozen} : std::uint32_t{0};
 }
 
+std::uint32_t window_test(MonitorState& s, const MonitorConfig& m, float d2);
+
 std::uint32_t consistency_test(MonitorState& s, const MonitorConfig& m, const StateEstimate* e,
                                std::uint32_t step) {
   if (e == nullptr) {
     return 0u;
+  }
+  if (s.map != nullptr) {
+    // The navigator has its own horizontal measurement: the read-out is only tested.
+    return s.latched == 0u && step >= m.settle_steps
+               ? window_test(s, m, nav_update_estimate(s.nav, *e, m, false))
+               : 0u;
   }
   if (s.latched != 0u) {
     // The fallback flies: the read-out is only a measurement now, gated one step at a time.
@@ -210,6 +315,11 @@ std::uint32_t consistency_test(MonitorState& s, const MonitorConfig& m, const St
   if (settling) {
     return 0u;
   }
+  return window_test(s, m, d2);
+}
+
+// The read-out's chi^2 into the window; a violation when the window's sum exceeds the limit.
+std::uint32_t window_test(MonitorState& s, const MonitorConfig& m, float d2) {
   s.chi2[s.chi2_next] = d2;
   s.chi2_next = (s.chi2_next + 1u) % m.window_steps;
   s.chi2_count = s.chi2_count < m.window_steps ? s.chi2_count + 1u : m.window_steps;
@@ -224,9 +334,12 @@ std::uint32_t altimeter_tests(MonitorState& s, const MonitorConfig& m, const Mon
   if (!in.altimeter_ok) {
     return 0u;
   }
-  nav_update_altimeter(s.nav, in.altitude_m, in.vz_mps, m);
+  nav_update_altimeter(s.nav, in.altitude_m, in.vz_mps, m, s.map);
   s.climb_run = in.vz_mps > m.climb_vz_mps ? s.climb_run + 1u : 0u;
   std::uint32_t v = s.climb_run >= m.climb_steps ? std::uint32_t{kMonClimb} : std::uint32_t{0};
+  s.stall_run =
+      in.vz_mps > m.stall_vz_mps && s.nav.axis[2].r > m.stall_min_z_m ? s.stall_run + 1u : 0u;
+  v |= s.stall_run >= m.stall_steps ? std::uint32_t{kMonStall} : std::uint32_t{0};
   const float speed = -in.vz_mps;
   if (speed > m.reach_min_speed_mps) {
     const float brake = in.tmax_n / s.nav.mass_kg - m.gravity_mps2;
@@ -244,8 +357,10 @@ bool monitor_step(MonitorState& s, const MonitorConfig& m, const MonitorInputs& 
   std::uint32_t hard = 0u;
   hard |= in.weights_fault ? std::uint32_t{kMonWeights} : std::uint32_t{0};
   hard |= in.numeric_fault ? std::uint32_t{kMonNumeric} : std::uint32_t{0};
-  const std::uint32_t soft = altimeter_tests(s, m, in) | frame_tests(s, m, in.frame_pixels) |
-                             consistency_test(s, m, in.estimate, in.step);
+  const std::uint32_t alt = altimeter_tests(s, m, in);
+  (void)nav_update_trn(s, m, in.nav_pixels);
+  const std::uint32_t soft =
+      alt | frame_tests(s, m, in.frame_pixels) | consistency_test(s, m, in.estimate, in.step);
   s.violation_run = soft != 0u ? s.violation_run + 1u : 0u;
   if (s.latched == 0u && (hard != 0u || s.violation_run >= m.latch_steps)) {
     s.latched = hard | soft;

@@ -6,12 +6,14 @@
 // compares the lines bit for bit.
 //
 // Usage: flight_hash -> "flight_hash f32 <hash> q15 <hash> f32mon <hash> q15mon <hash> steps 600"
-//          (the *mon runs with the runtime monitor on: monitor.hpp, its navigator, tests,
-//          latch and fallback, which the sequence trips)
+//          (the *mon runs with the runtime monitor on: monitor.hpp, its navigator on a
+//          synthetic terrain-relative navigation map, tests, latch and fallback, which the
+//          sequence trips)
 //        flight_hash count f32|q15|f32mon|q15mon N -> runs N steps of one of them only
 //          (for counting instructions per step: count(N) - count(0); the *mon counts with
 //          the fallback latched from step 3)
-//        flight_hash sizes           -> RAM (state + scratch) and weight bytes.
+//        flight_hash count trn N  -> N calls of the map matcher at its costliest
+//        flight_hash sizes           -> RAM (state + scratch), weight and map bytes.
 //
 // The sequence: a descent from 3300 m (altimeter), images of an integer hash texture
 // drifting with the step, an episode reset at step 300 and injected faults (NaN and
@@ -24,11 +26,13 @@
 #include "pinpoint/flight/executive.hpp"
 #include "platform.hpp"
 #include "generated/random_seed1.hpp"
+#include "generated/trn_map_default.hpp"
 
 namespace {
 
 namespace fl = pinpoint::flight;
 namespace gen = pinpoint::flight::generated::random_seed1;
+namespace gen_map = pinpoint::flight::generated::trn_map_default;
 
 static_assert(gen::kFormatVersion == fl::kWeightFormatVersion, "weight header version");
 static_assert(fl::same_shape(gen::kShape, fl::kShape), "weight header shape");
@@ -149,8 +153,53 @@ void make_inputs(int k, Inputs& in) {
   }
 }
 
+// The monitored runs navigate on the default world's map (`pinpoint map`), a generated
+// header like the weights: the cross targets compile it and hash what the matcher does.
+const fl::TrnMapBlob& g_map = gen_map::kMap;
+
+// The frame a nadir camera at (cx, cy) with ground pixel s [m] sees of the map's finest
+// level (nearest pixel): a frame the matcher locates, for counting its costliest path.
+void map_frame(float cx, float cy, float s, float* pixels) {
+  const fl::TrnMapLevel& lv = g_map.level[0];
+  const float half = 0.5f * static_cast<float>(fl::kImageSize);
+  for (int r = 0; r < fl::kImageSize; ++r) {
+    for (int c = 0; c < fl::kImageSize; ++c) {
+      const float x = cx + (static_cast<float>(c) + 0.5f - half) * s;
+      const float y = cy + (half - static_cast<float>(r) - 0.5f) * s;
+      const auto q = static_cast<std::uint32_t>((x - lv.x0_m) / lv.res_m);
+      const auto p = static_cast<std::uint32_t>((y - lv.y0_m) / lv.res_m);
+      pixels[r * fl::kImageSize + c] =
+          static_cast<float>(g_map.radiance[lv.offset + p * lv.cols + q]) * (1.0f / 255.0f);
+    }
+  }
+}
+
+// n calls of the matcher at its costliest: a 32-pixel template (the camera 730 m up,
+// 32 m frame pixels on the 16 m level) over a window of +-6 pixels (a 25 m sigma), on a
+// frame of the map itself (so the peak is refined); the fixes hashed.
+std::uint64_t run_trn(int n) {
+  static fl::TrnScratch scratch;
+  static float pixels[fl::kImagePixels];
+  Hash h;
+  const fl::TrnConfig c;
+  const float cam_z = fl::trn_ground_z(g_map, 3, 100.0f, -50.0f) + 730.0f;
+  map_frame(100.0f, -50.0f, 0.72f * 730.0f / static_cast<float>(fl::kImageSize), pixels);
+  for (int k = 0; k < n; ++k) {
+    const fl::TrnFix f =
+        fl::trn_locate(g_map, c, pixels, 110.0f, -60.0f, 625.0f, 625.0f, cam_z, scratch);
+    h.add_u32(f.reason);
+    h.add_u32(static_cast<std::uint32_t>(f.level));
+    h.add_f32(f.x_m);
+    h.add_f32(f.y_m);
+    h.add_f32(f.cov_xx);
+  }
+  return h.value();
+}
+
 // The monitor: off, on (the sequence trips its consistency test at step 55), or on with a
 // hair trigger (latched from step 3: for counting the fallback's steps in a short run).
+// The monitored runs navigate on the synthetic map; the hair-trigger one (the count) does
+// not: the matcher's cost is counted on its own (run_trn).
 enum class Monitor { kOff, kOn, kLatchAtOnce };
 
 template <class A>
@@ -165,7 +214,11 @@ std::uint64_t run(const typename A::Blob& weights, int steps, Monitor monitor) {
     cfg.monitor.settle_steps = 0u;
     cfg.monitor.chi2_limit = 1.0e-30f;
   }
-  if (fl::init(g, cfg, weights) != fl::InitStatus::kOk) {
+  // Every accepted frame is matched (a low peak threshold: the sequence's frames are not
+  // views of the map).
+  cfg.monitor.trn.min_peak = 0.05f;
+  const fl::TrnMapBlob* map = monitor == Monitor::kOn ? &g_map : nullptr;
+  if (fl::init(g, cfg, weights, map) != fl::InitStatus::kOk) {
     pinpoint::flight::platform::write("flight_hash: init failed\n");
     pinpoint::flight::platform::exit(2);
   }
@@ -240,6 +293,14 @@ int flight_hash_main(int argc, char** argv) {
     write_number("int32_bias_bytes ", fl::kBiasCount * sizeof(std::int32_t));
     write_number("q15_blob_bytes ", sizeof(fl::WeightBlobQ15));
     write_number("f32_blob_bytes ", sizeof(fl::WeightBlobF32));
+    write_number("trn_map_bytes ", sizeof(fl::TrnMapBlob));
+    write_number("trn_scratch_bytes ", sizeof(fl::TrnScratch));
+    return 0;
+  }
+  if (argc == 4 && std::strcmp(argv[1], "count") == 0 && std::strcmp(argv[2], "trn") == 0) {
+    hex64(run_trn(parse_int(argv[3])), a);
+    pinpoint::flight::platform::write(a);
+    pinpoint::flight::platform::write("\n");
     return 0;
   }
   if (argc == 4 && std::strcmp(argv[1], "count") == 0) {

@@ -104,6 +104,8 @@ enum StatusBit : std::uint32_t {
   kStatusAssured = 1u << 21,       // the monitor has latched: the fallback guidance's command
                                    // (ZEM/ZEV on the navigator) is output, for the rest of
                                    // the descent; StepOutput::assurance says why
+  kStatusMapFault = 1u << 22,      // the map scrub found the map blob changed: the navigator
+                                   // no longer uses it (latched until the next init())
 };
 inline constexpr int kFaultBitCount = 16;
 inline constexpr std::uint32_t kFaultMask = (1u << kFaultBitCount) - 1u;
@@ -161,20 +163,31 @@ template <class A>
 struct FlightGuidance {
   FlightConfig config;
   const typename A::Blob* weights;  // validated by init(); in flash
+  const TrnMapBlob* map;  // the navigator's map, validated by init(); in flash; or nullptr
   bool initialised;
   PolicyState<A> policy;
   PolicyScratch<A> scratch;
   ExecutiveState exec;
   Telemetry telemetry;
   WeightScrub scrub;
+  WeightScrub map_scrub;  // the same over the map blob (when init() was given one)
   MonitorState monitor;
 };
 
 using GuidanceF32 = FlightGuidance<ArithF32>;
 using GuidanceQ15 = FlightGuidance<ArithQ15>;
 
-// RAM budget (spec §11.1, docs/icd.md §8): state + scratch <= 32 KiB per instance, checked here.
-inline constexpr std::size_t kRamBudgetBytes = std::size_t{32} * 1024;
+// RAM budgets (spec §11.1, docs/icd.md §8), checked here: the network's state and scratch
+// <= 32 KiB; the whole instance, with the monitor and the map matcher's working memory,
+// <= 64 KiB.
+inline constexpr std::size_t kNetworkRamBudgetBytes = std::size_t{32} * 1024;
+inline constexpr std::size_t kRamBudgetBytes = std::size_t{64} * 1024;
+static_assert(sizeof(PolicyState<ArithF32>) + sizeof(PolicyScratch<ArithF32>) <=
+                  kNetworkRamBudgetBytes,
+              "float network state over budget");
+static_assert(sizeof(PolicyState<ArithQ15>) + sizeof(PolicyScratch<ArithQ15>) <=
+                  kNetworkRamBudgetBytes,
+              "fixed network state over budget");
 static_assert(sizeof(GuidanceF32) <= kRamBudgetBytes, "float guidance state over budget");
 static_assert(sizeof(GuidanceQ15) <= kRamBudgetBytes, "fixed guidance state over budget");
 
@@ -182,9 +195,12 @@ static_assert(sizeof(GuidanceQ15) <= kRamBudgetBytes, "fixed guidance state over
 inline constexpr std::uint32_t kMaxScrubBytesPerStep = 262144;
 bool config_valid(const FlightConfig& c);
 
+// map: the terrain-relative navigation map the monitor's navigator matches frames on
+// (trn.hpp), or nullptr (the navigator then fuses the network's read-out); a map needs
+// config.monitor.enabled.
 template <class A>
 [[nodiscard]] InitStatus init(FlightGuidance<A>& g, const FlightConfig& config,
-                              const typename A::Blob& weights);
+                              const typename A::Blob& weights, const TrnMapBlob* map = nullptr);
 template <class A>
 void reset(FlightGuidance<A>& g);
 template <class A>
@@ -196,8 +212,10 @@ std::uint32_t check_altimeter(const FlightConfig& c, const FlightAltimeterSample
 std::uint32_t check_frame_pixels(const FlightConfig& c, const float* pixels);
 std::uint32_t check_frame_sun(const FlightCameraFrame& f);
 
-extern template InitStatus init<ArithF32>(GuidanceF32&, const FlightConfig&, const WeightBlobF32&);
-extern template InitStatus init<ArithQ15>(GuidanceQ15&, const FlightConfig&, const WeightBlobQ15&);
+extern template InitStatus init<ArithF32>(GuidanceF32&, const FlightConfig&, const WeightBlobF32&,
+                                          const TrnMapBlob*);
+extern template InitStatus init<ArithQ15>(GuidanceQ15&, const FlightConfig&, const WeightBlobQ15&,
+                                          const TrnMapBlob*);
 extern template void reset<ArithF32>(GuidanceF32&);
 extern template void reset<ArithQ15>(GuidanceQ15&);
 extern template StepOutput step<ArithF32>(GuidanceF32&, const FlightCameraFrame*,

@@ -13,6 +13,9 @@
 //   climb        the altimeter's vertical velocity upward for several steps (a powered
 //                descent never climbs: a command stuck high);
 //   reach        below the height that full thrust needs to stop the descent;
+//   stall        the altimeter's vertical velocity not descending for many steps while
+//                the navigator is above the target (a network that lost the ground
+//                hovers until the fuel is gone);
 //   weights      the weight scrub's CRC mismatch (kFaultWeights); numeric (kFaultNumeric).
 // A violation sustained for latch_steps (weights and numeric at once) latches the fallback
 // for the rest of the descent: ZEM/ZEV on the navigator's state. From then on the
@@ -28,6 +31,7 @@
 #include <cstdint>
 
 #include "pinpoint/flight/policy.hpp"
+#include "pinpoint/flight/trn.hpp"
 
 namespace pinpoint::flight {
 
@@ -67,7 +71,22 @@ struct MonitorConfig {
   std::uint32_t climb_steps = 5;     //   ... this many steps in a row: violation
   float reach_margin = 1.0f;         // z < margin * stopping height at full thrust ...
   float reach_min_speed_mps = 5.0f;  //   ... while descending faster than this: violation
+  float stall_vz_mps = -0.3f;        // altimeter vz above this ...
+  std::uint32_t stall_steps = 50;    //   ... this many steps in a row ...
+  float stall_min_z_m = 1.0f;        //   ... with the navigator's z above this: violation
   std::uint32_t latch_steps = 3;     // consecutive violating steps that latch the fallback
+  // Terrain-relative navigation (trn.hpp), with a map given to init(): the navigator
+  // starts from the planned entry state (the prior below: the default world's
+  // initial-condition box, its centre and uniform sigmas), fuses the matcher's fixes and
+  // the altimeter over the map's ground, and only tests the read-out, never fuses it
+  // (the check is then independent of the network).
+  TrnConfig trn;
+  float prior_r_m[3] = {1750.0f, 0.0f, 2350.0f};
+  float prior_r_sigma_m[3] = {144.3f, 144.3f, 86.6f};
+  float prior_v_mps[3] = {-90.0f, 0.0f, -25.0f};
+  float prior_v_sigma_mps[3] = {5.77f, 17.3f, 2.89f};
+  float fix_gate_chi2 = 13.8f;    // a fix whose innovation's chi^2 (2 dof) exceeds this is refused
+  float map_alt_sigma_m = 10.0f;  // the altimeter over the map's ground as a measurement of z
 };
 
 // Why the fallback flies (StepOutput::assurance: the violations of the latching step).
@@ -78,14 +97,15 @@ enum MonitorReason : std::uint32_t {
   kMonFrozen = 1u << 3,       // the camera repeats one frame
   kMonClimb = 1u << 4,        // the vehicle climbs
   kMonReach = 1u << 5,        // full thrust no longer stops the descent in time
+  kMonStall = 1u << 6,        // the descent stalls above the target
 };
-inline constexpr unsigned kMonitorReasonCount = 6;
+inline constexpr unsigned kMonitorReasonCount = 7;
 
 // The name of reason bit b (0 .. kMonitorReasonCount - 1) as telemetry and records spell
 // it; nullptr for another bit.
 constexpr const char* monitor_reason_name(unsigned b) {
-  constexpr const char* kNames[kMonitorReasonCount] = {"weights", "numeric", "consistency",
-                                                       "frozen",  "climb",   "reach"};
+  constexpr const char* kNames[kMonitorReasonCount] = {
+      "weights", "numeric", "consistency", "frozen", "climb", "reach", "stall"};
   return b < kMonitorReasonCount ? kNames[b] : nullptr;
 }
 
@@ -98,7 +118,8 @@ struct NavAxis {
 struct Navigator {
   NavAxis axis[3];
   float mass_kg;
-  bool initialised;  // has had its first read-out (before: horizontal unknown, zero)
+  bool initialised;  // has had its first read-out or starts from the prior (before:
+                     // horizontal unknown, zero)
 };
 
 struct MonitorState {
@@ -110,18 +131,33 @@ struct MonitorState {
   bool has_frame_crc;
   std::uint32_t frozen_run;
   std::uint32_t climb_run;
+  std::uint32_t stall_run;
   std::uint32_t violation_run;
   std::uint32_t latched;      // MonitorReason bits of the latching step (0: network flies)
   std::uint32_t switch_step;  // the step() call (from 1 since reset) that latched
+  // Terrain-relative navigation: the map (nullptr: none), the last frame's fix and the
+  // fixes fused since reset, the matcher's working memory.
+  const TrnMapBlob* map;
+  TrnFix last_fix;
+  std::uint32_t fixes_fused;
+  std::uint32_t last_nav_crc;  // CRC-32 of the last frame matched: a repeat is not matched
+  bool has_nav_crc;            //   again (a frozen camera would pin the fix to the past)
+  TrnScratch trn;
 };
 
 bool monitor_config_valid(const MonitorConfig& m);
-void monitor_reset(MonitorState& s, const MonitorConfig& m);
+// map: the terrain-relative navigation map (validated by init()), or nullptr.
+void monitor_reset(MonitorState& s, const MonitorConfig& m, const TrnMapBlob* map = nullptr);
 
 // The navigator, exposed for tests and the ground's reference check.
 void nav_predict(Navigator& n, const float thrust_n[3], const MonitorConfig& m, float dt_s);
-// Fuses (z = altitude - target_height, vz) on the vertical axis.
-void nav_update_altimeter(Navigator& n, float altitude_m, float vz_mps, const MonitorConfig& m);
+// Fuses (z = altitude - target_height, vz) on the vertical axis; with a map, z = the map's
+// ground under the estimate + altitude (sigma map_alt_sigma_m).
+void nav_update_altimeter(Navigator& n, float altitude_m, float vz_mps, const MonitorConfig& m,
+                          const TrnMapBlob* map = nullptr);
+// Locates the frame on the map around the navigator's estimate and fuses the fix when
+// its innovation passes fix_gate_chi2; returns whether it did (the fix in s.last_fix).
+bool nav_update_trn(MonitorState& s, const MonitorConfig& m, const float* pixels);
 // The read-out's chi^2 against the navigator (6 dof); fuses it when `fuse`.
 // The read-out's sigma at the navigator's height.
 float nav_update_estimate(Navigator& n, const StateEstimate& e, const MonitorConfig& m, bool fuse);
@@ -138,8 +174,10 @@ struct MonitorInputs {
   bool numeric_fault;  // kFaultNumeric this step
   bool altimeter_ok;   // no altimeter fault: altitude and vz may be used
   float altitude_m, vz_mps;
-  float tmax_n;                   // the executive's thrust ceiling
-  const float* frame_pixels;      // the accepted frame the network stepped on, or nullptr
+  float tmax_n;               // the executive's thrust ceiling
+  const float* frame_pixels;  // the accepted frame the network stepped on, or nullptr
+  const float* nav_pixels;    // this step's frame when it passed its own checks (the
+                              // navigator matches it whether the network ran or not), or nullptr
   const StateEstimate* estimate;  // this step's read-out, or nullptr
   std::uint32_t step;             // step() calls since reset
 };

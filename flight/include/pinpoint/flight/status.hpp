@@ -17,6 +17,7 @@ enum class InitStatus : std::uint32_t {
   kBlobHash = 7,
   kConfig = 8,
   kBlobEstimate = 9,
+  kMap = 10,
 };
 
 constexpr const char* to_string(InitStatus s) {
@@ -41,6 +42,9 @@ constexpr const char* to_string(InitStatus s) {
       return "invalid flight configuration";
     case InitStatus::kBlobEstimate:
       return "state read-out flag neither 0 nor 1";
+    case InitStatus::kMap:
+      return "terrain-relative navigation map refused (trn_map_valid names why), or given without "
+             "the monitor";
   }
   return "unknown init status";
 }

@@ -60,11 +60,9 @@ struct TrnMapBlob {
   TrnMapLevel level[kTrnMaxLevels];
   std::uint8_t radiance[kTrnMapCapacity];  // code / 255: the frame's [0, 1] scale
   std::uint8_t height[kTrnMapCapacity];
-  std::uint32_t crc;  // CRC-32 of every byte before this field
+  std::uint32_t crc;  // trn_map_crc: CRC-32 of every field before this one, each word
+                      // as its little-endian bytes (the same value on either byte order)
 };
-
-// The bytes trn_map_crc covers: the blob up to its crc field.
-inline constexpr std::size_t kTrnMapCrcBytes = offsetof(TrnMapBlob, crc);
 
 // Why a map is refused (init(): InitStatus::kMap, with this detail).
 enum class TrnMapStatus : std::uint32_t {
@@ -123,6 +121,7 @@ enum TrnReason : std::uint32_t {
   kTrnWeakPeak = 5,     // correlation below min_peak
   kTrnEdgePeak = 6,     // the peak on the window's edge
   kTrnFlatPeak = 7,     // the correlation is not a maximum there (Hessian)
+  kTrnRepeatedFrame = 8,  // (the monitor's navigator) the frame repeats the last one matched
 };
 
 struct TrnFix {
