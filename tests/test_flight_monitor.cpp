@@ -219,20 +219,10 @@ TEST(FlightMonitor, ClimbingTripsAndSoDoesADescentFullThrustCannotStop) {
   for (int k = 0; k < 5; ++k) EXPECT_FALSE(high.run(900.0f, -60.0f, nullptr));
 }
 
-// A descent that stops above the target (a network that lost the ground hovers until the
-// fuel is gone) trips after stall_steps; the last metre and a slow descent do not.
-TEST(FlightMonitor, AStalledDescentAboveTheTargetTrips) {
+// Without the map the stall test is off (the navigator's z carries the terrain's relief).
+TEST(FlightMonitor, NoStallTestWithoutTheMap) {
   Feed hover;
-  std::uint32_t k = 0;
-  while (k < 200 && !hover.run(50.0f, 0.0f, nullptr)) ++k;
-  EXPECT_EQ(hover.s.latched, static_cast<std::uint32_t>(fl::kMonStall));
-  EXPECT_EQ(k + 1, hover.m.stall_steps + hover.m.latch_steps - 1);
-  Feed slow;
-  Feed low;
-  for (int j = 0; j < 200; ++j) {
-    EXPECT_FALSE(slow.run(50.0f, -1.0f, nullptr)) << j;
-    EXPECT_FALSE(low.run(0.5f, 0.0f, nullptr)) << j;
-  }
+  for (int j = 0; j < 200; ++j) EXPECT_FALSE(hover.run(50.0f, 0.0f, nullptr)) << j;
 }
 
 TEST(FlightMonitor, AWeightFaultLatchesAtOnce) {

@@ -264,3 +264,35 @@ TEST(FlightTrn, NavigatorDoesNotMatchARepeatedFrame) {
   EXPECT_EQ(s->fixes_fused, 1u);
   EXPECT_EQ(s->last_fix.reason, fl::kTrnRepeatedFrame);
 }
+
+// With the map, a descent that stops above the target (a network that lost the ground
+// hovers until the fuel is gone) trips after stall_steps; a slow descent and the last
+// metre do not.
+TEST(FlightTrn, AStalledDescentAboveTheTargetTrips) {
+  auto map = make_map();
+  fl::MonitorConfig m;
+  m.target_height_m = -kGroundZ;
+  m.trn = config();
+  m.prior_r_m[0] = m.prior_r_m[1] = 0.0f;
+  m.prior_v_mps[0] = m.prior_v_mps[1] = m.prior_v_mps[2] = 0.0f;
+  float pixels[fl::kImagePixels];
+  render(5.0f, -5.0f, 50.0f, pixels);
+  // z above the target, vz; returns the step (from 1) that latched, 0 for none in 200.
+  auto fly = [&](float z, float vz) {
+    auto s = std::make_unique<fl::MonitorState>();
+    m.prior_r_m[2] = z;
+    fl::monitor_reset(*s, m, map.get());
+    for (std::uint32_t k = 1; k <= 200; ++k) {
+      pixels[0] = 0.001f * static_cast<float>(k);  // a new frame each step
+      const fl::MonitorInputs in{false, false, true, z + m.target_height_m, vz, 6000.0f, pixels, pixels, nullptr, k};
+      if (fl::monitor_step(*s, m, in)) {
+        EXPECT_EQ(s->latched, static_cast<std::uint32_t>(fl::kMonStall));
+        return k;
+      }
+    }
+    return 0u;
+  };
+  EXPECT_EQ(fly(50.0f, 0.0f), m.stall_steps + m.latch_steps - 1);
+  EXPECT_EQ(fly(50.0f, -1.0f), 0u);
+  EXPECT_EQ(fly(0.5f, 0.0f), 0u);
+}

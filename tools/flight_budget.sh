@@ -74,7 +74,7 @@ else
   rows+=("cortex-m7|(image without semihosting arguments: rebuild)|")
 fi
 echo "== instructions per step (qemu -singlestep, $steps steps; aarch64 budget 400000 without the monitor (spec §11.1), 1500000 with it (network + navigator + monitor + fallback + the map matcher at its costliest))"
-echo "   (trn: one call of the map matcher at its costliest, a 32-pixel template over +-6 pixels, refined; +trn: the monitored step plus it)"
+echo "   (trn: one call of the map matcher at its costliest, a 32-pixel template over +-4 pixels, refined; +trn: the monitored step plus it)"
 printf '  %-12s %12s %12s %12s %12s %10s %12s %12s  %s\n' target f32 q15 f32+monitor q15+monitor trn f32+mon+trn q15+mon+trn "aarch64 budget"
 for r in "${rows[@]}"; do
   IFS='|' read -r t f q fm qm tr <<<"$r"

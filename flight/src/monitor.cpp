@@ -337,8 +337,10 @@ std::uint32_t altimeter_tests(MonitorState& s, const MonitorConfig& m, const Mon
   nav_update_altimeter(s.nav, in.altitude_m, in.vz_mps, m, s.map);
   s.climb_run = in.vz_mps > m.climb_vz_mps ? s.climb_run + 1u : 0u;
   std::uint32_t v = s.climb_run >= m.climb_steps ? std::uint32_t{kMonClimb} : std::uint32_t{0};
-  s.stall_run =
-      in.vz_mps > m.stall_vz_mps && s.nav.axis[2].r > m.stall_min_z_m ? s.stall_run + 1u : 0u;
+  // Only with the map: without it the navigator's z carries the relief under the lander
+  // (tens of metres), so "above the target" is not known well enough.
+  const bool above = s.map != nullptr && s.nav.axis[2].r > m.stall_min_z_m;
+  s.stall_run = in.vz_mps > m.stall_vz_mps && above ? s.stall_run + 1u : 0u;
   v |= s.stall_run >= m.stall_steps ? std::uint32_t{kMonStall} : std::uint32_t{0};
   const float speed = -in.vz_mps;
   if (speed > m.reach_min_speed_mps) {

@@ -216,7 +216,8 @@ bool place_on_level(const TrnMapBlob& m, int l, float s_f, float radius, float p
   int w = floor_int(wf) + 1;
   w = (static_cast<float>(w - 1) < wf ? w + 1 : w);  // ceil(wf) + 1
   w = w < 2 ? 2 : w;
-  if (w > kTrnMaxSearch) {
+  // The correlation's cost (template pixels x placements) within the step's budget.
+  if (w > kTrnMaxSearch || tm * tm * (2 * w + 1) * (2 * w + 1) > kTrnMaxCorrelation) {
     return false;
   }
   const float half = 0.5f * static_cast<float>(tm);
@@ -327,19 +328,59 @@ void placement_sums(const TrnScratch& s, int tm, int side, int ox, int oy, float
   mm_sum = q;
 }
 
+// Sum of template x window at placement (ox, oy).
+float template_dot(const TrnScratch& s, int tm, int side, int ox, int oy) {
+  float a = 0.0f;
+  for (int v = 0; v < tm; ++v) {
+    const float* t = s.templ + static_cast<std::ptrdiff_t>(v) * tm;
+    const float* w = s.window + static_cast<std::ptrdiff_t>(oy + v) * side + ox;
+    for (int u = 0; u < tm; ++u) {
+      a += t[u] * w[u];
+    }
+  }
+  return a;
+}
+
+// The column sums one row down: the row at `out` leaves, the row at `in` enters.
+void slide_columns(TrnScratch& s, int side, int out, int in) {
+  for (int c = 0; c < side; ++c) {
+    const float o = s.window[out + c];
+    const float i = s.window[in + c];
+    s.col_sum[c] += i - o;
+    s.col_sq[c] += i * i - o * o;
+  }
+}
+
 // The signed square of the correlation coefficient at every placement (the template's
 // sum of squares tss > 0); returns the best placement's index.
 int score_placements(TrnScratch& s, const Placement& pl, float tss) {
   const int side = pl.tm + 2 * pl.w;
   const int np = 2 * pl.w + 1;
   const auto n = static_cast<float>(pl.tm * pl.tm);
+  // The window's sums under each placement from column sums over the template's rows,
+  // slid down a row at a time (the template-free part of the coefficient).
+  for (int c = 0; c < side; ++c) {
+    s.col_sum[c] = 0.0f;
+    s.col_sq[c] = 0.0f;
+    for (int r = 0; r < pl.tm; ++r) {
+      const float v = s.window[r * side + c];
+      s.col_sum[c] += v;
+      s.col_sq[c] += v * v;
+    }
+  }
   int best = 0;
   for (int oy = 0; oy < np; ++oy) {
+    if (oy > 0) {
+      slide_columns(s, side, (oy - 1) * side, (oy + pl.tm - 1) * side);
+    }
     for (int ox = 0; ox < np; ++ox) {
-      float num = 0.0f;
+      const float num = template_dot(s, pl.tm, side, ox, oy);
       float ms = 0.0f;
       float mms = 0.0f;
-      placement_sums(s, pl.tm, side, ox, oy, num, ms, mms);
+      for (int c = ox; c < ox + pl.tm; ++c) {
+        ms += s.col_sum[c];
+        mms += s.col_sq[c];
+      }
       const float var = mms - ms * ms / n;
       const float sc = var > 0.0f ? num * absf(num) / (tss * var) : -1.0f;
       s.score[oy * np + ox] = sc;

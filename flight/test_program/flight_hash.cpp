@@ -175,8 +175,9 @@ void map_frame(float cx, float cy, float s, float* pixels) {
 }
 
 // n calls of the matcher at its costliest: a 32-pixel template (the camera 730 m up,
-// 32 m frame pixels on the 16 m level) over a window of +-6 pixels (a 25 m sigma), on a
-// frame of the map itself (so the peak is refined); the fixes hashed.
+// 32 m frame pixels on the 16 m level) over a window of +-4 pixels (a 15 m sigma: the
+// widest search kTrnMaxCorrelation lets a 32-pixel template have), on a frame of the map
+// itself (so the peak is refined); the fixes hashed.
 std::uint64_t run_trn(int n) {
   static fl::TrnScratch scratch;
   static float pixels[fl::kImagePixels];
@@ -186,7 +187,7 @@ std::uint64_t run_trn(int n) {
   map_frame(100.0f, -50.0f, 0.72f * 730.0f / static_cast<float>(fl::kImageSize), pixels);
   for (int k = 0; k < n; ++k) {
     const fl::TrnFix f =
-        fl::trn_locate(g_map, c, pixels, 110.0f, -60.0f, 625.0f, 625.0f, cam_z, scratch);
+        fl::trn_locate(g_map, c, pixels, 110.0f, -60.0f, 225.0f, 225.0f, cam_z, scratch);
     h.add_u32(f.reason);
     h.add_u32(static_cast<std::uint32_t>(f.level));
     h.add_f32(f.x_m);
@@ -196,10 +197,10 @@ std::uint64_t run_trn(int n) {
   return h.value();
 }
 
-// The monitor: off, on (the sequence trips its consistency test at step 55), or on with a
-// hair trigger (latched from step 3: for counting the fallback's steps in a short run).
-// The monitored runs navigate on the synthetic map; the hair-trigger one (the count) does
-// not: the matcher's cost is counted on its own (run_trn).
+// The monitor: off, on (the sequence trips its consistency test at step 56, and at 52
+// after the reset; its navigator fuses 19 and 90 fixes on the default world's map), or on
+// with a hair trigger (latched from step 3, without the map: for counting the fallback's
+// steps in a short run; the matcher's cost is counted on its own, run_trn).
 enum class Monitor { kOff, kOn, kLatchAtOnce };
 
 template <class A>

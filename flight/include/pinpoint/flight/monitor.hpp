@@ -13,9 +13,9 @@
 //   climb        the altimeter's vertical velocity upward for several steps (a powered
 //                descent never climbs: a command stuck high);
 //   reach        below the height that full thrust needs to stop the descent;
-//   stall        the altimeter's vertical velocity not descending for many steps while
-//                the navigator is above the target (a network that lost the ground
-//                hovers until the fuel is gone);
+//   stall        (with the map) the altimeter's vertical velocity not descending for
+//                many steps while the navigator is above the target (a network that
+//                lost the ground hovers until the fuel is gone);
 //   weights      the weight scrub's CRC mismatch (kFaultWeights); numeric (kFaultNumeric).
 // A violation sustained for latch_steps (weights and numeric at once) latches the fallback
 // for the rest of the descent: ZEM/ZEV on the navigator's state. From then on the

@@ -39,6 +39,9 @@ inline constexpr int kTrnMapCapacity = 65536;  // pixels of all levels together
 inline constexpr int kTrnMaxTemplate = 32;     // template side, map pixels
 inline constexpr int kTrnMinTemplate = 4;
 inline constexpr int kTrnMaxSearch = 6;  // search half-width, map pixels
+// Template pixels x placements at most (the correlation's cost): a 32-pixel template
+// searches +-4 pixels, an 18-pixel one +-7; a wider search moves to a coarser level.
+inline constexpr int kTrnMaxCorrelation = 90000;
 inline constexpr int kTrnMaxWindow = kTrnMaxTemplate + 2 * kTrnMaxSearch;
 inline constexpr int kTrnPlacements = 2 * kTrnMaxSearch + 1;
 inline constexpr int kTrnMaxBlurPasses = 8;  // low-pass variance <= 2 pixels^2
