@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <string>
 
 #include "common/error.hpp"
@@ -91,5 +93,22 @@ TEST(FlightConfig, TheFlightComputerGetsEveryDerivedValue) {
                                              "1000",
                                              "--monitor-target-vz",
                                              "-1"};
-  EXPECT_EQ(a, expected);
+  // The navigator's prior (the initial box's centre and uniform sigmas) and the map
+  // matcher's parameters (the camera and the [nav] table).
+  const auto f = [](double v) { return format_double(static_cast<float>(v)); };
+  const double r12 = std::sqrt(12.0);
+  const std::vector<std::string> navigation = {
+      "--monitor-prior-x-m",          f(1750.0),      "--monitor-prior-y-m",          f(0.0),
+      "--monitor-prior-z-m",          f(2350.0),      "--monitor-prior-x-sigma-m",    f(500.0 / r12),
+      "--monitor-prior-y-sigma-m",    f(500.0 / r12), "--monitor-prior-z-sigma-m",    f(300.0 / r12),
+      "--monitor-prior-vx-mps",       f(-90.0),       "--monitor-prior-vy-mps",       f(0.0),
+      "--monitor-prior-vz-mps",       f(-25.0),       "--monitor-prior-vx-sigma-mps", f(20.0 / r12),
+      "--monitor-prior-vy-sigma-mps", f(60.0 / r12),  "--monitor-prior-vz-sigma-mps", f(10.0 / r12),
+      "--monitor-fix-gate",           f(13.8),        "--monitor-camera-k",           f(36.0 / 50.0),
+      "--monitor-search-sigmas",      f(3.0),         "--monitor-min-peak",           f(0.5),
+      "--monitor-min-contrast",       f(2e-3),        "--monitor-fix-sigma-scale",    f(4.0),
+      "--monitor-fix-sigma-floor-px", f(0.1)};
+  std::vector<std::string> all = expected;
+  all.insert(all.end(), navigation.begin(), navigation.end());
+  EXPECT_EQ(a, all);
 }
