@@ -134,24 +134,12 @@ void nav_predict(Navigator& n, const float thrust_n[3], const MonitorConfig& m, 
 
 void nav_update_altimeter(Navigator& n, float altitude_m, float vz_mps, const MonitorConfig& m,
                           const TrnMapBlob* map) {
-  const int l = map != nullptr ? trn_coarse_level(*map, n.axis[0].r, n.axis[1].r) : -1;
-  if (l < 0) {
+  // The ground at nadir: the finest level under the estimate.
+  const int fine = map != nullptr ? trn_fine_level(*map, n.axis[0].r, n.axis[1].r) : -1;
+  if (fine < 0) {
     update_axis(n.axis[2], altitude_m - m.target_height_m, vz_mps, m.alt_sigma_m * m.alt_sigma_m,
                 m.vz_sigma_mps * m.vz_sigma_mps, true);
     return;
-  }
-  // The finest level under the estimate (trn_coarse_level's search from the coarsest
-  // finds where the estimate is on the map at all; the finest holding it is sought here).
-  int fine = l;
-  for (int k = 0; k < l; ++k) {
-    const TrnMapLevel& lv = map->level[k];
-    const float u = (n.axis[0].r - lv.x0_m) / lv.res_m;
-    const float v = (n.axis[1].r - lv.y0_m) / lv.res_m;
-    if (u >= 0.0f && v >= 0.0f && u <= static_cast<float>(lv.cols) &&
-        v <= static_cast<float>(lv.rows)) {
-      fine = k;
-      break;
-    }
   }
   const float ground = trn_ground_z(*map, fine, n.axis[0].r, n.axis[1].r);
   update_axis(n.axis[2], ground + altitude_m, vz_mps, m.map_alt_sigma_m * m.map_alt_sigma_m,

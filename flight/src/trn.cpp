@@ -129,13 +129,26 @@ float trn_ground_z(const TrnMapBlob& m, int l, float x_m, float y_m) {
   return lv.height_base_m + lv.height_step_m * code;
 }
 
+bool trn_level_holds(const TrnMapBlob& m, int l, float x_m, float y_m) {
+  const TrnMapLevel& lv = m.level[l];
+  const float u = (x_m - lv.x0_m) / lv.res_m;
+  const float v = (y_m - lv.y0_m) / lv.res_m;
+  return u >= 0.0f && v >= 0.0f && u <= static_cast<float>(lv.cols) &&
+         v <= static_cast<float>(lv.rows);
+}
+
 int trn_coarse_level(const TrnMapBlob& m, float x_m, float y_m) {
   for (int l = static_cast<int>(m.levels) - 1; l >= 0; --l) {
-    const TrnMapLevel& lv = m.level[l];
-    const float u = (x_m - lv.x0_m) / lv.res_m;
-    const float v = (y_m - lv.y0_m) / lv.res_m;
-    if (u >= 0.0f && v >= 0.0f && u <= static_cast<float>(lv.cols) &&
-        v <= static_cast<float>(lv.rows)) {
+    if (trn_level_holds(m, l, x_m, y_m)) {
+      return l;
+    }
+  }
+  return -1;
+}
+
+int trn_fine_level(const TrnMapBlob& m, float x_m, float y_m) {
+  for (int l = 0; l < static_cast<int>(m.levels); ++l) {
+    if (trn_level_holds(m, l, x_m, y_m)) {
       return l;
     }
   }

@@ -150,8 +150,11 @@ struct TrnScratch {
 // The map's terrain height at (x, y) on level l (bilinear on pixel centres, clamped to
 // the level's edge), target-frame z.
 float trn_ground_z(const TrnMapBlob& m, int l, float x_m, float y_m);
-// The coarsest level that holds (x, y) (the footprint's mean ground at these heights), or -1.
+// Whether level l covers (x, y); the coarsest level that does (the footprint's mean
+// ground at these heights) and the finest (the ground at nadir), or -1.
+bool trn_level_holds(const TrnMapBlob& m, int l, float x_m, float y_m);
 int trn_coarse_level(const TrnMapBlob& m, float x_m, float y_m);
+int trn_fine_level(const TrnMapBlob& m, float x_m, float y_m);
 
 // Locates `pixels` (N x N, [0, 1], row 0 = image top = +y) taken at camera height cam_z_m
 // (target frame) around the predicted (pred_x, pred_y) of variances (var_x, var_y).
