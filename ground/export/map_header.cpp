@@ -10,11 +10,7 @@
 namespace pinpoint::ground::map_export {
 namespace {
 
-std::string hex_float(float v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%af", static_cast<double>(v));
-  return buf;
-}
+using weights_export::hex_float;
 
 void bytes_list(std::ostringstream& os, const std::uint8_t* b, int n) {
   for (int i = 0; i < n; ++i) {

@@ -21,12 +21,6 @@ void fill_uniform(Rng& rng, Layer& layer, int fan_in) {
   }
 }
 
-std::string hex_float(float v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%af", static_cast<double>(v));
-  return buf;
-}
-
 std::string hex_u64(std::uint64_t v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "0x%016llxULL", static_cast<unsigned long long>(v));
@@ -141,6 +135,12 @@ void write_weights_header(const std::filesystem::path& out, const flight::Weight
   // temporary name the stale-file sweep knows, with an InputError naming the path.
   if (out.has_parent_path()) ensure_writable_dir(out.parent_path().string());
   write_file_atomic(out.string(), text);
+}
+
+std::string hex_float(float v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%af", static_cast<double>(v));
+  return buf;
 }
 
 }  // namespace pinpoint::ground::weights_export

@@ -25,6 +25,9 @@ namespace pinpoint::ground::weights_export {
 // Finalised: version, shape and content hash set. Heap-allocated (the blob is ~200 kB).
 std::unique_ptr<flight::WeightBlobF32> random_weights(std::uint64_t seed);
 
+// A float as an exact C++ hexadecimal literal ("0x1.8p+1f"): the generated headers' form.
+std::string hex_float(float v);
+
 // The namespace name a header file gets: its stem, non-identifier characters -> '_'.
 std::string header_name_for(const std::filesystem::path& out);
 
