@@ -173,7 +173,8 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
   }
   if (name != "policy")
     throw InputError("--guidance: unknown guidance '" + name +
-                     "' (known: zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, adaptive, adaptive-informed, "
+                     "' (known: zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, zemzev-lean, "
+                     "zemzev-probing-lean, adaptive, adaptive-informed, "
                      "trn-zemzev, trn-adaptive, policy)");
   if (flight.assurance && flight.monitor_nav == "trn") {
     if (!config.camera.enabled)

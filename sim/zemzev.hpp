@@ -40,6 +40,12 @@ struct ZemZevParams {
   // (ZEM/ZEV alone reaches it only late in the descent, when braking within it no longer
   // lands). The burn brakes, which the descent needs anyway.
   double probe_s = 0.0;
+  // Lean (`zemzev-lean`, `zemzev-probing-lean`): instead of the energy-optimal root, the
+  // time to go whose linear profile spends the least propellant (the integral of |u|)
+  // while its thrust stays within lean_share of Tmax (and, acting on a failure, the failed
+  // axis within its cap). Shorter than the root: less time fighting gravity, a harder late
+  // burn. 0: off (the root).
+  double lean_share = 0.0;
   double tmax_n = 6000.0;    // the engine's thrust (the failed axis's cap = factor x this)
   double cap_margin = 0.95;  // the profile keeps this share of the cap (the rest: mass, disturbances)
 };
@@ -55,6 +61,13 @@ struct ZemZevParams {
 // when the failed axis could not brake late.
 double zemzev_capped_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, double m_kg, int axis,
                                 double cap_n, const ZemZevParams& p);
+
+// The lean law's time to go (lean_share > 0): of a geometric grid of 0.3 .. 1.5 x the
+// root (2 % apart), the one of least propellant whose profile keeps |u| within
+// lean_share x Tmax / m and, for axis 0..2, that axis within cap_margin x cap_n / m; if
+// none does, the one of least excess over those limits.
+double zemzev_lean_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, double m_kg, int axis,
+                              double cap_n, const ZemZevParams& p);
 
 // The smallest positive root of the t_go quartic (a bracket by scanning, then bisection).
 double zemzev_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, const ZemZevParams& p);
@@ -84,7 +97,8 @@ class ZemZevGuidance final : public Guidance {
 };
 
 // The ZEM/ZEV laws by name: "zemzev" (blind), "zemzev-informed", "zemzev-revealed",
-// "zemzev-probing" (revealed after a 1 s vertical burn).
+// "zemzev-probing" (revealed after a 1 s vertical burn), "zemzev-lean" and
+// "zemzev-probing-lean" (the same two with the lean time to go).
 bool is_zemzev_law(const std::string& name);
 ZemZevParams zemzev_params(const Config& config, bool informed = false);
 ZemZevParams zemzev_law_params(const Config& config, const std::string& name);

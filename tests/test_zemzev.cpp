@@ -197,6 +197,46 @@ TEST(ZemZev, ProbingBurnsFirstThenLandsTheHardVerticalFailure) {
   EXPECT_TRUE(env.record().success) << env.record().pos_err_m << " m " << env.record().vel_err_mps << " m/s";
 }
 
+// Lean: shorter than the energy root, within its thrust share, and cheaper over a whole
+// descent; told nothing of a failure, it is the same law for a failure it cannot see.
+TEST(ZemZev, LeanTimeToGoSpendsLessWithinItsThrustShare) {
+  Config c;
+  ZemZevParams p = zemzev_law_params(c, "zemzev-lean");
+  ASSERT_GT(p.lean_share, 0.0);
+  const Vec3 r(1750.0, 0.0, 2350.0), v(-90.0, 0.0, -25.0), g(0.0, 0.0, -1.62);
+  const double m = 1500.0;
+  const double root = zemzev_time_to_go(r, v, g, p);
+  const double lean = zemzev_lean_time_to_go(r, v, g, m, -1, 0.0, p);
+  EXPECT_LT(lean, 0.95 * root);
+  const Vec3 u0 = zemzev_acceleration(r, v, g, lean, p);
+  EXPECT_LE(u0.norm(), p.lean_share * p.tmax_n / m * (1.0 + 1e-9));
+  // A failed vertical axis at half thrust bounds it: the time to go grows back.
+  const double capped = zemzev_lean_time_to_go(r, v, g, m, 2, 0.5 * p.tmax_n, p);
+  EXPECT_GT(capped, lean);
+  Environment env(c, flat_surface(c), default_sensors(c));
+  Scenario s;
+  s.r0_m = r;
+  s.v0_mps = v;
+  ZemZevGuidance energy(zemzev_params(c)), lean_law(p);
+  const EpisodeRecord a = fly_episode(env, energy, s, 1);
+  const EpisodeRecord b = fly_episode(env, lean_law, s, 1);
+  ASSERT_TRUE(a.success);
+  EXPECT_TRUE(b.success) << b.pos_err_m << " m " << b.vel_err_mps << " m/s";
+  EXPECT_LT(b.fuel_kg, a.fuel_kg - 2.0);
+}
+
+// Probing and lean together land the vertical failure that blind lean cannot.
+TEST(ZemZev, ProbingLeanLandsTheHardVerticalFailure) {
+  Config c;
+  Environment env(c, flat_surface(c), default_sensors(c));
+  const Scenario s = hard_vertical_failure();
+  ZemZevGuidance blind(zemzev_law_params(c, "zemzev-lean"));
+  EXPECT_FALSE(fly_episode(env, blind, s, 1).success) << "blind lean landed it: not a test of the probe";
+  ZemZevGuidance g(zemzev_law_params(c, "zemzev-probing-lean"));
+  const EpisodeRecord r = fly_episode(env, g, s, 1);
+  EXPECT_TRUE(r.success) << r.pos_err_m << " m " << r.vel_err_mps << " m/s";
+}
+
 TEST(ZemZev, LawsByName) {
   EXPECT_TRUE(is_zemzev_law("zemzev-probing"));
   EXPECT_FALSE(is_zemzev_law("zemzev-typo"));
@@ -205,4 +245,9 @@ TEST(ZemZev, LawsByName) {
   EXPECT_EQ(zemzev_law_params(c, "zemzev-probing").probe_s, 1.0);
   EXPECT_FALSE(zemzev_law_params(c, "zemzev-informed").revealed);
   EXPECT_TRUE(zemzev_law_params(c, "zemzev-informed").informed);
+  EXPECT_TRUE(is_zemzev_law("zemzev-probing-lean"));
+  EXPECT_TRUE(zemzev_law_params(c, "zemzev-probing-lean").revealed);
+  EXPECT_EQ(zemzev_law_params(c, "zemzev-probing-lean").probe_s, 1.0);
+  EXPECT_EQ(zemzev_law_params(c, "zemzev-lean").probe_s, 0.0);
+  EXPECT_EQ(zemzev_law_params(c, "zemzev-probing").lean_share, 0.0);
 }

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "ground/ppo/ppo.hpp"
+#include "sim/zemzev.hpp"
 
 namespace pinpoint::train {
 
@@ -104,8 +105,7 @@ struct TrainConfig {
   bool has_teacher() const { return teacher != "none"; }
   // A guidance law named by the teacher key, not a checkpoint file.
   bool builtin_teacher() const {
-    return teacher == "zemzev" || teacher == "zemzev-informed" || teacher == "zemzev-revealed" ||
-           teacher == "zemzev-probing" || teacher == "adaptive" || teacher == "adaptive-informed";
+    return is_zemzev_law(teacher) || teacher == "adaptive" || teacher == "adaptive-informed";
   }
 };
 
