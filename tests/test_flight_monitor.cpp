@@ -225,6 +225,44 @@ TEST(FlightMonitor, NoStallTestWithoutTheMap) {
   for (int j = 0; j < 200; ++j) EXPECT_FALSE(hover.run(50.0f, 0.0f, nullptr)) << j;
 }
 
+// The least time to rest at the target: from rest 2 sqrt(d / a); arriving at exactly
+// the stopping speed u / a; too fast, brake through and come back; the sign of the
+// offset does not matter.
+TEST(FlightMonitor, ApproachAxisTimeIsTheBangBangMinimum) {
+  EXPECT_NEAR(fl::approach_axis_time(50.0f, 0.0f, 2.0f), 2.0f * std::sqrt(25.0f), 1e-4f);
+  EXPECT_NEAR(fl::approach_axis_time(-50.0f, 0.0f, 2.0f), 10.0f, 1e-4f);
+  EXPECT_NEAR(fl::approach_axis_time(25.0f, -10.0f, 2.0f), 5.0f, 1e-4f);  // u^2 / 2a = d
+  EXPECT_NEAR(fl::approach_axis_time(-25.0f, 10.0f, 2.0f), 5.0f, 1e-4f);
+  // 20 m/s towards 25 m: stopping takes 100 m, 75 m past; back from rest: 2 sqrt(75/2).
+  EXPECT_NEAR(fl::approach_axis_time(25.0f, -20.0f, 2.0f), 10.0f + 2.0f * std::sqrt(37.5f), 1e-3f);
+  // Moving away: stop first, then come back.
+  EXPECT_GT(fl::approach_axis_time(25.0f, 10.0f, 2.0f), fl::approach_axis_time(25.0f, 0.0f, 2.0f));
+  EXPECT_EQ(fl::approach_axis_time(0.0f, 0.0f, 2.0f), 0.0f);
+}
+
+// The lost network's approach (the low-sun losses: 50-100 m off at 30-50 m, descending
+// at 6-10 m/s) fails; a shallow approach that slows its descent and a small offset pass.
+TEST(FlightMonitor, ApproachFailsOnlyWhenTheOffsetCannotBeFlownOut) {
+  const fl::MonitorConfig m;
+  auto nav = [](float x, float vx, float z, float vz) {
+    fl::Navigator n{};
+    n.axis[0] = fl::NavAxis{x, vx, 1.0f, 0.0f, 0.1f};
+    n.axis[1] = fl::NavAxis{0.0f, 0.0f, 1.0f, 0.0f, 0.1f};
+    n.axis[2] = fl::NavAxis{z, vz, 1.0f, 0.0f, 0.1f};
+    n.mass_kg = 1400.0f;
+    return n;
+  };
+  EXPECT_TRUE(fl::approach_violated(nav(80.0f, 0.0f, 40.0f, -8.0f), m));     // 10.3 s against 5 s
+  EXPECT_FALSE(fl::approach_violated(nav(80.0f, 0.0f, 40.0f, -2.0f), m));    // 20 s to the ground
+  EXPECT_FALSE(fl::approach_violated(nav(80.0f, -10.0f, 40.0f, -6.0f), m));  // on its way in
+  EXPECT_FALSE(fl::approach_violated(nav(4.0f, 0.0f, 10.0f, -8.0f), m));     // within the offset floor
+  EXPECT_FALSE(fl::approach_violated(nav(80.0f, 0.0f, 200.0f, -8.0f), m));   // above approach_max_z_m
+  EXPECT_FALSE(fl::approach_violated(nav(80.0f, 0.0f, 40.0f, -1.0f), m));    // slower than the floor
+  fl::MonitorConfig lax = m;
+  lax.approach_ratio = 3.0f;
+  EXPECT_FALSE(fl::approach_violated(nav(80.0f, 0.0f, 40.0f, -8.0f), lax));
+}
+
 TEST(FlightMonitor, AWeightFaultLatchesAtOnce) {
   Feed f;
   EXPECT_FALSE(f.run(1500.0f, -20.0f, nullptr));
@@ -257,6 +295,10 @@ TEST(FlightMonitor, ConfigValidRefusesEachBadField) {
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.prior_v_mps[2] = std::nanf(""); }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fix_gate_chi2 = 0.0f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.map_alt_sigma_m = -1.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_accel_mps2 = 0.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_ratio = std::nanf(""); }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_min_speed_mps = 0.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_min_offset_m = -1.0f; }));
   fl::FlightConfig c;
   c.monitor.alt_sigma_m = 0.0f;
   EXPECT_FALSE(fl::config_valid(c));
@@ -313,6 +355,7 @@ TEST(FlightMonitor, ReasonNamesCoverTheBits) {
   EXPECT_STREQ(fl::monitor_reason_name(0), "weights");
   EXPECT_STREQ(fl::monitor_reason_name(5), "reach");
   EXPECT_STREQ(fl::monitor_reason_name(6), "stall");
+  EXPECT_STREQ(fl::monitor_reason_name(7), "approach");
   EXPECT_EQ(fl::monitor_reason_name(fl::kMonitorReasonCount), nullptr);
-  EXPECT_EQ(1u << (fl::kMonitorReasonCount - 1), static_cast<unsigned>(fl::kMonStall)) << "a bit without a name";
+  EXPECT_EQ(1u << (fl::kMonitorReasonCount - 1), static_cast<unsigned>(fl::kMonApproach)) << "a bit without a name";
 }

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "pinpoint/flight/context.hpp"
 #include "pinpoint/flight/crc32.hpp"
 #include "pinpoint/flight/shapes.hpp"
 #include "pinpoint/flight/thrust.hpp"
@@ -96,8 +97,11 @@ bool monitor_config_valid(const MonitorConfig& m) {
          m.stall_steps >= 1u && m.stall_steps <= 100000u && finite_f32(m.stall_min_z_m) &&
          finite_f32(m.reach_margin) && m.reach_margin >= 0.0f &&
          finite_f32(m.reach_min_speed_mps) && m.latch_steps >= 1u && m.latch_steps <= 1000u &&
-         trn_config_valid(m.trn) && prior_valid(m) && positive(m.fix_gate_chi2) &&
-         positive(m.map_alt_sigma_m);
+         positive(m.approach_accel_mps2) && positive(m.approach_ratio) &&
+         finite_f32(m.approach_max_z_m) && finite_f32(m.approach_min_speed_mps) &&
+         m.approach_min_speed_mps > 0.0f && finite_f32(m.approach_min_offset_m) &&
+         m.approach_min_offset_m >= 0.0f && trn_config_valid(m.trn) && prior_valid(m) &&
+         positive(m.fix_gate_chi2) && positive(m.map_alt_sigma_m);
 }
 
 void monitor_reset(MonitorState& s, const MonitorConfig& m, const TrnMapBlob* map) {
@@ -330,6 +334,8 @@ std::uint32_t altimeter_tests(MonitorState& s, const MonitorConfig& m, const Mon
   const bool above = s.map != nullptr && s.nav.axis[2].r > m.stall_min_z_m;
   s.stall_run = in.vz_mps > m.stall_vz_mps && above ? s.stall_run + 1u : 0u;
   v |= s.stall_run >= m.stall_steps ? std::uint32_t{kMonStall} : std::uint32_t{0};
+  v |= s.map != nullptr && approach_violated(s.nav, m) ? std::uint32_t{kMonApproach}
+                                                       : std::uint32_t{0};
   const float speed = -in.vz_mps;
   if (speed > m.reach_min_speed_mps) {
     const float brake = in.tmax_n / s.nav.mass_kg - m.gravity_mps2;
@@ -342,6 +348,31 @@ std::uint32_t altimeter_tests(MonitorState& s, const MonitorConfig& m, const Mon
 }
 
 }  // namespace
+
+float approach_axis_time(float r, float v, float a) {
+  const float d = r < 0.0f ? -r : r;
+  const float u = r > 0.0f ? -v : v;  // speed towards the target
+  const float half = 0.5f * u * u;
+  if (u > 0.0f && half > a * d) {  // cannot stop short: brake through, come back
+    return (u + 2.0f * static_cast<float>(sqrt_newton(static_cast<double>(half - a * d)))) / a;
+  }
+  return (2.0f * static_cast<float>(sqrt_newton(static_cast<double>(a * d + half))) - u) / a;
+}
+
+bool approach_violated(const Navigator& n, const MonitorConfig& m) {
+  const NavAxis& x = n.axis[0];
+  const NavAxis& y = n.axis[1];
+  const float z = n.axis[2].r;
+  const float speed = -n.axis[2].v;
+  const float offset2 = x.r * x.r + y.r * y.r;
+  if (!(z > 0.0f) || !(z < m.approach_max_z_m) || !(speed > m.approach_min_speed_mps) ||
+      !(offset2 > m.approach_min_offset_m * m.approach_min_offset_m)) {
+    return false;
+  }
+  const float tx = approach_axis_time(x.r, x.v, m.approach_accel_mps2);
+  const float ty = approach_axis_time(y.r, y.v, m.approach_accel_mps2);
+  return (tx > ty ? tx : ty) > m.approach_ratio * (z / speed);
+}
 
 bool monitor_step(MonitorState& s, const MonitorConfig& m, const MonitorInputs& in) {
   std::uint32_t hard = 0u;

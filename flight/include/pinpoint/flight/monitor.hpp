@@ -74,7 +74,21 @@ struct MonitorConfig {
   float stall_vz_mps = -0.3f;        // altimeter vz above this ...
   std::uint32_t stall_steps = 50;    //   ... this many steps in a row ...
   float stall_min_z_m = 1.0f;        //   ... with the navigator's z above this: violation
-  std::uint32_t latch_steps = 3;     // consecutive violating steps that latch the fallback
+  // Approach (only with the map): the navigator's horizontal offset can no longer be
+  // flown out at the present descent rate. Per axis the least time to bring the offset
+  // and velocity to rest at the target with approach_accel_mps2 (bang-bang), against the
+  // time to the ground z / -vz; a violation when the longer exceeds approach_ratio times
+  // it, below approach_max_z_m, descending faster than approach_min_speed_mps, more
+  // than approach_min_offset_m off. The network that has lost itself flies to the ground
+  // tens of metres off at a steady descent; one that steers a shallow approach slows its
+  // descent (docs/results.md: no landing of the 200 test episodes comes within 0.6 of
+  // the ratio).
+  float approach_accel_mps2 = 3.0f;
+  float approach_ratio = 2.0f;
+  float approach_max_z_m = 150.0f;
+  float approach_min_speed_mps = 1.5f;
+  float approach_min_offset_m = 5.0f;
+  std::uint32_t latch_steps = 3;  // consecutive violating steps that latch the fallback
   // Terrain-relative navigation (trn.hpp), with a map given to init(): the navigator
   // starts from the planned entry state (the prior below: the default world's
   // initial-condition box, its centre and uniform sigmas), fuses the matcher's fixes and
@@ -98,14 +112,15 @@ enum MonitorReason : std::uint32_t {
   kMonClimb = 1u << 4,        // the vehicle climbs
   kMonReach = 1u << 5,        // full thrust no longer stops the descent in time
   kMonStall = 1u << 6,        // the descent stalls above the target
+  kMonApproach = 1u << 7,     // the approach can no longer fly out its offset
 };
-inline constexpr unsigned kMonitorReasonCount = 7;
+inline constexpr unsigned kMonitorReasonCount = 8;
 
 // The name of reason bit b (0 .. kMonitorReasonCount - 1) as telemetry and records spell
 // it; nullptr for another bit.
 constexpr const char* monitor_reason_name(unsigned b) {
   constexpr const char* kNames[kMonitorReasonCount] = {
-      "weights", "numeric", "consistency", "frozen", "climb", "reach", "stall"};
+      "weights", "numeric", "consistency", "frozen", "climb", "reach", "stall", "approach"};
   return b < kMonitorReasonCount ? kNames[b] : nullptr;
 }
 
@@ -167,6 +182,12 @@ float nav_update_estimate(Navigator& n, const StateEstimate& e, const MonitorCon
 // fallback's thrust command on the navigator's state, norm-limited to tmax_n.
 float fallback_time_to_go(const Navigator& n, const MonitorConfig& m);
 void fallback_thrust(const Navigator& n, const MonitorConfig& m, float tmax_n, float thrust_n[3]);
+// The least time to bring one axis from offset r and velocity v (target at 0) to rest at
+// 0 with |acceleration| <= a (a > 0): accelerate towards it, then brake, or, when it
+// cannot stop short, brake through and come back.
+float approach_axis_time(float r, float v, float a);
+// Whether the approach test (MonitorConfig::approach_*) fails on the navigator's state.
+bool approach_violated(const Navigator& n, const MonitorConfig& m);
 
 // What the executive hands the monitor each step.
 struct MonitorInputs {
