@@ -131,6 +131,69 @@ TEST(FlightFallback, ThrustIsZemZevOnTheNavigatorAndWithinTmax) {
   EXPECT_LT(norm2, 6000.0f * 6000.0f);  // this state is within Tmax: no saturation
 }
 
+// Told a vertical cap, the time to go grows until the vertical profile fits within it;
+// a cap above what the profile needs changes nothing.
+TEST(FlightFallback, CappedTimeToGoKeepsTheVerticalAxisWithinTheCap) {
+  const fl::MonitorConfig m = enabled();
+  // 20 m/s down at 2 km: the nominal profile brakes late, beyond half of Tmax.
+  const fl::Navigator n = known(1200.0f, -80.0f, 2000.0f, -70.0f, 5.0f, -20.0f);
+  const float root = fl::fallback_time_to_go(n, m);
+  EXPECT_EQ(fl::fallback_capped_time_to_go(n, m, 6000.0f), root);
+  const float cap = 0.5f * 6000.0f;
+  const float tgo = fl::fallback_capped_time_to_go(n, m, cap);
+  EXPECT_GT(tgo, root);
+  float t[3];
+  fl::fallback_thrust_for(n, m, tgo, 6000.0f, t);
+  EXPECT_LE(t[2], m.fallback_cap_margin * cap * 1.0001f);
+}
+
+namespace {
+// A point-mass descent (1 ms Euler steps, the vertical thrust capped at f Tmax) flown by
+// the latched fallback on the true state; returns the speed at z = 0.
+float fly_fallback(float f, std::uint32_t probe_steps, float* cap_found) {
+  fl::MonitorConfig m = enabled();
+  m.fallback_probe_steps = probe_steps;
+  fl::MonitorState s;
+  fl::monitor_reset(s, m);
+  float r[3] = {1200.0f, -150.0f, 1800.0f};
+  float v[3] = {-70.0f, 10.0f, -38.0f};
+  float mass = 1450.0f;
+  for (int k = 0; k < 2000 && r[2] > 0.0f; ++k) {
+    for (int i = 0; i < 3; ++i) s.nav.axis[i] = fl::NavAxis{r[i], v[i], 1.0f, 0.0f, 0.01f};
+    s.nav.mass_kg = mass;
+    const fl::MonitorInputs in{false,   false,   true,    r[2] + m.target_height_m,         v[2], 6000.0f,
+                               nullptr, nullptr, nullptr, static_cast<std::uint32_t>(k + 1)};
+    float t[3];
+    fl::fallback_step(s, m, in, 0.2f, t);
+    t[2] = t[2] > f * 6000.0f ? f * 6000.0f : t[2];
+    const float norm = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+    for (int j = 0; j < 200 && r[2] > 0.0f; ++j) {
+      for (int i = 0; i < 3; ++i) {
+        v[i] += 0.001f * (t[i] / mass - (i == 2 ? m.gravity_mps2 : 0.0f));
+        r[i] += 0.001f * v[i];
+      }
+      mass -= 0.001f * norm / m.exhaust_velocity_mps;
+    }
+  }
+  *cap_found = s.fallback_cap_n;
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+}  // namespace
+
+// The probe finds a vertical failure at f = 0.55 (and none without one) and the capped
+// fallback lands it; blind to it, ZEM/ZEV brakes too late and hits the ground fast.
+TEST(FlightFallback, TheProbeFindsAVerticalFailureAndTheCappedFallbackLandsIt) {
+  float cap = -1.0f;
+  const float blind = fly_fallback(0.55f, 0u, &cap);
+  EXPECT_EQ(cap, 0.0f);
+  EXPECT_GT(blind, 5.0f) << "blind ZEM/ZEV landed it: not a test of the probe";
+  const float probed = fly_fallback(0.55f, 5u, &cap);
+  EXPECT_NEAR(cap, 0.55f * 6000.0f, 0.03f * 6000.0f);
+  EXPECT_LT(probed, 2.0f);
+  EXPECT_LT(fly_fallback(1.0f, 5u, &cap), 2.0f);
+  EXPECT_EQ(cap, 0.0f) << "a failure found where there is none";
+}
+
 // The monitor's inputs of one clean step at height z (above the target) descending at vz.
 struct Feed {
   fl::MonitorState s;
@@ -296,6 +359,9 @@ TEST(FlightMonitor, ConfigValidRefusesEachBadField) {
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fix_gate_chi2 = 0.0f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.map_alt_sigma_m = -1.0f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_accel_mps2 = 0.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fallback_probe_steps = 51; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fallback_reveal_share = 1.5f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fallback_cap_margin = 0.0f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_ratio = std::nanf(""); }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_min_speed_mps = 0.0f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_min_offset_m = -1.0f; }));

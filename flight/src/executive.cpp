@@ -357,7 +357,9 @@ void assure(FlightGuidance<A>& g, StepOutput& out, const FlightCameraFrame* fram
   if (!monitor_step(g.monitor, g.config.monitor, in)) {
     return;
   }
-  fallback_thrust(g.monitor.nav, g.config.monitor, g.config.tmax_n, out.thrust_n);
+  // config_valid holds period_us at kGuidancePeriodUs (a compile-time constant).
+  fallback_step(g.monitor, g.config.monitor, in, static_cast<float>(kGuidancePeriodUs) * 1.0e-6f,
+                out.thrust_n);
   out.status = (out.status & (kFaultMask | kStatusEstimate)) | kStatusAssured;
   out.assurance = g.monitor.latched;
 }

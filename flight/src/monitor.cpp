@@ -100,7 +100,10 @@ bool monitor_config_valid(const MonitorConfig& m) {
          positive(m.approach_accel_mps2) && positive(m.approach_ratio) &&
          finite_f32(m.approach_max_z_m) && finite_f32(m.approach_min_speed_mps) &&
          m.approach_min_speed_mps > 0.0f && finite_f32(m.approach_min_offset_m) &&
-         m.approach_min_offset_m >= 0.0f && trn_config_valid(m.trn) && prior_valid(m) &&
+         m.approach_min_offset_m >= 0.0f && m.fallback_probe_steps <= 50u &&
+         finite_f32(m.fallback_probe_min_z_m) && positive(m.fallback_reveal_share) &&
+         m.fallback_reveal_share <= 1.0f && positive(m.fallback_cap_margin) &&
+         m.fallback_cap_margin <= 1.0f && trn_config_valid(m.trn) && prior_valid(m) &&
          positive(m.fix_gate_chi2) && positive(m.map_alt_sigma_m);
 }
 
@@ -244,7 +247,109 @@ float fallback_time_to_go(const Navigator& n, const MonitorConfig& m) {
 }
 
 void fallback_thrust(const Navigator& n, const MonitorConfig& m, float tmax_n, float thrust_n[3]) {
-  const float tgo = fallback_time_to_go(n, m);
+  fallback_thrust_for(n, m, fallback_time_to_go(n, m), tmax_n, thrust_n);
+}
+
+namespace {
+// The vertical axis of the linear profile for time to go t: its excess over `limit` at
+// either end (a linear profile peaks at an end) and the whole profile's energy.
+struct CapProfile {
+  float excess, energy;
+};
+CapProfile cap_profile(const Navigator& n, const MonitorConfig& m, float t, float limit) {
+  const float g[3] = {0.0f, 0.0f, -m.gravity_mps2};
+  const float vf[3] = {0.0f, 0.0f, m.target_vz_mps};
+  float u0[3];
+  float c2[3];
+  float u0u0 = 0.0f;
+  float u0c2 = 0.0f;
+  float c2c2 = 0.0f;
+  for (int i = 0; i < 3; ++i) {
+    const float r = n.axis[i].r;
+    const float v = n.axis[i].v;
+    const float zem = -(r + v * t + 0.5f * g[i] * t * t);
+    const float zev = vf[i] - (v + g[i] * t);
+    u0[i] = 6.0f * zem / (t * t) - 2.0f * zev / t;
+    const float u1 = -6.0f * zem / (t * t) + 4.0f * zev / t;
+    c2[i] = (u1 - u0[i]) / t;
+    u0u0 += u0[i] * u0[i];
+    u0c2 += u0[i] * c2[i];
+    c2c2 += c2[i] * c2[i];
+  }
+  const float a0 = u0[2] < 0.0f ? -u0[2] : u0[2];
+  const float end = u0[2] + c2[2] * t;
+  const float a1 = end < 0.0f ? -end : end;
+  const float peak = a0 > a1 ? a0 : a1;
+  return {peak - limit, t * (u0u0 + t * u0c2 + t * t * c2c2 / 3.0f)};
+}
+}  // namespace
+
+float fallback_capped_time_to_go(const Navigator& n, const MonitorConfig& m, float cap_n) {
+  const float root = fallback_time_to_go(n, m);
+  const float limit = m.fallback_cap_margin * cap_n / n.mass_kg;
+  if (cap_profile(n, m, root, limit).excess <= 0.0f) {
+    return root;
+  }
+  float best = root;
+  float best_energy = -1.0f;  // none yet
+  float least = root;
+  float least_excess = 0.0f;
+  bool have_least = false;
+  float t = 0.5f * root;
+  for (int i = 0; i < 106; ++i) {  // 0.5 .. 4 x the root
+    const float ti = t;
+    t *= 1.02f;
+    if (ti < kTgoMinS) {
+      continue;
+    }
+    const CapProfile q = cap_profile(n, m, ti, limit);
+    if (q.excess <= 0.0f && (best_energy < 0.0f || q.energy < best_energy)) {
+      best = ti;
+      best_energy = q.energy;
+    }
+    if (!have_least || q.excess < least_excess) {
+      least = ti;
+      least_excess = q.excess;
+      have_least = true;
+    }
+  }
+  return best_energy >= 0.0f ? best : least;
+}
+
+void fallback_step(MonitorState& s, const MonitorConfig& m, const MonitorInputs& in, float period_s,
+                   float thrust_n[3]) {
+  if (s.probe_steps == 0u && !(s.nav.axis[2].r > m.fallback_probe_min_z_m)) {
+    s.probe_steps = m.fallback_probe_steps + 1u;  // no probe: blind ZEM/ZEV
+  }
+  if (s.probe_steps < m.fallback_probe_steps) {
+    if (s.probe_steps == 0u) {
+      s.probe_vz0_mps = in.vz_mps;
+      s.probe_valid = in.altimeter_ok;
+    }
+    s.probe_valid = s.probe_valid && in.altimeter_ok;
+    ++s.probe_steps;
+    thrust_n[0] = 0.0f;
+    thrust_n[1] = 0.0f;
+    thrust_n[2] = in.tmax_n;
+    return;
+  }
+  if (s.probe_steps == m.fallback_probe_steps && m.fallback_probe_steps > 0u) {
+    // The probe's end: the vertical thrust it delivered, m (dvz/dt + g), as a share of Tmax.
+    ++s.probe_steps;
+    const float dt = period_s * static_cast<float>(m.fallback_probe_steps);
+    const float share =
+        s.nav.mass_kg * ((in.vz_mps - s.probe_vz0_mps) / dt + m.gravity_mps2) / in.tmax_n;
+    if (s.probe_valid && in.altimeter_ok && finite_f32(share) && share < m.fallback_reveal_share) {
+      s.fallback_cap_n = (share > 0.05f ? share : 0.05f) * in.tmax_n;
+    }
+  }
+  const float tgo = s.fallback_cap_n > 0.0f ? fallback_capped_time_to_go(s.nav, m, s.fallback_cap_n)
+                                            : fallback_time_to_go(s.nav, m);
+  fallback_thrust_for(s.nav, m, tgo, in.tmax_n, thrust_n);
+}
+
+void fallback_thrust_for(const Navigator& n, const MonitorConfig& m, float tgo, float tmax_n,
+                         float thrust_n[3]) {
   const float g[3] = {0.0f, 0.0f, -m.gravity_mps2};
   const float vf[3] = {0.0f, 0.0f, m.target_vz_mps};
   float action[3];

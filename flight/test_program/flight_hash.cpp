@@ -214,6 +214,12 @@ std::uint64_t run(const typename A::Blob& weights, int steps, Monitor monitor) {
   if (monitor == Monitor::kLatchAtOnce) {
     cfg.monitor.settle_steps = 0u;
     cfg.monitor.chi2_limit = 1.0e-30f;
+    // The fallback at its costliest: a one-step probe at any height that always finds a
+    // cap (the sequence never delivers full thrust), so from the step after it the
+    // capped time to go scans its whole grid (checked after the run).
+    cfg.monitor.fallback_probe_steps = 1u;
+    cfg.monitor.fallback_probe_min_z_m = -1.0e30f;
+    cfg.monitor.fallback_reveal_share = 1.0f;
   }
   // Every accepted frame is matched (a low peak threshold: the sequence's frames are not
   // views of the map).
@@ -234,6 +240,10 @@ std::uint64_t run(const typename A::Blob& weights, int steps, Monitor monitor) {
     }
     h.add_u32(out.status);
     h.add_u32(out.assurance);
+  }
+  if (monitor == Monitor::kLatchAtOnce && steps > 4 && !(g.monitor.fallback_cap_n > 0.0f)) {
+    pinpoint::flight::platform::write("flight_hash: the count did not fly the capped fallback\n");
+    pinpoint::flight::platform::exit(2);
   }
   const fl::Telemetry& tm = g.telemetry;
   h.add_u32(tm.steps);

@@ -89,6 +89,20 @@ struct MonitorConfig {
   float approach_min_speed_mps = 1.5f;
   float approach_min_offset_m = 5.0f;
   std::uint32_t latch_steps = 3;  // consecutive violating steps that latch the fallback
+  // The fallback is failure-aware: it opens with a full-thrust vertical burn of
+  // fallback_probe_steps (1 s; 0: none), which brings a failed vertical axis to its cap,
+  // and reads the thrust delivered from the altimeter's vz over it; a share of Tmax
+  // below fallback_reveal_share is a vertical failure, and ZEM/ZEV then takes the time
+  // to go whose profile keeps the vertical axis within fallback_cap_margin of that cap
+  // (the simulator's zemzev-probing law on the navigator's state). ZEM/ZEV blind to the
+  // failure brakes too late for a vertical failure with f below about 0.6.
+  // No probe when the fallback takes over below fallback_probe_min_z_m: so near the
+  // ground the braking it would reveal is the landing's own, and a full-thrust burn
+  // there lifts the vehicle off its approach.
+  std::uint32_t fallback_probe_steps = 5;
+  float fallback_probe_min_z_m = 200.0f;
+  float fallback_reveal_share = 0.9f;
+  float fallback_cap_margin = 0.95f;
   // Terrain-relative navigation (trn.hpp), with a map given to init(): the navigator
   // starts from the planned entry state (the prior below: the default world's
   // initial-condition box, its centre and uniform sigmas), fuses the matcher's fixes and
@@ -150,6 +164,12 @@ struct MonitorState {
   std::uint32_t violation_run;
   std::uint32_t latched;      // MonitorReason bits of the latching step (0: network flies)
   std::uint32_t switch_step;  // the step() call (from 1 since reset) that latched
+  // The fallback's probe: its steps flown, the altimeter's vz when it began (with whether
+  // the samples were sound), and the vertical cap it found (0: none, or not yet known).
+  std::uint32_t probe_steps;
+  float probe_vz0_mps;
+  bool probe_valid;
+  float fallback_cap_n;
   // Terrain-relative navigation: the map (nullptr: none), the last frame's fix and the
   // fixes fused since reset, the matcher's working memory.
   const TrnMapBlob* map;
@@ -182,6 +202,14 @@ float nav_update_estimate(Navigator& n, const StateEstimate& e, const MonitorCon
 // fallback's thrust command on the navigator's state, norm-limited to tmax_n.
 float fallback_time_to_go(const Navigator& n, const MonitorConfig& m);
 void fallback_thrust(const Navigator& n, const MonitorConfig& m, float tmax_n, float thrust_n[3]);
+// ZEM/ZEV's command for a given time to go, norm-limited to tmax_n.
+void fallback_thrust_for(const Navigator& n, const MonitorConfig& m, float tgo_s, float tmax_n,
+                         float thrust_n[3]);
+// The time to go whose linear profile keeps the vertical thrust within cap_margin x
+// cap_n: the root when it does; else, on a geometric grid of 0.5 .. 4 x the root (2 %
+// apart, 106 points), the one of least energy that does, or the one of least excess
+// (the simulator's zemzev_capped_time_to_go, in float).
+float fallback_capped_time_to_go(const Navigator& n, const MonitorConfig& m, float cap_n);
 // The least time to bring one axis from offset r and velocity v (target at 0) to rest at
 // 0 with |acceleration| <= a (a > 0): accelerate towards it, then brake, or, when it
 // cannot stop short, brake through and come back.
@@ -204,5 +232,9 @@ struct MonitorInputs {
 };
 // Runs the tests of one step and latches; returns true when the fallback flies.
 bool monitor_step(MonitorState& s, const MonitorConfig& m, const MonitorInputs& in);
+// The latched fallback's command of this step: the probe, then ZEM/ZEV, capped when the
+// probe found a vertical failure. period_s: the guidance period.
+void fallback_step(MonitorState& s, const MonitorConfig& m, const MonitorInputs& in, float period_s,
+                   float thrust_n[3]);
 
 }  // namespace pinpoint::flight
