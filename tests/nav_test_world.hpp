@@ -17,7 +17,8 @@ struct SmallWorld {
   std::shared_ptr<const FastRenderer> renderer;
 };
 
-inline SmallWorld make_small_world(bool flat, double half_m = 1500.0, const CameraParams& cam = CameraParams{}) {
+inline SmallWorld make_small_world(bool flat, double half_m = 1500.0, const CameraParams& cam = CameraParams{},
+                                   int terrain_seed = 1) {
   HeightField f;
   if (flat) {
     f.cols = f.rows = static_cast<int>(2 * half_m / 2.0) + 1;
@@ -27,6 +28,7 @@ inline SmallWorld make_small_world(bool flat, double half_m = 1500.0, const Came
   } else {
     TerrainParams tp;
     tp.crater_max_diameter_m = 300.0;
+    tp.seed = terrain_seed;
     f = generate_lunar_terrain(tp, Extent{-half_m, half_m, -half_m, half_m}, -1000.0);
   }
   SmallWorld w;

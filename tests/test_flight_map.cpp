@@ -18,6 +18,11 @@ const nav_test::SmallWorld& textured() {
   static const nav_test::SmallWorld w = nav_test::make_small_world(false);
   return w;
 }
+// A second ground: another terrain seed (other craters, boulders and relief).
+const nav_test::SmallWorld& textured_other() {
+  static const nav_test::SmallWorld w = nav_test::make_small_world(false, 1500.0, CameraParams{}, 7);
+  return w;
+}
 
 // Descents that start within 300 m of the target, up to 1.2 km above it (the small world
 // is 3 km across).
@@ -57,8 +62,8 @@ TEST(FlightMap, LevelsAreTheReferenceMapsPixels) {
 // camera's), the same prediction 39 m off: the embedded matcher's error is
 // within twice the ground localiser's over the poses (its template is capped at 32 map
 // pixels of 16 m or more where the ground's goes to 64 pixels of 2 m posts and up).
-TEST(FlightMap, EmbeddedMatcherWithinTwiceTheGroundLocaliser) {
-  const auto& w = textured();
+namespace {
+void matcher_within_twice_the_ground_localiser(const nav_test::SmallWorld& w) {
   const Config c = small_config();
   const auto b = nav::build_flight_map(*w.map, c);
   auto scratch = std::make_unique<flight::TrnScratch>();
@@ -88,4 +93,11 @@ TEST(FlightMap, EmbeddedMatcherWithinTwiceTheGroundLocaliser) {
   }
   std::printf("mean error: ground %.2f m, embedded %.2f m\n", sum_ground / 6, sum_flight / 6);
   EXPECT_LT(sum_flight, 2.0 * sum_ground);
+}
+}  // namespace
+
+TEST(FlightMap, EmbeddedMatcherWithinTwiceTheGroundLocaliser) { matcher_within_twice_the_ground_localiser(textured()); }
+
+TEST(FlightMap, EmbeddedMatcherWithinTwiceTheGroundLocaliserOnASecondTerrain) {
+  matcher_within_twice_the_ground_localiser(textured_other());
 }
