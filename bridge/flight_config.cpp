@@ -55,6 +55,12 @@ flight::FlightConfig flight_config(const Config& world, const std::string& sourc
   c.monitor.gravity_mps2 = vehicle.gravity_mps2;
   c.monitor.target_height_m = static_cast<float>(world.target.height_above_ground_m);
   c.monitor.target_vz_mps = static_cast<float>(world.target.v_mps.z());
+  c.monitor.dry_mass_kg = static_cast<float>(world.vehicle.dry_mass_kg);
+  // The world's glide slope; none (0 deg): the test never fails.
+  const double glide_deg = world.episode.glide_slope_deg;
+  c.monitor.glide_tan =
+      glide_deg > 0.0 ? static_cast<float>(std::tan(glide_deg * 3.14159265358979323846 / 180.0)) : 1.0f;
+  c.monitor.glide_min_z_m = glide_deg > 0.0 ? static_cast<float>(world.episode.glide_slope_min_z_m) : 1.0e30f;
   set_navigation(world, c.monitor);
   if (!flight::config_valid(c)) {
     throw InputError(source + ": vehicle.tmax_n = " + format_double(world.vehicle.tmax_n) +
@@ -92,6 +98,12 @@ std::vector<std::string> flight_computer_args(const flight::FlightConfig& c, int
           format_double(m.target_height_m),
           "--monitor-target-vz",
           format_double(m.target_vz_mps),
+          "--monitor-dry-mass-kg",
+          format_double(m.dry_mass_kg),
+          "--monitor-glide-tan",
+          format_double(m.glide_tan),
+          "--monitor-glide-min-z-m",
+          format_double(m.glide_min_z_m),
           "--monitor-prior-x-m",
           format_double(m.prior_r_m[0]),
           "--monitor-prior-y-m",

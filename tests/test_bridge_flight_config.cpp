@@ -92,7 +92,13 @@ TEST(FlightConfig, TheFlightComputerGetsEveryDerivedValue) {
                                              "--monitor-target-height-m",
                                              "1000",
                                              "--monitor-target-vz",
-                                             "-1"};
+                                             "-1",
+                                             "--monitor-dry-mass-kg",
+                                             "1000",
+                                             "--monitor-glide-tan",
+                                             format_double(static_cast<float>(std::tan(10.0 * M_PI / 180.0))),
+                                             "--monitor-glide-min-z-m",
+                                             "20"};
   // The navigator's prior (the initial box's centre and uniform sigmas) and the map
   // matcher's parameters (the camera and the [nav] table).
   const auto f = [](double v) { return format_double(static_cast<float>(v)); };

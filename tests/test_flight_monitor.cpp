@@ -326,6 +326,41 @@ TEST(FlightMonitor, ApproachFailsOnlyWhenTheOffsetCannotBeFlownOut) {
   EXPECT_FALSE(fl::approach_violated(nav(80.0f, 0.0f, 40.0f, -8.0f), lax));
 }
 
+// The glide slope: inside 1.5 x the 10 deg cone above 20 m fails; outside it, or below
+// 20 m (where the cone is not meaningful), passes.
+TEST(FlightMonitor, GlideFailsNearTheConeAboveItsFloor) {
+  const fl::MonitorConfig m;
+  auto nav = [](float x, float y, float z) {
+    fl::Navigator n{};
+    n.axis[0] = fl::NavAxis{x, 0.0f, 1.0f, 0.0f, 0.1f};
+    n.axis[1] = fl::NavAxis{y, 0.0f, 1.0f, 0.0f, 0.1f};
+    n.axis[2] = fl::NavAxis{z, -5.0f, 1.0f, 0.0f, 0.1f};
+    n.mass_kg = 1400.0f;
+    return n;
+  };
+  EXPECT_TRUE(fl::glide_violated(nav(300.0f, 200.0f, 80.0f), m));    // 80 < 1.5 x 0.176 x 361 = 95
+  EXPECT_FALSE(fl::glide_violated(nav(300.0f, 200.0f, 110.0f), m));  // outside
+  EXPECT_FALSE(fl::glide_violated(nav(300.0f, 200.0f, 15.0f), m));   // below the floor
+  EXPECT_FALSE(fl::glide_violated(nav(0.0f, 0.0f, 500.0f), m));
+}
+
+// Fuel: 500 kg left stops 95 m/s easily; 20 kg does not (stopping 40 m/s at 1 050 kg
+// takes 1 050 x (40 + 1.62 x 40 / 4.09) / 2206.5 = 26.5 kg).
+TEST(FlightMonitor, FuelFailsWhenWhatIsLeftCannotStopTheVehicle) {
+  const fl::MonitorConfig m;
+  fl::Navigator n{};
+  n.axis[0] = fl::NavAxis{0.0f, -90.0f, 1.0f, 0.0f, 0.1f};
+  n.axis[2] = fl::NavAxis{2000.0f, -30.0f, 1.0f, 0.0f, 0.1f};
+  n.mass_kg = 1500.0f;
+  EXPECT_FALSE(fl::fuel_violated(n, m, 6000.0f));
+  n.axis[0].v = 0.0f;
+  n.axis[2].v = -40.0f;
+  n.mass_kg = 1020.0f;
+  EXPECT_TRUE(fl::fuel_violated(n, m, 6000.0f));
+  n.mass_kg = 1050.0f;
+  EXPECT_FALSE(fl::fuel_violated(n, m, 6000.0f));
+}
+
 TEST(FlightMonitor, AWeightFaultLatchesAtOnce) {
   Feed f;
   EXPECT_FALSE(f.run(1500.0f, -20.0f, nullptr));
@@ -360,6 +395,9 @@ TEST(FlightMonitor, ConfigValidRefusesEachBadField) {
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.map_alt_sigma_m = -1.0f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_accel_mps2 = 0.0f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fallback_probe_steps = 51; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.glide_tan = 0.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.dry_mass_kg = 1600.0f; }));
+  EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fuel_margin = std::nanf(""); }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fallback_reveal_share = 1.5f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.fallback_cap_margin = 0.0f; }));
   EXPECT_TRUE(bad([](fl::MonitorConfig& m) { m.approach_ratio = std::nanf(""); }));
@@ -422,6 +460,7 @@ TEST(FlightMonitor, ReasonNamesCoverTheBits) {
   EXPECT_STREQ(fl::monitor_reason_name(5), "reach");
   EXPECT_STREQ(fl::monitor_reason_name(6), "stall");
   EXPECT_STREQ(fl::monitor_reason_name(7), "approach");
+  EXPECT_STREQ(fl::monitor_reason_name(9), "fuel");
   EXPECT_EQ(fl::monitor_reason_name(fl::kMonitorReasonCount), nullptr);
-  EXPECT_EQ(1u << (fl::kMonitorReasonCount - 1), static_cast<unsigned>(fl::kMonApproach)) << "a bit without a name";
+  EXPECT_EQ(1u << (fl::kMonitorReasonCount - 1), static_cast<unsigned>(fl::kMonFuel)) << "a bit without a name";
 }

@@ -227,7 +227,9 @@ int usage() {
       "                       [--tmax-n F] [--fallback-n F] [--period-us N] [--image-size N]\n"
       "                       [--assurance 0|1] [--monitor-mass-kg F] [--monitor-ve-mps F]\n"
       "                       [--monitor-gravity F] [--monitor-target-height-m F]\n"
-      "                       [--monitor-target-vz F] [--monitor-prior-*, --monitor-fix-gate,\n"
+      "                       [--monitor-target-vz F] [--monitor-dry-mass-kg F]\n"
+      "                       [--monitor-glide-tan F] [--monitor-glide-min-z-m F]\n"
+      "                       [--monitor-prior-*, --monitor-fix-gate,\n"
       "                        --monitor-camera-k, --monitor-search-sigmas, --monitor-min-peak,\n"
       "                        --monitor-min-contrast, --monitor-fix-sigma-scale F,\n"
       "                        --monitor-fix-sigma-floor-px F] [--map FILE]\n");
@@ -343,6 +345,9 @@ bool parse_monitor_option(const char* opt, const char* val, fl::MonitorConfig& m
                           {"--monitor-gravity", &m.gravity_mps2},
                           {"--monitor-target-height-m", &m.target_height_m},
                           {"--monitor-target-vz", &m.target_vz_mps},
+                          {"--monitor-dry-mass-kg", &m.dry_mass_kg},
+                          {"--monitor-glide-tan", &m.glide_tan},
+                          {"--monitor-glide-min-z-m", &m.glide_min_z_m},
                           {"--monitor-prior-x-m", &m.prior_r_m[0]},
                           {"--monitor-prior-y-m", &m.prior_r_m[1]},
                           {"--monitor-prior-z-m", &m.prior_r_m[2]},

@@ -101,7 +101,10 @@ bool monitor_config_valid(const MonitorConfig& m) {
          finite_f32(m.approach_max_z_m) && finite_f32(m.approach_min_speed_mps) &&
          m.approach_min_speed_mps > 0.0f && finite_f32(m.approach_min_offset_m) &&
          m.approach_min_offset_m >= 0.0f && m.fallback_probe_steps <= 50u &&
-         finite_f32(m.fallback_probe_min_z_m) && positive(m.fallback_reveal_share) &&
+         finite_f32(m.fallback_probe_min_z_m) && positive(m.glide_tan) &&
+         positive(m.glide_margin) && finite_f32(m.glide_min_z_m) && finite_f32(m.dry_mass_kg) &&
+         m.dry_mass_kg >= 0.0f && m.dry_mass_kg <= m.wet_mass_kg && finite_f32(m.fuel_margin) &&
+         m.fuel_margin >= 0.0f && positive(m.fallback_reveal_share) &&
          m.fallback_reveal_share <= 1.0f && positive(m.fallback_cap_margin) &&
          m.fallback_cap_margin <= 1.0f && trn_config_valid(m.trn) && prior_valid(m) &&
          positive(m.fix_gate_chi2) && positive(m.map_alt_sigma_m);
@@ -441,6 +444,8 @@ std::uint32_t altimeter_tests(MonitorState& s, const MonitorConfig& m, const Mon
   v |= s.stall_run >= m.stall_steps ? std::uint32_t{kMonStall} : std::uint32_t{0};
   v |= s.map != nullptr && approach_violated(s.nav, m) ? std::uint32_t{kMonApproach}
                                                        : std::uint32_t{0};
+  v |= s.map != nullptr && glide_violated(s.nav, m) ? std::uint32_t{kMonGlide} : std::uint32_t{0};
+  v |= fuel_violated(s.nav, m, in.tmax_n) ? std::uint32_t{kMonFuel} : std::uint32_t{0};
   const float speed = -in.vz_mps;
   if (speed > m.reach_min_speed_mps) {
     const float brake = in.tmax_n / s.nav.mass_kg - m.gravity_mps2;
@@ -477,6 +482,32 @@ bool approach_violated(const Navigator& n, const MonitorConfig& m) {
   const float tx = approach_axis_time(x.r, x.v, m.approach_accel_mps2);
   const float ty = approach_axis_time(y.r, y.v, m.approach_accel_mps2);
   return (tx > ty ? tx : ty) > m.approach_ratio * (z / speed);
+}
+
+bool glide_violated(const Navigator& n, const MonitorConfig& m) {
+  const float z = n.axis[2].r;
+  if (!(z > m.glide_min_z_m)) {
+    return false;
+  }
+  const float x = n.axis[0].r;
+  const float y = n.axis[1].r;
+  const float cone = m.glide_margin * m.glide_tan;
+  return z * z < cone * cone * (x * x + y * y);
+}
+
+bool fuel_violated(const Navigator& n, const MonitorConfig& m, float tmax_n) {
+  float v2 = 0.0f;
+  for (const NavAxis& a : n.axis) {
+    v2 += a.v * a.v;
+  }
+  const auto speed = static_cast<float>(sqrt_newton(static_cast<double>(v2)));
+  const float brake = tmax_n / n.mass_kg - m.gravity_mps2;
+  if (!(brake > 0.0f)) {
+    return false;  // the reach test's case
+  }
+  const float dv = speed + m.gravity_mps2 * (speed / brake);
+  const float need = n.mass_kg * dv / m.exhaust_velocity_mps;
+  return n.mass_kg - m.dry_mass_kg < m.fuel_margin * need;
 }
 
 bool monitor_step(MonitorState& s, const MonitorConfig& m, const MonitorInputs& in) {

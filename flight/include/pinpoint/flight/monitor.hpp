@@ -88,6 +88,18 @@ struct MonitorConfig {
   float approach_max_z_m = 150.0f;
   float approach_min_speed_mps = 1.5f;
   float approach_min_offset_m = 5.0f;
+  // Glide slope (only with the map): the navigator's state above glide_min_z_m inside
+  // glide_margin x the cone z = glide_tan x |r_xy| that the descent must keep (the
+  // world's 10 deg: spec section 9.2; the network's landings of the 200 test episodes
+  // keep 2.1 x it or more).
+  float glide_tan = 0.17633f;  // tan(10 deg)
+  float glide_margin = 1.5f;
+  float glide_min_z_m = 20.0f;
+  // Fuel: the propellant left (navigator mass - dry_mass_kg) below fuel_margin x what
+  // stopping takes at full thrust, m (|v| + g t_stop) / exhaust velocity (an upper
+  // bound of the rocket equation's).
+  float dry_mass_kg = 1000.0f;
+  float fuel_margin = 1.0f;
   std::uint32_t latch_steps = 3;  // consecutive violating steps that latch the fallback
   // The fallback is failure-aware: it opens with a full-thrust vertical burn of
   // fallback_probe_steps (1 s; 0: none), which brings a failed vertical axis to its cap,
@@ -127,14 +139,17 @@ enum MonitorReason : std::uint32_t {
   kMonReach = 1u << 5,        // full thrust no longer stops the descent in time
   kMonStall = 1u << 6,        // the descent stalls above the target
   kMonApproach = 1u << 7,     // the approach can no longer fly out its offset
+  kMonGlide = 1u << 8,        // the descent nears the glide-slope cone
+  kMonFuel = 1u << 9,         // the propellant left no longer stops the vehicle
 };
-inline constexpr unsigned kMonitorReasonCount = 8;
+inline constexpr unsigned kMonitorReasonCount = 10;
 
 // The name of reason bit b (0 .. kMonitorReasonCount - 1) as telemetry and records spell
 // it; nullptr for another bit.
 constexpr const char* monitor_reason_name(unsigned b) {
   constexpr const char* kNames[kMonitorReasonCount] = {
-      "weights", "numeric", "consistency", "frozen", "climb", "reach", "stall", "approach"};
+      "weights", "numeric", "consistency", "frozen", "climb",
+      "reach",   "stall",   "approach",    "glide",  "fuel"};
   return b < kMonitorReasonCount ? kNames[b] : nullptr;
 }
 
@@ -216,6 +231,10 @@ float fallback_capped_time_to_go(const Navigator& n, const MonitorConfig& m, flo
 float approach_axis_time(float r, float v, float a);
 // Whether the approach test (MonitorConfig::approach_*) fails on the navigator's state.
 bool approach_violated(const Navigator& n, const MonitorConfig& m);
+// Whether the glide-slope and fuel tests (MonitorConfig::glide_*, fuel_margin) fail on
+// the navigator's state (tmax_n: the executive's thrust ceiling).
+bool glide_violated(const Navigator& n, const MonitorConfig& m);
+bool fuel_violated(const Navigator& n, const MonitorConfig& m, float tmax_n);
 
 // What the executive hands the monitor each step.
 struct MonitorInputs {
