@@ -54,16 +54,24 @@ Vec3 zemzev_acceleration(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2,
 }
 
 namespace {
+// The two ends of the energy-optimal profile for time to go tgo (linear in time): u0 is
+// ZEM/ZEV's command, u1 the thrust acceleration at the crossing.
+struct Ends {
+  Vec3 u0, u1;
+};
+Ends profile_ends(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, double tgo, const ZemZevParams& p) {
+  const Vec3 zem = p.r_f_m - (r_m + v_mps * tgo + 0.5 * g_mps2 * tgo * tgo);
+  const Vec3 zev = p.v_f_mps - (v_mps + g_mps2 * tgo);
+  return {6.0 * zem / (tgo * tgo) - 2.0 * zev / tgo, -6.0 * zem / (tgo * tgo) + 4.0 * zev / tgo};
+}
+
 // The profile's excess over the cap on one axis (<= 0: within it) and its energy.
 struct Profile {
   double excess, energy;
 };
 Profile profile(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, double tgo, int axis, double limit_mps2,
                 const ZemZevParams& p) {
-  const Vec3 zem = p.r_f_m - (r_m + v_mps * tgo + 0.5 * g_mps2 * tgo * tgo);
-  const Vec3 zev = p.v_f_mps - (v_mps + g_mps2 * tgo);
-  const Vec3 u0 = 6.0 * zem / (tgo * tgo) - 2.0 * zev / tgo;
-  const Vec3 u1 = -6.0 * zem / (tgo * tgo) + 4.0 * zev / tgo;
+  const auto [u0, u1] = profile_ends(r_m, v_mps, g_mps2, tgo, p);
   const Vec3 c2 = (u1 - u0) / tgo;
   const double excess = std::max(std::abs(u0[axis]), std::abs(u1[axis])) - limit_mps2;
   return {excess, tgo * (u0.squaredNorm() + tgo * u0.dot(c2) + tgo * tgo * c2.squaredNorm() / 3.0)};
@@ -97,10 +105,7 @@ struct LeanProfile {
 };
 LeanProfile lean_profile(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, double tgo, int axis,
                          const ZemZevParams& p) {
-  const Vec3 zem = p.r_f_m - (r_m + v_mps * tgo + 0.5 * g_mps2 * tgo * tgo);
-  const Vec3 zev = p.v_f_mps - (v_mps + g_mps2 * tgo);
-  const Vec3 u0 = 6.0 * zem / (tgo * tgo) - 2.0 * zev / tgo;
-  const Vec3 u1 = -6.0 * zem / (tgo * tgo) + 4.0 * zev / tgo;
+  const auto [u0, u1] = profile_ends(r_m, v_mps, g_mps2, tgo, p);
   constexpr int kN = 16;
   double sum = 0.0;
   for (int k = 0; k <= kN; ++k) {
