@@ -174,7 +174,7 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
   if (name != "policy")
     throw InputError("--guidance: unknown guidance '" + name +
                      "' (known: zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, zemzev-lean, "
-                     "zemzev-probing-lean, adaptive, adaptive-informed, "
+                     "zemzev-probing-lean (each also with the suffix -hold), adaptive, adaptive-informed, "
                      "trn-zemzev, trn-adaptive, policy)");
   if (flight.assurance && flight.monitor_nav == "trn") {
     if (!config.camera.enabled)

@@ -53,6 +53,19 @@ Vec3 zemzev_acceleration(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2,
   return 6.0 * zem / (tgo_s * tgo_s) - 2.0 * zev / tgo_s;
 }
 
+Vec3 zemzev_hold_acceleration(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, const ZemZevParams& p) {
+  const double rate = std::max(std::abs(p.v_f_mps.z()), 0.1);
+  const double tgo = std::max(p.hold_tgo_min_s, r_m.z() / rate);
+  Vec3 a;
+  for (int i = 0; i < 2; ++i) {
+    const double zem = -(r_m[i] + v_mps[i] * tgo + 0.5 * g_mps2[i] * tgo * tgo);
+    const double zev = p.v_f_mps[i] - (v_mps[i] + g_mps2[i] * tgo);
+    a[i] = 6.0 * zem / (tgo * tgo) - 2.0 * zev / tgo;
+  }
+  a.z() = -g_mps2.z() + (p.v_f_mps.z() - v_mps.z()) / p.hold_tau_s;
+  return a;
+}
+
 namespace {
 // The two ends of the energy-optimal profile for time to go tgo (linear in time): u0 is
 // ZEM/ZEV's command, u1 the thrust acceleration at the crossing.
@@ -166,6 +179,10 @@ Vec3 ZemZevGuidance::command_n(const Observation& obs) {
   if (!started_) t0_s_ = obs.t_s, started_ = true;
   if (p_.revealed && !acting_) acting_ = saw_cap(obs);
   if (obs.t_s - t0_s_ < p_.probe_s - 1e-9) return Vec3(0.0, 0.0, p_.tmax_n);
+  if (p_.hold_m > 0.0 && x.r_m.z() <= p_.hold_m) {
+    last_tgo_s_ = x.r_m.z() / std::max(std::abs(p_.v_f_mps.z()), 0.1);
+    return x.m_kg * zemzev_hold_acceleration(x.r_m, x.v_mps, x.gravity_mps2, p_);
+  }
   const int axis = acting_ ? failed_axis_ : -1;
   double tgo = 0.0;
   if (p_.lean_share > 0.0)
@@ -178,12 +195,25 @@ Vec3 ZemZevGuidance::command_n(const Observation& obs) {
   return x.m_kg * zemzev_acceleration(x.r_m, x.v_mps, x.gravity_mps2, tgo, p_);
 }
 
-bool is_zemzev_law(const std::string& name) {
+namespace {
+constexpr const char* kHoldSuffix = "-hold";
+constexpr std::size_t kHoldSuffixLen = 5;
+bool has_hold(const std::string& name) {
+  return name.size() > kHoldSuffixLen && name.compare(name.size() - kHoldSuffixLen, kHoldSuffixLen, kHoldSuffix) == 0;
+}
+std::string without_hold(const std::string& name) {
+  return has_hold(name) ? name.substr(0, name.size() - kHoldSuffixLen) : name;
+}
+bool is_base_law(const std::string& name) {
   return name == "zemzev" || name == "zemzev-informed" || name == "zemzev-revealed" || name == "zemzev-probing" ||
          name == "zemzev-lean" || name == "zemzev-probing-lean";
 }
+}  // namespace
 
-ZemZevParams zemzev_law_params(const Config& config, const std::string& name) {
+bool is_zemzev_law(const std::string& name) { return is_base_law(without_hold(name)); }
+
+ZemZevParams zemzev_law_params(const Config& config, const std::string& full_name) {
+  const std::string name = without_hold(full_name);
   ZemZevParams p = zemzev_params(config, name == "zemzev-informed");
   p.revealed = name == "zemzev-revealed" || name == "zemzev-probing";
   if (name == "zemzev-probing" || name == "zemzev-probing-lean") p.probe_s = 1.0;
@@ -192,6 +222,11 @@ ZemZevParams zemzev_law_params(const Config& config, const std::string& name) {
     // 0.9 of Tmax: 1.13 x the optimum over the 200 test episodes with the probe, every one
     // landed (0.8: 1.17 x; 1.0: 1.11 x, but no margin left for a student's errors).
     p.lean_share = 0.9;
+  }
+  if (has_hold(full_name)) {
+    // 5 m: where the paper's reward field switches to the target's descent rate (spec §7).
+    p.hold_m = 5.0;
+    p.r_f_m = Vec3(0.0, 0.0, p.hold_m);
   }
   return p;
 }

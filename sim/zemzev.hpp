@@ -46,6 +46,16 @@ struct ZemZevParams {
   // axis within its cap). Shorter than the root: less time fighting gravity, a harder late
   // burn. 0: off (the root).
   double lean_share = 0.0;
+  // Terminal hold (the laws named with "-hold"): ZEM/ZEV flies to hold_m above the
+  // target at the target velocity, and below it holds the target's vertical speed
+  // (time constant hold_tau_s) while nulling the horizontal offset with the time to go
+  // z / |v_f,z| (at least hold_tgo_min_s). Why: the last metres are where an altimeter
+  // cannot tell a student its height to the metre (noise, scale error, the input's
+  // range), and a constant descent rate is a label that does not depend on the height,
+  // as in Apollo's P66 and the paper's own reward, which switches its field at 5 m.
+  double hold_m = 0.0;  // 0: off
+  double hold_tau_s = 1.0;
+  double hold_tgo_min_s = 1.0;
   double tmax_n = 6000.0;    // the engine's thrust (the failed axis's cap = factor x this)
   double cap_margin = 0.95;  // the profile keeps this share of the cap (the rest: mass, disturbances)
 };
@@ -71,6 +81,8 @@ double zemzev_lean_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_
 
 // The smallest positive root of the t_go quartic (a bracket by scanning, then bisection).
 double zemzev_time_to_go(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, const ZemZevParams& p);
+// The terminal hold's thrust acceleration (below p.hold_m).
+Vec3 zemzev_hold_acceleration(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, const ZemZevParams& p);
 // Commanded acceleration for a given t_go.
 Vec3 zemzev_acceleration(const Vec3& r_m, const Vec3& v_mps, const Vec3& g_mps2, double tgo_s, const ZemZevParams& p);
 
@@ -98,7 +110,8 @@ class ZemZevGuidance final : public Guidance {
 
 // The ZEM/ZEV laws by name: "zemzev" (blind), "zemzev-informed", "zemzev-revealed",
 // "zemzev-probing" (revealed after a 1 s vertical burn), "zemzev-lean" and
-// "zemzev-probing-lean" (the same two with the lean time to go).
+// "zemzev-probing-lean" (the same two with the lean time to go), each also with the
+// suffix "-hold" (the terminal hold from 5 m, the reward's switch height).
 bool is_zemzev_law(const std::string& name);
 ZemZevParams zemzev_params(const Config& config, bool informed = false);
 ZemZevParams zemzev_law_params(const Config& config, const std::string& name);

@@ -237,6 +237,34 @@ TEST(ZemZev, ProbingLeanLandsTheHardVerticalFailure) {
   EXPECT_TRUE(r.success) << r.pos_err_m << " m " << r.vel_err_mps << " m/s";
 }
 
+// The terminal hold: below 5 m the vertical command holds the target's descent rate
+// whatever the height, and the crossing comes at that rate.
+TEST(ZemZev, HoldDescendsTheLastMetresAtTheTargetRate) {
+  Config c;
+  const ZemZevParams p = zemzev_law_params(c, "zemzev-probing-lean-hold");
+  ASSERT_EQ(p.hold_m, 5.0);
+  const Vec3 g(0.0, 0.0, -1.62);
+  const Vec3 on_rate = zemzev_hold_acceleration(Vec3(0.4, -0.2, 3.0), Vec3(0.0, 0.0, -1.0), g, p);
+  EXPECT_DOUBLE_EQ(on_rate.z(), 1.62);  // the weight, nothing more
+  EXPECT_DOUBLE_EQ(zemzev_hold_acceleration(Vec3(0.4, -0.2, 1.0), Vec3(0.0, 0.0, -1.0), g, p).z(), 1.62);
+  EXPECT_GT(zemzev_hold_acceleration(Vec3(0.0, 0.0, 3.0), Vec3(0.0, 0.0, -2.0), g, p).z(), 1.62);  // brakes
+  EXPECT_LT(on_rate.x(), 0.0);  // and flies the offset out
+  EXPECT_GT(on_rate.y(), 0.0);
+  Environment env(c, flat_surface(c), default_sensors(c));
+  Scenario s;
+  s.r0_m = Vec3(1750.0, 100.0, 2350.0);
+  s.v0_mps = Vec3(-90.0, -5.0, -25.0);
+  ZemZevGuidance plain(zemzev_law_params(c, "zemzev-probing-lean"));
+  ZemZevGuidance hold(p);
+  const EpisodeRecord a = fly_episode(env, plain, s, 1);
+  const EpisodeRecord b = fly_episode(env, hold, s, 1);
+  ASSERT_TRUE(a.success);
+  ASSERT_TRUE(b.success);
+  EXPECT_LT(b.vel_err_mps, 0.01);
+  EXPECT_LT(b.pos_err_m, 0.05);
+  EXPECT_GT(b.fuel_kg, a.fuel_kg);  // the hold's price: seconds near the hover thrust
+}
+
 TEST(ZemZev, LawsByName) {
   EXPECT_TRUE(is_zemzev_law("zemzev-probing"));
   EXPECT_FALSE(is_zemzev_law("zemzev-typo"));
@@ -250,4 +278,13 @@ TEST(ZemZev, LawsByName) {
   EXPECT_EQ(zemzev_law_params(c, "zemzev-probing-lean").probe_s, 1.0);
   EXPECT_EQ(zemzev_law_params(c, "zemzev-lean").probe_s, 0.0);
   EXPECT_EQ(zemzev_law_params(c, "zemzev-probing").lean_share, 0.0);
+  EXPECT_TRUE(is_zemzev_law("zemzev-hold"));
+  EXPECT_TRUE(is_zemzev_law("zemzev-probing-lean-hold"));
+  EXPECT_FALSE(is_zemzev_law("zemzev-typo-hold"));
+  EXPECT_FALSE(is_zemzev_law("-hold"));
+  EXPECT_EQ(zemzev_law_params(c, "zemzev-probing-lean").hold_m, 0.0);
+  const ZemZevParams h = zemzev_law_params(c, "zemzev-probing-lean-hold");
+  EXPECT_EQ(h.r_f_m.z(), 5.0);
+  EXPECT_EQ(h.lean_share, 0.9);
+  EXPECT_EQ(h.probe_s, 1.0);
 }

@@ -171,7 +171,9 @@ void add_eval_command(CLI::App& app) {
          "flight laws), zemzev-revealed / zemzev-probing (told it, acting on it once the motion shows the cap, the "
          "second after "
          "a 1 s vertical burn that shows it: teachers, not "
-         "flight laws), trn-zemzev / trn-adaptive (ZEM/ZEV / the adaptive guidance on the terrain-relative navigation "
+         "flight laws), zemzev-lean / zemzev-probing-lean (the time to go of least propellant), any ZEM/ZEV law with "
+         "the suffix -hold (a constant 1 m/s descent from 5 m), trn-zemzev / trn-adaptive (ZEM/ZEV / the adaptive "
+         "guidance on the terrain-relative navigation "
          "estimate) or policy (shipped weights or --weights)")
       ->capture_default_str();
   cmd->add_option("--arith", o->arith, "Flight arithmetic of the policy: float or fixed")->capture_default_str();

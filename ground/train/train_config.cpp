@@ -89,10 +89,10 @@ const TomlTable<TrainConfig>& table() {
     e.choice(
         "train", "teacher",
         [](TrainConfig& c, const std::string& v, const std::string& at) {
-          if (v.empty()) throw InputError(at + ": field 'train.teacher' is empty (none, zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, zemzev-lean, zemzev-probing-lean, adaptive, adaptive-informed or a checkpoint path)");
+          if (v.empty()) throw InputError(at + ": field 'train.teacher' is empty (none, zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, zemzev-lean, zemzev-probing-lean (each ZEM/ZEV law also with the suffix -hold), adaptive, adaptive-informed or a checkpoint path)");
           c.teacher = v;
         },
-        [](const TrainConfig& c) { return c.teacher; }, "privileged teacher: none, zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, zemzev-lean, zemzev-probing-lean, adaptive, adaptive-informed or the path of a state-mode checkpoint");
+        [](const TrainConfig& c) { return c.teacher; }, "privileged teacher: none, zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, zemzev-lean, zemzev-probing-lean (each ZEM/ZEV law also with the suffix -hold), adaptive, adaptive-informed or the path of a state-mode checkpoint");
     e.choice(
         "train", "teacher_checksum",
         [](TrainConfig& c, const std::string& v, const std::string&) { c.teacher_checksum = v; },
