@@ -141,4 +141,12 @@ if(PINPOINT_BUILD_TESTS AND PINPOINT_SYSTEM_PYTHON3)
     "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/curves.py@@--run@@GRU 1=${_rd}/run1/episodes.csv@@--out@@${_ro}/bad"
     "-DEXPECT_REGEX=episodes.csv:1: column 'update' missing" -DEXPECT_EXIT=2 -DEXPECT_NO_FILE=${_ro}/bad.png
     -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
+  add_test(NAME report.terminal_descent COMMAND ${CMAKE_COMMAND} -DPROG=${PINPOINT_SYSTEM_PYTHON3}
+    "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/terminal_descent.py@@${_rd}/terminal"
+    "-DEXPECT_REGEX=all \\(2\\): below the height 3.0 s median / 3.0 s mean, 4.00 kg / 4.00 kg; vz at the crossing -0.60 m/s median / -0.60 m/s mean.*vertical failure \\(1\\): below the height 4.0 s"
+    -DEXPECT_EXIT=0 -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
+  add_test(NAME report.terminal_descent_no_trajectories COMMAND ${CMAKE_COMMAND} -DPROG=${PINPOINT_SYSTEM_PYTHON3}
+    "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/terminal_descent.py@@${_rd}/run1"
+    "-DEXPECT_REGEX=run1/trajectories/episode_0.csv is missing: run pinpoint eval with --trajectories"
+    -DEXPECT_EXIT=1 -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
 endif()
