@@ -73,6 +73,35 @@ TEST(Export, FlightReproducesTrainerActions) {
   EXPECT_NE(text.find("kl_target"), std::string::npos);
 }
 
+// train.altitude_norm_range_m: the blob carries the fixed altitude normalisation, and the
+// flight module reproduces the trainer with it (the trainer reads the same frozen values).
+TEST(Export, FixedAltitudeNormalisationReachesTheBlobAndFliesAsTrained) {
+  const Config world = test::tiny_world(4.0);
+  TrainConfig tc = test::tiny_train(Mode::kImage);
+  tc.episodes_per_update = 2;
+  {
+    const Agent running(tc, 1);
+    EXPECT_NE(agent_blob(running)->norm.altitude_scale, 1.0f / 200.0f);
+  }
+  tc.altitude_norm_range_m = 200.0;
+  tc.altitude_norm_offset_m = 1000.0;
+  const Agent fixed(tc, 1);
+  EXPECT_EQ(agent_blob(fixed)->norm.altitude_offset, 1000.0f);
+  EXPECT_EQ(agent_blob(fixed)->norm.altitude_scale, 1.0f / 200.0f);
+  const EnvironmentFactory factory = training_environment_factory(world, Mode::kImage);
+  const auto dir = (std::filesystem::temp_directory_path() / "pinpoint_test_train_export_alt").string();
+  std::filesystem::remove_all(dir);
+  Trainer t(world, tc, 3, dir, factory);
+  t.run(Budget{1, -1.0});
+  const Checkpoint ck = read_checkpoint(t.checkpoint_path());
+  const ExportResult r = export_checkpoint(
+      ck, t.checkpoint_path(), [&](const Config&) { return factory; }, 2, "test export");
+  ASSERT_GT(r.float_errors.steps, 20);
+  EXPECT_EQ(r.f32->norm.altitude_scale, 1.0f / 200.0f);
+  EXPECT_LE(r.float_errors.max_error, 1e-5);
+  EXPECT_LT(r.fixed_errors.max_error, 1e-3);
+}
+
 TEST(Export, RejectsStateModeCheckpoints) {
   const Config world = test::tiny_world(1.0);
   const auto dir = (std::filesystem::temp_directory_path() / "pinpoint_test_train_export_state").string();

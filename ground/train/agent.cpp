@@ -22,6 +22,8 @@ Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
       has_aux_(tc.aux_coef > 0.0),
       frame_norm_(static_cast<std::uint32_t>(tc.frame_norm == "standardise" ? pinpoint::flight::FrameNorm::kStandardise
                                                                             : pinpoint::flight::FrameNorm::kNone)),
+      altitude_norm_range_m_(tc.altitude_norm_range_m),
+      altitude_norm_offset_m_(tc.altitude_norm_offset_m),
       seed_(seed),
       ppo_config_(tc.ppo) {
   ppo_config_.threads = tc.threads;
@@ -92,6 +94,10 @@ FrozenNormalisation Agent::frozen() const {
   f.image.image_scale = static_cast<float>(image_stats.scale(0));
   f.image.altitude_offset = static_cast<float>(vec_stats.mean(0));
   f.image.altitude_scale = static_cast<float>(vec_stats.scale(0));
+  if (altitude_norm_range_m_ > 0.0) {
+    f.image.altitude_offset = static_cast<float>(altitude_norm_offset_m_);
+    f.image.altitude_scale = static_cast<float>(1.0 / altitude_norm_range_m_);
+  }
   f.image.vz_offset = static_cast<float>(vec_stats.mean(1));
   f.image.vz_scale = static_cast<float>(vec_stats.scale(1));
   f.image.frame_norm = frame_norm_;

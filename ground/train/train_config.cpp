@@ -123,6 +123,8 @@ const TomlTable<TrainConfig>& table() {
           c.frame_norm = v;
         },
         [](const TrainConfig& c) { return c.frame_norm; }, "image mode: per-frame normalisation in the flight module: none or standardise");
+    real("altitude_norm_range_m", [](TrainConfig& c) -> double& { return c.altitude_norm_range_m; }, 0, 1e5, "image mode: altitude input u = (alt - altitude_norm_offset_m) / this (0: the running mean and deviation)");
+    real("altitude_norm_offset_m", [](TrainConfig& c) -> double& { return c.altitude_norm_offset_m; }, -1e5, 1e5, "image mode: the altitude input's offset when altitude_norm_range_m > 0");
     // clang-format on
     return e;
   }();

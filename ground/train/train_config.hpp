@@ -99,6 +99,13 @@ struct TrainConfig {
   // Image mode: the flight module's per-frame normalisation of the camera frame
   // (flight::FrameNorm, exported with the weights): "none" or "standardise".
   std::string frame_norm = "none";
+  // Image mode: the altitude input's normalisation, exported with the weights. 0: the
+  // running mean and deviation of the training altitudes (about 2 000 m and 800 m, so a
+  // metre is a thousandth of the input). Else u = (alt - altitude_norm_offset_m) /
+  // altitude_norm_range_m: about the target's height above the ground, on a range that
+  // resolves its last metres (the fixed-point input holds up to 16).
+  double altitude_norm_range_m = 0.0;
+  double altitude_norm_offset_m = 0.0;
   ppo::PpoConfig ppo{};
 
   bool privileged_critic() const { return critic == "privileged"; }
