@@ -19,6 +19,27 @@
 using namespace pinpoint;
 using namespace pinpoint::train;
 
+namespace {
+// One update of the tiny run in folder `name` under the temporary directory, and the export
+// of its checkpoint (the recorded sequences flown through the training environment).
+struct TrainedExport {
+  std::string dir;
+  Checkpoint ck;
+  ExportResult r;
+};
+TrainedExport train_and_export(const Config& world, const TrainConfig& tc, const EnvironmentFactory& factory,
+                               const char* name) {
+  const auto dir = (std::filesystem::temp_directory_path() / name).string();
+  std::filesystem::remove_all(dir);
+  Trainer t(world, tc, 3, dir, factory);
+  t.run(Budget{1, -1.0});
+  Checkpoint ck = read_checkpoint(t.checkpoint_path());
+  ExportResult r = export_checkpoint(
+      ck, t.checkpoint_path(), [&](const Config&) { return factory; }, 2, "test export");
+  return {dir, std::move(ck), std::move(r)};
+}
+}  // namespace
+
 TEST(Export, FlightReproducesTrainerActions) {
   const Config world = test::tiny_world(4.0);
   TrainConfig tc = test::tiny_train(Mode::kImage);
@@ -29,13 +50,10 @@ TEST(Export, FlightReproducesTrainerActions) {
   tc.context_inputs = true;
   tc.accel_residual_input = true;
   const EnvironmentFactory factory = training_environment_factory(world, Mode::kImage);
-  const auto dir = (std::filesystem::temp_directory_path() / "pinpoint_test_train_export").string();
-  std::filesystem::remove_all(dir);
-  Trainer t(world, tc, 3, dir, factory);
-  t.run(Budget{1, -1.0});
-  const Checkpoint ck = read_checkpoint(t.checkpoint_path());
-  const ExportResult r = export_checkpoint(
-      ck, t.checkpoint_path(), [&](const Config&) { return factory; }, 2, "test export");
+  const TrainedExport te = train_and_export(world, tc, factory, "pinpoint_test_train_export");
+  const std::string& dir = te.dir;
+  const Checkpoint& ck = te.ck;
+  const ExportResult& r = te.r;
   ASSERT_GT(r.float_errors.steps, 20);
   std::printf("float max action error %.3g, float->fixed %.3g over %ld steps\n", r.float_errors.max_error,
               r.fixed_errors.max_error, r.float_errors.steps);
@@ -89,13 +107,7 @@ TEST(Export, FixedAltitudeNormalisationReachesTheBlobAndFliesAsTrained) {
   EXPECT_EQ(agent_blob(fixed)->norm.altitude_offset, 1000.0f);
   EXPECT_EQ(agent_blob(fixed)->norm.altitude_scale, 1.0f / 200.0f);
   const EnvironmentFactory factory = training_environment_factory(world, Mode::kImage);
-  const auto dir = (std::filesystem::temp_directory_path() / "pinpoint_test_train_export_alt").string();
-  std::filesystem::remove_all(dir);
-  Trainer t(world, tc, 3, dir, factory);
-  t.run(Budget{1, -1.0});
-  const Checkpoint ck = read_checkpoint(t.checkpoint_path());
-  const ExportResult r = export_checkpoint(
-      ck, t.checkpoint_path(), [&](const Config&) { return factory; }, 2, "test export");
+  const ExportResult r = train_and_export(world, tc, factory, "pinpoint_test_train_export_alt").r;
   ASSERT_GT(r.float_errors.steps, 20);
   EXPECT_EQ(r.f32->norm.altitude_scale, 1.0f / 200.0f);
   EXPECT_LE(r.float_errors.max_error, 1e-5);
