@@ -50,7 +50,7 @@ class Rng {
 inline std::unique_ptr<fl::WeightBlobF32> random_blob(std::uint64_t seed, double gain = 1.0) {
   auto b = std::make_unique<fl::WeightBlobF32>();
   Rng rng(seed);
-  b->norm = fl::Normalisation{0.5f, 4.0f, 2000.0f, 0.001f, -25.0f, 0.05f, 0u};
+  b->norm = fl::Normalisation{0.5f, 4.0f, 2000.0f, 0.001f, -25.0f, 0.05f, 0u, 1000.0f, 0.01f};
   auto fill = [&rng, gain](auto& layer, int fan_in) {
     const double bound = gain / std::sqrt(static_cast<double>(fan_in));
     for (int i = 0; i < layer.kWeights; ++i) {
@@ -206,6 +206,7 @@ inline std::array<double, 3> policy(const fl::WeightBlobF32& w, const float* pix
   for (float c : ctx.prev_command) v.push_back(c);
   for (float c : ctx.sun_dir) v.push_back(c);
   v.push_back(ctx.accel_residual);
+  v.push_back(std::tanh((double{alt} - w.norm.terminal_offset) * w.norm.terminal_scale));
   const std::vector<double> vf = tanh_all(linear(w.vec, v, fl::kVectorInputs, fl::kVectorFeatures));
   a.insert(a.end(), vf.begin(), vf.end());
   gru(w.gru_ih, w.gru_hh, a, h);
@@ -327,6 +328,8 @@ inline std::array<std::int32_t, 3> policy(const fl::WeightBlobQ15& w, const floa
   for (float c : ctx.prev_command) v.push_back(fx::quantise_input(c));
   for (float c : ctx.sun_dir) v.push_back(fx::quantise_input(c));
   v.push_back(fx::quantise_input(ctx.accel_residual));
+  // The terminal altitude through the flight module's own tanh, as the ICD specifies it.
+  v.push_back(fx::quantise_input(fl::tanh_f32((alt - w.norm.terminal_offset) * w.norm.terminal_scale)));
   const std::vector<std::int16_t> vf =
       tanh_all(linear(w.vec, fx::kInputFrac, v, fl::kVectorInputs, fl::kVectorFeatures));
   a.insert(a.end(), vf.begin(), vf.end());

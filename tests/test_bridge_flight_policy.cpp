@@ -91,10 +91,10 @@ TEST(FlightBridge, BadWeightBlobsAreClearErrors) {
             }).find("w.blob: weights rejected by the flight module's init(): content hash"),
             std::string::npos);
   std::string version = good;
-  version[0] = 7;
-  EXPECT_NE(error_of([&] {
-              parse_weight_blob(version, "w.blob");
-            }).find("format version (7, expected " + std::to_string(flight::kWeightFormatVersion) + ")"),
+  version[0] = static_cast<char>(flight::kWeightFormatVersion + 1);
+  EXPECT_NE(error_of([&] { parse_weight_blob(version, "w.blob"); })
+                .find("format version (" + std::to_string(flight::kWeightFormatVersion + 1) + ", expected " +
+                      std::to_string(flight::kWeightFormatVersion) + ")"),
             std::string::npos);
   EXPECT_NE(error_of([] { read_weight_blob("/nonexistent/w.blob"); }).find("/nonexistent/w.blob: cannot open"),
             std::string::npos);

@@ -72,19 +72,19 @@ TEST(FlightIcd, PolicyAccuraciesAreTheStatedOnes) {
 TEST(FlightIcd, BlobLayoutIsTheStatedOne) {
   EXPECT_EQ(sizeof(fl::ShapeSignature), 48u);
   EXPECT_EQ(offsetof(fl::WeightBlobF32, norm), 56u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, estimate), 84u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, conv1), 88u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 132068u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, est1), 209896u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, est2), 219376u);
-  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 220176u);
-  EXPECT_EQ(sizeof(fl::WeightBlobF32), 220184u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66620u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98596u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105916u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, est2), 110924u);
-  EXPECT_EQ(offsetof(fl::WeightBlobQ15, content_hash), 111344u);
-  EXPECT_EQ(sizeof(fl::WeightBlobQ15), 111352u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, estimate), 92u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, conv1), 96u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, gru_hh), 132140u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, est1), 209968u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, est2), 219448u);
+  EXPECT_EQ(offsetof(fl::WeightBlobF32, content_hash), 220248u);
+  EXPECT_EQ(sizeof(fl::WeightBlobF32), 220256u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh), 66660u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, gru_hh) + offsetof(decltype(fl::WeightBlobQ15::gru_hh), bias), 98636u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, fc3), 105956u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, est2), 110964u);
+  EXPECT_EQ(offsetof(fl::WeightBlobQ15, content_hash), 111384u);
+  EXPECT_EQ(sizeof(fl::WeightBlobQ15), 111392u);
 }
 
 TEST(FlightIcd, InitStatusTextsAreConstexpr) {

@@ -298,6 +298,36 @@ TEST(FrameNorm, FloatMatchesDoubleReferenceAndFixedIsBitExact) {
   EXPECT_LE(worst, 1.0e-5);
 }
 
+// The terminal altitude (weight format 7): tanh of the altitude about the target's height,
+// fine there and bounded above it; scale 0 turns it off; the first altitude input is
+// untouched by it.
+TEST(PolicyInputs, TerminalAltitudeIsTanhAboutTheTargetHeight) {
+  fl::Normalisation n{};
+  n.image_scale = 1.0f;
+  n.altitude_offset = 2000.0f;
+  n.altitude_scale = 1.0f / 800.0f;
+  n.vz_scale = 1.0f;
+  n.terminal_offset = 1000.0f;
+  n.terminal_scale = 1.0f / 50.0f;
+  const fl::PolicyContext ctx{};
+  float pixels[fl::kImagePixels] = {};
+  float image_u[fl::kImagePixels];
+  float u[fl::kVectorInputs];
+  const auto terminal = [&](float alt) {
+    fl::normalise_inputs(n, pixels, alt, -1.0f, ctx, image_u, u);
+    return u[fl::kTerminalInput];
+  };
+  EXPECT_EQ(terminal(1000.0f), 0.0f);
+  for (const float alt : {995.0f, 1001.0f, 1005.0f, 1020.0f, 1050.0f, 1100.0f}) {
+    EXPECT_NEAR(terminal(alt), std::tanh((alt - 1000.0) / 50.0), 2e-6) << alt;
+  }
+  EXPECT_NEAR(terminal(1001.0f) - terminal(1000.0f), 0.02, 1e-5);  // 15 x the first input's 1/800
+  EXPECT_EQ(terminal(3500.0f), 1.0f);
+  EXPECT_FLOAT_EQ(u[0], (3500.0f - 2000.0f) / 800.0f);
+  n.terminal_scale = 0.0f;
+  for (const float alt : {0.0f, 1000.0f, 3500.0f}) EXPECT_EQ(terminal(alt), 0.0f) << alt;
+}
+
 TEST(FrameNorm, BlobWithUnknownFrameNormIsRefused) {
   auto w = standardising_blob(33);
   w->norm.frame_norm = 7;

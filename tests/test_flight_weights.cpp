@@ -176,7 +176,8 @@ TEST(FlightShape, EveryFieldOfTheSignatureCounts) {
 }
 
 // Each normalisation value alone not finite, below and above its window, in both
-// arithmetics; then an unknown frame normalisation.
+// arithmetics; then an unknown frame normalisation; a terminal scale of 0 (the input off)
+// is valid.
 template <class Blob>
 void expect_every_norm_value_checked(const Blob& good) {
   struct Field {
@@ -185,7 +186,8 @@ void expect_every_norm_value_checked(const Blob& good) {
   };
   const Field fields[] = {{&fl::Normalisation::image_offset, false},    {&fl::Normalisation::image_scale, true},
                           {&fl::Normalisation::altitude_offset, false}, {&fl::Normalisation::altitude_scale, true},
-                          {&fl::Normalisation::vz_offset, false},       {&fl::Normalisation::vz_scale, true}};
+                          {&fl::Normalisation::vz_offset, false},       {&fl::Normalisation::vz_scale, true},
+                          {&fl::Normalisation::terminal_offset, false}, {&fl::Normalisation::terminal_scale, true}};
   ASSERT_EQ(fl::validate_blob(good), fl::InitStatus::kOk);
   auto b = std::make_unique<Blob>(good);
   for (const Field& f : fields) {
@@ -198,6 +200,10 @@ void expect_every_norm_value_checked(const Blob& good) {
   b->norm = good.norm;
   b->norm.frame_norm = 7u;
   EXPECT_EQ(fl::validate_blob(*b), fl::InitStatus::kBlobNormalisation);
+  b->norm = good.norm;
+  b->norm.terminal_scale = 0.0f;
+  b->content_hash = fl::blob_hash(*b);
+  EXPECT_EQ(fl::validate_blob(*b), fl::InitStatus::kOk);
 }
 
 TEST(FlightWeights, EveryNormalisationValueIsChecked) {

@@ -129,7 +129,7 @@ TEST(NnPolicy, FlightBlobRoundTripAndValidates) {
   PolicyNet<float> net(true, true);
   random_policy(net, 7);
   static fl::WeightBlobF32 blob;
-  const fl::Normalisation norm{0.4f, 4.0f, 2500.0f, 1.0f / 800.0f, -20.0f, 0.1f, 0u};
+  const fl::Normalisation norm{0.4f, 4.0f, 2500.0f, 1.0f / 800.0f, -20.0f, 0.1f, 0u, 0.0f, 0.0f};
   to_flight_blob(net, norm, blob);
   EXPECT_EQ(fl::validate_blob(blob), fl::InitStatus::kOk);
   EXPECT_EQ(blob.conv2.weight[((3 * 4 + 2) * 3 + 1) * 3 + 0], net.conv2.W(3, (2 * 3 + 1) * 3 + 0));
@@ -167,7 +167,7 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightPolicyStep) {
   PolicyNet<float> net(true, true);
   random_policy(net, 8);
   static fl::WeightBlobF32 blob;
-  const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f, 0u};
+  const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f, 0u, 0.0f, 0.0f};
   to_flight_blob(net, norm, blob);
   ASSERT_EQ(fl::validate_blob(blob), fl::InitStatus::kOk);
 
@@ -222,7 +222,7 @@ TEST(NnPolicy, FlightAgreementTestDetectsALayoutError) {
   PolicyNet<float> net;
   random_policy(net, 10);
   static fl::WeightBlobF32 blob;
-  const fl::Normalisation norm{0.5f, 3.0f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f, 0u};
+  const fl::Normalisation norm{0.5f, 3.0f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f, 0u, 0.0f, 0.0f};
   to_flight_blob(net, norm, blob);
   std::swap(blob.conv1.weight[1], blob.conv1.weight[3]);
   std::vector<float> px(fl::kImagePixels);
@@ -252,7 +252,7 @@ TEST(NnPolicy, DeterministicForwardAgreesWithFlightExecutiveStep) {
   PolicyNet<float> net(true, true, true);
   random_policy(net, 12);
   static fl::WeightBlobF32 blob;
-  const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f, 0u};
+  const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f, 0u, 0.0f, 0.0f};
   to_flight_blob(net, norm, blob);
   static fl::GuidanceF32 g;
   const fl::FlightConfig config{};
@@ -309,7 +309,7 @@ TEST(NnPolicy, NetworkWithoutContextFliesTheSameWhateverTheContext) {
   random_policy(net, 21);
   static fl::WeightBlobF32 blob;
   static fl::WeightBlobQ15 q;
-  const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f, 0u};
+  const fl::Normalisation norm{0.45f, 3.5f, 2400.0f, 1.0f / 700.0f, -25.0f, 0.08f, 0u, 0.0f, 0.0f};
   to_flight_blob(net, norm, blob);
   fl::quantise_blob(blob, q);
   static fl::PolicyState<fl::ArithF32> s0, s1;

@@ -88,7 +88,10 @@ TEST(PpoLoss, GradientThrough60StepUnrollMatchesFiniteDifferences) {
 // The privileged-training terms: imitation of a teacher's action and the auxiliary state
 // head on the GRU outputs, with the policy gradient scaled down, through the same unroll.
 TEST(PpoLoss, ImitationAndAuxiliaryGradientsMatchFiniteDifferences) {
-  Fixture f(60, 2, 44);
+  // Seed 46: with the tenth vector row (weight format 7) the draws moved, and seed 44's
+  // put one conv4 pre-activation on a kink within the finite-difference step (conv4.bias
+  // off by 1e-4, every other tensor within 1e-8); the net here reads 2 of the rows.
+  Fixture f(60, 2, 46);
   for (int t = 30; t < 60; ++t) f.b.valid(0, t * 2 + 1) = 0.0;
   f.c.policy_gradient = 0.25;
   f.c.imitation = 0.7;

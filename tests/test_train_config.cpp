@@ -139,7 +139,8 @@ TEST(TrainConfig, RecordedRunTrainTomlIsWrittenBackByteForByte) {
   expected.insert(expected.find(before), "aux_failure = false\nhard_failure_share = 0.0\n");
   // Keys added since the run was recorded, at their defaults.
   expected.insert(expected.find(before) + before.size(),
-                  "frame_norm = \"none\"\naltitude_norm_range_m = 0.0\naltitude_norm_offset_m = 0.0\n");
+                  "frame_norm = \"none\"\naltitude_norm_range_m = 0.0\naltitude_norm_offset_m = 0.0\n"
+                  "terminal_altitude_range_m = 0.0\nterminal_altitude_offset_m = 1000.0\n");
   const std::string recurrent = "recurrent = true\n";
   ASSERT_NE(expected.find(recurrent), std::string::npos);
   expected.insert(expected.find(recurrent) + recurrent.size(),

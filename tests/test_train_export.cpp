@@ -38,17 +38,33 @@ TrainedExport train_and_export(const Config& world, const TrainConfig& tc, const
       ck, t.checkpoint_path(), [&](const Config&) { return factory; }, 2, "test export");
   return {dir, std::move(ck), std::move(r)};
 }
+// The export of `tc`'s tiny run, which the flight module flies as trained: float to 1e-5,
+// fixed to 1e-3 of the unit action (the bounds of FlightReproducesTrainerActions).
+ExportResult export_flown_as_trained(const Config& world, const TrainConfig& tc, const char* name) {
+  const EnvironmentFactory factory = training_environment_factory(world, Mode::kImage);
+  ExportResult r = train_and_export(world, tc, factory, name).r;
+  EXPECT_GT(r.float_errors.steps, 20);
+  EXPECT_LE(r.float_errors.max_error, 1e-5);
+  EXPECT_LT(r.fixed_errors.max_error, 1e-3);
+  return r;
+}
+// The tiny image run with the whole context (the previous command, the sun, the
+// acceleration residual).
+TrainConfig context_train() {
+  TrainConfig tc = test::tiny_train(Mode::kImage);
+  tc.episodes_per_update = 2;
+  tc.context_inputs = true;
+  tc.accel_residual_input = true;
+  return tc;
+}
 }  // namespace
 
 TEST(Export, FlightReproducesTrainerActions) {
   const Config world = test::tiny_world(4.0);
-  TrainConfig tc = test::tiny_train(Mode::kImage);
-  tc.episodes_per_update = 2;
   // The whole context, so that the executive's own context (its previous output, the
   // sun, the acceleration residual it computes from the altimeter) is compared with the
   // trainer's (ContextMemory) through live weights.
-  tc.context_inputs = true;
-  tc.accel_residual_input = true;
+  const TrainConfig tc = context_train();
   const EnvironmentFactory factory = training_environment_factory(world, Mode::kImage);
   const TrainedExport te = train_and_export(world, tc, factory, "pinpoint_test_train_export");
   const std::string& dir = te.dir;
@@ -106,12 +122,35 @@ TEST(Export, FixedAltitudeNormalisationReachesTheBlobAndFliesAsTrained) {
   const Agent fixed(tc, 1);
   EXPECT_EQ(agent_blob(fixed)->norm.altitude_offset, 1000.0f);
   EXPECT_EQ(agent_blob(fixed)->norm.altitude_scale, 1.0f / 200.0f);
-  const EnvironmentFactory factory = training_environment_factory(world, Mode::kImage);
-  const ExportResult r = train_and_export(world, tc, factory, "pinpoint_test_train_export_alt").r;
-  ASSERT_GT(r.float_errors.steps, 20);
+  const ExportResult r = export_flown_as_trained(world, tc, "pinpoint_test_train_export_alt");
   EXPECT_EQ(r.f32->norm.altitude_scale, 1.0f / 200.0f);
-  EXPECT_LE(r.float_errors.max_error, 1e-5);
-  EXPECT_LT(r.fixed_errors.max_error, 1e-3);
+}
+
+// train.terminal_altitude_range_m: the network reads a tenth vector input, the blob carries
+// its centre and scale, the flight module reproduces the trainer with it, and its column is
+// the network's, not the export's zero padding (the tiny world flies 3 200-3 500 m up, so
+// the centre is put there).
+TEST(Export, TerminalAltitudeInputReachesTheBlobAndFliesAsTrained) {
+  const Config world = test::tiny_world(4.0);
+  TrainConfig tc = context_train();
+  {
+    const Agent without(tc, 1);
+    EXPECT_EQ(without.image_policy.vec.in(), pinpoint::flight::kTerminalInput);
+    EXPECT_EQ(agent_blob(without)->norm.terminal_scale, 0.0f);
+  }
+  tc.terminal_altitude_range_m = 100.0;
+  tc.terminal_altitude_offset_m = 3350.0;
+  const Agent with(tc, 1);
+  EXPECT_EQ(with.image_policy.vec.in(), pinpoint::flight::kVectorInputs);
+  EXPECT_EQ(agent_blob(with)->norm.terminal_offset, 3350.0f);
+  EXPECT_EQ(agent_blob(with)->norm.terminal_scale, 1.0f / 100.0f);
+  const ExportResult r = export_flown_as_trained(world, tc, "pinpoint_test_train_export_terminal");
+  EXPECT_EQ(r.f32->norm.terminal_scale, 1.0f / 100.0f);
+  double column = 0.0;
+  for (int o = 0; o < pinpoint::flight::kVectorFeatures; ++o) {
+    column += std::abs(r.f32->vec.weight[o * pinpoint::flight::kVectorInputs + pinpoint::flight::kTerminalInput]);
+  }
+  EXPECT_GT(column, 0.1);
 }
 
 TEST(Export, RejectsStateModeCheckpoints) {

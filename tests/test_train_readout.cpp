@@ -89,7 +89,7 @@ TEST(Readout, ParametersRoundTripAndAWrongSizeIsNamed) {
 TEST(Readout, TheFlightEstimateIsTheGroundReadout) {
   nn::Mlp<float> m = random_readout(31, 0.5);
   auto blob = std::make_unique<fl::WeightBlobF32>();
-  blob->norm = fl::Normalisation{0.5f, 4.0f, 2000.0f, 0.001f, -25.0f, 0.05f, 0u};
+  blob->norm = fl::Normalisation{0.5f, 4.0f, 2000.0f, 0.001f, -25.0f, 0.05f, 0u, 0.0f, 0.0f};
   nn::put_readout(m, *blob);
   EXPECT_EQ(blob->estimate, 1u);
   EXPECT_EQ(fl::validate_blob(*blob), fl::InitStatus::kOk);

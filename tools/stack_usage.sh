@@ -5,9 +5,9 @@
 #
 # Why: the stack is scratch memory of the guidance call. Spec §11.1 caps state + scratch
 # of one guidance instance with its monitor and map matcher at 64 KiB; the largest
-# instance (FlightGuidance<ArithF32>, `flight_hash sizes`: ram_bytes_f32 = 34984 B)
-# leaves 65536 - 34984 = 30552 B, which is the stack budget: every single frame
-# (-Werror=stack-usage=30552, the build fails) and the deepest chain of every entry point
+# instance (FlightGuidance<ArithF32>, `flight_hash sizes`: ram_bytes_f32 = 34992 B)
+# leaves 65536 - 34992 = 30544 B, which is the stack budget: every single frame
+# (-Werror=stack-usage=30544, the build fails) and the deepest chain of every entry point
 # (tools/stack_usage.py) must fit it.
 #
 # Builds flight only, with the options of the cross sub-builds of flight/CMakeLists.txt
@@ -20,7 +20,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=${1:-build}
 ram_budget=65536
-largest_instance=34984   # ram_bytes_f32 of `flight_hash sizes` (checked below)
+largest_instance=34992   # ram_bytes_f32 of `flight_hash sizes` (checked below)
 budget=$((ram_budget - largest_instance))
 flags="-fstack-usage -fcallgraph-info=su -Werror=stack-usage=$budget"
 csv=$root/stack-usage.csv

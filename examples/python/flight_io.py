@@ -15,13 +15,14 @@ def standardise(frame):
 
 
 def vector_input(altimeter, prev_thrust_n, sun_dir, tmax_n, accel_residual=0.0):
-    """flight::policy_step's vector (9, float32): altitude [m], vertical velocity [m/s],
+    """flight::policy_step's vector (10, float32): altitude [m], vertical velocity [m/s],
     the previous command / Tmax (3), the sun direction (3), the acceleration residual
-    (AccelResidual.step)."""
+    (AccelResidual.step), the altitude again [m] (the terminal altitude, which the
+    network takes through tanh about the target's height: onnx_policy.FlightNet)."""
+    alt = np.asarray(altimeter, dtype=np.float32)
     prev = np.asarray(prev_thrust_n, dtype=np.float32) / np.float32(tmax_n)
-    return np.concatenate([np.asarray(altimeter, dtype=np.float32), prev,
-                           np.asarray(sun_dir, dtype=np.float32),
-                           np.asarray([accel_residual], dtype=np.float32)]).astype(np.float32)
+    return np.concatenate([alt, prev, np.asarray(sun_dir, dtype=np.float32),
+                           np.asarray([accel_residual], dtype=np.float32), alt[:1]]).astype(np.float32)
 
 
 class AccelResidual:

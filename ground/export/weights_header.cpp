@@ -47,10 +47,11 @@ void write_blob(std::ostringstream& os, const Blob& b, const char* type, const c
   os << "  /* arithmetic */ " << b.arithmetic << "u,\n";
   os << "  /* shape */ kShape,\n";
   const flight::Normalisation& n = b.norm;
-  os << "  /* norm: image offset, scale; altitude offset, scale; vz offset, scale; frame_norm */ {"
+  os << "  /* norm: image offset, scale; altitude offset, scale; vz offset, scale; frame_norm; terminal offset, "
+        "scale */ {"
      << hex_float(n.image_offset) << ", " << hex_float(n.image_scale) << ", " << hex_float(n.altitude_offset) << ", "
      << hex_float(n.altitude_scale) << ", " << hex_float(n.vz_offset) << ", " << hex_float(n.vz_scale) << ", "
-     << n.frame_norm << "u},\n";
+     << n.frame_norm << "u, " << hex_float(n.terminal_offset) << ", " << hex_float(n.terminal_scale) << "},\n";
   os << "  /* estimate (1: est1, est2 hold a fitted state read-out) */ " << b.estimate << "u,\n";
   flight::for_each_layer(b, [&os](const char* name, const auto& layer, int) {
     os << "  /* " << name << " */ {\n    /* weight */ ";
@@ -67,7 +68,8 @@ void write_blob(std::ostringstream& os, const Blob& b, const char* type, const c
 std::unique_ptr<flight::WeightBlobF32> random_weights(std::uint64_t seed) {
   auto b = std::make_unique<flight::WeightBlobF32>();
   Rng rng(seed);
-  b->norm = flight::Normalisation{0.5f, 4.0f, 2000.0f, 0.001f, -25.0f, 0.05f, 0u};
+  // The terminal altitude on (about 1 000 m, 50 m), so that the module's tests take its path.
+  b->norm = flight::Normalisation{0.5f, 4.0f, 2000.0f, 0.001f, -25.0f, 0.05f, 0u, 1000.0f, 0.02f};
   fill_uniform(rng, b->conv1, flight::Conv1::kFanIn);
   fill_uniform(rng, b->conv2, flight::Conv2::kFanIn);
   fill_uniform(rng, b->conv3, flight::Conv3::kFanIn);

@@ -3,10 +3,11 @@
 // flight module's policy_step (flight/policy.hpp) on normalised inputs:
 //   image u (kImagePixels x TB, row-major pixels, u = (p - offset) * scale),
 //   vector u (kVectorInputs x TB: altitude, vertical velocity, normalised, then the
-//   context of flight::PolicyContext), of which the vector branch reads the first 2
-//   (no context: the networks before weight format 4), 8 (the previous command and the
-//   sun: formats 4 and 5) or all 9 (and the acceleration residual: format 6),
-//   conv1..conv4 (tanh) -> x[0..127] (CHW flat), vec fc 2|8|9 -> 16 tanh -> x[128..143],
+//   context of flight::PolicyContext, then the terminal altitude), of which the vector
+//   branch reads the first 2 (no context: the networks before weight format 4), 8 (the
+//   previous command and the sun: formats 4 and 5), 9 (and the acceleration residual:
+//   format 6) or all 10 (and the terminal altitude: format 7),
+//   conv1..conv4 (tanh) -> x[0..127] (CHW flat), vec fc 2|8|9|10 -> 16 tanh -> x[128..143],
 //   GRU 144 -> 73, fc1 30 tanh, fc2 30 tanh, fc3 3 linear = the action mean.
 // Layer dimensions come from the flight module's shapes.hpp.
 //
@@ -48,24 +49,30 @@ struct PolicyNet {
 
   PolicyNet() = default;
   // The vector branch's width: the altimeter's 2, then the context's first 6 (the
-  // previous command and the sun), then its acceleration residual.
+  // previous command and the sun), then its acceleration residual, then the terminal
+  // altitude. Each flag needs the one before (the inputs are a prefix).
   static constexpr int kWithoutResidual = fl::kAltimeterInputs + 6;
-  static constexpr int vector_width(bool context, bool residual) {
-    return !context ? fl::kAltimeterInputs : (residual ? fl::kVectorInputs : kWithoutResidual);
+  static constexpr int kWithoutTerminal = fl::kTerminalInput;
+  static constexpr int vector_width(bool context, bool residual, bool terminal) {
+    if (!context) return fl::kAltimeterInputs;
+    if (!residual) return kWithoutResidual;
+    return terminal ? fl::kVectorInputs : kWithoutTerminal;
   }
   static constexpr bool valid_vector_width(long w) {
-    return w == fl::kAltimeterInputs || w == kWithoutResidual || w == fl::kVectorInputs;
+    return w == fl::kAltimeterInputs || w == kWithoutResidual || w == kWithoutTerminal || w == fl::kVectorInputs;
   }
-  explicit PolicyNet(bool is_recurrent, bool context = false, bool residual = false)
-      : vec(vector_width(context, residual), fl::kVectorFeatures, Activation::kTanh, "vec"),
+  explicit PolicyNet(bool is_recurrent, bool context = false, bool residual = false, bool terminal = false)
+      : vec(vector_width(context, residual, terminal), fl::kVectorFeatures, Activation::kTanh, "vec"),
         ff(is_recurrent ? 1 : kGruIn, is_recurrent ? 1 : kHidden, Activation::kTanh, "ff"),
         recurrent(is_recurrent) {}
   // From the vector branch's width (one of valid_vector_width's).
   static PolicyNet with_vector_width(bool is_recurrent, int vector_inputs) {
-    return PolicyNet(is_recurrent, vector_inputs > fl::kAltimeterInputs, vector_inputs == fl::kVectorInputs);
+    return PolicyNet(is_recurrent, vector_inputs > fl::kAltimeterInputs, vector_inputs >= kWithoutTerminal,
+                     vector_inputs == fl::kVectorInputs);
   }
   bool context() const { return vec.in() > fl::kAltimeterInputs; }
-  bool residual() const { return vec.in() == fl::kVectorInputs; }
+  bool residual() const { return vec.in() >= kWithoutTerminal; }
+  bool terminal() const { return vec.in() == fl::kVectorInputs; }
 
   // Forward record and work buffers. The CNN runs on blocked copies (conv.hpp): the
   // image, conv1..4 outputs and their gradients, samples innermost.

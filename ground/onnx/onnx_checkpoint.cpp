@@ -94,13 +94,20 @@ train::TrainConfig import_train_config(const Model& m, const PolicyWeights& w, c
     tc = train::parse_train_config(*t, source + " (metadata pinpoint.train_toml)");
   tc.context_inputs = meta(m, "train_toml") ? tc.context_inputs : w.net.context();
   tc.accel_residual_input = meta(m, "train_toml") ? tc.accel_residual_input : w.net.residual();
+  if (!meta(m, "train_toml")) {
+    // Without the run's table, the terminal input's range and centre are the graph's.
+    tc.terminal_altitude_range_m = w.net.terminal() && w.norm.terminal_scale > 0.0f ? 1.0 / w.norm.terminal_scale : 0.0;
+    tc.terminal_altitude_offset_m = w.net.terminal() ? w.norm.terminal_offset : tc.terminal_altitude_offset_m;
+  }
   if (tc.mode != train::Mode::kImage || !tc.recurrent) {
     throw InputError(source + ": ONNX metadata pinpoint.train_toml: not an image-mode recurrent run");
   }
-  if (tc.context_inputs != w.net.context() || tc.accel_residual_input != w.net.residual()) {
+  if (tc.context_inputs != w.net.context() || tc.accel_residual_input != w.net.residual() ||
+      (tc.terminal_altitude_range_m > 0.0) != w.net.terminal()) {
     throw InputError(source + ": ONNX metadata pinpoint.train_toml has train.context_inputs = " +
                      (tc.context_inputs ? "true" : "false") +
-                     " and train.accel_residual_input = " + (tc.accel_residual_input ? "true" : "false") +
+                     ", train.accel_residual_input = " + (tc.accel_residual_input ? "true" : "false") +
+                     " and train.terminal_altitude_range_m = " + std::to_string(tc.terminal_altitude_range_m) +
                      ", but 'vec.weight' has " + std::to_string(w.net.vec.in()) + " columns");
   }
   tc.frame_norm = frame_norm;

@@ -130,12 +130,17 @@ ValueInfo float_value(const std::string& name, std::vector<std::int64_t> dims) {
 
 // The vector input is always the flight module's kVectorInputs wide; a network whose
 // vector branch reads fewer (an older weight format) takes a slice of the first ones.
+// One that reads all takes the terminal altitude (the last) through a Tanh.
 void add_normalisation(Graph& g, const fl::Normalisation& n, int vector_inputs) {
   std::vector<float> off(fl::kVectorInputs, 0.0f), scale(fl::kVectorInputs, 1.0f);
   off[0] = n.altitude_offset;
   off[1] = n.vz_offset;
   scale[0] = n.altitude_scale;
   scale[1] = n.vz_scale;
+  if (vector_inputs == fl::kVectorInputs) {
+    off[fl::kTerminalInput] = n.terminal_offset;
+    scale[fl::kTerminalInput] = n.terminal_scale;
+  }
   g.initializers.push_back(float_tensor("norm.image_offset", {}, {n.image_offset}));
   g.initializers.push_back(float_tensor("norm.image_scale", {}, {n.image_scale}));
   g.initializers.push_back(float_tensor("norm.vector_offset", {fl::kVectorInputs}, off));
@@ -143,13 +148,20 @@ void add_normalisation(Graph& g, const fl::Normalisation& n, int vector_inputs) 
   add_node(g, "Sub", "norm.image_sub", {"frame", "norm.image_offset"}, {"image.centred"});
   add_node(g, "Mul", "norm.image_mul", {"image.centred", "norm.image_scale"}, {"image.u"});
   add_node(g, "Sub", "norm.vector_sub", {"vector", "norm.vector_offset"}, {"vector.centred"});
+  add_node(g, "Mul", "norm.vector_mul", {"vector.centred", "norm.vector_scale"}, {"vector.u"});
   const bool whole = vector_inputs == fl::kVectorInputs;
-  add_node(g, "Mul", "norm.vector_mul", {"vector.centred", "norm.vector_scale"}, {whole ? "vec.in" : "vector.u"});
-  if (whole) return;
   g.initializers.push_back(int_tensor("slice.starts", {0}));
-  g.initializers.push_back(int_tensor("slice.ends", {vector_inputs}));
+  g.initializers.push_back(int_tensor("slice.ends", {whole ? fl::kTerminalInput : vector_inputs}));
   g.initializers.push_back(int_tensor("slice.axes", {1}));
-  add_node(g, "Slice", "vector.altimeter", {"vector.u", "slice.starts", "slice.ends", "slice.axes"}, {"vec.in"});
+  add_node(g, "Slice", "vector.altimeter", {"vector.u", "slice.starts", "slice.ends", "slice.axes"},
+           {whole ? "vector.head" : "vec.in"});
+  if (!whole) return;
+  g.initializers.push_back(int_tensor("slice.terminal_starts", {fl::kTerminalInput}));
+  g.initializers.push_back(int_tensor("slice.terminal_ends", {fl::kVectorInputs}));
+  add_node(g, "Slice", "vector.terminal_slice",
+           {"vector.u", "slice.terminal_starts", "slice.terminal_ends", "slice.axes"}, {"vector.terminal_lin"});
+  add_node(g, "Tanh", "vector.terminal_tanh", {"vector.terminal_lin"}, {"vector.terminal"});
+  add_node(g, "Concat", "vector.concat", {"vector.head", "vector.terminal"}, {"vec.in"}, {attr_int("axis", 1)});
 }
 
 }  // namespace
@@ -270,7 +282,8 @@ std::string node_text(const Graph& g, const Node& n) {
 // The op census: only supported ops in the default domain, each of the network's as often
 // as it has it (one GRU; 4 Conv; 7 Tanh: conv1..4, vec, fc1, fc2; 4 Gemm; 2 Sub and 2 Mul:
 // the input normalisation; one Concat; at most one Slice: the altimeter of the vector).
-const Node& check_ops(const Graph& g, const std::string& source) {
+// A network with the terminal altitude input has one more Tanh, Concat and Slice each.
+const Node& check_ops(const Graph& g, bool terminal, const std::string& source) {
   const Node* gru = nullptr;
   std::map<std::string, int> count;
   for (const Node& n : g.nodes) {
@@ -282,16 +295,18 @@ const Node& check_ops(const Graph& g, const std::string& source) {
     if (n.op_type == "GRU" && gru == nullptr) gru = &n;
     ++count[n.op_type];
   }
-  const std::map<std::string, int> want = {{"GRU", 1}, {"Conv", 4}, {"Tanh", 7},  {"Gemm", 4},
-                                           {"Sub", 2}, {"Mul", 2},  {"Concat", 1}};
+  const int t = terminal ? 1 : 0;
+  const std::map<std::string, int> want = {{"GRU", 1}, {"Conv", 4}, {"Tanh", 7 + t},  {"Gemm", 4},
+                                           {"Sub", 2}, {"Mul", 2},  {"Concat", 1 + t}};
   for (const auto& [op, n] : want) {
     if (count[op] != n) {
       throw InputError(source + ": ONNX graph: " + std::to_string(count[op]) + " " + op + " node(s), expected " +
                        std::to_string(n) + " (conv1..conv4, vec, gru, fc1..fc3 and the input normalisation)");
     }
   }
-  if (count["Slice"] > 1) {
-    throw InputError(source + ": ONNX graph: " + std::to_string(count["Slice"]) + " Slice nodes, expected at most 1");
+  if (count["Slice"] > 1 + t) {
+    throw InputError(source + ": ONNX graph: " + std::to_string(count["Slice"]) + " Slice nodes, expected at most " +
+                     std::to_string(1 + t));
   }
   return *gru;
 }
@@ -436,13 +451,15 @@ void read_gru(const Graph& g, const Node& n, nn::Gru<float>& gru, const std::str
   }
 }
 
-fl::Normalisation read_normalisation(const Graph& g, const std::string& source) {
+// The terminal altitude's offset and scale are read only for a network that takes it;
+// the context's entries must be 0 / 1 (it enters the network as it is).
+fl::Normalisation read_normalisation(const Graph& g, bool terminal, const std::string& source) {
   fl::Normalisation n{};
   n.image_offset = float_init(g, "norm.image_offset", {}, source, 1).floats[0];
   n.image_scale = float_init(g, "norm.image_scale", {}, source, 1).floats[0];
   const std::vector<float>& off = float_init(g, "norm.vector_offset", {fl::kVectorInputs}, source).floats;
   const std::vector<float>& scale = float_init(g, "norm.vector_scale", {fl::kVectorInputs}, source).floats;
-  for (int i = fl::kAltimeterInputs; i < fl::kVectorInputs; ++i) {
+  for (int i = fl::kAltimeterInputs; i < fl::kTerminalInput; ++i) {
     if (off[static_cast<std::size_t>(i)] != 0.0f || scale[static_cast<std::size_t>(i)] != 1.0f) {
       throw InputError(source + ": ONNX initializers 'norm.vector_offset' / 'norm.vector_scale': element " +
                        std::to_string(i) + " is " + std::to_string(off[static_cast<std::size_t>(i)]) + " / " +
@@ -454,6 +471,16 @@ fl::Normalisation read_normalisation(const Graph& g, const std::string& source) 
   n.vz_offset = off[1];
   n.altitude_scale = scale[0];
   n.vz_scale = scale[1];
+  if (terminal) {
+    const float s = scale[fl::kTerminalInput];
+    if (s != 0.0f && !fl::scale_ok(s)) {
+      throw InputError(source + ": ONNX initializer 'norm.vector_scale': element " +
+                       std::to_string(fl::kTerminalInput) + " (the terminal altitude's scale) is " + std::to_string(s) +
+                       ", expected 0 (off) or 1e-6 .. 1e6 [1/m]");
+    }
+    n.terminal_offset = off[fl::kTerminalInput];
+    n.terminal_scale = s;
+  }
   return n;
 }
 
@@ -463,17 +490,19 @@ std::unique_ptr<PolicyWeights> read_policy_model(const Model& m, const std::stri
   check_opset(m, source);
   const Graph& g = m.graph;
   check_io(g, source);
-  const Node& gru = check_ops(g, source);
   const Tensor* vw = g.initializer("vec.weight");
   const bool known = vw != nullptr && vw->dims.size() == 2 && nn::PolicyNet<float>::valid_vector_width(vw->dims[1]);
   if (vw != nullptr && !known) {
     const std::string f = "[" + std::to_string(fl::kVectorFeatures) + ", ";
     throw InputError(source + ": ONNX initializer 'vec.weight': shape " + dims_text(vw->dims) + ", expected " + f +
-                     std::to_string(fl::kVectorInputs) + "] (with the context and the acceleration residual), " + f +
-                     std::to_string(nn::PolicyNet<float>::kWithoutResidual) + "] (the context without it) or " + f +
-                     std::to_string(fl::kAltimeterInputs) + "]");
+                     std::to_string(fl::kVectorInputs) + "] (the context and the terminal altitude), " + f +
+                     std::to_string(nn::PolicyNet<float>::kWithoutTerminal) + "] (the context), " + f +
+                     std::to_string(nn::PolicyNet<float>::kWithoutResidual) +
+                     "] (the context without the residual) or " + f + std::to_string(fl::kAltimeterInputs) + "]");
   }
-  auto w = std::make_unique<PolicyWeights>(known ? static_cast<int>(vw->dims[1]) : fl::kAltimeterInputs);
+  const int width = known ? static_cast<int>(vw->dims[1]) : fl::kAltimeterInputs;
+  const Node& gru = check_ops(g, width == fl::kVectorInputs, source);
+  auto w = std::make_unique<PolicyWeights>(width);
   nn::PolicyNet<float>& net = w->net;
   read_conv(g, net.conv1, "conv1", source);
   read_conv(g, net.conv2, "conv2", source);
@@ -484,7 +513,7 @@ std::unique_ptr<PolicyWeights> read_policy_model(const Model& m, const std::stri
   read_dense(g, net.fc1, "fc1", source);
   read_dense(g, net.fc2, "fc2", source);
   read_dense(g, net.fc3, "fc3", source);
-  w->norm = read_normalisation(g, source);
+  w->norm = read_normalisation(g, width == fl::kVectorInputs, source);
   if (const std::string* fn = m.metadata_value(kFrameNormKey)) {
     if (*fn != "none" && *fn != "standardise") {
       throw InputError(source + ": ONNX metadata_props '" + kFrameNormKey + "' = '" + printable(*fn) +

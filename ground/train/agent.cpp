@@ -10,7 +10,7 @@ int critic_input_count(const TrainConfig& tc) { return tc.privileged_critic() ? 
 }  // namespace
 
 Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
-    : image_policy(tc.recurrent, tc.context_inputs, tc.accel_residual_input),
+    : image_policy(tc.recurrent, tc.context_inputs, tc.accel_residual_input, tc.terminal_altitude_range_m > 0.0),
       state_policy(tc.state_encoder_width, tc.recurrent),
       head(pinpoint::flight::kActions, tc.init_log_std),
       critic({critic_input_count(tc), 60, 17, 5, 1}, "critic"),
@@ -24,6 +24,8 @@ Agent::Agent(const TrainConfig& tc, std::uint64_t seed)
                                                                             : pinpoint::flight::FrameNorm::kNone)),
       altitude_norm_range_m_(tc.altitude_norm_range_m),
       altitude_norm_offset_m_(tc.altitude_norm_offset_m),
+      terminal_altitude_range_m_(tc.terminal_altitude_range_m),
+      terminal_altitude_offset_m_(tc.terminal_altitude_offset_m),
       seed_(seed),
       ppo_config_(tc.ppo) {
   ppo_config_.threads = tc.threads;
@@ -101,6 +103,10 @@ FrozenNormalisation Agent::frozen() const {
   f.image.vz_offset = static_cast<float>(vec_stats.mean(1));
   f.image.vz_scale = static_cast<float>(vec_stats.scale(1));
   f.image.frame_norm = frame_norm_;
+  if (terminal_altitude_range_m_ > 0.0) {
+    f.image.terminal_offset = static_cast<float>(terminal_altitude_offset_m_);
+    f.image.terminal_scale = static_cast<float>(1.0 / terminal_altitude_range_m_);
+  }
   for (int i = 0; i < kStateInputs; ++i) {
     f.state_offset[i] = static_cast<float>(state_stats.mean(i));
     f.state_scale[i] = static_cast<float>(state_stats.scale(i));

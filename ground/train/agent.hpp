@@ -82,7 +82,8 @@ class Agent {
   int critic_inputs_;
   bool has_aux_;
   std::uint32_t frame_norm_;
-  double altitude_norm_range_m_, altitude_norm_offset_m_;  // range 0: the running statistics
+  double altitude_norm_range_m_, altitude_norm_offset_m_;          // range 0: the running statistics
+  double terminal_altitude_range_m_, terminal_altitude_offset_m_;  // range 0: no terminal input
   std::uint64_t seed_;
   ppo::PpoConfig ppo_config_;
   std::unique_ptr<ppo::PpoUpdater> image_updater_;

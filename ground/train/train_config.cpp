@@ -125,6 +125,8 @@ const TomlTable<TrainConfig>& table() {
         [](const TrainConfig& c) { return c.frame_norm; }, "image mode: per-frame normalisation in the flight module: none or standardise");
     real("altitude_norm_range_m", [](TrainConfig& c) -> double& { return c.altitude_norm_range_m; }, 0, 1e5, "image mode: altitude input u = (alt - altitude_norm_offset_m) / this (0: the running mean and deviation)");
     real("altitude_norm_offset_m", [](TrainConfig& c) -> double& { return c.altitude_norm_offset_m; }, -1e5, 1e5, "image mode: the altitude input's offset when altitude_norm_range_m > 0");
+    real("terminal_altitude_range_m", [](TrainConfig& c) -> double& { return c.terminal_altitude_range_m; }, 0, 1e5, "image mode, with accel_residual_input: a second altitude input u = tanh((alt - terminal_altitude_offset_m) / this), weight format 7 (0: off)");
+    real("terminal_altitude_offset_m", [](TrainConfig& c) -> double& { return c.terminal_altitude_offset_m; }, -1e5, 1e5, "image mode: the terminal altitude input's centre, the altimeter's reading at the target [m]");
     // clang-format on
     return e;
   }();
@@ -149,6 +151,15 @@ TrainConfig parse_train_config(const std::string& toml_text, const std::string& 
     throw InputError(source +
                      ": [train] accel_residual_input = true needs mode = \"image\" and context_inputs = true (the "
                      "residual is the context's last input)");
+  }
+  if (c.terminal_altitude_range_m > 0.0 && c.terminal_altitude_range_m < 0.01) {
+    throw InputError(source + ": [train] terminal_altitude_range_m = " + std::to_string(c.terminal_altitude_range_m) +
+                     ": expected 0 (off) or at least 0.01 m");
+  }
+  if (c.terminal_altitude_range_m > 0.0 && !c.accel_residual_input) {
+    throw InputError(source + ": [train] terminal_altitude_range_m = " + std::to_string(c.terminal_altitude_range_m) +
+                     " needs accel_residual_input = true (the terminal altitude is the vector's last input, after "
+                     "the context)");
   }
   const std::string err = c.ppo.validate();
   if (!err.empty()) throw InputError(source + ": [train] " + err);

@@ -106,6 +106,12 @@ struct TrainConfig {
   // resolves its last metres (the fixed-point input holds up to 16).
   double altitude_norm_range_m = 0.0;
   double altitude_norm_offset_m = 0.0;
+  // Image mode, with accel_residual_input: a second altitude input, u = tanh((alt -
+  // terminal_altitude_offset_m) / terminal_altitude_range_m) (weight format 7), fine over
+  // the last tens of metres above the target's height and bounded above them, beside the
+  // first, which spans the descent. 0: off (the input is 0; the networks before).
+  double terminal_altitude_range_m = 0.0;
+  double terminal_altitude_offset_m = 1000.0;  // the altimeter at the target (spec section 3)
   ppo::PpoConfig ppo{};
 
   bool privileged_critic() const { return critic == "privileged"; }

@@ -63,7 +63,7 @@ def fly_and_compare(blob, step, frame_norm, episodes=2, seed=5):
             if status & INFERRED:
                 frame = standardise(obs["frame"]) if frame_norm == "standardise" else obs["frame"]
                 vec = vector_input(obs["altimeter"], prev, obs["sun_dir"], tmax, residual)
-                action, h = step(frame.reshape(1, 1, 16, 16), vec.reshape(1, 9), h)
+                action, h = step(frame.reshape(1, 1, 16, 16), vec.reshape(1, -1), h)
                 worst = max(worst, float(np.max(np.abs(thrust - action_to_thrust(action.reshape(3), tmax)))) / tmax)
                 compared += 1
             prev = thrust
@@ -170,18 +170,21 @@ def test_graph_evaluated_by_onnx_reference_flies_like_the_flight_module(exported
     assert worst <= TOLERANCE, worst
 
 
-@pytest.mark.parametrize("context", [True, False])
-def test_pytorch_export_imported_flies_like_pytorch(out_dir, pinpoint_bin, context):
+@pytest.mark.parametrize("context,terminal", [(True, True), (True, False), (False, False)])
+def test_pytorch_export_imported_flies_like_pytorch(out_dir, pinpoint_bin, context, terminal):
     torch = pytest.importorskip("torch", reason="python3-torch is not installed (apt-get install python3-torch)")
-    from onnx_policy import FlightNet, export_onnx
+    from onnx_policy import TERMINAL, FlightNet, export_onnx
     torch.manual_seed(11)  # the twin's initial weights: PyTorch's default initialisation, seeded
-    model = FlightNet(context=context)
+    model = FlightNet(context=context, terminal=terminal)
     with torch.no_grad():
         model.norm.image_offset.fill_(0.05)
         model.norm.image_scale.fill_(0.9)
         model.norm.vector_offset[:2] = torch.tensor([2000.0, -25.0])
         model.norm.vector_scale[:2] = torch.tensor([1e-3, 0.05])
-    d = out_dir / f"onnx_torch_{int(context)}"
+        if terminal:
+            model.norm.vector_offset[TERMINAL] = 1000.0
+            model.norm.vector_scale[TERMINAL] = 0.02
+    d = out_dir / f"onnx_torch_{int(context)}{int(terminal)}"
     d.mkdir(exist_ok=True)
     export_onnx(model, d / "torch.onnx")
     onnx.checker.check_model(onnx.load(str(d / "torch.onnx")), full_check=True)

@@ -9,8 +9,10 @@
 //   altitude u = (alt_m - altitude_offset) * altitude_scale; vz likewise (Q4.11)
 //   context  the previous command / Tmax (3), the sun direction (3) and the vertical
 //            acceleration residual (1), as they are (context.hpp)
+//   terminal u = tanh_f32((alt_m - terminal_offset) * terminal_scale): fine near the
+//            target's height, bounded above it (scale 0: always 0)
 // Image branch conv1..conv4 (tanh), flattened c * 16 + y * 4 + x -> x[0..127];
-// vector branch vec: 9 -> 16, tanh -> x[128..143]; GRU 144 -> 73; fc1 30 tanh, fc2 30
+// vector branch vec: 10 -> 16, tanh -> x[128..143]; GRU 144 -> 73; fc1 30 tanh, fc2 30
 // tanh, fc3 3 linear. State (h) and scratch are caller-owned; sizes are compile-time.
 #pragma once
 
@@ -18,6 +20,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "pinpoint/flight/activations.hpp"
 #include "pinpoint/flight/arith.hpp"
 #include "pinpoint/flight/context.hpp"
 #include "pinpoint/flight/kernels.hpp"
@@ -157,7 +160,8 @@ inline void normalise_frame(const Normalisation& n, const float* pixels, float* 
 // The input normalisation u = (raw - offset) * scale, in float, of the blob's
 // Normalisation: the one definition, called by policy_step and by the trainer, so both
 // sides give the network the same bits. pixel_out(i, u) receives pixel i (row-major) in
-// order; vec_u gets the altitude's and the vertical velocity's, then the context.
+// order; vec_u gets the altitude's and the vertical velocity's, then the context, then
+// the terminal altitude.
 template <class PixelOut>
 void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m, float vz_mps,
                       const PolicyContext& ctx, PixelOut&& pixel_out, float vec_u[kVectorInputs]) {
@@ -172,6 +176,7 @@ void normalise_inputs(const Normalisation& n, const float* pixels, float altitud
     vec_u[kAltimeterInputs + 3 + i] = ctx.sun_dir[i];
   }
   vec_u[kAltimeterInputs + 6] = ctx.accel_residual;
+  vec_u[kTerminalInput] = tanh_f32((altitude_m - n.terminal_offset) * n.terminal_scale);
 }
 // The same into kImagePixels floats.
 inline void normalise_inputs(const Normalisation& n, const float* pixels, float altitude_m,
@@ -180,7 +185,8 @@ inline void normalise_inputs(const Normalisation& n, const float* pixels, float 
   normalise_inputs(
       n, pixels, altitude_m, vz_mps, ctx, [image_u](int i, float u) { image_u[i] = u; }, vec_u);
 }
-static_assert(kContextInputs == 7, "normalise_inputs writes 3 + 3 + 1 context values");
+static_assert(kContextInputs == 7 && kTerminalInputs == 1,
+              "normalise_inputs writes 3 + 3 + 1 context values, then the terminal altitude");
 
 // One network step. pixels: kImagePixels floats, row-major, row 0 = image top.
 // The inputs must be finite (the executive checks them); action: 3 floats out.

@@ -64,13 +64,17 @@ struct GruShape {
   static constexpr int kBiases = kGates;              // b_ih, b_hh: [3H] each
 };
 
-// The vector branch's inputs (weight format 6): altitude and vertical velocity
+// The vector branch's inputs (weight format 7): altitude and vertical velocity
 // (normalised), then the context: the previous step's command as a fraction of Tmax (3),
 // the unit vector to the sun in the target frame (3) and the vertical acceleration
-// residual (1). context.hpp says why.
+// residual (1) (context.hpp says why), then the terminal altitude: the altitude again,
+// through tanh about the target's height (policy.hpp), so that the last metres are not
+// a thousandth of an input that spans the whole descent.
 inline constexpr int kAltimeterInputs = 2;
 inline constexpr int kContextInputs = 7;
-inline constexpr int kVectorInputs = kAltimeterInputs + kContextInputs;
+inline constexpr int kTerminalInputs = 1;
+inline constexpr int kTerminalInput = kAltimeterInputs + kContextInputs;  // its index
+inline constexpr int kVectorInputs = kAltimeterInputs + kContextInputs + kTerminalInputs;
 inline constexpr int kVectorFeatures = 16;  // width of the vector branch (tanh)
 inline constexpr int kGruHidden = 73;
 inline constexpr int kFc1 = 30;

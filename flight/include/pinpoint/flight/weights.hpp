@@ -7,8 +7,9 @@
 //   format_version, arithmetic, shape, norm, estimate (1: est1/est2 hold a fitted state
 //                                read-out, 0: none, zeros),
 //   conv1, conv2, conv3, conv4   weight [out][in][ky][kx], bias [out]
-//   vec                          weight [16][8] (in: altitude, vertical velocity, previous
-//                                command / Tmax x, y, z, sun direction x, y, z), bias [16]
+//   vec                          weight [16][10] (in: altitude, vertical velocity, previous
+//                                command / Tmax x, y, z, sun direction x, y, z, the
+//                                acceleration residual, the terminal altitude), bias [16]
 //   gru_ih                       W_ih [3*73][144] rows [r; z; n], b_ih [3*73]
 //                                (columns 0..127 = flattened conv4 output c*16 + y*4 + x,
 //                                 columns 128..143 = vector features)
@@ -30,13 +31,14 @@
 
 namespace pinpoint::flight {
 
-// 6: the context carries the vertical acceleration residual (9 vector inputs; context.hpp);
+// 7: the terminal altitude input (10 vector inputs; Normalisation's terminal_offset and
+// terminal_scale); 6: the context carries the vertical acceleration residual (9 vector inputs; context.hpp);
 // 5: the state read-out (estimate, est1, est2); 4: the vector branch takes the context too (8 inputs: altitude, vertical velocity, the
 // previous command / Tmax, the sun direction; policy.hpp); 3: Normalisation carries the
 // per-frame image normalisation (frame_norm); 2: network
 // inputs in Q4.11 (1: Q3.12). A blob of another version would compute something else,
 // so init() refuses it.
-inline constexpr std::uint32_t kWeightFormatVersion = 6;
+inline constexpr std::uint32_t kWeightFormatVersion = 7;
 
 // Per-frame image normalisation, before the offsets and scales below.
 enum class FrameNorm : std::uint32_t {
@@ -57,6 +59,8 @@ struct Normalisation {
   float vz_offset;           // m/s
   float vz_scale;            // s/m
   std::uint32_t frame_norm;  // FrameNorm
+  float terminal_offset;     // m: the terminal altitude u = tanh((alt - offset) * scale)
+  float terminal_scale;      // 1/m; 0: the input is off (always 0)
 };
 
 struct TensorExponents {
@@ -194,6 +198,8 @@ std::uint64_t blob_hash(const Blob& b) {
     h.add(v);
   }
   h.add(b.norm.frame_norm);
+  h.add(b.norm.terminal_offset);
+  h.add(b.norm.terminal_scale);
   h.add(b.estimate);
   for_each_layer(b, [&h](const char*, const auto& layer, int) {
     for (int i = 0; i < layer.kWeights; ++i) {
@@ -239,7 +245,8 @@ InitStatus validate_blob(const Blob& b) {
   if (!offset_ok(n.image_offset) || !scale_ok(n.image_scale) || !offset_ok(n.altitude_offset) ||
       !scale_ok(n.altitude_scale) || !offset_ok(n.vz_offset) || !scale_ok(n.vz_scale) ||
       (n.frame_norm != static_cast<std::uint32_t>(FrameNorm::kNone) &&
-       n.frame_norm != static_cast<std::uint32_t>(FrameNorm::kStandardise))) {
+       n.frame_norm != static_cast<std::uint32_t>(FrameNorm::kStandardise)) ||
+      !offset_ok(n.terminal_offset) || (n.terminal_scale != 0.0f && !scale_ok(n.terminal_scale))) {
     return InitStatus::kBlobNormalisation;
   }
   if (b.estimate > 1u) {
