@@ -114,7 +114,10 @@ if(PINPOINT_BUILD_TESTS)
     -DCHECKPOINT=docs/results/runs/image_context_nodes_s2/readout/readout.bin
     -DHEADER=flight/generated/ppo_image_context_nodes_seed2.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
     -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
-  set_tests_properties(shipped_header_reexport previous_header_reexport PROPERTIES TIMEOUT 900)
+  # Each export peaks at 11.2 GB (the training world's envelope of 42 suns, measured), so
+  # the two never run side by side on the 24 GiB machine.
+  set_tests_properties(shipped_header_reexport previous_header_reexport PROPERTIES TIMEOUT 900
+    RESOURCE_LOCK pinpoint_export_memory)
   # The flight monitor's navigation map of the default world (the test program flies it).
   add_test(NAME map_header_reexport COMMAND ${CMAKE_COMMAND} -DPINPOINT=$<TARGET_FILE:pinpoint>
     -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/reexport_map
