@@ -117,7 +117,7 @@ bool numbered(const std::string& name, const std::string& prefix, const std::str
 
 // What a folder of a run holds; only these are ever replaced with the folder: the run
 // files and their temporaries at the top, trajectories/episode_N.csv,
-// frames/episode_N/frame_K.png, cells/N/episodes.csv (a sweep) and the run folders of a
+// shadow/episode_N.csv (eval --shadow), frames/episode_N/frame_K.png, cells/N/episodes.csv (a sweep) and the run folders of a
 // hil campaign (each a run folder itself).
 enum class RunPart { kRun, kTrajectories, kFrames, kFrameEpisode, kCells, kCell };
 
@@ -143,8 +143,8 @@ bool run_file(RunPart part, const std::string& e) {
 bool run_folder(RunPart part, const fs::path& p, const std::string& e, int depth, RunPart& sub) {
   std::error_code ec;
   if (part == RunPart::kRun) {
-    if (e == "trajectories")
-      sub = RunPart::kTrajectories;
+    if (e == "trajectories" || e == "shadow")
+      sub = RunPart::kTrajectories;  // the same episode_N.csv files
     else if (e == "frames")
       sub = RunPart::kFrames;
     else if (e == "cells")

@@ -25,6 +25,7 @@ pinpoint_add_test(NAME test_altimeter SOURCES test_altimeter.cpp LIBS pinpoint_s
 pinpoint_add_test(NAME test_environment SOURCES test_environment.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_zemzev SOURCES test_zemzev.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_frame_recorder SOURCES test_frame_recorder.cpp LIBS pinpoint_sim)
+pinpoint_add_test(NAME test_shadow_guidance SOURCES test_shadow_guidance.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_monte_carlo SOURCES test_monte_carlo.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_results_io SOURCES test_results_io.cpp LIBS pinpoint_sim)
 pinpoint_add_test(NAME test_record_wire SOURCES test_record_wire.cpp LIBS pinpoint_sim)

@@ -34,6 +34,12 @@ pinpoint_cli_test(sweep_bad_key ARGS sweep --guidance zemzev --param camera.expo
   EXIT 2 REGEX "camera.exposur" NO_FILE ${_out}/sweep_bad/sweep.csv)
 pinpoint_cli_test(sweep_out_of_range ARGS sweep --guidance zemzev --param camera.sun_elevation_deg=20,95 --episodes 2 --out ${_out}/sweep_bad2
   EXIT 2 REGEX "camera.sun_elevation_deg" NO_FILE ${_out}/sweep_bad2/sweep.csv)
+# A shadow law asked at every step of the flown one: OUT/shadow/ beside the trajectories;
+# an unknown shadow is refused before anything is flown.
+pinpoint_cli_test(eval_shadow ARGS eval --guidance zemzev --shadow zemzev-lean-hold --episodes 2 --threads 1
+  --optimal none --out ${_out}/shadow EXIT 0 REGEX "results in" FILE ${_out}/shadow/shadow/episode_1.csv)
+pinpoint_cli_test(eval_shadow_unknown ARGS eval --shadow zemzev-holdd --episodes 2 --out ${_out}/shadow_bad
+  EXIT 2 REGEX "--shadow: unknown guidance .zemzev-holdd." NO_FILE ${_out}/shadow_bad/episodes.csv)
 pinpoint_cli_test(sim_trajectory ARGS sim --id 2 --out ${_out}/traj/episode2.csv
   EXIT 0 REGEX "episode 2: pos_err" FILE ${_out}/traj/episode2.csv)
 pinpoint_cli_test(config_dump ARGS config EXIT 0 REGEX "wet_mass_kg = 1500.0")

@@ -78,7 +78,8 @@ TEST(OutputFiles, ReplacingARunFolderRefusesWhatTheUserPutThere) {
   const fs::path out = top / "run";
   // An earlier run, replaced: its own files (and their temporaries) go.
   for (const char* f : {"episodes.csv", "summary.json", "config.toml", "run.json", "episodes.csv.tmp.999999999",
-                        "trajectories/episode_3.csv", "frames/episode_0/frame_12.png", "cells/4/episodes.csv"}) {
+                        "trajectories/episode_3.csv", "shadow/episode_3.csv", "frames/episode_0/frame_12.png",
+                        "cells/4/episodes.csv"}) {
     put(out / f, "run");
   }
   EXPECT_EQ(refusal(out), "");
@@ -89,6 +90,7 @@ TEST(OutputFiles, ReplacingARunFolderRefusesWhatTheUserPutThere) {
                               ".env",
                               "notes.txt",
                               "trajectories/notes.txt",
+                              "shadow/notes.txt",
                               "frames/episode_0/mine.png",
                               "cells/4/README",
                               "campaign_1/notes.md",

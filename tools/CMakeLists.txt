@@ -152,4 +152,14 @@ if(PINPOINT_BUILD_TESTS AND PINPOINT_SYSTEM_PYTHON3)
     "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/terminal_descent.py@@${_rd}/run1"
     "-DEXPECT_REGEX=run1/trajectories/episode_0.csv is missing: run pinpoint eval with --trajectories"
     -DEXPECT_EXIT=1 -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
+  # The student against its shadow teacher per height band (tests/data/report/shadow:
+  # two episodes of two steps, the gaps worked out by hand).
+  add_test(NAME report.imitation_gap COMMAND ${CMAKE_COMMAND} -DPROG=${PINPOINT_SYSTEM_PYTHON3}
+    "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/imitation_gap.py@@${_rd}/shadow@@--to@@${_ro}/gap"
+    "-DEXPECT_REGEX=no failure +5-20 +1 +1 +500.0 +500.0 +500.0.*vertical, missed +20-50 +1 +1 +-600.0 +600.0 +0.0.*vertical, missed +0-5 +1 +1 +-9000.0"
+    -DEXPECT_EXIT=0 -DEXPECT_FILE=${_ro}/gap/imitation_gap.png -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
+  add_test(NAME report.imitation_gap_no_shadow COMMAND ${CMAKE_COMMAND} -DPROG=${PINPOINT_SYSTEM_PYTHON3}
+    "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/imitation_gap.py@@${_rd}/terminal@@--to@@${_ro}/gap_bad"
+    "-DEXPECT_REGEX=terminal/trajectories/episode_0.csv:1: column 'tcmd_x_n' missing"
+    -DEXPECT_EXIT=1 -DEXPECT_NO_FILE=${_ro}/gap_bad/imitation_gap.png -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
 endif()

@@ -14,6 +14,7 @@
 #include "run_context.hpp"
 #include "run_processes.hpp"
 #include "sim/frame_recorder.hpp"
+#include "sim/shadow_guidance.hpp"
 #include "sim/camera/image_io.hpp"
 #include "common/error.hpp"
 #include "sim/optimal/optimal_io.hpp"
@@ -41,6 +42,7 @@ struct EvalOptions {
   std::string assurance = "off";
   std::string fault = "none";
   std::string monitor_nav = "trn";
+  std::string shadow;
 };
 
 // --assurance on|off and --fault as the flight executive's options.
@@ -84,18 +86,58 @@ std::vector<EpisodeRecord> fly_share(const EvalOptions& o, const Config& config,
   return records;
 }
 
-// --trajectories: every episode flown again (the same bits as in the batch), its rows.
+// CSV of the shadow's commands: t_s,shadow_x_n,shadow_y_n,shadow_z_n, one row per
+// guidance step (the trajectory's rows but its last, the terminal state).
+std::string shadow_csv(const std::vector<ShadowCommand>& commands) {
+  std::string csv = "t_s,shadow_x_n,shadow_y_n,shadow_z_n\n";
+  char line[128];
+  for (const ShadowCommand& c : commands) {
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g\n", c.t_s, c.command_n.x(), c.command_n.y(),
+                  c.command_n.z());
+    csv += line;
+  }
+  return csv;
+}
+
+// --trajectories: every episode flown again (the same bits as in the batch), its rows;
+// with a shadow law (`make_shadow` set) also what it would have commanded, OUT/shadow/.
 void write_trajectories(const EvalOptions& o, const std::string& out, const std::vector<Scenario>& scenarios,
-                        const EnvironmentFactory& make_env, const GuidanceFactory& make_guidance) {
+                        const EnvironmentFactory& make_env, const GuidanceFactory& make_guidance,
+                        const GuidanceFactory& make_shadow) {
   const std::filesystem::path dir = std::filesystem::path(out) / "trajectories";
+  const std::filesystem::path shadow_dir = std::filesystem::path(out) / "shadow";
   std::filesystem::create_directories(dir);
+  if (make_shadow) std::filesystem::create_directories(shadow_dir);
   auto env = make_env();
-  auto guidance = make_guidance();
+  ShadowGuidance* shadowed = nullptr;
+  std::unique_ptr<Guidance> guidance = make_guidance();
+  if (make_shadow) {
+    auto wrapped = std::make_unique<ShadowGuidance>(std::move(guidance), make_shadow());
+    shadowed = wrapped.get();
+    guidance = std::move(wrapped);
+  }
   for (const Scenario& s : scenarios) {
     std::vector<TrajectoryRow> rows;
     fly_episode(*env, *guidance, s, episode_noise_seed(o.seed, s.id), &rows);
-    write_file_atomic((dir / ("episode_" + std::to_string(s.id) + ".csv")).string(), trajectory_csv(rows));
+    const std::string name = "episode_" + std::to_string(s.id) + ".csv";
+    write_file_atomic((dir / name).string(), trajectory_csv(rows));
+    if (shadowed) write_file_atomic((shadow_dir / name).string(), shadow_csv(shadowed->commands()));
   }
+}
+
+// --shadow: the law asked at every step of the trajectories (no weights, no monitor).
+GuidanceFactory shadow_factory(const EvalOptions& o, const Config& config, WorldCache& worlds) {
+  if (o.shadow.empty()) return {};
+  GuidanceSetup shadow;
+  try {
+    shadow = guidance_setup(o.shadow, config, "float", "", worlds);
+  } catch (const InputError& e) {  // its message names the option it was written for
+    const std::string what = e.what(), guidance = "--guidance";
+    throw InputError(what.rfind(guidance, 0) == 0 ? "--shadow" + what.substr(guidance.size()) : what);
+  }
+  if (shadow.needs_camera && !config.camera.enabled)
+    throw InputError("--shadow: '" + o.shadow + "' needs camera frames, but camera.enabled = false");
+  return shadow.make;
 }
 
 // --save-frames: the chosen episodes flown again, the frames the guidance was shown.
@@ -124,6 +166,7 @@ void run_eval(const EvalOptions& o) {
   WorldCache worlds;  // the environments' world, and the navigating guidance's terrain
   const FlightRunOptions flight = flight_run_options(o);
   GuidanceSetup setup = guidance_setup(o.guidance, config, o.arith, o.weights, worlds, flight);
+  const GuidanceFactory make_shadow = shadow_factory(o, config, worlds);
   if (flight.assurance) setup.label += " assurance on";
   if (flight.fault.kind != FlightFaultKind::kNone) setup.label += " fault " + flight_fault_name(flight.fault);
   const std::string& label = setup.label;
@@ -148,7 +191,7 @@ void run_eval(const EvalOptions& o) {
   std::vector<EpisodeRecord> records = gather_records(procs, fly_share(o, config, scenarios, make_env, setup, procs));
   if (!procs.writer()) return;
   if (optimum_file) attach_optimum(records, optimum_rows, o.optimal);
-  if (o.trajectories) write_trajectories(o, out, scenarios, make_env, setup.make);
+  if (o.trajectories || make_shadow) write_trajectories(o, out, scenarios, make_env, setup.make, make_shadow);
   if (!o.save_frames.empty()) write_frames(o, out, scenarios, make_env, setup.make);
   const Summary summary = summarize(records);
   write_file_atomic((std::filesystem::path(out) / "episodes.csv").string(), episodes_csv(records));
@@ -185,6 +228,11 @@ void add_eval_command(CLI::App& app) {
   BatchFlags batch{&o->scenarios, &o->episodes, &o->seed, &o->config, &o->out, &o->threads};
   add_batch_options(*cmd, batch);
   cmd->add_flag("--trajectories", o->trajectories, "Also write every episode's trajectory to OUT/trajectories/");
+  cmd->add_option("--shadow", o->shadow,
+                  "A second guidance law (any --guidance name; policy: the shipped header) asked at every step of "
+                  "the flown law's trajectories, not flown: its commands go to OUT/shadow/episode_<id>.csv beside "
+                  "OUT/trajectories/ (implies --trajectories). E.g. the teacher behind its student: "
+                  "tools/report/imitation_gap.py OUT");
   cmd->add_option("--save-frames", o->save_frames,
                   "Episode ids whose camera frames go to OUT/frames/episode_<id>/frame_<k>.png (e.g. 0,3,5)")
       ->delimiter(',');
