@@ -3,6 +3,8 @@
 // cut by a simulation limit.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "ground/train/collector.hpp"
 #include "ground/train/env_factory.hpp"
 #include "ground/train/trainer.hpp"
@@ -206,6 +208,38 @@ TEST(Collector, TeacherLabelsEveryStepAndFliesItsShareOfEpisodes) {
   EXPECT_LT(h1.teacher_episodes, 16);
   EXPECT_EQ(h1.teacher_episodes, h2.teacher_episodes);
   expect_same(h1, h2);
+}
+
+// Saturated, a label is the thrust the teacher's command delivers through the flight
+// module's action_to_thrust (each axis within Tmax, then the norm), in units of Tmax; off,
+// the command itself, however far beyond the engine it asks.
+TEST(Collector, SaturatedLabelsAreTheThrustTheTeachersCommandDelivers) {
+  struct Beyond final : Guidance {
+    double tmax;
+    explicit Beyond(double t) : tmax(t) {}
+    void reset(const Scenario&) override {}
+    Vec3 command_n(const Observation&) override { return Vec3(5.0 * tmax, 0.0, 0.5 * tmax); }
+  };
+  const Config world = test::tiny_world(2.0);
+  const TrainConfig tc = test::tiny_train(Mode::kState);
+  Agent agent(tc, 4);
+  Collector c(world, flat_environment_factory(world), Mode::kState, 1);
+  const double tmax = world.vehicle.tmax_n;
+  c.set_teacher([tmax]() { return std::make_unique<Beyond>(tmax); });
+  CollectOptions opt;
+  opt.imitation = true;
+  const Collection raw = c.collect(agent, 9, 1, 0, 1, opt);
+  opt.saturate_labels = true;
+  const Collection sat = c.collect(agent, 9, 1, 0, 1, opt);
+  ASSERT_GT(sat.steps(), 1);
+  const double n = std::sqrt(1.0 + 0.25);  // after the per-axis clamp: (1, 0, 0.5)
+  for (long k = 0; k < sat.steps(); ++k) {
+    ASSERT_EQ(raw.storage.teacher(k)[0], 5.0f);
+    ASSERT_EQ(raw.storage.teacher(k)[2], 0.5f);
+    ASSERT_NEAR(sat.storage.teacher(k)[0], 1.0 / n, 1e-6);
+    ASSERT_EQ(sat.storage.teacher(k)[1], 0.0f);
+    ASSERT_NEAR(sat.storage.teacher(k)[2], 0.5 / n, 1e-6);
+  }
 }
 
 // The asymmetric critic's inputs: the paper's five, then the privileged state.

@@ -145,6 +145,9 @@ TEST(TrainConfig, RecordedRunTrainTomlIsWrittenBackByteForByte) {
   ASSERT_NE(expected.find(recurrent), std::string::npos);
   expected.insert(expected.find(recurrent) + recurrent.size(),
                   "context_inputs = false\naccel_residual_input = false\n");
+  const std::string noise = "imitation_noise = 0.05\n";
+  ASSERT_NE(expected.find(noise), std::string::npos);
+  expected.insert(expected.find(noise) + noise.size(), "saturate_labels = false\n");
   const std::string teacher = "teacher = \"zemzev\"\n";
   ASSERT_NE(expected.find(teacher), std::string::npos);
   expected.insert(expected.find(teacher) + teacher.size(), "teacher_checksum = \"\"\n");

@@ -279,10 +279,14 @@ void end_episode(Collector::Worker& w, const Environment& env, FillCritic& fill_
   out.episodes.push_back(o);
 }
 
-// The teacher's command at obs in units of Tmax: DAgger's label.
-void teacher_label(Guidance& teacher, const Observation& obs, float tmax, float* label) {
+// The teacher's command at obs in units of Tmax: DAgger's label; saturated, the thrust
+// that command delivers (action_to_thrust), in the same units.
+void teacher_label(Guidance& teacher, const Observation& obs, float tmax, bool saturate, float* label) {
   const Vec3 t = teacher.command_n(obs);
   for (int i = 0; i < 3; ++i) label[i] = static_cast<float>(t[i] / tmax);
+  if (!saturate) return;
+  const Vec3 delivered = action_thrust_n(label, tmax);
+  for (int i = 0; i < 3; ++i) label[i] = static_cast<float>(delivered[i] / tmax);
 }
 
 // The thrust of the worker's chosen action. An episode that flies past the terrain edge
@@ -324,7 +328,7 @@ void run_episode(Collector::Worker& w, Policy& policy, const Config& cfg, Mode m
   float aux_t[ppo::kAuxTargets];
   while (!env.done()) {
     raw_policy_inputs(*obs, mode, fi, st);
-    if (teacher != nullptr) teacher_label(*teacher, *obs, tmax, label);
+    if (teacher != nullptr) teacher_label(*teacher, *obs, tmax, opt.saturate_labels, label);
     aux_targets(*obs, sc, aux_t);
     const auto t0 = Clock::now();
     fill_critic(*obs, cr);

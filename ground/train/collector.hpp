@@ -103,6 +103,7 @@ struct CollectOptions {
   bool imitation = false;      // imitation episodes (see above); else PPO sampling
   double teacher_share = 0.0;
   double imitation_noise = 0.0;
+  bool saturate_labels = false;     // TrainConfig::saturate_labels
   double hard_failure_share = 0.0;  // TrainConfig::hard_failure_share (not with deterministic)
   bool keep_hidden = false;         // Collection::hidden gets every step's new GRU state
 };

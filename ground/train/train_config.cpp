@@ -102,6 +102,7 @@ const TomlTable<TrainConfig>& table() {
     real("imitation_coef", [](TrainConfig& c) -> double& { return c.imitation_coef; }, 0, 100, "weight of the imitation loss");
     integer("imitation_anneal_updates", [](TrainConfig& c) -> int& { return c.imitation_anneal_updates; }, 0, 100000000, "PPO updates over which the imitation weight falls to 0");
     real("imitation_noise", [](TrainConfig& c) -> double& { return c.imitation_noise; }, 0, 10, "std of the noise on executed actions during imitation");
+    boolean("saturate_labels", [](TrainConfig& c) -> bool& { return c.saturate_labels; }, "label the thrust the teacher's command delivers (each axis and the norm within Tmax), not the command");
     real("aux_coef", [](TrainConfig& c) -> double& { return c.aux_coef; }, 0, 100, "weight of the auxiliary r, v regression from the GRU state (0: no head)");
     boolean("aux_failure", [](TrainConfig& c) -> bool& { return c.aux_failure; }, "the auxiliary head also regresses the engine failure axis and factor");
     real("hard_failure_share", [](TrainConfig& c) -> double& { return c.hard_failure_share; }, 0, 1, "share of training episodes whose failure is moved onto the vertical axis");

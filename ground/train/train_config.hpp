@@ -83,6 +83,14 @@ struct TrainConfig {
   double imitation_coef = 1.0;
   int imitation_anneal_updates = 0;
   double imitation_noise = 0.05;
+  // Labels the thrust the teacher's command would deliver (the flight module's
+  // action_to_thrust: each axis within Tmax, the norm within Tmax) instead of the command
+  // itself. Why: the terminal hold's law asks up to tens of Tmax of a student that reaches
+  // 5 m off its profile; 0.9 % of such steps carried 47.5 % of the squared imitation error
+  // of the hold student (tools/report/imitation_gap.py), and the student imitated the rest
+  // of the descent, its failures among them, worse. Off: the run of an older recipe, bit
+  // for bit.
+  bool saturate_labels = false;
   // Weight of the auxiliary head's regression of the true r, v from the GRU state
   // (ppo_loss.hpp); 0: no head.
   double aux_coef = 0.0;

@@ -530,6 +530,7 @@ void Trainer::run(const Budget& budget, const std::function<void(const UpdateRow
     opt.imitation = sched.imitation_only;
     opt.teacher_share = sched.teacher_share;
     opt.imitation_noise = tc_.imitation_noise;
+    opt.saturate_labels = tc_.saturate_labels;
     opt.hard_failure_share = tc_.hard_failure_share;
     Collection col = collect(kTrainFamily, updates_ * E, E, opt);
     agent_->update_statistics(col.raw_pixels, col.raw_vec, col.raw_state, col.raw_critic);
