@@ -86,16 +86,11 @@ TEST(OutputFiles, ReplacingARunFolderRefusesWhatTheUserPutThere) {
   EXPECT_FALSE(fs::exists(out / "episodes.csv"));
   EXPECT_FALSE(fs::exists(out / "cells"));
   // Anything else in it is refused, and stays.
-  const char* const user[] = {".git/HEAD",
-                              ".env",
-                              "notes.txt",
-                              "trajectories/notes.txt",
-                              "shadow/notes.txt",
-                              "frames/episode_0/mine.png",
-                              "cells/4/README",
-                              "campaign_1/notes.md",
-                              "episodes.csv.bak",
-                              "episode_3.csv"};
+  const char* const user[] = {".git/HEAD",        ".env",
+                              "notes.txt",        "trajectories/notes.txt",
+                              "shadow/notes.txt", "frames/episode_0/mine.png",
+                              "cells/4/README",   "campaign_1/notes.md",
+                              "episodes.csv.bak", "episode_3.csv"};
   for (const char* f : user) {
     fs::remove_all(out);
     put(out / "summary.json", "run");
