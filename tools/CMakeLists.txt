@@ -152,6 +152,8 @@ if(PINPOINT_BUILD_TESTS AND PINPOINT_SYSTEM_PYTHON3)
     "-DARGS=${PROJECT_SOURCE_DIR}/tools/report/terminal_descent.py@@${_rd}/run1"
     "-DEXPECT_REGEX=run1/trajectories/episode_0.csv is missing: run pinpoint eval with --trajectories"
     -DEXPECT_EXIT=1 -P ${PROJECT_SOURCE_DIR}/tests/cli_expect.cmake)
+  # The report scripts' shared atomic writes (tools/report/atomic_file.py).
+  add_test(NAME report.atomic_file COMMAND ${PINPOINT_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/tests/test_atomic_file.py)
   # The student against its shadow teacher per height band (tests/data/report/shadow:
   # two episodes of two steps, the gaps worked out by hand).
   add_test(NAME report.imitation_gap COMMAND ${CMAKE_COMMAND} -DPROG=${PINPOINT_SYSTEM_PYTHON3}

@@ -12,7 +12,8 @@ import argparse
 import csv
 import os
 import sys
-import tempfile
+
+from atomic_file import save_figure_atomic, write_atomic
 
 
 def fail(msg):
@@ -34,13 +35,6 @@ def read_eval(path):
     return [(int(r["update"]), float(r["success_rate"]), float(r["pos_err_mean_m"])) for r in rows]
 
 
-def atomic(path, write):
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".tmp")
-    os.close(fd)
-    write(tmp)
-    os.replace(tmp, path)
-
-
 def plot(runs, png):
     import matplotlib
     matplotlib.use("Agg")
@@ -59,7 +53,7 @@ def plot(runs, png):
     a1.grid(alpha=0.3)
     a2.grid(alpha=0.3)
     fig.tight_layout()
-    atomic(png, lambda t: fig.savefig(t, dpi=110, format="png"))
+    save_figure_atomic(fig, png)
 
 
 def main():
@@ -82,7 +76,7 @@ def main():
                 for u, s, p in rows:
                     w.writerow([label, label.rsplit(" ", 1)[0], u, s, p])
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
-    atomic(args.out + ".csv", write_csv)
+    write_atomic(args.out + ".csv", write_csv)
     plot(runs, args.out + ".png")
     print(f"curves.py: wrote {args.out}.csv and {args.out}.png ({len(runs)} runs)")
 

@@ -18,7 +18,8 @@ import csv
 import math
 import os
 import sys
-import tempfile
+
+from atomic_file import save_figure_atomic, write_atomic
 
 EDGES = [0.0, 5.0, 20.0, 50.0, 100.0, 200.0, 500.0, 1000.0, 2000.0, math.inf]
 GROUPS = ["no failure", "lateral failure", "vertical, landed", "vertical, missed"]
@@ -97,16 +98,6 @@ def table(out):
     return rows
 
 
-def atomic(path, write):
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(os.path.abspath(path)), suffix=".tmp")
-    os.close(fd)
-    write(tmp)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 is not what a user's other files get
-    os.replace(tmp, path)
-
-
 def write_csv(rows, path):
     def w(tmp):
         with open(tmp, "w", newline="") as f:
@@ -115,7 +106,7 @@ def write_csv(rows, path):
                         "h_gap_mean_n"])
             for r in rows:
                 c.writerow(r[:5] + [f"{x:.2f}" for x in r[5:]])
-    atomic(path, w)
+    write_atomic(path, w)
 
 
 def plot(rows, path):
@@ -139,7 +130,7 @@ def plot(rows, path):
         a.grid(alpha=0.3)
     a1.legend(fontsize=8)
     fig.tight_layout()
-    atomic(path, lambda t: fig.savefig(t, dpi=110, format="png"))
+    save_figure_atomic(fig, path)
 
 
 def main():

@@ -14,12 +14,12 @@ import json
 import math
 import os
 import sys
-import tempfile
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from atomic_file import save_figure_atomic, write_text_atomic  # noqa: E402
 
 PAPER = {"label": "paper, GRU policy (spec §8)", "pos": (4.5, 1.2, 6.4), "vel": (9.19, 0.7, 10.1), "fuel": 141.1}
 
@@ -61,12 +61,8 @@ def read_run(label, folder):
 
 
 def save(fig, path):
-    # Atomic: a reader never sees half a PNG.
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", suffix=".png.tmp")
-    os.close(fd)
-    fig.savefig(tmp, dpi=110, format="png")
+    save_figure_atomic(fig, path)
     plt.close(fig)
-    os.replace(tmp, path)
 
 
 def fig_trajectories(run, path, limit=12):
@@ -396,10 +392,7 @@ def main():
     out = args.out
     md = report_markdown(args, runs, figures_of(args, runs, out))
     path = os.path.join(out, "report.md")
-    fd, tmp = tempfile.mkstemp(dir=out, suffix=".md.tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write("\n".join(md) + "\n")
-    os.replace(tmp, path)
+    write_text_atomic(path, "\n".join(md) + "\n")
     print(path)
 
 

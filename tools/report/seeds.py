@@ -14,7 +14,8 @@ import csv
 import os
 import statistics
 import sys
-import tempfile
+
+from atomic_file import write_text_atomic
 
 GROUPS = (("all", lambda a: True), ("no failure", lambda a: a < 0), ("x-axis failure", lambda a: a == 0),
           ("y-axis failure", lambda a: a == 1), ("vertical (z) failure", lambda a: a == 2))
@@ -79,10 +80,7 @@ def main():
     text = "\n".join(lines) + "\n"
     out_dir = os.path.dirname(os.path.abspath(args.out))
     os.makedirs(out_dir, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out_dir, suffix=".md.tmp")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, args.out)
+    write_text_atomic(args.out, text)
     print(text, end="")
 
 

@@ -14,6 +14,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from atomic_file import save_figure_atomic  # noqa: E402
 
 METRICS = [
     ("success_rate", "landed (r < 5 m, v < 2 m/s)", "RdYlGn", (0.0, 1.0)),
@@ -95,11 +96,7 @@ def main():
         axes[0][0].set_ylim(-0.02, 1.02)
         axes[0][0].legend(fontsize=8)
     fig.tight_layout()
-    tmp = out + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    import os
-
-    os.replace(tmp, out)  # atomic: a reader never sees half a figure
+    save_figure_atomic(fig, out)
     print(f"sweep.py: wrote {out}", file=sys.stderr)
 
 
