@@ -79,9 +79,10 @@ GuidanceSetup true_state_law(const std::string& name, const Config& config) {
 
 // ZEM/ZEV or the adaptive guidance on the terrain-relative navigation estimate; the map is
 // built once per run, over the world the run's environments fly.
-GuidanceSetup navigating_law(const std::string& name, const Config& config, WorldCache& worlds) {
+GuidanceSetup navigating_law(const std::string& name, const Config& config, WorldCache& worlds,
+                             const std::string& option) {
   if (!config.camera.enabled)
-    throw InputError("--guidance " + name + ": needs camera frames, but camera.enabled = false");
+    throw InputError(option + " " + name + ": needs camera frames, but camera.enabled = false");
   const auto map = nav::reference_map_for(*worlds.world(config));
   GuidanceSetup g;
   if (name == "trn-zemzev") {
@@ -154,7 +155,8 @@ GuidanceSetup policy(const Config& config, FlightArith a, const std::string& ari
 }  // namespace
 
 GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
-                             const std::string& weights, WorldCache& worlds, const FlightRunOptions& flight) {
+                             const std::string& weights, WorldCache& worlds, const FlightRunOptions& flight,
+                             const std::string& option) {
   const FlightArith a = parse_flight_arith(arith);
   if (flight.monitor_nav != "trn" && flight.monitor_nav != "readout")
     throw InputError("--monitor-nav: '" + flight.monitor_nav + "' is neither trn nor readout");
@@ -169,10 +171,10 @@ GuidanceSetup guidance_setup(const std::string& name, const Config& config, cons
   }
   if (name == "trn-zemzev" || name == "trn-adaptive") {
     refuse_weights(name, weights);
-    return navigating_law(name, config, worlds);
+    return navigating_law(name, config, worlds, option);
   }
   if (name != "policy")
-    throw InputError("--guidance: unknown guidance '" + name +
+    throw InputError(option + ": unknown guidance '" + name +
                      "' (known: zemzev, zemzev-informed, zemzev-revealed, zemzev-probing, zemzev-lean, "
                      "zemzev-probing-lean (each also with the suffix -hold), adaptive, adaptive-informed, "
                      "trn-zemzev, trn-adaptive, policy)");

@@ -38,6 +38,8 @@ struct GuidanceSetup {
 // `flight` switches the flight executive's runtime monitor on and injects a fault
 // (pinpoint eval --assurance, --fault); only a policy flown through the flight executive
 // takes them (InputError otherwise).
+// `option` is the command-line option that named the guidance, for the errors
+// ("--shadow" for eval's second law).
 // With the monitor, monitor_nav "trn" gives its navigator a terrain-relative navigation
 // map built for the world flown (nav/flight_map.hpp: the check is independent of the
 // network); "readout" none (the navigator fuses the network's own read-out).
@@ -47,5 +49,6 @@ struct FlightRunOptions {
   std::string monitor_nav = "trn";
 };
 GuidanceSetup guidance_setup(const std::string& name, const Config& config, const std::string& arith,
-                             const std::string& weights, WorldCache& worlds, const FlightRunOptions& flight = {});
+                             const std::string& weights, WorldCache& worlds, const FlightRunOptions& flight = {},
+                             const std::string& option = "--guidance");
 }  // namespace pinpoint

@@ -40,6 +40,8 @@ pinpoint_cli_test(eval_shadow ARGS eval --guidance zemzev --shadow zemzev-lean-h
   --optimal none --out ${_out}/shadow EXIT 0 REGEX "results in" FILE ${_out}/shadow/shadow/episode_1.csv)
 pinpoint_cli_test(eval_shadow_unknown ARGS eval --shadow zemzev-holdd --episodes 2 --out ${_out}/shadow_bad
   EXIT 2 REGEX "--shadow: unknown guidance .zemzev-holdd." NO_FILE ${_out}/shadow_bad/episodes.csv)
+pinpoint_cli_test(eval_shadow_no_camera ARGS eval --shadow trn-zemzev --config ${_data}/config_no_camera.toml --episodes 2
+  --out ${_out}/shadow_no_camera EXIT 2 REGEX "--shadow trn-zemzev: needs camera frames" NO_FILE ${_out}/shadow_no_camera/episodes.csv)
 pinpoint_cli_test(sim_trajectory ARGS sim --id 2 --out ${_out}/traj/episode2.csv
   EXIT 0 REGEX "episode 2: pos_err" FILE ${_out}/traj/episode2.csv)
 pinpoint_cli_test(config_dump ARGS config EXIT 0 REGEX "wet_mass_kg = 1500.0")

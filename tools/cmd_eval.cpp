@@ -128,13 +128,7 @@ void write_trajectories(const EvalOptions& o, const std::string& out, const std:
 // --shadow: the law asked at every step of the trajectories (no weights, no monitor).
 GuidanceFactory shadow_factory(const EvalOptions& o, const Config& config, WorldCache& worlds) {
   if (o.shadow.empty()) return {};
-  GuidanceSetup shadow;
-  try {
-    shadow = guidance_setup(o.shadow, config, "float", "", worlds);
-  } catch (const InputError& e) {  // its message names the option it was written for
-    const std::string what = e.what(), guidance = "--guidance";
-    throw InputError(what.rfind(guidance, 0) == 0 ? "--shadow" + what.substr(guidance.size()) : what);
-  }
+  const GuidanceSetup shadow = guidance_setup(o.shadow, config, "float", "", worlds, {}, "--shadow");
   if (shadow.needs_camera && !config.camera.enabled)
     throw InputError("--shadow: '" + o.shadow + "' needs camera frames, but camera.enabled = false");
   return shadow.make;
