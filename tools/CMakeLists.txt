@@ -104,15 +104,15 @@ endif()
 if(PINPOINT_BUILD_TESTS)
   add_test(NAME shipped_header_reexport COMMAND ${CMAKE_COMMAND} -DPINPOINT=$<TARGET_FILE:pinpoint>
     -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/reexport
-    -DCHECKPOINT=docs/results/runs/image_hold_sat_s2/readout/readout.bin
-    -DHEADER=flight/generated/ppo_image_hold_sat_seed2.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
+    -DCHECKPOINT=docs/results/runs/image_hold_sat_bias1_s2/readout/readout.bin
+    -DHEADER=flight/generated/ppo_image_hold_sat_bias1_seed2.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
     -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
-  # And the policy that shipped before it (kept for the comparisons of docs/results.md;
-  # told no terminal altitude, so its export pads that column with zeros).
+  # And the policy that shipped before it (kept for the comparisons of docs/results.md:
+  # the same recipe with half the altimeter scale error).
   add_test(NAME previous_header_reexport COMMAND ${CMAKE_COMMAND} -DPINPOINT=$<TARGET_FILE:pinpoint>
     -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/reexport_previous
-    -DCHECKPOINT=docs/results/runs/image_residual_s2/readout/readout.bin
-    -DHEADER=flight/generated/ppo_image_residual_seed2.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
+    -DCHECKPOINT=docs/results/runs/image_hold_sat_s2/readout/readout.bin
+    -DHEADER=flight/generated/ppo_image_hold_sat_seed2.hpp -DSIMD=${PINPOINT_SIMD_EFFECTIVE}
     -P ${PROJECT_SOURCE_DIR}/tests/reexport_compare.cmake)
   # Each export peaks at 11.2 GB (the training world's envelope of 42 suns, measured), so
   # the two never run side by side on the 24 GiB machine.

@@ -31,7 +31,7 @@ weights=$(sed -n 's/.*"guidance": "policy \([^ ]*\) float".*/\1/p' $out/policy-f
   --run "policy $weights, float=$out/policy-float" \
   --run "policy $weights, fixed=$out/policy-fixed" \
   --run "policy $weights, float, runtime monitor on=$out/policy-assured" --frames $out/frames \
-  --train "training run of the shipped policy=docs/results/runs/image_hold_sat_s2/train.csv" \
-  --aux "shipped policy's auxiliary state head=docs/results/runs/image_hold_sat_s2/aux_profile.csv" \
-  --aux "shipped policy's state read-out (flight telemetry)=docs/results/runs/image_hold_sat_s2/readout/readout_profile.csv" \
+  --train "training run of the shipped policy=docs/results/runs/image_hold_sat_bias1_s2/train.csv" \
+  --aux "shipped policy's auxiliary state head=docs/results/runs/image_hold_sat_bias1_s2/aux_profile.csv" \
+  --aux "shipped policy's state read-out (flight telemetry)=docs/results/runs/image_hold_sat_bias1_s2/readout/readout_profile.csv" \
   --note "Policy weights: flight/generated/$weights.hpp (see docs/results.md for how they were made)."

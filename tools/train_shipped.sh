@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Reproduces the shipped image policy end to end: the privileged training run of
-# configs/train_image_lean_hard_hold_term_sat.toml, seed 2 (DAgger from the probing lean
+# configs/train_image_hold_sat_bias1.toml, seed 2 (DAgger from the probing lean
 # teacher with the terminal hold, which opens every descent with a 1 s full-thrust
 # vertical burn, acts on an engine failure once it shows, takes ZEM/ZEV's time to go of
 # least propellant and holds the target's 1 m/s descent below 5 m; the labels saturated
 # to the thrust the teacher's command delivers; half the training episodes with a
 # vertical failure; the auxiliary state and failure heads and the asymmetric critic,
-# across the operating envelope with every sun of the grid drawn equally often, the
-# frames standardised by the flight module, the network told its previous command, the
-# sun, the vertical acceleration residual and the terminal altitude; one `pinpoint
-# train`), the pick of its candidate checkpoints on validation episodes (`pinpoint
+# across the operating envelope with every sun of the grid drawn equally often and an
+# altimeter scale error of N(0, 1 %), the frames standardised by the flight module, the
+# network told its previous command, the sun, the vertical acceleration residual and the
+# terminal altitude; one `pinpoint train`), the pick of its candidate checkpoints on validation episodes (`pinpoint
 # select`: the run's world, the embedded defaults and the low-sun world
 # configs/validate_low_sun.toml, seed 2), the state read-out fitted to the pick
 # (`pinpoint readout`: the network's position and velocity estimate, flight telemetry),
@@ -18,9 +18,9 @@
 # Prints and records the wall time.
 #
 # Usage: tools/train_shipped.sh [--install] [UPDATES]   (default 1800 updates)
-#   Everything is written under out/train/image_hold_sat_s2/ (a killed run resumes);
-#   the recorded run docs/results/runs/image_hold_sat_s2/ and the shipped header
-#   flight/generated/ppo_image_hold_sat_seed2.hpp are replaced only with --install.
+#   Everything is written under out/train/image_hold_sat_bias1_s2/ (a killed run resumes);
+#   the recorded run docs/results/runs/image_hold_sat_bias1_s2/ and the shipped header
+#   flight/generated/ppo_image_hold_sat_bias1_seed2.hpp are replaced only with --install.
 # Reproducibility: the same build (compiler, instruction set: run.json and the header's
 # measured-errors line name it), configuration, seed and update count give the same bits
 # for any thread count; another build or instruction set gives the same run only
@@ -34,14 +34,14 @@ case "$updates" in ''|*[!0-9]*) echo "train_shipped: UPDATES must be a positive 
 t0=$(date +%s)
 tools/build_pinpoint.sh
 pp=build/release/bin/pinpoint
-run=out/train/image_hold_sat_s2
-rec=docs/results/runs/image_hold_sat_s2
-name=ppo_image_hold_sat_seed2
+run=out/train/image_hold_sat_bias1_s2
+rec=docs/results/runs/image_hold_sat_bias1_s2
+name=ppo_image_hold_sat_bias1_seed2
 mkdir -p out/train
 if [ -f $run/checkpoint.bin ]; then
   $pp train --resume --out $run --updates "$updates"
 else
-  $pp train --config configs/train_image_lean_hard_hold_term_sat.toml --seed 2 --updates "$updates" --out $run
+  $pp train --config configs/train_image_hold_sat_bias1.toml --seed 2 --updates "$updates" --out $run
 fi
 t_train=$(date +%s)
 $pp select --run $run --world run --world defaults --world configs/validate_low_sun.toml --threads 2
