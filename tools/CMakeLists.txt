@@ -97,6 +97,20 @@ if(PINPOINT_BUILD_TESTS)
     ARGS select --run ${_wo}/no_run)
   pinpoint_cli_test(select_bad_episodes EXIT 2 REGEX "--episodes must be >= 1"
     ARGS select --run ${PROJECT_SOURCE_DIR}/docs/results/runs/image_privileged --episodes 0)
+  # The finalists of two runs on the same world (one episode each: the ranking, not a result).
+  set(_fin_a ${PROJECT_SOURCE_DIR}/docs/results/runs/image_hold_sat_s2/selected.bin)
+  set(_fin_b ${PROJECT_SOURCE_DIR}/docs/results/runs/image_hold_sat_bias1_s2/selected.bin)
+  pinpoint_cli_test(select_finalists EXIT 0 REGEX "image_hold_sat_bias1_s2/selected.bin +defaults.*picked "
+    ARGS select --checkpoint ${_fin_a} --checkpoint ${_fin_b} --world defaults --episodes 1 --threads 2
+         --out ${_wo}/finalists FILE ${_wo}/finalists/selection.csv)
+  pinpoint_cli_test(select_finalists_no_out EXIT 2 REGEX "--checkpoint needs --out"
+    ARGS select --checkpoint ${_fin_a} --world defaults)
+  pinpoint_cli_test(select_finalists_run_world EXIT 2 REGEX "--world run needs --run"
+    ARGS select --checkpoint ${_fin_a} --out ${_wo}/finalists_bad NO_FILE ${_wo}/finalists_bad/selection.csv)
+  pinpoint_cli_test(select_finalists_twice EXIT 2 REGEX "is given twice"
+    ARGS select --checkpoint ${_fin_a} --checkpoint ${_fin_a} --world defaults --out ${_wo}/finalists_twice)
+  pinpoint_cli_test(select_neither EXIT 2 REGEX "give --run DIR or --checkpoint"
+    ARGS select --world defaults)
 endif()
 
 # The shipped header is what its provenance command makes from the committed checkpoint

@@ -3,11 +3,16 @@
 // checkpoint of DIR flown through the flight module on N validation episodes of each
 // world; DIR/selection.csv (one row per candidate and world, and its total) and
 // DIR/selected.bin, a copy of the candidate with the lowest total score.
+// pinpoint select --checkpoint A --checkpoint B ... --world defaults|FILE ... --out DIR
+// does the same for checkpoints of different runs (the finalists of several recipes on
+// the same worlds, docs/results.md) and writes into DIR.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
 #include "app/checkpoint_selection.hpp"
 #include "commands.hpp"
+#include "common/csv.hpp"
 #include "common/error.hpp"
 #include "common/file.hpp"
 #include "progress.hpp"
@@ -19,6 +24,8 @@ namespace {
 
 struct SelectOptions {
   std::string run;
+  std::vector<std::string> checkpoints;  // instead of --run: finalists of any runs
+  std::string out;                       // with --checkpoint
   std::vector<std::string> worlds{"run", "defaults"};
   std::int64_t episodes = 100;
   std::uint64_t seed = 2;
@@ -35,12 +42,33 @@ std::vector<SelectionWorld> load_worlds(const SelectOptions& o) {
   return out;
 }
 
-void print_selection(const Selection& s) {
+// --checkpoint: the files as given, each once; no run folder, so no "run" world.
+std::vector<std::string> finalist_files(const SelectOptions& o) {
+  if (!o.run.empty()) throw InputError("select: give --run (a run's candidates) or --checkpoint (finalists), not both");
+  if (o.out.empty())
+    throw InputError("select: --checkpoint needs --out (the folder for selection.csv and selected.bin)");
+  for (const std::string& w : o.worlds) {
+    if (w == "run")
+      throw InputError(
+          "select: --world run needs --run; with --checkpoint name each world (defaults or a "
+          "configuration TOML, e.g. a run's config.toml)");
+  }
+  std::vector<std::string> files;
+  for (const std::string& f : o.checkpoints) {
+    check_readable_file(f, "a checkpoint (--checkpoint)");
+    if (std::find(files.begin(), files.end(), f) != files.end())
+      throw InputError("select: --checkpoint " + f + " is given twice");
+    files.push_back(f);
+  }
+  return files;
+}
+
+void print_selection(const Selection& s, bool full_paths) {
   std::printf("%-48s %-10s %8s %9s %9s %9s %9s %10s\n", "candidate", "world", "landed", "pos mean", "pos max",
               "vel mean", "fuel", "score");
   for (const CandidateRow& r : s.rows) {
     std::printf("%-48s %-10s %7.1f%% %8.2fm %8.1fm %6.2fm/s %7.1fkg %10.2f\n",
-                std::filesystem::path(r.file).filename().string().c_str(), r.world.c_str(),
+                (full_paths ? r.file : std::filesystem::path(r.file).filename().string()).c_str(), r.world.c_str(),
                 100.0 * r.summary.success_rate, r.summary.pos_err_m.mean, r.summary.pos_err_m.max,
                 r.summary.vel_err_mps.mean, r.summary.fuel_kg.mean, r.score);
   }
@@ -50,8 +78,10 @@ void run_select(const SelectOptions& o) {
   if (o.episodes < 1) throw InputError("select: --episodes must be >= 1, not " + std::to_string(o.episodes));
   if (o.arith != "float" && o.arith != "fixed")
     throw InputError("select: --arith: unknown arithmetic '" + o.arith + "' (known: float, fixed)");
-  const std::vector<std::string> files = run_candidates(o.run);
-  prepare_output_dir(o.run, {"selection.csv", "selected.bin"});
+  const bool finalists = !o.checkpoints.empty();
+  const std::vector<std::string> files = finalists ? finalist_files(o) : run_candidates(o.run);
+  const std::string dir = finalists ? o.out : o.run;
+  prepare_output_dir(dir, {"selection.csv", "selected.bin"});
   const std::vector<SelectionWorld> worlds = load_worlds(o);
   SelectionOptions so;
   so.episodes = o.episodes;
@@ -65,11 +95,11 @@ void run_select(const SelectOptions& o) {
   WorldCache cache;
   const Selection s = select_checkpoint(files, worlds, so, cache);
   progress.finish();
-  write_file_atomic((std::filesystem::path(o.run) / "selection.csv").string(), selection_csv(s));
-  write_file_atomic((std::filesystem::path(o.run) / "selected.bin").string(), read_file(files[s.pick], "candidate"));
-  print_selection(s);
+  write_file_atomic((std::filesystem::path(dir) / "selection.csv").string(), selection_csv(s));
+  write_file_atomic((std::filesystem::path(dir) / "selected.bin").string(), read_file(files[s.pick], "candidate"));
+  print_selection(s, finalists);
   std::printf("picked %s -> %s\n", files[s.pick].c_str(),
-              (std::filesystem::path(o.run) / "selected.bin").string().c_str());
+              (std::filesystem::path(dir) / "selected.bin").string().c_str());
 }
 
 }  // namespace
@@ -78,8 +108,18 @@ void add_select_command(CLI::App& app) {
   auto o = std::make_shared<SelectOptions>();
   CLI::App* cmd = app.add_subcommand(
       "select", "Pick a training run's policy: fly its candidate checkpoints on validation episodes");
-  cmd->add_option("--run", o->run, "Training run folder (candidate_<update>.bin, best.bin, checkpoint.bin)")
-      ->required();
+  CLI::Option* run =
+      cmd->add_option("--run", o->run, "Training run folder (candidate_<update>.bin, best.bin, checkpoint.bin)");
+  CLI::Option* ck = cmd->add_option("--checkpoint", o->checkpoints,
+                                    "Instead of --run: checkpoints of any runs to rank on the same worlds (the "
+                                    "finalists of several recipes); repeat for each; needs --out and explicit "
+                                    "--world values");
+  cmd->add_option("--out", o->out, "With --checkpoint: the folder for selection.csv and selected.bin");
+  run->excludes(ck);
+  cmd->callback([o, run, ck]() {
+    if (run->count() == 0 && ck->count() == 0) throw InputError("select: give --run DIR or --checkpoint FILE ...");
+    run_select(*o);
+  });
   cmd->add_option("--world", o->worlds,
                   "Validation worlds: run (the run's config.toml, with its operating envelope), defaults (the "
                   "embedded defaults) or a configuration TOML; repeat for several")
@@ -94,7 +134,6 @@ void add_select_command(CLI::App& app) {
       ->check(non_negative_integer());
   cmd->add_option("--arith", o->arith, "Flight arithmetic the candidates fly in: float or fixed")
       ->capture_default_str();
-  cmd->callback([o]() { run_select(*o); });
 }
 
 }  // namespace pinpoint
