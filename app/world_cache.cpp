@@ -2,15 +2,44 @@
 
 namespace pinpoint {
 
+namespace {
+// What a world's renderers depend on: its ground, the camera table and the envelope's
+// sun grid. Worlds that differ elsewhere (an altimeter, a dispersion) see the same frames.
+std::string view_key(const Config& config) {
+  Config k;
+  k.camera = config.camera;
+  k.envelope.sun_elevation_below_deg = config.envelope.sun_elevation_below_deg;
+  k.envelope.sun_elevation_above_deg = config.envelope.sun_elevation_above_deg;
+  k.envelope.sun_azimuth_spread_deg = config.envelope.sun_azimuth_spread_deg;
+  k.envelope.sun_elevation_steps = config.envelope.sun_elevation_steps;
+  k.envelope.sun_azimuth_steps = config.envelope.sun_azimuth_steps;
+  return terrain_key(config) + "\n" + to_toml(k);
+}
+
+// A world of `config` over the renderers of `view`, a world with the same view_key: the
+// radiance maps (one per sun of the envelope) are built once.
+std::shared_ptr<const World> world_over(const Config& config, const World& view) {
+  auto w = std::make_shared<World>(view);
+  w->config = config;
+  w->terrain_setup = TerrainSetup{};  // nothing built for this one
+  w->terrain_setup.description = "(the same terrain as the world before)";
+  w->render_setup.radiance_map_s = 0.0;
+  return w;
+}
+}  // namespace
+
 std::shared_ptr<const World> WorldCache::world(const Config& config) {
   std::lock_guard<std::mutex> lock(mutex_);
   std::weak_ptr<const World>& slot = worlds_[to_toml(config)];
   std::shared_ptr<const World> w = slot.lock();
   if (!w) {
+    std::weak_ptr<const World>& view = views_[view_key(config)];
     std::weak_ptr<const Terrain>& ground = terrains_[terrain_key(config)];
-    w = make_world(config, ground.lock());
+    const std::shared_ptr<const World> same_view = view.lock();
+    w = same_view ? world_over(config, *same_view) : make_world(config, ground.lock());
     slot = w;
     ground = w->terrain;
+    view = w;  // the newest holder of these renderers
   }
   return w;
 }

@@ -18,13 +18,16 @@ class WorldCache {
  public:
   // The world of `config` while anyone holds it, else a new one. A world of another
   // camera or sun over the same ground (a sweep's cells) reuses the terrain of a world
-  // still held. Thread-safe.
+  // still held; one that differs only outside the camera and the sun grid (another
+  // altimeter: two training envelopes as validation worlds) also reuses its renderers
+  // and radiance maps. Thread-safe.
   std::shared_ptr<const World> world(const Config& config);
 
  private:
   std::mutex mutex_;
   std::map<std::string, std::weak_ptr<const World>> worlds_;      // by the whole configuration
   std::map<std::string, std::weak_ptr<const Terrain>> terrains_;  // by its terrain's keys
+  std::map<std::string, std::weak_ptr<const World>> views_;       // by ground, camera and sun grid
 };
 
 }  // namespace pinpoint

@@ -51,3 +51,29 @@ TEST(WorldCache, AnotherTerrainIsAnotherGround) {
   const std::shared_ptr<const World> a = cache.world(c), b = cache.world(moved);
   EXPECT_NE(a->terrain.get(), b->terrain.get());
 }
+
+// Two training envelopes that differ in the altimeter only (validation worlds of two
+// recipes): one set of radiance maps. Another sun is another set.
+TEST(WorldCache, AnotherAltimeterSharesTheRenderersAnotherSunDoesNot) {
+  WorldCache cache;
+  Config c = small_config();
+  c.envelope.sun_elevation_above_deg = 10.0;
+  c.envelope.sun_elevation_steps = 2;
+  Config other = c;
+  other.envelope.altimeter_bias_frac_sigma = 0.01;
+  const std::shared_ptr<const World> a = cache.world(c), b = cache.world(other);
+  ASSERT_NE(a.get(), b.get());
+  ASSERT_TRUE(a->renderer);
+  ASSERT_EQ(a->suns.size(), 2u);
+  ASSERT_EQ(b->suns.size(), 2u);
+  EXPECT_EQ(b->renderer.get(), a->renderer.get());
+  for (size_t i = 0; i < a->suns.size(); ++i) EXPECT_EQ(b->suns[i].renderer.get(), a->suns[i].renderer.get());
+  EXPECT_EQ(b->config.envelope.altimeter_bias_frac_sigma, 0.01);
+  EXPECT_EQ(b->render_setup.radiance_map_s, 0.0);
+  Config sun = c;
+  sun.camera.sun_elevation_deg = 20.0;
+  const std::shared_ptr<const World> d = cache.world(sun);
+  EXPECT_EQ(d->terrain.get(), a->terrain.get());
+  EXPECT_NE(d->renderer.get(), a->renderer.get());
+  EXPECT_NE(d->suns[0].renderer.get(), a->suns[0].renderer.get());
+}
