@@ -109,6 +109,12 @@ if(PINPOINT_BUILD_TESTS)
     ARGS select --checkpoint ${_fin_a} --out ${_wo}/finalists_bad NO_FILE ${_wo}/finalists_bad/selection.csv)
   pinpoint_cli_test(select_finalists_twice EXIT 2 REGEX "is given twice"
     ARGS select --checkpoint ${_fin_a} --checkpoint ${_fin_a} --world defaults --out ${_wo}/finalists_twice)
+  # A finalist that is the OUT/selected.bin the pick goes to (the file of select_finalists).
+  pinpoint_cli_test(select_finalists_out_is_input EXIT 2 REGEX "which the pick would overwrite"
+    ARGS select --checkpoint ${_fin_a} --checkpoint ${_wo}/finalists/selected.bin --world defaults
+         --episodes 1 --out ${_wo}/finalists)
+  set_tests_properties(cli.select_finalists PROPERTIES FIXTURES_SETUP finalists_out)
+  set_tests_properties(cli.select_finalists_out_is_input PROPERTIES FIXTURES_REQUIRED finalists_out)
   pinpoint_cli_test(select_neither EXIT 2 REGEX "give --run DIR or --checkpoint"
     ARGS select --world defaults)
 endif()

@@ -60,6 +60,14 @@ std::vector<std::string> finalist_files(const SelectOptions& o) {
       throw InputError("select: --checkpoint " + f + " is given twice");
     files.push_back(f);
   }
+  // The pick is copied to OUT/selected.bin: refuse a finalist there, or it would be overwritten.
+  const std::filesystem::path target = std::filesystem::path(o.out) / "selected.bin";
+  std::error_code ec;
+  for (const std::string& f : files) {
+    if (std::filesystem::equivalent(target, f, ec))
+      throw InputError("select: --checkpoint " + f + " is " + target.string() +
+                       ", which the pick would overwrite; give another --out");
+  }
   return files;
 }
 
