@@ -3,19 +3,6 @@
 namespace pinpoint {
 
 namespace {
-// What a world's renderers depend on: its ground, the camera table and the envelope's
-// sun grid. Worlds that differ elsewhere (an altimeter, a dispersion) see the same frames.
-std::string view_key(const Config& config) {
-  Config k;
-  k.camera = config.camera;
-  k.envelope.sun_elevation_below_deg = config.envelope.sun_elevation_below_deg;
-  k.envelope.sun_elevation_above_deg = config.envelope.sun_elevation_above_deg;
-  k.envelope.sun_azimuth_spread_deg = config.envelope.sun_azimuth_spread_deg;
-  k.envelope.sun_elevation_steps = config.envelope.sun_elevation_steps;
-  k.envelope.sun_azimuth_steps = config.envelope.sun_azimuth_steps;
-  return terrain_key(config) + "\n" + to_toml(k);
-}
-
 // A world of `config` over the renderers of `view`, a world with the same view_key: the
 // radiance maps (one per sun of the envelope) are built once.
 std::shared_ptr<const World> world_over(const Config& config, const World& view) {

@@ -33,6 +33,17 @@ std::string terrain_key(const Config& config) {
   return to_toml(k);
 }
 
+std::string view_key(const Config& config) {
+  Config k;
+  k.camera = config.camera;
+  // The grid's values, not the envelope fields it reads: sun_grid() is the one place for them.
+  const SunGrid g = sun_grid(config.camera, config.envelope);
+  char grid[160];
+  std::snprintf(grid, sizeof grid, "suns %.17g %.17g %d x %.17g %.17g %d", g.el_lo, g.el_hi, g.el_steps, g.az_lo,
+                g.az_hi, g.az_steps);
+  return terrain_key(config) + "\n" + to_toml(k) + grid;
+}
+
 std::shared_ptr<const World> make_world(const Config& config, std::shared_ptr<const Terrain> terrain) {
   auto w = std::make_shared<World>();
   w->config = config;

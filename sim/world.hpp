@@ -36,6 +36,9 @@ std::shared_ptr<const World> make_world(const Config& config, std::shared_ptr<co
 // What the terrain depends on (its table, the target height, the camera's field and the
 // initial-condition box that size it), as text: equal keys, equal terrains.
 std::string terrain_key(const Config& config);
+// What the renderers depend on (the terrain, the camera table and the suns of the envelope's
+// sun_grid()), as text: worlds with equal keys see the same frames.
+std::string view_key(const Config& config);
 
 // Wraps each sensor an environment gets (e.g. to time it); identity when empty.
 using SensorWrapper = std::function<std::unique_ptr<Sensor>(std::unique_ptr<Sensor>)>;

@@ -67,3 +67,19 @@ TEST(World, SameSeedSameBitsAcrossEnvironments) {
     EXPECT_EQ(a[i].fuel_kg, b[i].fuel_kg);
   }
 }
+
+TEST(World, ViewKeyFollowsTheSunGridNotTheFieldsItReads) {
+  const Config base = test_support::small_world_config();
+  const std::string key = view_key(base);
+  auto key_with = [&base](auto change) {
+    Config c = base;
+    change(c);
+    return view_key(c);
+  };
+  EXPECT_EQ(key, key_with([](Config& c) { c.altimeter.bias_frac = 0.01; }));  // not seen by the renderers
+  // Steps of a sun range of zero width draw one sun either way: the same frames.
+  EXPECT_EQ(key, key_with([](Config& c) { c.envelope.sun_elevation_steps = 9; }));
+  EXPECT_NE(key, key_with([](Config& c) { c.envelope.sun_elevation_below_deg = 5.0; }));
+  EXPECT_NE(key, key_with([](Config& c) { c.camera.exposure = 0.45; }));
+  EXPECT_NE(key, key_with([](Config& c) { c.terrain.post_m = 2.0; }));
+}
