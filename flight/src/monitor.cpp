@@ -254,27 +254,36 @@ void fallback_thrust(const Navigator& n, const MonitorConfig& m, float tmax_n, f
 }
 
 namespace {
+// Axis i of ZEM/ZEV's linear acceleration profile for time to go t, from the navigator's
+// state: the acceleration now (u0) and at touchdown (u1).
+struct AxisProfile {
+  float u0, u1;
+};
+AxisProfile axis_profile(const Navigator& n, const MonitorConfig& m, int i, float t) {
+  const float g = i == 2 ? -m.gravity_mps2 : 0.0f;
+  const float vf = i == 2 ? m.target_vz_mps : 0.0f;
+  const float r = n.axis[i].r;
+  const float v = n.axis[i].v;
+  const float zem = -(r + v * t + 0.5f * g * t * t);
+  const float zev = vf - (v + g * t);
+  return {6.0f * zem / (t * t) - 2.0f * zev / t, -6.0f * zem / (t * t) + 4.0f * zev / t};
+}
+
 // The vertical axis of the linear profile for time to go t: its excess over `limit` at
 // either end (a linear profile peaks at an end) and the whole profile's energy.
 struct CapProfile {
   float excess, energy;
 };
 CapProfile cap_profile(const Navigator& n, const MonitorConfig& m, float t, float limit) {
-  const float g[3] = {0.0f, 0.0f, -m.gravity_mps2};
-  const float vf[3] = {0.0f, 0.0f, m.target_vz_mps};
   float u0[3];
   float c2[3];
   float u0u0 = 0.0f;
   float u0c2 = 0.0f;
   float c2c2 = 0.0f;
   for (int i = 0; i < 3; ++i) {
-    const float r = n.axis[i].r;
-    const float v = n.axis[i].v;
-    const float zem = -(r + v * t + 0.5f * g[i] * t * t);
-    const float zev = vf[i] - (v + g[i] * t);
-    u0[i] = 6.0f * zem / (t * t) - 2.0f * zev / t;
-    const float u1 = -6.0f * zem / (t * t) + 4.0f * zev / t;
-    c2[i] = (u1 - u0[i]) / t;
+    const AxisProfile p = axis_profile(n, m, i, t);
+    u0[i] = p.u0;
+    c2[i] = (p.u1 - u0[i]) / t;
     u0u0 += u0[i] * u0[i];
     u0c2 += u0[i] * c2[i];
     c2c2 += c2[i] * c2[i];
@@ -353,16 +362,9 @@ void fallback_step(MonitorState& s, const MonitorConfig& m, const MonitorInputs&
 
 void fallback_thrust_for(const Navigator& n, const MonitorConfig& m, float tgo, float tmax_n,
                          float thrust_n[3]) {
-  const float g[3] = {0.0f, 0.0f, -m.gravity_mps2};
-  const float vf[3] = {0.0f, 0.0f, m.target_vz_mps};
   float action[3];
   for (int i = 0; i < 3; ++i) {
-    const float r = n.axis[i].r;
-    const float v = n.axis[i].v;
-    const float zem = -(r + v * tgo + 0.5f * g[i] * tgo * tgo);
-    const float zev = vf[i] - (v + g[i] * tgo);
-    const float acc = 6.0f * zem / (tgo * tgo) - 2.0f * zev / tgo;
-    action[i] = n.mass_kg * acc / tmax_n;
+    action[i] = n.mass_kg * axis_profile(n, m, i, tgo).u0 / tmax_n;
   }
   const ThrustCommand c = action_to_thrust(action, tmax_n);
   for (int i = 0; i < 3; ++i) {
